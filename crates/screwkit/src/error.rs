@@ -112,6 +112,25 @@ pub enum Error {
         /// Why it is refused.
         reason: String,
     },
+    /// An inverse-kinematics solve that did not reach its tolerances; carries the best guess.
+    #[error(
+        "inverse kinematics did not converge: ‖ω_b‖ = {error_omega:.3e} rad, ‖v_b‖ = {error_v:.3e} m \
+         after {iterations} iterations (tolerances {tol_omega:.1e}, {tol_v:.1e}); best guess {best:?}"
+    )]
+    IkNotConverged {
+        /// The configuration with the least error found.
+        best: Vec<f64>,
+        /// ‖ω_b‖ of the error twist there.
+        error_omega: f64,
+        /// ‖v_b‖ of the error twist there.
+        error_v: f64,
+        /// The tolerance on ‖ω_b‖.
+        tol_omega: f64,
+        /// The tolerance on ‖v_b‖.
+        tol_v: f64,
+        /// Iterations over all attempts.
+        iterations: usize,
+    },
     /// One item of a batch failed; `source` says how.
     #[error("item {index} of the batch: {source}")]
     InBatch {

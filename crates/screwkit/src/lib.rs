@@ -8,6 +8,7 @@
 //! - [`model`]: Chapter 4, robot models ([`model::Robot`]) and their import from URDF and DH.
 //! - [`fk`]: Chapter 4, forward kinematics.
 //! - [`velocity`]: Chapter 5, Jacobians, statics, manipulability.
+//! - [`ik`]: Chapter 6, inverse kinematics, numerical and analytic.
 //! - [`dynamics`]: Chapter 8, rigid-body inertia and the dynamics of open chains.
 //! - [`batch`]: applying one function to many items, in parallel.
 //! - [`Error`]: the one error type.
@@ -30,6 +31,7 @@ pub mod batch;
 pub mod dynamics;
 mod error;
 pub mod fk;
+pub mod ik;
 pub mod model;
 pub mod rigid;
 pub mod velocity;
