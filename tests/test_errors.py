@@ -27,17 +27,20 @@ VALID = {
     "name": "ur5",
     "mass": 1.0, "a": 0.1, "b": 0.2, "c": 0.3, "radius": 0.1, "height": 0.2, "length": 0.5, "I": np.eye(3),
     "G": np.eye(6), "G_b": np.eye(6), "T_ba": T, "Vdot": V,
+    "thetalist0": [0.3, -0.2], "eomg": 0.01, "ev": 0.001, "l1": 1.0, "l2": 1.0, "l3": 0.5, "x": 0.5, "y": 0.5,
+    "phi": 0.3,
 }
 # Parameters whose valid value differs by function.
 OVERRIDES = {
     ("se3_screw_axis", "q"): V[:3], ("se3_is_transform", "M"): T, ("se3_project", "M"): T,
     ("se3_distance_to_se3", "M"): T, ("se3_orthogonality", "M"): T, ("fk_screws", "M"): T,
-    ("euler_step", "thetalist"): [0.1, 0.2, 0.3], ("inertia_steiner", "q"): V[:3],
+    ("euler_step", "thetalist"): [0.1, 0.2, 0.3], ("inertia_steiner", "q"): V[:3], ("ik_newton", "M"): T,
 }
 MR_VALID = {
     "z": 0.1, "V": V[:3], "R": R, "omg": V[:3], "so3mat": so3.skew(V[:3]), "expc3": V[:3], "p": V[3:],
     "T": T, "q": V[:3], "s": V[:3], "h": 0.5, "expc6": V, "se3mat": se3.hat(V), "mat": R,
     "M": T, "Slist": VALID["screws"], "Blist": VALID["screws"], "thetalist": [0.3, -0.2],
+    "thetalist0": [0.3, -0.2], "eomg": 0.01, "ev": 0.001,
 }
 THREE = screwkit.robots.load("three_link")
 DYN = {
@@ -93,7 +96,8 @@ def test_every_native_function_refuses_garbage_cleanly(name):
     func(*args)  # the valid call works
     for i, pname in enumerate(names):
         for g in GARBAGE:
-            plain_float = ("h", "dt", "mass", "a", "b", "c", "radius", "height", "length")
+            plain_float = ("h", "dt", "mass", "a", "b", "c", "radius", "height", "length", "eomg", "ev", "l1", "l2",
+                           "l3", "x", "y", "phi")
             if (pname in plain_float and not isinstance(g, float)) or (pname == "name" and not isinstance(g, str)):
                 continue  # h is a float, name a str: other types there are a TypeError from the signature
             call_with(func, args[:i] + [g] + args[i + 1 :])
@@ -108,7 +112,7 @@ def test_every_mr_function_refuses_garbage_cleanly(name):
     func(*args)
     for i, pname in enumerate(names):
         for g in GARBAGE:
-            if pname in ("h", "dt", "intRes") and not isinstance(g, float):
+            if pname in ("h", "dt", "intRes", "eomg", "ev") and not isinstance(g, float):
                 continue
             call_with(func, args[:i] + [g] + args[i + 1 :])
 
@@ -135,6 +139,20 @@ def test_every_robot_method_refuses_garbage_cleanly(name):
     for g in GARBAGE + [np.zeros(5), np.zeros((3, 5)), np.full((2, 6), np.nan)]:
         for i in range(len(args)):
             call_with(method, args[:i] + [g] + args[i + 1 :])
+
+
+@pytest.mark.parametrize("name", ["ik", "ik_all"])
+def test_inverse_kinematics_refuses_garbage_cleanly(name):
+    robot = screwkit.robots.load("ur5")
+    method = getattr(robot, name)
+    T_ok = robot.fk(Q_OK)
+    method(T_ok)
+    for g in GARBAGE + [np.zeros((2, 4, 4)), np.full((2, 4, 4), np.nan)]:
+        call_with(method, [g])
+        if name == "ik":
+            call_with(method, [T_ok, g])
+            call_with(lambda x: method(T_ok, rest=x), [g])
+            call_with(lambda x: method(np.stack([T_ok, T_ok]), x), [g])
 
 
 def test_robot_constructors_refuse_garbage_cleanly():

@@ -5,6 +5,7 @@ Modules follow the book's chapters:
 - :mod:`screwkit.so3`, :mod:`screwkit.se3`: Chapter 3 and Appendix B, rigid-body motions.
 - :class:`screwkit.Robot` and :mod:`screwkit.robots`: Chapters 4-5 and 8, robot models (URDF, DH,
   the book's screw lists), forward kinematics, Jacobians, statics, manipulability and dynamics.
+- :mod:`screwkit.ik`: Chapter 6, inverse kinematics (:meth:`Robot.ik`, :meth:`Robot.ik_all`).
 - :mod:`screwkit.inertia`: Chapter 8 (§8.2), inertia of rigid bodies.
 - :mod:`screwkit.mr`: the book library's function names and signatures, a drop-in.
 
@@ -19,8 +20,10 @@ input.
 True
 """
 
-from screwkit import inertia, robots, se3, so3
+from screwkit import ik, inertia, robots, se3, so3
 from screwkit._core import (
+    IkNotConvergedError,
+    IkResult,
     ModelError,
     NonFiniteError,
     NotARotationError,
@@ -38,6 +41,8 @@ from screwkit._ellipsoid import Ellipsoid
 
 __all__ = [
     "Ellipsoid",
+    "IkNotConvergedError",
+    "IkResult",
     "ModelError",
     "NonFiniteError",
     "NotARotationError",
@@ -50,6 +55,7 @@ __all__ = [
     "UrdfError",
     "ZeroVectorError",
     "__version__",
+    "ik",
     "inertia",
     "robots",
     "se3",

@@ -53,6 +53,8 @@ __all__ = [
     "FKinSpace",
     "JacobianBody",
     "JacobianSpace",
+    "IKinBody",
+    "IKinSpace",
     "Adjoint",
     "AxisAng3",
     "AxisAng6",
@@ -367,6 +369,41 @@ def JacobianSpace(Slist: Any, thetalist: Any) -> np.ndarray:
     [0.0, 0.98006658, -0.09011564, 0.95749426]
     """
     return _core.jacobian_screws(Slist, thetalist, "space")
+
+
+# ----------------------------------------------------------------- Chapter 6
+
+
+def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float) -> tuple[np.ndarray, bool]:
+    """Newton-Raphson inverse kinematics in the body frame (MR §6.2.2): from ``thetalist0``,
+    θ ← θ + J_b⁺ V_b with [V_b] = log(T_sb(θ)⁻¹ T), at most 20 steps, until ‖ω_b‖ ≤ ``eomg`` and
+    ‖v_b‖ ≤ ``ev``. Returns (thetalist, success), as the book's. For a solver that respects joint
+    limits and restarts until it succeeds, see :meth:`screwkit.Robot.ik`.
+
+    >>> Blist = np.array([[0, 0, -1, 2, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 1, 0, 0, 0.1]]).T
+    >>> M = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]])
+    >>> T = np.array([[0, 1, 0, -5], [1, 0, 0, 4], [0, 0, -1, 1.6858], [0, 0, 0, 1]])
+    >>> thetalist, success = IKinBody(Blist, M, T, [1.5, 2.5, 3], 0.01, 0.001)
+    >>> thetalist.round(8).tolist(), success
+    ([1.57073819, 2.999667, 3.14153913], True)
+    """
+    q, converged, _, _, _ = _core.ik_newton(M, Blist, T, thetalist0, eomg, ev, "body")
+    return np.array(q), converged
+
+
+def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float) -> tuple[np.ndarray, bool]:
+    """Newton-Raphson inverse kinematics in the space frame (the book's ``IKinSpace``):
+    θ ← θ + J_s⁺ V_s with V_s = [Ad_{T_sb}] V_b; as :func:`IKinBody` otherwise.
+
+    >>> Slist = np.array([[0, 0, 1, 4, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, -1, -6, 0, -0.1]]).T
+    >>> M = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]])
+    >>> T = np.array([[0, 1, 0, -5], [1, 0, 0, 4], [0, 0, -1, 1.6858], [0, 0, 0, 1]])
+    >>> thetalist, success = IKinSpace(Slist, M, T, [1.5, 2.5, 3], 0.01, 0.001)
+    >>> thetalist.round(8).tolist(), success
+    ([1.57073783, 2.99966384, 3.1415342], True)
+    """
+    q, converged, _, _, _ = _core.ik_newton(M, Slist, T, thetalist0, eomg, ev, "space")
+    return np.array(q), converged
 
 
 # ----------------------------------------------------------------- Chapter 8

@@ -64,6 +64,12 @@ create_exception!(
     ScrewkitError,
     "An inconsistent robot description (lengths, screw axes, frames, limits)."
 );
+create_exception!(
+    screwkit,
+    IkNotConvergedError,
+    ScrewkitError,
+    "Inverse kinematics that did not reach its tolerances; `best`, `error_omega` and `error_v` say how close it came."
+);
 
 /// The Python exception for a core error; a batch item's error keeps its class and says its index.
 pub(crate) fn to_py(e: &Error) -> PyErr {
@@ -78,6 +84,7 @@ pub(crate) fn to_py(e: &Error) -> PyErr {
         Error::NotAUnitQuaternion { .. } => NotAUnitQuaternionError::new_err(msg),
         Error::Urdf { .. } => UrdfError::new_err(msg),
         Error::Model { .. } => ModelError::new_err(msg),
+        Error::IkNotConverged { .. } => IkNotConvergedError::new_err(msg),
         _ => ScrewkitError::new_err(msg),
     }
 }
@@ -106,5 +113,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("UrdfError", py.get_type::<UrdfError>())?;
     m.add("ModelError", py.get_type::<ModelError>())?;
     m.add("NotAUnitQuaternionError", py.get_type::<NotAUnitQuaternionError>())?;
+    m.add("IkNotConvergedError", py.get_type::<IkNotConvergedError>())?;
     Ok(())
 }

@@ -6,6 +6,7 @@
 mod convert;
 mod dynamics;
 mod errors;
+mod ik;
 mod inertia;
 mod model;
 mod rigid;
@@ -23,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     inertia::register(m)?;
     dynamics::register(m)?;
+    ik::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -17,7 +17,7 @@ use screwkit::velocity::{EllipsoidPart, SINGULARITY_TOLERANCE};
 use screwkit::Error;
 use std::sync::Arc;
 
-fn frame_arg(frame: &str) -> PyResult<Frame> {
+pub(crate) fn frame_arg(frame: &str) -> PyResult<Frame> {
     match frame {
         "space" => Ok(Frame::Space),
         "body" => Ok(Frame::Body),
@@ -61,7 +61,7 @@ pub(crate) fn screw_columns(x: &Input) -> PyResult<Vec<Twist>> {
         .collect())
 }
 
-fn transforms(x: &Input, count: usize, tol: f64) -> PyResult<Vec<Se3>> {
+pub(crate) fn transforms(x: &Input, count: usize, tol: f64) -> PyResult<Vec<Se3>> {
     let lead = x.leading(&[4, 4])?;
     if lead != [count] {
         return Err(crate::errors::to_py(&Error::Shape {
@@ -232,7 +232,7 @@ fn write_6xn(m: &nalgebra::Matrix6xX<f64>, out: &mut [f64]) {
     }
 }
 
-fn rows_of_se3(t: &Se3) -> Vec<f64> {
+pub(crate) fn rows_of_se3(t: &Se3) -> Vec<f64> {
     rows4(&t.to_matrix()).to_vec()
 }
 
@@ -691,7 +691,7 @@ pub(crate) fn robot_names() -> Vec<&'static str> {
 // ------------------------------------------------------------ screw-list functions (screwkit.mr)
 
 /// One 4×4 transformation argument, validated to `tol`.
-fn transform_arg(m: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult<Se3> {
+pub(crate) fn transform_arg(m: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult<Se3> {
     let x = Input::new(m, what)?;
     if x.shape() != [4, 4] {
         return Err(crate::errors::to_py(&Error::Shape {
@@ -705,7 +705,7 @@ fn transform_arg(m: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult
     Se3::from_matrix(what, &m4(item), tol).or_raise()
 }
 
-fn thetas(t: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
+pub(crate) fn thetas(t: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
     let x = Input::new(t, "thetalist")?;
     let v = vector(&x, n)?;
     screwkit::ensure_finite("thetalist", &v).or_raise()?;
