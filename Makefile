@@ -23,6 +23,12 @@ $(VENV)/.deps: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet "maturin>=1.9,<2" numpy ruff mypy -r $(VENV)/test-requirements.txt
 	touch $@
 
+# The benchmark-only peers, read from pyproject.toml's `bench` extra.
+$(VENV)/.bench-deps: pyproject.toml | $(VENV)/.deps
+	$(BIN)/python -c "import tomllib; print('\n'.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['bench']))" > $(VENV)/bench-requirements.txt
+	$(BIN)/python -m pip install --quiet -r $(VENV)/bench-requirements.txt
+	touch $@
+
 .PHONY: install
 install: $(VENV)/.deps  ## create .venv and install the test dependencies
 
@@ -63,8 +69,9 @@ lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the type
 	$(BIN)/python -m mypy.stubtest screwkit._core
 
 .PHONY: bench
-bench: build  ## side-by-side timings against the book's library (and criterion benches)
+bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion benches)
 	$(BIN)/python benches/compare.py
+	$(BIN)/python benches/ik.py
 	cargo bench -p screwkit -- --quiet --warm-up-time 1 --measurement-time 2
 
 .PHONY: clean

@@ -60,6 +60,31 @@ def demo_robot() -> None:
     _show("τ for 10 N down at the tool", ur5.joint_torques(q, [0, 0, 0, 0, 0, -10.0], frame="space"))
 
 
+def demo_ik() -> None:
+    """Chapter 6 on the UR5: a numerical solve, then every closed-form solution."""
+    import time
+
+    from screwkit import robots
+
+    ur5 = robots.load("ur5")
+    T_sd = ur5.fk([0.3, -1.2, 1.5, -0.5, 1.1, 0.2])
+    print("\nChapter 6: inverse kinematics of the UR5 for the target pose T_sd")
+    _show("target T_sd", T_sd)
+    start = time.perf_counter()
+    r = ur5.ik(T_sd)
+    took = time.perf_counter() - start
+    print(f"  {'Robot.ik (damped, limits)':<28}converged={r.converged} in {r.iterations} iterations, "
+          f"{r.attempts} attempt(s), {took * 1e6:.0f} µs")
+    print(f"  {'errors ‖ω_b‖, ‖v_b‖':<28}{r.error_omega:.1e} rad, {r.error_v:.1e} m")
+    _show("q", r.q)
+    sols = ur5.ik_all(T_sd)
+    print(f"  {'Robot.ik_all (closed form)':<28}{len(sols)} solutions, each checked by FK:")
+    for k, q in enumerate(sols):
+        err = np.abs(ur5.fk(q) - T_sd).max()
+        print(f"  {'':<28}{k + 1}. {np.array2string(np.round(q, 4) + 0.0, precision=4, suppress_small=True)}"
+              f"  (FK error {err:.0e})")
+
+
 def demo_dynamics() -> None:
     """Chapter 8 on the UR5: mass matrix, gravity torques, and one step of forward dynamics."""
     from screwkit import robots
@@ -87,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "demo":
         demo()
         demo_robot()
+        demo_ik()
         demo_dynamics()
     return 0
 
