@@ -119,7 +119,7 @@ def bench_robot(label: str, path: str, tip: str, args: argparse.Namespace, rtb) 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--targets", type=int, default=2000, help="targets per robot (default 2000)")
+    parser.add_argument("--targets", type=int, default=10_000, help="targets per robot (default 10,000)")
     parser.add_argument("--book-targets", type=int, default=200, help="targets for the pure-Python book library")
     args = parser.parse_args()
     rtb = toolbox()

@@ -322,3 +322,37 @@ def test_ik_all_batches_and_refusals():
     assert ur5.ik_all(far).shape == (0, 6)
     with pytest.raises(screwkit.ModelError, match="UR-type"):
         robots.load("panda").ik_all(np.eye(4))
+
+
+# --- properties ----------------------------------------------------------------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+UNIT = st.floats(0.0, 1.0, allow_nan=False)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(UNIT, min_size=7, max_size=7), st.integers(0, 2**32))
+def test_ik_of_fk_reaches_the_pose_inside_the_limits(u, seed):
+    panda = robots.load("panda")
+    q = panda.lower + np.array(u) * (panda.upper - panda.lower)
+    T = panda.fk(q)
+    r = panda.ik(T, seed=seed)
+    assert r.converged
+    assert np.all((r.q >= panda.lower) & (r.q <= panda.upper))
+    ew, ev = pose_errors(panda.fk(r.q), T)
+    assert ew <= 1e-6 and ev <= 1e-6
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(UNIT, min_size=6, max_size=6))
+def test_every_closed_form_solution_reaches_the_pose(u):
+    ur5 = robots.load("ur5")
+    q = -np.pi + 2 * np.pi * np.array(u)
+    T = ur5.fk(q)
+    sols = ur5.ik_all(T)
+    assert len(sols) >= 1 or ur5.is_singular(q, 1e-3)
+    for s in sols:
+        ew, ev = pose_errors(ur5.fk(s), T)
+        assert ew <= 1e-9 and ev <= 1e-9
