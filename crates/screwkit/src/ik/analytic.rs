@@ -27,6 +27,8 @@ pub const ANALYTIC_TOLERANCE: f64 = 1e-9;
 pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
 /// Newton steps that polish each closed-form solution to rounding.
 pub const POLISH_ITERATIONS: usize = 3;
+/// Solutions whose errors (‖ω_b‖, ‖v_b‖) are already below this are not polished.
+pub const POLISH_THRESHOLD: f64 = 1e-13;
 /// The values of θ₆ tried at a wrist singularity, where θ₆ is free within a range.
 const SINGULAR_WRIST_SAMPLES: [f64; 4] = [0.0, 0.5 * PI, PI, -0.5 * PI];
 /// Two solutions closer than this (rad, per joint) are the same one.
@@ -376,7 +378,8 @@ impl Robot {
     /// Every closed-form solution θ of T_sb(θ) = T_sd (MR §6.1), for the geometries the module
     /// [`analytic`](self) lists: up to 2 for a planar 2R or 3R arm, up to 8 for a UR-type arm.
     ///
-    /// Each solution is polished by [`POLISH_ITERATIONS`] Newton steps and kept only if
+    /// Each solution with errors above [`POLISH_THRESHOLD`] is polished by up to
+    /// [`POLISH_ITERATIONS`] Newton steps, and kept only if
     /// ‖ω_b‖ and ‖v_b‖ of its error twist are within `tol` (default [`ANALYTIC_TOLERANCE`]).
     /// Angles are in (−π, π], or moved by whole turns into the joint limits when
     /// `respect_limits`; solutions that no turn brings inside are dropped then. At a singular
@@ -409,12 +412,22 @@ impl Robot {
         let limits = Limits::of(self);
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(candidates.len());
         for mut q in candidates {
-            let polished = newton::ik_space(&self.home, &self.screws_space, t_sd, &q, 0.0, 0.0, POLISH_ITERATIONS);
-            let (ew, ev) = errors(self, &q, t_sd);
-            if polished.error_omega.max(polished.error_v) < ew.max(ev) {
-                q = polished.q;
+            let (mut ew, mut ev) = errors(self, &q, t_sd);
+            if ew.max(ev) > POLISH_THRESHOLD {
+                let b = &self.screws_body;
+                let polished = newton::ik_body(
+                    &self.home,
+                    b,
+                    t_sd,
+                    &q,
+                    POLISH_THRESHOLD,
+                    POLISH_THRESHOLD,
+                    POLISH_ITERATIONS,
+                );
+                if polished.error_omega.max(polished.error_v) < ew.max(ev) {
+                    (q, ew, ev) = (polished.q, polished.error_omega, polished.error_v);
+                }
             }
-            let (ew, ev) = errors(self, &q, t_sd);
             if ew > tol || ev > tol {
                 continue;
             }
