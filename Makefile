@@ -70,8 +70,10 @@ lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the type
 
 .PHONY: bench
 bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion benches)
+	test -d /usr/include/eigen3/Eigen || (apt-get update -qq && apt-get install -y -qq libeigen3-dev)
 	$(BIN)/python benches/compare.py
 	$(BIN)/python benches/ik.py
+	$(BIN)/python benches/native.py
 	cargo bench -p screwkit -- --quiet --warm-up-time 1 --measurement-time 2
 
 .PHONY: clean

@@ -1,0 +1,184 @@
+"""Native side by side: screwkit's Rust core against Pinocchio's C++, same chains, same machine,
+interleaved, with the ratio screwkit / Pinocchio per operation and robot.
+
+- Pinocchio: benches/native/pinocchio_bench.cpp, compiled here with -O3 -march=native against the
+  headers of the `pin` wheel (Eigen from Debian's libeigen3-dev). Its model is Pinocchio's own URDF
+  parse (in Python), reduced to the chain, exported as text (the wheel's compiled URDF parser was
+  built against other urdfdom headers than Debian's, so the C++ side builds the same model from
+  Pinocchio's joint placements and inertias instead).
+- screwkit: `cargo run --release --example native_timing`, built with -C target-cpu=native.
+
+Operations: forward kinematics to the tip frame, the tip frame's Jacobian (LOCAL in Pinocchio,
+the body Jacobian in screwkit: the same matrix, rows permuted), RNEA, CRBA (full symmetric
+matrix) and ABA. Robots: the UR5 and Panda of example-robot-data and seeded random serial chains
+of n = 6, 12, 24, 48, 96 revolute joints. Each figure is the median over ROUNDS alternating runs
+of each program's own median of REPEATS timings.
+
+Run with `make bench` or `python benches/native.py [--quick]`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+from pinocchio_helpers import example_robot_data_dir, urdf_path  # noqa: E402
+
+OUT = ROOT / "target" / "native"
+CPP = ROOT / "benches" / "native" / "pinocchio_bench.cpp"
+PIN_BIN = OUT / "pinocchio_bench"
+OPS = ["fk", "jacobian", "rnea", "crba", "aba"]
+# Pinocchio's compile definitions, as its CMake package exports them.
+PIN_DEFINES = ["BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30",
+               "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "BOOST_FUSION_INVOKE_MAX_ARITY=12"]
+
+
+def cmeel_include() -> Path:
+    return example_robot_data_dir().parents[2] / "include"
+
+
+def build_pinocchio() -> None:
+    if PIN_BIN.exists() and PIN_BIN.stat().st_mtime > CPP.stat().st_mtime:
+        return
+    if not Path("/usr/include/eigen3/Eigen").is_dir():
+        sys.exit("Eigen headers missing: apt-get install libeigen3-dev (make bench does)")
+    OUT.mkdir(parents=True, exist_ok=True)
+    cmd = ["g++", "-std=c++17", "-O3", "-march=native", "-DNDEBUG", *(f"-D{d}" for d in PIN_DEFINES),
+           "-I/usr/include/eigen3", f"-I{cmeel_include()}", str(CPP), "-o", str(PIN_BIN)]
+    print("compiling the Pinocchio harness (a few minutes):", " ".join(cmd[:6]), "...", flush=True)
+    subprocess.run(cmd, check=True)
+
+
+def build_screwkit() -> Path:
+    env = dict(os.environ, RUSTFLAGS="-C target-cpu=native", CARGO_TARGET_DIR=str(OUT / "cargo"))
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "screwkit", "--example", "native_timing"],
+                   check=True, cwd=ROOT, env=env)
+    return OUT / "cargo" / "release" / "examples" / "native_timing"
+
+
+# --- the chains -------------------------------------------------------------------------------
+
+
+def random_chain_urdf(n: int, seed: int) -> str:
+    """A serial chain of n revolute joints with seeded random geometry and physical inertias."""
+    rng = np.random.default_rng(seed)
+    links = ['<link name="base"/>']
+    joints = []
+    for i in range(n):
+        mass = rng.uniform(0.5, 3.0)
+        a, b, c = rng.uniform(0.05, 0.2, 3)
+        ixx, iyy, izz = mass / 12 * (b * b + c * c), mass / 12 * (a * a + c * c), mass / 12 * (a * a + b * b)
+        com = rng.uniform(-0.05, 0.05, 3)
+        links.append(
+            f'<link name="l{i}"><inertial><origin xyz="{com[0]} {com[1]} {com[2]}" rpy="0 0 0"/>'
+            f'<mass value="{mass}"/><inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/>'
+            "</inertial></link>")
+        xyz = rng.uniform(-0.2, 0.2, 3)
+        rpy = rng.uniform(-np.pi, np.pi, 3)
+        axis = np.eye(3)[rng.integers(3)]
+        parent = "base" if i == 0 else f"l{i - 1}"
+        joints.append(
+            f'<joint name="q{i}" type="revolute"><parent link="{parent}"/><child link="l{i}"/>'
+            f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{rpy[0]} {rpy[1]} {rpy[2]}"/>'
+            f'<axis xyz="{axis[0]:g} {axis[1]:g} {axis[2]:g}"/>'
+            '<limit lower="-3.14" upper="3.14" effort="100" velocity="3"/></joint>')
+    links.append('<link name="tip"/>')
+    joints.append(f'<joint name="tip_joint" type="fixed"><parent link="l{n - 1}"/><child link="tip"/>'
+                  '<origin xyz="0.1 0 0" rpy="0 0 0"/></joint>')
+    return f'<robot name="chain{n}">' + "".join(links + joints) + "</robot>"
+
+
+def export_pinocchio(urdf: str, tip: str, path: Path) -> int:
+    """Pinocchio's model of the URDF, reduced to the joints that support `tip`, as text."""
+    full = pin.buildModelFromUrdf(urdf)
+    tip_joint = full.frames[full.getFrameId(tip)].parentJoint
+    keep = set(full.supports[tip_joint])
+    lock = [j for j in range(1, full.njoints) if j not in keep]
+    model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
+    fid = model.getFrameId(tip)
+    lines = []
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        kind = jm.shortname().replace("JointModel", "")
+        axis = [0.0, 0.0, 0.0]
+        kinds = {"RX": "RX", "RY": "RY", "RZ": "RZ", "PX": "PX", "PY": "PY", "PZ": "PZ",
+                 "RUBX": "RX", "RUBY": "RY", "RUBZ": "RZ"}
+        if kind in ("RevoluteUnaligned", "PrismaticUnaligned", "RevoluteUnboundedUnaligned"):
+            axis = list(jm.extract().axis)
+            kind = "P" if kind.startswith("Prismatic") else "R"
+        elif kind in kinds:
+            kind = kinds[kind]
+        else:
+            raise ValueError(f"joint type {kind} is not exported")
+        m = model.jointPlacements[j]
+        inertia = model.inertias[j]
+        inertia_m = inertia.inertia
+        lines.append(" ".join(map(str, [
+            "joint", model.parents[j], kind, *axis, *m.rotation.reshape(-1), *m.translation, inertia.mass,
+            *inertia.lever, inertia_m[0, 0], inertia_m[0, 1], inertia_m[0, 2], inertia_m[1, 1], inertia_m[1, 2],
+            inertia_m[2, 2]])))
+    f = model.frames[fid]
+    lines.append(" ".join(map(str, ["tip", f.parentJoint, *f.placement.rotation.reshape(-1),
+                                    *f.placement.translation])))
+    path.write_text("\n".join(lines) + "\n")
+    return model.nv
+
+
+def run(cmd: list[str]) -> dict[str, float]:
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    res = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if parts[0] in OPS:
+            res[parts[0]] = float(parts[1])
+    return res
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
+    args = parser.parse_args()
+    calls, repeats, rounds = (2000, 5, 3) if args.quick else (20000, 7, 5)
+    if shutil.which("g++") is None:
+        sys.exit("g++ is needed for the Pinocchio harness")
+    build_pinocchio()
+    ours_bin = build_screwkit()
+    OUT.mkdir(parents=True, exist_ok=True)
+    robots = [("UR5", urdf_path("ur_description/urdf/ur5_robot.urdf"), "tool0"),
+              ("Panda", urdf_path("panda_description/urdf/panda.urdf"), "panda_link8")]
+    for n in (6, 12, 24, 48, 96):
+        path = OUT / f"chain{n}.urdf"
+        path.write_text(random_chain_urdf(n, seed=n))
+        robots.append((f"random chain n={n}", str(path), "tip"))
+    results = {}
+    for label, urdf, tip in robots:
+        model_path = OUT / (label.replace(" ", "_").replace("=", "") + ".pin.txt")
+        nv = export_pinocchio(urdf, tip, model_path)
+        # Fewer calls for long chains (the mass matrix grows as n²), at least 200 per timing.
+        k = str(max(200, int(calls / max(1.0, nv / 6) ** 2)))
+        pin_runs, our_runs = [], []
+        for _ in range(rounds):  # interleaved: the two programs see the same machine state
+            pin_runs.append(run([str(PIN_BIN), str(model_path), k, str(repeats)]))
+            our_runs.append(run([str(ours_bin), urdf, tip, k, str(repeats)]))
+        results[label] = {op: (statistics.median(r[op] for r in our_runs), statistics.median(r[op] for r in pin_runs),
+                               min(r[op] for r in our_runs), max(r[op] for r in our_runs)) for op in OPS}
+    print(f"\n### Native: screwkit (Rust) / Pinocchio (C++), {rounds} interleaved rounds, median ns per call\n")
+    print("| robot | " + " | ".join(OPS) + " |")
+    print("|---|" + "---|" * len(OPS))
+    for label, res in results.items():
+        cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p, _, _ in (res[op] for op in OPS)]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,140 @@
+// Native timings of Pinocchio, the reference C++ library: our harness, compiled with -O3
+// -march=native against the headers the `pin` wheel ships (header-only use: every algorithm is
+// instantiated here, for this CPU).
+//
+//   pinocchio_bench MODEL CALLS REPEATS
+//
+// MODEL is the chain as benches/native.py exports it from Pinocchio's own URDF parser (in Python,
+// reduced to the joints that support the tip): one line "joint PARENT TYPE ax ay az R(9) p(3)
+// mass cx cy cz Ixx Ixy Ixz Iyy Iyz Izz" per joint, then "tip PARENT R(9) p(3)". Prints one line
+// per operation, "op median_ns min_ns max_ns": time per call over REPEATS timings of CALLS calls.
+// Inputs are seeded and uniform in [-1, 1]; results are kept alive so no call is optimised away.
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/multibody.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace pin = pinocchio;
+
+template <class F>
+static void time_op(const char* name, F&& f, int calls, int repeats) {
+  std::vector<double> per_call;
+  for (int w = 0; w < calls; ++w) f();  // warm up
+  for (int r = 0; r < repeats; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < calls; ++i) f();
+    auto t1 = std::chrono::steady_clock::now();
+    per_call.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / calls);
+  }
+  std::sort(per_call.begin(), per_call.end());
+  std::printf("%s %.2f %.2f %.2f\n", name, per_call[per_call.size() / 2], per_call.front(), per_call.back());
+}
+
+static pin::SE3 read_se3(std::istream& in) {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) in >> R(r, c);
+  in >> p[0] >> p[1] >> p[2];
+  return pin::SE3(R, p);
+}
+
+static pin::Model read_model(const std::string& path, pin::FrameIndex& tip) {
+  std::ifstream file(path);
+  pin::Model model;
+  std::string line;
+  while (std::getline(file, line)) {
+    std::istringstream in(line);
+    std::string kind;
+    in >> kind;
+    if (kind == "joint") {
+      int parent;
+      std::string type;
+      Eigen::Vector3d axis;
+      in >> parent >> type >> axis[0] >> axis[1] >> axis[2];
+      pin::SE3 placement = read_se3(in);
+      double mass;
+      Eigen::Vector3d com;
+      double ixx, ixy, ixz, iyy, iyz, izz;
+      in >> mass >> com[0] >> com[1] >> com[2] >> ixx >> ixy >> ixz >> iyy >> iyz >> izz;
+      const std::string name = "j" + std::to_string(model.njoints);
+      pin::JointIndex id;
+      if (type == "RX") id = model.addJoint(parent, pin::JointModelRX(), placement, name);
+      else if (type == "RY") id = model.addJoint(parent, pin::JointModelRY(), placement, name);
+      else if (type == "RZ") id = model.addJoint(parent, pin::JointModelRZ(), placement, name);
+      else if (type == "PX") id = model.addJoint(parent, pin::JointModelPX(), placement, name);
+      else if (type == "PY") id = model.addJoint(parent, pin::JointModelPY(), placement, name);
+      else if (type == "PZ") id = model.addJoint(parent, pin::JointModelPZ(), placement, name);
+      else if (type == "R") id = model.addJoint(parent, pin::JointModelRevoluteUnaligned(axis), placement, name);
+      else if (type == "P") id = model.addJoint(parent, pin::JointModelPrismaticUnaligned(axis), placement, name);
+      else {
+        std::fprintf(stderr, "unknown joint type %s\n", type.c_str());
+        std::exit(2);
+      }
+      Eigen::Matrix3d I;
+      I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+      model.appendBodyToJoint(id, pin::Inertia(mass, com, I), pin::SE3::Identity());
+    } else if (kind == "tip") {
+      int parent;
+      in >> parent;
+      tip = model.addFrame(pin::Frame("tip", parent, read_se3(in), pin::OP_FRAME));
+    }
+  }
+  return model;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: %s MODEL CALLS REPEATS\n", argv[0]);
+    return 2;
+  }
+  const int calls = std::atoi(argv[2]), repeats = std::atoi(argv[3]);
+  pin::FrameIndex frame = 0;
+  pin::Model model = read_model(argv[1], frame);
+  if (frame == 0 || model.nv == 0) {
+    std::fprintf(stderr, "%s: no joints or no tip\n", argv[1]);
+    return 2;
+  }
+  pin::Data data(model);
+
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd q(model.nq), v(model.nv), a(model.nv), tau(model.nv);
+  for (int i = 0; i < model.nq; ++i) q[i] = 2.0 * unit(rng) - 1.0;
+  for (int i = 0; i < model.nv; ++i) v[i] = unit(rng) - 0.5, a[i] = unit(rng) - 0.5, tau[i] = unit(rng) - 0.5;
+  pin::Data::Matrix6x J(6, model.nv);
+  J.setZero();
+  volatile double sink = 0.0;
+  std::printf("nv %d\n", model.nv);
+  time_op("fk", [&] {
+    pin::forwardKinematics(model, data, q);
+    sink = sink + pin::updateFramePlacement(model, data, frame).translation()[0];
+  }, calls, repeats);
+  time_op("jacobian", [&] {
+    pin::computeFrameJacobian(model, data, q, frame, pin::LOCAL, J);
+    sink = sink + J(0, 0);
+  }, calls, repeats);
+  time_op("rnea", [&] { sink = sink + pin::rnea(model, data, q, v, a)[0]; }, calls, repeats);
+  time_op("crba", [&] {
+    pin::crba(model, data, q);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    sink = sink + data.M(0, 0);
+  }, calls, repeats);
+  time_op("aba", [&] { sink = sink + pin::aba(model, data, q, v, tau)[0]; }, calls, repeats);
+  return 0;
+}
