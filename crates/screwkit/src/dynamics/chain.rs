@@ -250,6 +250,24 @@ impl Robot {
         let n = self.dof();
         let t: Vec<Se3> = (0..n).map(|i| Se3::exp_screw(&d.a[i], -q[i]) * d.m_inv[i]).collect();
         let mut m = DMatrix::zeros(n, n);
+        if let Some(rigid) = d.rigid.as_ref().filter(|_| n > 0) {
+            // The same recursion on the 10-number form of the inertias.
+            let mut composite = rigid[n - 1];
+            for i in (0..n).rev() {
+                if i + 1 < n {
+                    composite = rigid[i].add(&composite.congruence(&t[i + 1]));
+                }
+                let mut f = composite.times(&d.a[i]);
+                m[(i, i)] = dot(&f, &d.a[i]);
+                for j in (0..i).rev() {
+                    f = ad_transpose(&t[j + 1], &f);
+                    let mij = dot(&f, &d.a[j]);
+                    m[(i, j)] = mij;
+                    m[(j, i)] = mij;
+                }
+            }
+            return Ok(m);
+        }
         let mut composite = Matrix6::zeros();
         for i in (0..n).rev() {
             composite = if i + 1 < n {
@@ -696,6 +714,23 @@ mod tests {
     use super::*;
     use crate::model::load;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_mass_matrix_fast_path_equals_the_general_one_to_1e12() {
+        for name in ["ur5", "three_link"] {
+            let fast = load(name).unwrap();
+            assert!(fast.dynamics.as_ref().unwrap().rigid.is_some());
+            let mut general = fast.clone();
+            general.dynamics.as_mut().unwrap().rigid = None;
+            for k in 0..20 {
+                let q: Vec<f64> = (0..fast.dof())
+                    .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)
+                    .collect();
+                let (a, b) = (fast.mass_matrix(&q).unwrap(), general.mass_matrix(&q).unwrap());
+                assert!((&a - &b).amax() <= 1e-12 * b.amax(), "{name}: {}", (&a - &b).amax());
+            }
+        }
+    }
 
     fn state(n: usize, seed: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let f = |k: f64| {

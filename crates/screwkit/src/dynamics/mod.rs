@@ -8,5 +8,6 @@
 
 mod chain;
 pub mod inertia;
+pub(crate) mod rigid_inertia;
 
 pub use chain::{euler_step, ConstrainedDynamics, TaskSpaceDynamics, DEFAULT_GRAVITY};

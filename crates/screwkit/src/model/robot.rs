@@ -64,6 +64,9 @@ pub(crate) struct DynamicsModel {
     pub(crate) m_inv: Vec<Se3>,
     /// G_i.
     pub(crate) g: Vec<Matrix6<f64>>,
+    /// The G_i in their 10-number form, when every one has the rigid-body form (they do unless
+    /// built from arbitrary matrices): the mass matrix then takes its fast path.
+    pub(crate) rigid: Option<Vec<crate::dynamics::rigid_inertia::RigidInertia>>,
 }
 
 /// Everything [`Robot::new`] needs; `None` fields take the defaults documented on each.
@@ -212,6 +215,10 @@ impl Robot {
                     a,
                     m_inv: frames.iter().map(Se3::inverse).collect(),
                     g: g.clone(),
+                    rigid: g
+                        .iter()
+                        .map(crate::dynamics::rigid_inertia::RigidInertia::from_matrix)
+                        .collect(),
                 })
             }
             _ => None,

@@ -1,0 +1,121 @@
+//! Spatial inertias of rigid bodies (and sums of them) in their 10-number form, for the inner
+//! loops of the dynamics algorithms.
+//!
+//! A rigid body's spatial inertia in any frame is G = [[A, [b]], [[b]ᵀ, m·1]] (MR eqs. 8.32, 8.42:
+//! A the rotational inertia about the frame's origin, b = m·c with c the centre of mass, m the mass),
+//! and sums and frame changes keep that form. Stored as (m, b, A), the congruence
+//! [Ad_T]ᵀ G [Ad_T] costs a 3×3 rotation and two rank-one updates instead of 6×6 products.
+
+use crate::rigid::{Se3, Twist, Wrench};
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+/// How far (relative to the largest entry, at least 1) a 6×6 inertia may be from the rigid-body
+/// form and still be stored as one; others take the general 6×6 path.
+const FORM_TOLERANCE: f64 = 1e-12;
+
+/// (m, b = m·c, A) of G = [[A, [b]], [[b]ᵀ, m·1]].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RigidInertia {
+    pub(crate) m: f64,
+    pub(crate) b: Vector3<f64>,
+    pub(crate) a: Matrix3<f64>,
+}
+
+impl RigidInertia {
+    /// The 10-number form of G, if G has the rigid-body form (to rounding).
+    pub(crate) fn from_matrix(g: &Matrix6<f64>) -> Option<Self> {
+        let scale = g.amax().max(1.0);
+        let m = g[(3, 3)];
+        let upper = g.fixed_view::<3, 3>(0, 3);
+        let b = Vector3::new(upper[(2, 1)], upper[(0, 2)], upper[(1, 0)]);
+        let me = RigidInertia {
+            m,
+            b,
+            a: g.fixed_view::<3, 3>(0, 0).into_owned(),
+        };
+        ((me.to_matrix() - g).amax() <= FORM_TOLERANCE * scale).then_some(me)
+    }
+
+    pub(crate) fn to_matrix(self) -> Matrix6<f64> {
+        let mut g = Matrix6::zeros();
+        let bx = crate::rigid::skew(&self.b);
+        g.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a);
+        g.fixed_view_mut::<3, 3>(0, 3).copy_from(&bx);
+        g.fixed_view_mut::<3, 3>(3, 0).copy_from(&bx.transpose());
+        g.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.m));
+        g
+    }
+
+    pub(crate) fn add(&self, other: &RigidInertia) -> RigidInertia {
+        RigidInertia {
+            m: self.m + other.m,
+            b: self.b + other.b,
+            a: self.a + other.a,
+        }
+    }
+
+    /// [Ad_T]ᵀ G [Ad_T] for T = (R, p) (MR eq. 8.42). With P = [p]:
+    /// b' = Rᵀ(b − m p) and A' = Rᵀ (A + p bᵀ + b pᵀ − 2(b·p) 1 + m((p·p) 1 − p pᵀ)) R, which is
+    /// A + [b]P + Pᵀ[b]ᵀ + m PᵀP written with [x][y] = y xᵀ − (x·y) 1.
+    pub(crate) fn congruence(&self, t: &Se3) -> RigidInertia {
+        let r = t.rotation().matrix();
+        let p = t.translation();
+        let (m, b) = (self.m, self.b);
+        let bp = b.dot(p);
+        let pp = p.dot(p);
+        let mut a2 = self.a + p * b.transpose() + b * p.transpose() - p * (m * p.transpose());
+        let diag = m * pp - 2.0 * bp;
+        a2[(0, 0)] += diag;
+        a2[(1, 1)] += diag;
+        a2[(2, 2)] += diag;
+        let ra = r.transpose() * a2;
+        RigidInertia {
+            m,
+            b: r.transpose() * (b - p * m),
+            a: ra * r,
+        }
+    }
+
+    /// The wrench G V = (A ω + b × v, ω × b + m v).
+    pub(crate) fn times(&self, v: &Twist) -> Wrench {
+        Wrench::new(self.a * v.w + self.b.cross(&v.v), v.w.cross(&self.b) + v.v * self.m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rigid::So3;
+
+    fn sample() -> Matrix6<f64> {
+        // A box's inertia at its centre of mass, moved to a frame away from it.
+        let g_c = Matrix6::from_diagonal(&nalgebra::Vector6::new(0.3, 0.2, 0.4, 2.0, 2.0, 2.0));
+        let t = Se3::from_parts(So3::exp(&Vector3::new(0.3, -0.2, 0.9)), Vector3::new(0.4, -0.1, 0.25));
+        let ad = t.adjoint();
+        ad.transpose() * g_c * ad
+    }
+
+    #[test]
+    fn round_trips_and_refuses_other_forms() {
+        let g = sample();
+        let r = RigidInertia::from_matrix(&g).unwrap();
+        assert!((r.to_matrix() - g).amax() < 1e-15);
+        let mut bad = g;
+        bad[(3, 4)] = 0.1;
+        bad[(4, 3)] = 0.1;
+        assert!(RigidInertia::from_matrix(&bad).is_none());
+    }
+
+    #[test]
+    fn congruence_and_product_match_the_6x6_forms() {
+        let g = sample();
+        let r = RigidInertia::from_matrix(&g).unwrap();
+        let t = Se3::from_parts(So3::exp(&Vector3::new(-0.7, 0.1, 0.4)), Vector3::new(-0.3, 0.8, 0.05));
+        let ad = t.adjoint();
+        assert!((r.congruence(&t).to_matrix() - ad.transpose() * g * ad).amax() < 1e-14);
+        let v = Twist::new(Vector3::new(0.1, -0.4, 0.7), Vector3::new(1.0, 0.3, -0.2));
+        let f = r.times(&v).to_vector();
+        assert!((f - g * v.to_vector()).amax() < 1e-15);
+    }
+}
