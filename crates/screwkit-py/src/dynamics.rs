@@ -107,9 +107,8 @@ impl PyRobot {
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let q = Input::new(q, "q")?;
-        self.per_rows(py, &[(&q, n)], &[n, n], |r, _, x, out| {
-            write_matrix(&r.mass_matrix(x[0])?, out);
-            Ok(())
+        self.per_rows(py, &[(&q, n)], &[n, n], |r, ws, x, out| {
+            r.mass_matrix_into(ws, x[0], out)
         })
     }
 

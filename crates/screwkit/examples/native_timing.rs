@@ -67,8 +67,10 @@ fn main() {
             .unwrap();
         black_box(&tau);
     });
+    let mut m = vec![0.0; n * n];
     time_op("crba", calls, repeats, || {
-        black_box(robot.mass_matrix(black_box(&q)).unwrap());
+        robot.mass_matrix_into(&mut ws, black_box(&q), &mut m).unwrap();
+        black_box(&m);
     });
     time_op("aba", calls, repeats, || {
         black_box(robot.forward_dynamics(black_box(&q), &dq, &ddq, &g, &f_tip).unwrap());

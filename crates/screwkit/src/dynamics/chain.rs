@@ -245,11 +245,36 @@ impl Robot {
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn mass_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>> {
+        let n = self.dof();
+        let mut m = DMatrix::zeros(n, n);
+        self.mass_matrix_into(&mut self.workspace(), q, m.as_mut_slice())?;
+        Ok(m)
+    }
+
+    /// [`Robot::mass_matrix`] into `m` (n² entries, symmetric, so row- and column-major alike),
+    /// with the link transforms in the workspace: nothing is allocated.
+    ///
+    /// # Errors
+    /// As [`Robot::mass_matrix`]; [`Error::Shape`] unless `m` has n² entries.
+    pub fn mass_matrix_into(&self, ws: &mut Workspace, q: &[f64], m: &mut [f64]) -> Result<()> {
         let d = self.dynamics_model()?;
         self.check_vector("q", q)?;
         let n = self.dof();
-        let t: Vec<Se3> = (0..n).map(|i| Se3::exp_screw(&d.a[i], -q[i]) * d.m_inv[i]).collect();
-        let mut m = DMatrix::zeros(n, n);
+        if m.len() != n * n {
+            return Err(Error::Shape {
+                what: "M",
+                expected: format!("({n}, {n})"),
+                got: format!("{} entries", m.len()),
+            });
+        }
+        for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {
+            *t = Se3::exp_screw(a, -qi) * *m_inv;
+        }
+        let t = &ws.t;
+        let mut set = |i: usize, j: usize, x: f64| {
+            m[i * n + j] = x;
+            m[j * n + i] = x;
+        };
         if let Some(rigid) = d.rigid.as_ref().filter(|_| n > 0) {
             // The same recursion on the 10-number form of the inertias.
             let mut composite = rigid[n - 1];
@@ -258,15 +283,13 @@ impl Robot {
                     composite = rigid[i].add(&composite.congruence(&t[i + 1]));
                 }
                 let mut f = composite.times(&d.a[i]);
-                m[(i, i)] = dot(&f, &d.a[i]);
+                set(i, i, dot(&f, &d.a[i]));
                 for j in (0..i).rev() {
                     f = ad_transpose(&t[j + 1], &f);
-                    let mij = dot(&f, &d.a[j]);
-                    m[(i, j)] = mij;
-                    m[(j, i)] = mij;
+                    set(i, j, dot(&f, &d.a[j]));
                 }
             }
-            return Ok(m);
+            return Ok(());
         }
         let mut composite = Matrix6::zeros();
         for i in (0..n).rev() {
@@ -276,15 +299,13 @@ impl Robot {
                 d.g[i]
             };
             let mut f = times(&composite, &d.a[i]);
-            m[(i, i)] = dot(&f, &d.a[i]);
+            set(i, i, dot(&f, &d.a[i]));
             for j in (0..i).rev() {
                 f = ad_transpose(&t[j + 1], &f);
-                let mij = dot(&f, &d.a[j]);
-                m[(i, j)] = mij;
-                m[(j, i)] = mij;
+                set(i, j, dot(&f, &d.a[j]));
             }
         }
-        Ok(m)
+        Ok(())
     }
 
     /// The velocity-product terms c(θ, θ̇) (MR eq. 8.58): inverse dynamics with θ̈ = 0, g = 0 and
