@@ -9,6 +9,8 @@
 //! - [`fk`]: Chapter 4, forward kinematics.
 //! - [`velocity`]: Chapter 5, Jacobians, statics, manipulability.
 //! - [`dynamics`]: Chapter 8, rigid-body inertia and the dynamics of open chains.
+//! - [`trajectory`]: Chapter 9, time scalings, paths and time-optimal time scaling.
+//! - [`control`]: Chapter 11, controllers, integrators and simulation.
 //! - [`batch`]: applying one function to many items, in parallel.
 //! - [`Error`]: the one error type.
 #![deny(missing_docs)]
@@ -27,11 +29,13 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
 pub mod batch;
+pub mod control;
 pub mod dynamics;
 mod error;
 pub mod fk;
 pub mod model;
 pub mod rigid;
+pub mod trajectory;
 pub mod velocity;
 
 pub use error::{ensure_finite, Error, Result};

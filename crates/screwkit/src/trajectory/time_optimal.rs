@@ -1,0 +1,460 @@
+//! Time-optimal time scaling along a path (MR §9.4).
+
+use super::path::SampledPath;
+use crate::error::{ensure_finite, Error, Result};
+use crate::model::Robot;
+use crate::rigid::Wrench;
+use nalgebra::Vector3;
+
+/// Below this fraction of the largest |m_i(s)| along the path, a coefficient m_i(s) counts as
+/// zero: the constraint no longer bounds s̈, only ṡ² (a "zero-inertia point", MR §9.4.2).
+pub const ZERO_INERTIA_TOLERANCE: f64 = 1e-10;
+
+/// Relative slack on each linear inequality of the (ṡ², s̈) constraints, so that rounding does
+/// not turn a tangency into an infeasibility.
+pub const FEASIBILITY_SLACK: f64 = 1e-12;
+
+/// The actuator and joint limits for [`time_optimal`]: τ_min ≤ τ ≤ τ_max, and optionally
+/// |θ̇| ≤ θ̇_max and |θ̈| ≤ θ̈_max, each per joint (n).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Lower torque limits (n), each below its upper limit.
+    pub tau_min: Vec<f64>,
+    /// Upper torque limits (n).
+    pub tau_max: Vec<f64>,
+    /// Joint speed limits (n, positive), or none.
+    pub dq_max: Option<Vec<f64>>,
+    /// Joint acceleration limits (n, positive), or none.
+    pub ddq_max: Option<Vec<f64>>,
+}
+
+/// The path-constrained dynamics m(s) s̈ + c(s) ṡ² + g(s) = τ at the samples of a path
+/// (MR eq. 9.32-9.33), rows of n, flat: m = M(θ)θ', c = M(θ)θ'' + θ'ᵀΓ(θ)θ', g = g(θ).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathDynamics {
+    /// m(s_k).
+    pub m: Vec<f64>,
+    /// c(s_k).
+    pub c: Vec<f64>,
+    /// g(s_k).
+    pub g: Vec<f64>,
+}
+
+/// A time-optimal motion along a path, sampled at the path's grid (N + 1 samples; arrays of
+/// joint values are rows of n, flat).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeOptimal {
+    /// The total time T.
+    pub duration: f64,
+    /// The time at each sample.
+    pub t: Vec<f64>,
+    /// The path parameter s_k.
+    pub s: Vec<f64>,
+    /// ṡ at each sample.
+    pub s_dot: Vec<f64>,
+    /// s̈ at each sample (constant on [s_k, s_{k+1}], the value of the segment starting there).
+    pub s_ddot: Vec<f64>,
+    /// θ(s_k).
+    pub q: Vec<f64>,
+    /// θ̇ = θ' ṡ.
+    pub dq: Vec<f64>,
+    /// θ̈ = θ' s̈ + θ'' ṡ².
+    pub ddq: Vec<f64>,
+    /// τ = m s̈ + c ṡ² + g.
+    pub tau: Vec<f64>,
+}
+
+/// The path dynamics of a sampled path (three Newton-Euler passes per sample).
+///
+/// # Errors
+/// As [`Robot::inverse_dynamics`], and [`Error::Shape`] if the path is not of n joints.
+///
+/// # Example
+/// ```
+/// use screwkit::model::load;
+/// use screwkit::trajectory::{path_dynamics, JointLine, JointPath, uniform_grid};
+/// use nalgebra::Vector3;
+/// let r = load("ur5").unwrap();
+/// let path = JointLine::new(&[0.0; 6], &[1.0; 6]).unwrap().sample(&uniform_grid(3)).unwrap();
+/// let d = path_dynamics(&r, &path, &Vector3::new(0.0, 0.0, -9.81)).unwrap();
+/// assert_eq!(d.m.len(), 18);
+/// ```
+pub fn path_dynamics(robot: &Robot, path: &SampledPath, gravity: &Vector3<f64>) -> Result<PathDynamics> {
+    let n = robot.dof();
+    if path.n != n {
+        return Err(Error::Shape {
+            what: "path",
+            expected: format!("a path of {n} joints"),
+            got: format!("{} joints", path.n),
+        });
+    }
+    ensure_finite("gravity", gravity.as_slice())?;
+    let (mut m, mut c, mut g) = (
+        vec![0.0; path.q.len()],
+        vec![0.0; path.q.len()],
+        vec![0.0; path.q.len()],
+    );
+    let mut ws = robot.workspace();
+    let zeros = vec![0.0; n];
+    let none = Wrench::default();
+    for k in 0..path.len() {
+        let (q, dq, ddq) = path.row(k);
+        let r = k * n..(k + 1) * n;
+        robot.inverse_dynamics_into(&mut ws, q, &zeros, dq, &Vector3::zeros(), &none, &mut m[r.clone()])?;
+        robot.inverse_dynamics_into(&mut ws, q, dq, ddq, &Vector3::zeros(), &none, &mut c[r.clone()])?;
+        robot.inverse_dynamics_into(&mut ws, q, &zeros, &zeros, gravity, &none, &mut g[r])?;
+    }
+    Ok(PathDynamics { m, c, g })
+}
+
+/// One linear constraint lo ≤ a s̈ + b ṡ² + c ≤ hi.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    a: f64,
+    b: f64,
+    c: f64,
+    lo: f64,
+    hi: f64,
+}
+
+/// The constraints at one sample, split into bounds on u = s̈ that are linear in x = ṡ²
+/// (u ≥ p + q x, u ≤ r + t x) and direct bounds on x (α x ≤ β).
+#[derive(Debug, Clone, Default)]
+struct Stage {
+    lower: Vec<(f64, f64)>,
+    upper: Vec<(f64, f64)>,
+    direct: Vec<(f64, f64)>,
+    x_max: f64,
+}
+
+impl Stage {
+    fn new(rows: &[Row], x_max: f64, zero_a: f64) -> Stage {
+        let mut st = Stage {
+            x_max,
+            ..Stage::default()
+        };
+        for r in rows {
+            if r.a.abs() <= zero_a {
+                st.direct.push((r.b, r.hi - r.c));
+                st.direct.push((-r.b, r.c - r.lo));
+            } else {
+                let hi = ((r.hi - r.c) / r.a, -r.b / r.a);
+                let lo = ((r.lo - r.c) / r.a, -r.b / r.a);
+                if r.a > 0.0 {
+                    st.upper.push(hi);
+                    st.lower.push(lo);
+                } else {
+                    st.upper.push(lo);
+                    st.lower.push(hi);
+                }
+            }
+        }
+        st
+    }
+
+    /// [L(x), U(x)], the admissible s̈ at ṡ² = x.
+    fn u_bounds(&self, x: f64) -> (f64, f64) {
+        let l = self
+            .lower
+            .iter()
+            .map(|(p, q)| p + q * x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let u = self.upper.iter().map(|(r, t)| r + t * x).fold(f64::INFINITY, f64::min);
+        (l, u)
+    }
+
+    /// The largest x ∈ [0, x_max] with some admissible u that also satisfies the extra bounds
+    /// `extra_lower` and `extra_upper` (of the same linear form); None if there is none.
+    fn max_x(&self, extra_lower: (f64, f64), extra_upper: (f64, f64)) -> Option<f64> {
+        let (mut lo, mut hi) = (0.0_f64, self.x_max);
+        let mut half_line = |alpha: f64, beta: f64| {
+            let slack = FEASIBILITY_SLACK * (beta.abs() + 1.0);
+            if alpha > 0.0 {
+                hi = hi.min((beta + slack) / alpha);
+            } else if alpha < 0.0 {
+                lo = lo.max((beta + slack) / alpha);
+            } else if beta + slack < 0.0 {
+                hi = f64::NEG_INFINITY;
+            }
+        };
+        for &(alpha, beta) in &self.direct {
+            half_line(alpha, beta);
+        }
+        for &(p, q) in self.lower.iter().chain(std::iter::once(&extra_lower)) {
+            for &(r, t) in self.upper.iter().chain(std::iter::once(&extra_upper)) {
+                // p + q x ≤ r + t x
+                half_line(q - t, r - p);
+            }
+        }
+        (lo <= hi && hi >= 0.0).then_some(hi)
+    }
+}
+
+fn check_limit_vec(what: &'static str, x: &[f64], n: usize, positive: bool) -> Result<()> {
+    if x.len() != n {
+        return Err(Error::Shape {
+            what,
+            expected: format!("({n},)"),
+            got: format!("({},)", x.len()),
+        });
+    }
+    if x.iter().any(|v| v.is_nan()) || (positive && x.iter().any(|&v| v <= 0.0)) {
+        return Err(Error::InvalidArgument {
+            what,
+            reason: format!(
+                "limits must be {}, got {x:?}",
+                if positive { "positive" } else { "numbers" }
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn check_limits(l: &Limits, n: usize) -> Result<()> {
+    check_limit_vec("tau_min", &l.tau_min, n, false)?;
+    check_limit_vec("tau_max", &l.tau_max, n, false)?;
+    if let Some(j) = l.tau_min.iter().zip(&l.tau_max).position(|(a, b)| a >= b) {
+        return Err(Error::InvalidArgument {
+            what: "tau_min",
+            reason: format!(
+                "joint {j}: tau_min = {} is not below tau_max = {}",
+                l.tau_min[j], l.tau_max[j]
+            ),
+        });
+    }
+    if let Some(v) = &l.dq_max {
+        check_limit_vec("dq_max", v, n, true)?;
+    }
+    if let Some(v) = &l.ddq_max {
+        check_limit_vec("ddq_max", v, n, true)?;
+    }
+    Ok(())
+}
+
+/// The time-optimal time scaling of a path under torque limits (and optional joint speed and
+/// acceleration limits), from rest to rest (MR §9.4).
+///
+/// The constraints τ_min ≤ m(s) s̈ + c(s) ṡ² + g(s) ≤ τ_max bound s̈ between L(s, ṡ) and
+/// U(s, ṡ), and L ≤ U bounds ṡ by the velocity-limit curve (MR §9.4.1). The optimal motion is
+/// bang-bang: maximum acceleration U, switching to maximum deceleration L at the switching
+/// points on (or below) the velocity-limit curve (MR §9.4.2). Here the switching structure is
+/// found on the path's grid without searching for switching points one by one: with s̈
+/// constant between samples (so ṡ²_{k+1} = ṡ²_k + 2 s̈_k Δs_k), a backward pass from ṡ(1) = 0
+/// computes at each sample the largest ṡ² from which the end can still be reached without
+/// violating a limit: the envelope of the maximum-deceleration curves through every switching
+/// point, clipped by the velocity-limit curve. A forward pass from ṡ(0) = 0 then accelerates
+/// at U wherever that keeps it under the envelope, and follows the envelope (decelerating, or
+/// sliding along the limit curve) where it does not. This is the discrete form of the book's
+/// algorithm; the same two passes are TOPP-RA's (Pham and Pham, 2018). The constraints hold
+/// exactly at every sample (with s̈ of the segment that starts there).
+///
+/// # Errors
+/// [`Error::Shape`] or [`Error::InvalidArgument`] for limits of the wrong length, NaN,
+/// τ_min ≥ τ_max or non-positive speed/acceleration limits; [`Error::InvalidArgument`] naming
+/// the sample s and the joint when the robot cannot hold still somewhere on the path (the
+/// gravity torque is outside the limits there), or when the path cannot be traversed (the
+/// envelope is empty at some s).
+///
+/// # Example
+/// ```
+/// use screwkit::model::load;
+/// use screwkit::trajectory::{time_optimal, JointLine, JointPath, Limits, uniform_grid};
+/// use nalgebra::Vector3;
+/// let r = load("ur5").unwrap();
+/// let path = JointLine::new(&[0.0, -1.0, 1.0, 0.0, 0.0, 0.0], &[1.0, -0.5, 0.5, 0.5, 0.5, 0.5]).unwrap()
+///     .sample(&uniform_grid(201)).unwrap();
+/// let limits = Limits { tau_min: vec![-150.0; 6], tau_max: vec![150.0; 6], dq_max: None, ddq_max: None };
+/// let best = time_optimal(&r, &path, &limits, &Vector3::new(0.0, 0.0, -9.81)).unwrap();
+/// assert!(best.duration > 0.0 && best.tau.iter().all(|t| t.abs() <= 150.0 + 1e-6));
+/// ```
+#[allow(clippy::too_many_lines)] // the static check, the two passes and the sampling, in order
+pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity: &Vector3<f64>) -> Result<TimeOptimal> {
+    let n = robot.dof();
+    check_limits(limits, n)?;
+    let pd = path_dynamics(robot, path, gravity)?;
+    let samples = path.len();
+    // The robot must at least be able to hold still anywhere on the path.
+    for k in 0..samples {
+        for j in 0..n {
+            let g = pd.g[k * n + j];
+            let (lo, hi) = (limits.tau_min[j], limits.tau_max[j]);
+            let slack = FEASIBILITY_SLACK * (lo.abs().max(hi.abs()) + 1.0);
+            if g < lo - slack || g > hi + slack {
+                return Err(Error::InvalidArgument {
+                    what: "path",
+                    reason: format!(
+                        "infeasible at s = {:.6} (sample {k}): joint {j} needs {g:.6} N·m to hold still against gravity, \
+                         outside its limits [{lo}, {hi}]",
+                        path.s[k]
+                    ),
+                });
+            }
+        }
+    }
+    let scale = pd.m.iter().chain(&path.dq).fold(0.0_f64, |a, b| a.max(b.abs()));
+    let zero_a = ZERO_INERTIA_TOLERANCE * scale.max(f64::MIN_POSITIVE);
+    let stages: Vec<Stage> = (0..samples)
+        .map(|k| {
+            let r = k * n..(k + 1) * n;
+            let (m, c, g) = (&pd.m[r.clone()], &pd.c[r.clone()], &pd.g[r.clone()]);
+            let (_, dq, ddq) = path.row(k);
+            let mut rows: Vec<Row> = (0..n)
+                .map(|j| Row {
+                    a: m[j],
+                    b: c[j],
+                    c: g[j],
+                    lo: limits.tau_min[j],
+                    hi: limits.tau_max[j],
+                })
+                .collect();
+            if let Some(amax) = &limits.ddq_max {
+                rows.extend((0..n).map(|j| Row {
+                    a: dq[j],
+                    b: ddq[j],
+                    c: 0.0,
+                    lo: -amax[j],
+                    hi: amax[j],
+                }));
+            }
+            let x_max = limits.dq_max.as_ref().map_or(f64::INFINITY, |vmax| {
+                (0..n)
+                    .filter(|&j| dq[j] != 0.0)
+                    .map(|j| (vmax[j] / dq[j]).powi(2))
+                    .fold(f64::INFINITY, f64::min)
+            });
+            Stage::new(&rows, x_max, zero_a)
+        })
+        .collect();
+    let infeasible = |k: usize, why: &str| Error::InvalidArgument {
+        what: "path",
+        reason: format!("infeasible at s = {:.6} (sample {k}): {why}", path.s[k]),
+    };
+    // Backward pass: the largest controllable ṡ² at each sample.
+    let mut k_max = vec![0.0; samples];
+    for k in (0..samples - 1).rev() {
+        let h2 = 2.0 * (path.s[k + 1] - path.s[k]);
+        // ṡ²_{k+1} = x + h2 u must lie in [0, k_max[k+1]].
+        let lower = (0.0, -1.0 / h2);
+        let upper = (k_max[k + 1] / h2, -1.0 / h2);
+        k_max[k] = stages[k]
+            .max_x(lower, upper)
+            .ok_or_else(|| infeasible(k, "no admissible acceleration reaches the end of the path from here"))?;
+    }
+    // Forward pass: accelerate as hard as the envelope allows.
+    let mut x = vec![0.0; samples];
+    let mut u = vec![0.0; samples];
+    for k in 0..samples - 1 {
+        let h2 = 2.0 * (path.s[k + 1] - path.s[k]);
+        let (_, upper) = stages[k].u_bounds(x[k]);
+        let cap = (k_max[k + 1] - x[k]) / h2;
+        u[k] = upper.min(cap);
+        x[k + 1] = (x[k] + h2 * u[k]).clamp(0.0, k_max[k + 1]);
+        u[k] = (x[k + 1] - x[k]) / h2;
+    }
+    let (lo, hi) = stages[samples - 1].u_bounds(x[samples - 1]);
+    u[samples - 1] = u[samples - 2].clamp(lo.min(hi), hi);
+    // Times: constant s̈ between samples gives Δt = 2Δs/(ṡ_k + ṡ_{k+1}).
+    let s_dot: Vec<f64> = x.iter().map(|v| v.sqrt()).collect();
+    let mut t = vec![0.0; samples];
+    for k in 0..samples - 1 {
+        let v = s_dot[k] + s_dot[k + 1];
+        if v <= 0.0 {
+            return Err(infeasible(
+                k,
+                "the path would have to stop here (ṡ = 0 on a whole segment)",
+            ));
+        }
+        t[k + 1] = t[k] + 2.0 * (path.s[k + 1] - path.s[k]) / v;
+    }
+    let (mut dq, mut ddq, mut tau) = (vec![0.0; n * samples], vec![0.0; n * samples], vec![0.0; n * samples]);
+    for k in 0..samples {
+        let (_, d1, d2) = path.row(k);
+        for j in 0..n {
+            let i = k * n + j;
+            dq[i] = d1[j] * s_dot[k];
+            ddq[i] = d1[j] * u[k] + d2[j] * x[k];
+            tau[i] = pd.m[i] * u[k] + pd.c[i] * x[k] + pd.g[i];
+        }
+    }
+    Ok(TimeOptimal {
+        duration: t[samples - 1],
+        t,
+        s: path.s.clone(),
+        s_dot,
+        s_ddot: u,
+        q: path.q.clone(),
+        dq,
+        ddq,
+        tau,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::load;
+    use crate::trajectory::{uniform_grid, JointLine, JointPath};
+
+    const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+    fn limits(t: f64) -> Limits {
+        Limits {
+            tau_min: vec![-t; 6],
+            tau_max: vec![t; 6],
+            dq_max: None,
+            ddq_max: None,
+        }
+    }
+
+    #[test]
+    fn torques_stay_within_limits_and_one_saturates() {
+        let r = load("ur5").unwrap();
+        let path = JointLine::new(&[0.0, -1.2, 1.0, 0.0, 0.3, 0.0], &[1.5, -0.4, -0.5, 1.0, -0.5, 1.0])
+            .unwrap()
+            .sample(&uniform_grid(301))
+            .unwrap();
+        let best = time_optimal(&r, &path, &limits(80.0), &G).unwrap();
+        assert!(best.tau.iter().all(|t| t.abs() <= 80.0 * (1.0 + 1e-9)));
+        let peak = best.tau.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        assert!(peak > 80.0 * (1.0 - 1e-6), "peak {peak}");
+        assert!(best.s_dot[0] == 0.0 && best.s_dot[300] == 0.0);
+        // Twice the torque (gravity aside) is faster.
+        let faster = time_optimal(&r, &path, &limits(160.0), &G).unwrap();
+        assert!(faster.duration < best.duration);
+    }
+
+    #[test]
+    fn speed_and_acceleration_limits_hold() {
+        let r = load("ur5").unwrap();
+        let path = JointLine::new(&[0.0; 6], &[1.0, -1.0, 0.5, 0.2, 0.0, 2.0])
+            .unwrap()
+            .sample(&uniform_grid(201))
+            .unwrap();
+        let l = Limits {
+            dq_max: Some(vec![1.0; 6]),
+            ddq_max: Some(vec![2.0; 6]),
+            ..limits(1000.0)
+        };
+        let best = time_optimal(&r, &path, &l, &G).unwrap();
+        assert!(best.dq.iter().all(|v| v.abs() <= 1.0 + 1e-9));
+        assert!(best.ddq.iter().all(|v| v.abs() <= 2.0 + 1e-9));
+        // Joint 6 moves 2 rad at ≤ 1 rad/s and ≤ 2 rad/s²: at least 2/1 + 1/2 = 2.5 s (a trapezoid).
+        assert!(
+            best.duration > 2.5 - 1e-6 && best.duration < 2.5 * 1.01,
+            "{}",
+            best.duration
+        );
+    }
+
+    #[test]
+    fn a_path_the_robot_cannot_hold_is_refused_with_its_place() {
+        let r = load("ur5").unwrap();
+        let path = JointLine::new(&[0.0; 6], &[0.0, -1.5, 0.0, 0.0, 0.0, 0.0])
+            .unwrap()
+            .sample(&uniform_grid(51))
+            .unwrap();
+        let err = time_optimal(&r, &path, &limits(5.0), &G).unwrap_err();
+        assert!(err.to_string().contains("infeasible at s = "), "{err}");
+        assert!(time_optimal(&r, &path, &limits(-1.0), &G).is_err());
+    }
+}
