@@ -6,6 +6,8 @@ Modules follow the book's chapters:
 - :class:`screwkit.Robot` and :mod:`screwkit.robots`: Chapters 4-5 and 8, robot models (URDF, DH,
   the book's screw lists), forward kinematics, Jacobians, statics, manipulability and dynamics.
 - :mod:`screwkit.inertia`: Chapter 8 (§8.2), inertia of rigid bodies.
+- :mod:`screwkit.trajectory` and :func:`screwkit.time_optimal`: Chapter 9, trajectory generation.
+- :mod:`screwkit.control` and :func:`screwkit.simulate`: Chapter 11, control and simulation.
 - :mod:`screwkit.mr`: the book library's function names and signatures, a drop-in.
 
 Conventions: twists are (ω, v), wrenches (m, f), SI units, radians. Every function takes one item
@@ -36,6 +38,11 @@ from screwkit._core import (
 )
 from screwkit._ellipsoid import Ellipsoid
 
+# Chapters 9 and 11
+from screwkit import control, trajectory  # noqa: E402, I001
+from screwkit.control import simulate  # noqa: E402
+from screwkit.trajectory import time_optimal  # noqa: E402
+
 __all__ = [
     "Ellipsoid",
     "ModelError",
@@ -55,6 +62,7 @@ __all__ = [
     "se3",
     "so3",
 ]
+__all__ += ["control", "simulate", "time_optimal", "trajectory"]
 
 
 def __getattr__(name: str) -> object:

@@ -10,7 +10,7 @@
 # __text_signature__ does (pyo3 renders a non-literal default that way) and stubtest compares them.
 
 import os
-from typing import Final, final
+from typing import Any, Final, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -291,3 +291,147 @@ def inertia_check(I: ArrayLike, *, tol: float = ...) -> None: ...
 def inertia_check_spatial(G: ArrayLike, *, tol: float = ...) -> None: ...
 def inertia_body_wrench(G: ArrayLike, V: ArrayLike, Vdot: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_kinetic_energy(G: ArrayLike, V: ArrayLike) -> float | NDArray[np.float64]: ...
+
+# Chapter 9: trajectory generation (screwkit.trajectory).
+__all__ += [
+    "TimeScaling", "joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path",
+    "path_dynamics", "time_optimal",
+]
+
+@final
+class TimeScaling:
+    @staticmethod
+    def cubic(T: float) -> TimeScaling: ...
+    @staticmethod
+    def quintic(T: float) -> TimeScaling: ...
+    @staticmethod
+    def trapezoidal(v: float | None = None, a: float | None = None, T: float | None = None) -> TimeScaling: ...
+    @staticmethod
+    def s_curve(v: float, a: float, j: float) -> TimeScaling: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def kind(self) -> str: ...
+    def __call__(self, t: ArrayLike) -> tuple[Any, Any, Any]: ...
+
+_Triple = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+
+def joint_line_sample(q_start: ArrayLike, q_end: ArrayLike, s: ArrayLike) -> _Triple: ...
+def via_points(
+    times: ArrayLike,
+    points: ArrayLike,
+    t: ArrayLike,
+    order: int = 3,
+    velocities: ArrayLike | None = None,
+    accelerations: ArrayLike | None = None,
+    ends: str = "natural",
+) -> _Triple: ...
+def waypoints_sample(points: ArrayLike, s: ArrayLike) -> _Triple: ...
+def screw_path(X_start: ArrayLike, X_end: ArrayLike, s: ArrayLike, *, tol: float = ...) -> NDArray[np.float64]: ...
+def cartesian_path(X_start: ArrayLike, X_end: ArrayLike, s: ArrayLike, *, tol: float = ...) -> NDArray[np.float64]: ...
+def path_dynamics(
+    robot: Robot, s: ArrayLike, theta: ArrayLike, dtheta: ArrayLike, ddtheta: ArrayLike, gravity: ArrayLike | None = None
+) -> _Triple: ...
+def time_optimal(
+    robot: Robot,
+    s: ArrayLike,
+    theta: ArrayLike,
+    dtheta: ArrayLike,
+    ddtheta: ArrayLike,
+    tau_min: ArrayLike,
+    tau_max: ArrayLike,
+    dq_max: ArrayLike | None = None,
+    ddq_max: ArrayLike | None = None,
+    gravity: ArrayLike | None = None,
+) -> dict[str, Any]: ...
+
+# Chapter 11: control and simulation (screwkit.control).
+__all__ += [
+    "integrate_step", "simulate_torques", "simulate_controlled", "computed_torque", "simulate_control_book",
+    "task_space_command",
+]
+
+_Sim = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+
+def integrate_step(
+    robot: Robot,
+    q: ArrayLike,
+    dq: ArrayLike,
+    tau: ArrayLike,
+    dt: float,
+    integrator: str = "rk4",
+    gravity: ArrayLike | None = None,
+    f_tip: ArrayLike | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def simulate_torques(
+    robot: Robot,
+    q0: ArrayLike,
+    dq0: ArrayLike,
+    tau: ArrayLike,
+    dt: float,
+    steps: int,
+    integrator: str = "rk4",
+    gravity: ArrayLike | None = None,
+    progress: bool = False,
+) -> _Sim: ...
+def simulate_controlled(
+    robot: Robot,
+    q0: ArrayLike,
+    dq0: ArrayLike,
+    kind: str,
+    kp: ArrayLike,
+    ki: ArrayLike,
+    kd: ArrayLike,
+    q_d: ArrayLike,
+    dq_d: ArrayLike | None,
+    ddq_d: ArrayLike | None,
+    dt: float,
+    steps: int,
+    integrator: str = "rk4",
+    gravity: ArrayLike | None = None,
+    model: Robot | None = None,
+    model_gravity: ArrayLike | None = None,
+    progress: bool = False,
+) -> _Sim: ...
+def computed_torque(
+    model: Robot,
+    q: ArrayLike,
+    dq: ArrayLike,
+    e_int: ArrayLike,
+    gravity: ArrayLike,
+    q_d: ArrayLike,
+    dq_d: ArrayLike,
+    ddq_d: ArrayLike,
+    kp: ArrayLike,
+    ki: ArrayLike,
+    kd: ArrayLike,
+    *,
+    book_integral: bool = False,
+) -> NDArray[np.float64]: ...
+def simulate_control_book(
+    robot: Robot,
+    model: Robot,
+    q0: ArrayLike,
+    dq0: ArrayLike,
+    gravity: ArrayLike,
+    gravity_model: ArrayLike,
+    f_tips: ArrayLike | None,
+    q_d: ArrayLike,
+    dq_d: ArrayLike,
+    ddq_d: ArrayLike,
+    kp: float,
+    ki: float,
+    kd: float,
+    dt: float,
+    int_res: int,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def task_space_command(
+    robot: Robot,
+    q: ArrayLike,
+    X_d: ArrayLike,
+    V_d: ArrayLike,
+    kp: ArrayLike,
+    ki: ArrayLike,
+    integral: ArrayLike,
+    dt: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...

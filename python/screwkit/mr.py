@@ -516,3 +516,130 @@ def _three_link() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     frames, inertias = r.link_frames, r.inertias
     assert frames is not None and inertias is not None  # the built-in has both
     return frames, inertias, r.screws_space
+
+
+# Chapter 9 and 11: trajectory generation, robot control.
+
+__all__ += ["CubicTimeScaling", "QuinticTimeScaling", "JointTrajectory", "ScrewTrajectory", "CartesianTrajectory",
+            "ComputedTorque", "SimulateControl"]
+
+
+def _number(x: Any, what: str) -> float:
+    try:
+        return float(np.asarray(x, dtype=float).reshape(()))
+    except (TypeError, ValueError):
+        raise _core.ScrewkitError(f"{what}: expected a number, got {x!r}") from None
+
+
+def _times(Tf: Any, N: Any, method: Any) -> tuple[Any, np.ndarray]:
+    """The time scaling of a `method` (3: cubic, 5: quintic) and its s at N evenly spaced times."""
+    count = _number(N, "N")
+    if not (2 <= count <= 2**32 and count.is_integer()):
+        raise _core.ScrewkitError(f"N: expected a whole number of points ≥ 2 (the first and the last), got {N!r}")
+    m = _number(method, "method")
+    if m not in (3.0, 5.0):
+        raise _core.ScrewkitError(f"method: expected 3 (cubic) or 5 (quintic), got {method!r}")
+    T = _number(Tf, "Tf")
+    scaling = _core.TimeScaling.cubic(T) if m == 3.0 else _core.TimeScaling.quintic(T)
+    n = int(count)
+    return scaling, scaling(np.arange(n) * (T / (n - 1.0)))[0]
+
+
+def CubicTimeScaling(Tf: Any, t: Any) -> Any:
+    """s(t) = 3(t/T)² − 2(t/T)³ (MR eq. 9.4; :func:`screwkit.trajectory.cubic`). Held at 0 before
+    t = 0 and at 1 after Tf (the book's polynomial runs on beyond them).
+
+    >>> round(CubicTimeScaling(2, 0.6), 12)
+    0.216
+    """
+    return _core.TimeScaling.cubic(_number(Tf, "Tf"))(t)[0]
+
+
+def QuinticTimeScaling(Tf: Any, t: Any) -> Any:
+    """s(t) = 10(t/T)³ − 15(t/T)⁴ + 6(t/T)⁵ (:func:`screwkit.trajectory.quintic`), held outside
+    [0, Tf] like :func:`CubicTimeScaling`.
+
+    >>> round(QuinticTimeScaling(2, 0.6), 12)
+    0.16308
+    """
+    return _core.TimeScaling.quintic(_number(Tf, "Tf"))(t)[0]
+
+
+def JointTrajectory(thetastart: Any, thetaend: Any, Tf: Any, N: Any, method: Any) -> np.ndarray:
+    """The straight line in joint space under a cubic (method 3) or quintic (5) time scaling, N
+    rows Tf/(N − 1) apart (:func:`screwkit.trajectory.joint_line`). N < 2 and other methods
+    raise :class:`screwkit.ScrewkitError` (the book's divides by zero, or silently takes any
+    other method as quintic).
+
+    >>> JointTrajectory([1, 0, 0, 1, 1, 0.2, 0, 1], [1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1], 4, 6, 3)[1].round(4).tolist()
+    [1.0208, 0.052, 0.0624, 1.0104, 1.104, 0.3872, 0.0936, 1.0]
+    """
+    _, s = _times(Tf, N, method)
+    return _core.joint_line_sample(thetastart, thetaend, s)[0]
+
+
+def ScrewTrajectory(Xstart: Any, Xend: Any, Tf: Any, N: Any, method: Any) -> list[np.ndarray]:
+    """N poses along the constant screw motion X_start exp(log(X_start⁻¹ X_end) s(t))
+    (:func:`screwkit.trajectory.screw_path`); the last is X_end also for rotations by (or
+    within 1e-6 of) π, where the book's logarithm is wrong.
+
+    >>> Xs = ScrewTrajectory(np.array([[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 1]]),
+    ...                      np.array([[0, 0, 1, 0.1], [1, 0, 0, 0], [0, 1, 0, 4.1], [0, 0, 0, 1]]), 5, 4, 3)
+    >>> Xs[1].round(3)[:3].tolist()
+    [[0.904, -0.25, 0.346, 0.441], [0.346, 0.904, -0.25, 0.529], [-0.25, 0.346, 0.904, 1.601]]
+    """
+    _, s = _times(Tf, N, method)
+    return list(_core.screw_path(Xstart, Xend, s, tol=MR_TOLERANCE))
+
+
+def CartesianTrajectory(Xstart: Any, Xend: Any, Tf: Any, N: Any, method: Any) -> list[np.ndarray]:
+    """N poses with the origin on the straight line and the rotation decoupled
+    (:func:`screwkit.trajectory.cartesian_path`).
+
+    >>> Xs = CartesianTrajectory(np.array([[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 1]]),
+    ...                          np.array([[0, 0, 1, 0.1], [1, 0, 0, 0], [0, 1, 0, 4.1], [0, 0, 0, 1]]), 5, 4, 5)
+    >>> Xs[1].round(3)[:3].tolist()
+    [[0.937, -0.214, 0.277, 0.811], [0.277, 0.937, -0.214, 0.0], [-0.214, 0.277, 0.937, 1.651]]
+    """
+    _, s = _times(Tf, N, method)
+    return list(_core.cartesian_path(Xstart, Xend, s, tol=MR_TOLERANCE))
+
+
+def ComputedTorque(thetalist: Any, dthetalist: Any, eint: Any, g: Any, Mlist: Any, Glist: Any, Slist: Any,
+                   thetalistd: Any, dthetalistd: Any, ddthetalistd: Any, Kp: Any, Ki: Any, Kd: Any) -> np.ndarray:
+    """The computed-torque law M(θ)(Kp e + Ki (eint + e) + Kd ė + θ̈_d) + h(θ, θ̇), e = θ_d − θ
+    (MR eq. 11.35; :func:`screwkit.control.computed_torque`), one Newton-Euler pass.
+
+    >>> from screwkit.mr import _three_link
+    >>> ComputedTorque([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], [0.2, 0.2, 0.2], [0, 0, -9.8], *_three_link(),
+    ...                [1.0, 1.0, 1.0], [2, 1.2, 2], [0.1, 0.1, 0.1], 1.3, 1.2, 1.1).round(8).tolist()
+    [133.00525246, -29.94223324, -3.03276856]
+    """
+    gains = [_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd"))]
+    return _core.computed_torque(_robot(Mlist, Glist, Slist), thetalist, dthetalist, eint, g, thetalistd,
+                                 dthetalistd, ddthetalistd, *gains, book_integral=True)
+
+
+def SimulateControl(thetalist: Any, dthetalist: Any, g: Any, Ftipmat: Any, Mlist: Any, Glist: Any, Slist: Any,
+                    thetamatd: Any, dthetamatd: Any, ddthetamatd: Any, gtilde: Any, Mtildelist: Any,
+                    Gtildelist: Any, Kp: Any, Ki: Any, Kd: Any, dt: float, intRes: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Simulates computed-torque control with the model (gtilde, Mtildelist, Gtildelist) of the
+    robot (g, Mlist, Glist), tracking the reference rows, ``intRes`` Euler steps per ``dt``; the
+    loop runs in the core. Returns (taumat, thetamat), N×n each, and opens no plot window (the
+    book's blocks on one). ``Ftipmat`` is N×6, or 0 for no tip forces.
+
+    >>> from screwkit.mr import _three_link
+    >>> ref = np.full((5, 3), 0.1)
+    >>> taumat, thetamat = SimulateControl([0.1] * 3, [0] * 3, [0, 0, -9.8], 0, *_three_link(), ref, 0 * ref,
+    ...                                    0 * ref, [0, 0, -9.8], *_three_link()[:2], 20, 10, 18, 0.01, 10)
+    >>> thetamat.shape, bool(np.allclose(thetamat, 0.1))
+    ((5, 3), True)
+    """
+    steps = _number(intRes, "intRes")
+    if not (1 <= steps <= 2**32 and steps.is_integer()):
+        raise _core.ScrewkitError(f"intRes: expected a whole number of Euler steps from 1 to 2**32, got {intRes!r}")
+    gains = [_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd"))]
+    robot = _robot(Mlist, Glist, Slist)
+    model = _robot(Mtildelist, Gtildelist, Slist)
+    return _core.simulate_control_book(robot, model, thetalist, dthetalist, g, gtilde, _tip_wrenches(Ftipmat),
+                                       thetamatd, dthetamatd, ddthetamatd, *gains, float(dt), int(steps))

@@ -3,12 +3,14 @@
 //! One file per core module, plus `errors` (the exception hierarchy) and `convert` (numpy in and
 //! out). No math lives here: every function extracts its inputs, calls the core, converts back.
 
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
 mod inertia;
 mod model;
 mod rigid;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -23,6 +25,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     inertia::register(m)?;
     dynamics::register(m)?;
+    trajectory::register(m)?;
+    control::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

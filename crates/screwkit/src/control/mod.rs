@@ -185,8 +185,9 @@ impl Reference {
     }
 }
 
-/// A feedback law τ(k, t, θ, θ̇) called once per control step.
-pub trait Controller {
+/// A feedback law τ(k, t, θ, θ̇) called once per control step (`Send`, so a simulation can run
+/// on another thread).
+pub trait Controller: Send {
     /// Writes the torques for step k at time t and state (θ, θ̇) into `tau` (n); `dt` is the
     /// control period, for integral terms.
     ///
@@ -347,6 +348,47 @@ pub fn computed_torque(
         .map(|i| ddq_d[i] + gains.kp[i] * (q_d[i] - q[i]) + gains.ki[i] * e_int[i] + gains.kd[i] * (dq_d[i] - dq[i]))
         .collect();
     model.inverse_dynamics(q, dq, &v, gravity, &Wrench::default())
+}
+
+/// The book library's `ComputedTorque`: [`computed_torque`] with e_int = `eint` + θ_e and the
+/// same scalar gain for every joint.
+///
+/// # Errors
+/// As [`computed_torque`].
+///
+/// # Example
+/// ```
+/// use screwkit::control::computed_torque_book;
+/// use screwkit::model::load;
+/// use nalgebra::Vector3;
+/// let r = load("three_link").unwrap();
+/// let tau = computed_torque_book(&r, &[0.1; 3], &[0.1, 0.2, 0.3], &[0.2; 3], &Vector3::new(0.0, 0.0, -9.8),
+///                                &[1.0; 3], &[2.0, 1.2, 2.0], &[0.1; 3], [1.3, 1.2, 1.1]).unwrap();
+/// approx::assert_relative_eq!(tau[1], -29.94223324, epsilon = 1e-7);
+/// ```
+#[allow(clippy::too_many_arguments)] // the book's signature
+pub fn computed_torque_book(
+    model: &Robot,
+    q: &[f64],
+    dq: &[f64],
+    eint: &[f64],
+    gravity: &Vector3<f64>,
+    q_d: &[f64],
+    dq_d: &[f64],
+    ddq_d: &[f64],
+    [kp, ki, kd]: [f64; 3],
+) -> Result<DVector<f64>> {
+    let n = model.dof();
+    model.check_joints("eint", eint)?;
+    model.check_joints("thetalistd", q_d)?;
+    model.check_joints("thetalist", q)?;
+    let e_int: Vec<f64> = (0..n).map(|j| eint[j] + q_d[j] - q[j]).collect();
+    let gains = Gains {
+        kp: vec![kp; n],
+        ki: vec![ki; n],
+        kd: vec![kd; n],
+    };
+    computed_torque(model, q, dq, &e_int, gravity, q_d, dq_d, ddq_d, &gains)
 }
 
 /// Computed-torque control (MR eq. 11.35) tracking a reference with the model `model`:
@@ -565,7 +607,7 @@ pub fn simulate(
     steps: usize,
     integrator: Integrator,
     gravity: &Vector3<f64>,
-    mut progress: Option<&mut dyn FnMut(usize)>,
+    mut progress: Option<&mut (dyn FnMut(usize) + Send)>,
 ) -> Result<Simulation> {
     let n = robot.dof();
     robot.check_joints("q0", q0)?;
@@ -693,19 +735,14 @@ pub fn simulate_control_book(
             reason: "at least one Euler step per row".into(),
         });
     }
-    let gains = Gains {
-        kp: vec![kp; n],
-        ki: vec![ki; n],
-        kd: vec![kd; n],
-    };
+    ensure_finite("Kp, Ki, Kd", &[kp, ki, kd])?;
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
     let mut e_int = vec![0.0; n];
     let (mut taus, mut qs) = (Vec::with_capacity(rows * n), Vec::with_capacity(rows * n));
     let h = dt / int_res as f64;
     for i in 0..rows {
         let (qd, dqd, ddqd) = reference.row(i);
-        let e_now: Vec<f64> = (0..n).map(|j| e_int[j] + qd[j] - q[j]).collect();
-        let tau = computed_torque(model, &q, &dq, &e_now, gravity_model, qd, dqd, ddqd, &gains)?;
+        let tau = computed_torque_book(model, &q, &dq, &e_int, gravity_model, qd, dqd, ddqd, [kp, ki, kd])?;
         let f_tip = Wrench::from_vector(&Vector6::from_column_slice(&f_tips[i * 6..(i + 1) * 6]));
         for _ in 0..int_res {
             step(

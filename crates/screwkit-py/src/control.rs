@@ -1,0 +1,358 @@
+//! Chapter 11 bindings: integrator steps, controllers and the simulation loop.
+
+use crate::convert::{to_array, Input};
+use crate::errors::{to_py, OrRaise};
+use crate::model::PyRobot;
+use crate::trajectory::{gravity, matrix_arg, shape_err, transform, vec_arg};
+use nalgebra::Vector6;
+use pyo3::prelude::*;
+use screwkit::control::{self as ctl, Controller, Gains, Integrator, Reference, TaskSpacePi, Torques};
+use screwkit::rigid::{Twist, Wrench};
+use screwkit::Error;
+
+type Pair<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
+
+fn integrator(name: &str) -> PyResult<Integrator> {
+    Integrator::from_name(name).or_raise()
+}
+
+/// integrate_step(robot, q, dq, tau, dt, integrator="rk4", gravity=(0, 0, -9.81), f_tip=None)
+/// -> (q, dq): one step of length dt under the torques tau (held over the step), by forward
+/// dynamics and "euler" (the book's EulerStep), "semi-implicit-euler" or "rk4".
+#[pyfunction]
+#[pyo3(signature = (robot, q, dq, tau, dt, integrator = "rk4", gravity = None, f_tip = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn integrate_step<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q: &Bound<'py, PyAny>,
+    dq: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    dt: f64,
+    integrator: &str,
+    gravity: Option<&Bound<'py, PyAny>>,
+    f_tip: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Pair<'py>> {
+    let n = robot.inner.dof();
+    let (mut q, mut dq, tau) = (vec_arg(q, "q", n)?, vec_arg(dq, "dq", n)?, vec_arg(tau, "tau", n)?);
+    let f = match f_tip {
+        Some(f) => Wrench::from_vector(&Vector6::from_column_slice(&vec_arg(f, "f_tip", 6)?)),
+        None => Wrench::default(),
+    };
+    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    ctl::step(&robot.inner, &mut q, &mut dq, &tau, &g, &f, dt, integ).or_raise()?;
+    Ok((to_array(py, q, &[n])?, to_array(py, dq, &[n])?))
+}
+
+fn gains(kp: &Bound<'_, PyAny>, ki: &Bound<'_, PyAny>, kd: &Bound<'_, PyAny>, n: usize) -> PyResult<Gains> {
+    // A number applies to every joint.
+    let one = |x: &Bound<'_, PyAny>, what: &'static str| -> PyResult<Vec<f64>> {
+        let v = Input::new(x, what)?;
+        match v.shape() {
+            [] => Ok(vec![v.values()[0]; n]),
+            [m] if *m == n => Ok(v.values().into_owned()),
+            s => Err(shape_err(what, format!("a number or ({n},)"), s)),
+        }
+    };
+    Ok(Gains {
+        kp: one(kp, "kp")?,
+        ki: one(ki, "ki")?,
+        kd: one(kd, "kd")?,
+    })
+}
+
+fn reference(
+    q_d: &Bound<'_, PyAny>,
+    dq_d: Option<&Bound<'_, PyAny>>,
+    ddq_d: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> PyResult<Reference> {
+    // A single row (n,) is a set point.
+    let rows = |x: &Bound<'_, PyAny>, what: &'static str| -> PyResult<Vec<f64>> {
+        let v = Input::new(x, what)?;
+        match v.shape() {
+            [m] if *m == n => Ok(v.values().into_owned()),
+            [_, m] if *m == n => Ok(v.values().into_owned()),
+            s => Err(shape_err(what, format!("({n},) or (steps, {n})"), s)),
+        }
+    };
+    let q = rows(q_d, "q_d")?;
+    let dq = dq_d.map(|x| rows(x, "dq_d")).transpose()?;
+    let ddq = ddq_d.map(|x| rows(x, "ddq_d")).transpose()?;
+    Reference::new(n, q, dq, ddq).or_raise()
+}
+
+/// Prints "simulate: k/steps" to stderr about a hundred times in a run.
+fn progress_printer(steps: usize) -> impl FnMut(usize) + Send {
+    let every = (steps / 100).max(1);
+    move |k| {
+        if k % every == 0 || k == steps {
+            eprint!("\rsimulate: {k}/{steps} steps ({}%)", 100 * k / steps);
+            if k == steps {
+                eprintln!();
+            }
+        }
+    }
+}
+
+fn run<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q0: &[f64],
+    dq0: &[f64],
+    torques: Torques<'_>,
+    (dt, steps, integ): (f64, usize, Integrator),
+    g: &nalgebra::Vector3<f64>,
+    progress: bool,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let n = robot.inner.dof();
+    let r = &*robot.inner;
+    let mut printer = progress_printer(steps);
+    let p: Option<&mut (dyn FnMut(usize) + Send)> = if progress { Some(&mut printer) } else { None };
+    let sim = py
+        .detach(|| ctl::simulate(r, q0, dq0, torques, dt, steps, integ, g, p))
+        .or_raise()?;
+    Ok((
+        to_array(py, sim.t, &[steps + 1])?,
+        to_array(py, sim.q, &[steps + 1, n])?,
+        to_array(py, sim.dq, &[steps + 1, n])?,
+        to_array(py, sim.tau, &[steps, n])?,
+    ))
+}
+
+type Sim<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>);
+
+/// simulate_torques(robot, q0, dq0, tau, dt, steps, integrator="rk4", gravity=(0, 0, -9.81),
+/// progress=False) -> (t (steps+1,), q (steps+1, n), dq (steps+1, n), tau (steps, n)): the
+/// motion under constant torques tau (n,) or one row per step (steps, n).
+#[pyfunction]
+#[pyo3(signature = (robot, q0, dq0, tau, dt, steps, integrator = "rk4", gravity = None, progress = false))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simulate_torques<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q0: &Bound<'py, PyAny>,
+    dq0: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    dt: f64,
+    steps: usize,
+    integrator: &str,
+    gravity: Option<&Bound<'py, PyAny>>,
+    progress: bool,
+) -> PyResult<Sim<'py>> {
+    let n = robot.inner.dof();
+    let (q0, dq0) = (vec_arg(q0, "q0", n)?, vec_arg(dq0, "dq0", n)?);
+    let t = Input::new(tau, "tau")?;
+    let vals = t.values().into_owned();
+    let source = match t.shape() {
+        [m] if *m == n => Torques::Constant(&vals),
+        [r, m] if *m == n && *r == steps => Torques::Table(&vals),
+        s => return Err(shape_err("tau", format!("({n},) or ({steps}, {n})"), s)),
+    };
+    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    run(py, robot, &q0, &dq0, source, (dt, steps, integ), &g, progress)
+}
+
+/// simulate_controlled(robot, q0, dq0, kind, kp, ki, kd, q_d, dq_d, ddq_d, dt, steps,
+/// integrator="rk4", gravity=(0, 0, -9.81), model=None, model_gravity=None, progress=False)
+/// -> (t, q, dq, tau) as simulate_torques: the closed loop under "pid" (with gravity
+/// compensation from `model` if given) or "computed_torque" (with `model`, default the robot).
+/// The reference rows (steps, n) or a set point (n,); dq_d and ddq_d default to zero.
+#[pyfunction]
+#[pyo3(signature = (robot, q0, dq0, kind, kp, ki, kd, q_d, dq_d, ddq_d, dt, steps, integrator = "rk4",
+                    gravity = None, model = None, model_gravity = None, progress = false))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simulate_controlled<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q0: &Bound<'py, PyAny>,
+    dq0: &Bound<'py, PyAny>,
+    kind: &str,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    kd: &Bound<'py, PyAny>,
+    q_d: &Bound<'py, PyAny>,
+    dq_d: Option<&Bound<'py, PyAny>>,
+    ddq_d: Option<&Bound<'py, PyAny>>,
+    dt: f64,
+    steps: usize,
+    integrator: &str,
+    gravity: Option<&Bound<'py, PyAny>>,
+    model: Option<&PyRobot>,
+    model_gravity: Option<&Bound<'py, PyAny>>,
+    progress: bool,
+) -> PyResult<Sim<'py>> {
+    let n = robot.inner.dof();
+    let (q0, dq0) = (vec_arg(q0, "q0", n)?, vec_arg(dq0, "dq0", n)?);
+    let gains = self::gains(kp, ki, kd, n)?;
+    let reference = self::reference(q_d, dq_d, ddq_d, n)?;
+    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    let g_model = match model_gravity {
+        Some(x) => self::gravity(Some(x))?,
+        None => g,
+    };
+    if let Some(m) = model {
+        if m.inner.dof() != n {
+            return Err(to_py(&Error::Shape {
+                what: "model",
+                expected: format!("a model of {n} joints"),
+                got: format!("{} joints", m.inner.dof()),
+            }));
+        }
+    }
+    let mut controller: Box<dyn Controller> = match kind {
+        "pid" => Box::new(ctl::Pid::new(gains, reference, model.map(|m| (&*m.inner, g_model))).or_raise()?),
+        "computed_torque" => {
+            let m = model.map_or(&*robot.inner, |m| &*m.inner);
+            Box::new(ctl::ComputedTorque::new(m, g_model, gains, reference).or_raise()?)
+        }
+        other => {
+            return Err(to_py(&Error::InvalidArgument {
+                what: "kind",
+                reason: format!("expected \"pid\" or \"computed_torque\", got {other:?}"),
+            }))
+        }
+    };
+    run(
+        py,
+        robot,
+        &q0,
+        &dq0,
+        Torques::Controller(&mut *controller),
+        (dt, steps, integ),
+        &g,
+        progress,
+    )
+}
+
+/// computed_torque(model, q, dq, e_int, gravity, q_d, dq_d, ddq_d, kp, ki, kd) -> (n,): the
+/// computed-torque law τ = M̃(θ)(θ̈_d + K_p θ_e + K_i e_int + K_d θ̇_e) + h̃(θ, θ̇) (MR eq.
+/// 11.35), gains numbers or per joint (n,). With book_integral=True it is the book library's
+/// ComputedTorque: e_int = eint + θ_e, and scalar gains.
+#[pyfunction]
+#[pyo3(signature = (model, q, dq, e_int, gravity, q_d, dq_d, ddq_d, kp, ki, kd, *, book_integral = false))]
+#[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]
+pub(crate) fn computed_torque<'py>(
+    py: Python<'py>,
+    model: &PyRobot,
+    q: &Bound<'py, PyAny>,
+    dq: &Bound<'py, PyAny>,
+    e_int: &Bound<'py, PyAny>,
+    gravity: &Bound<'py, PyAny>,
+    q_d: &Bound<'py, PyAny>,
+    dq_d: &Bound<'py, PyAny>,
+    ddq_d: &Bound<'py, PyAny>,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    kd: &Bound<'py, PyAny>,
+    book_integral: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let n = model.inner.dof();
+    let v = |x: &Bound<'py, PyAny>, what| vec_arg(x, what, n);
+    let (q, dq, e, qd, dqd, ddqd) = (
+        v(q, "thetalist")?,
+        v(dq, "dthetalist")?,
+        v(e_int, "eint")?,
+        v(q_d, "thetalistd")?,
+        v(dq_d, "dthetalistd")?,
+        v(ddq_d, "ddthetalistd")?,
+    );
+    let g = self::gravity(Some(gravity))?;
+    let gains = self::gains(kp, ki, kd, n)?;
+    let tau = if book_integral {
+        ctl::computed_torque_book(&model.inner, &q, &dq, &e, &g, &qd, &dqd, &ddqd, [gains.kp[0], gains.ki[0], gains.kd[0]])
+    } else {
+        ctl::computed_torque(&model.inner, &q, &dq, &e, &g, &qd, &dqd, &ddqd, &gains)
+    }
+    .or_raise()?;
+    to_array(py, tau.as_slice().to_vec(), &[n])
+}
+
+/// simulate_control_book(robot, model, q0, dq0, gravity, gravity_model, f_tips, q_d, dq_d,
+/// ddq_d, kp, ki, kd, dt, int_res) -> (taus (N, n), thetas (N, n)): the book library's
+/// SimulateControl loop (computed torque with the model, int_res Euler steps per row); f_tips
+/// None for no tip wrenches.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simulate_control_book<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    model: &PyRobot,
+    q0: &Bound<'py, PyAny>,
+    dq0: &Bound<'py, PyAny>,
+    gravity: &Bound<'py, PyAny>,
+    gravity_model: &Bound<'py, PyAny>,
+    f_tips: Option<&Bound<'py, PyAny>>,
+    q_d: &Bound<'py, PyAny>,
+    dq_d: &Bound<'py, PyAny>,
+    ddq_d: &Bound<'py, PyAny>,
+    kp: f64,
+    ki: f64,
+    kd: f64,
+    dt: f64,
+    int_res: usize,
+) -> PyResult<Pair<'py>> {
+    let n = robot.inner.dof();
+    let (q0, dq0) = (vec_arg(q0, "thetalist", n)?, vec_arg(dq0, "dthetalist", n)?);
+    let (qd, rows, _) = matrix_arg(q_d, "thetamatd", 0, n)?;
+    let (dqd, _, _) = matrix_arg(dq_d, "dthetamatd", rows, n)?;
+    let (ddqd, _, _) = matrix_arg(ddq_d, "ddthetamatd", rows, n)?;
+    let f = match f_tips {
+        Some(f) => matrix_arg(f, "Ftipmat", rows, 6)?.0,
+        None => vec![0.0; rows * 6],
+    };
+    let (g, gm) = (self::gravity(Some(gravity))?, self::gravity(Some(gravity_model))?);
+    let (r, m) = (&*robot.inner, &*model.inner);
+    let (taus, qs) = py
+        .detach(|| ctl::simulate_control_book(r, m, &q0, &dq0, &g, &gm, &f, &qd, &dqd, &ddqd, [kp, ki, kd], dt, int_res))
+        .or_raise()?;
+    Ok((to_array(py, taus, &[rows, n])?, to_array(py, qs, &[rows, n])?))
+}
+
+/// task_space_command(robot, q, X_d, V_d, kp, ki, integral, dt) -> (V_b (6,), X_err (6,),
+/// dq (n,), integral (6,)): task-space feedforward plus PI control (MR eq. 11.16),
+/// V_b = [Ad_{X⁻¹X_d}]V_d + K_p X_e + K_i ∫X_e, θ̇ = J_b† V_b; the returned integral includes
+/// X_e dt. Gains are numbers or per twist component (6,).
+#[pyfunction]
+#[pyo3(signature = (robot, q, X_d, V_d, kp, ki, integral, dt))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+pub(crate) fn task_space_command<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q: &Bound<'py, PyAny>,
+    X_d: &Bound<'py, PyAny>,
+    V_d: &Bound<'py, PyAny>,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    integral: &Bound<'py, PyAny>,
+    dt: f64,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let n = robot.inner.dof();
+    let q = vec_arg(q, "q", n)?;
+    let x_d = transform(X_d, "X_d", screwkit::rigid::DEFAULT_TOLERANCE)?;
+    let v_d = Twist::from_vector(&Vector6::from_column_slice(&vec_arg(V_d, "V_d", 6)?));
+    let g6 = self::gains(kp, ki, ki, 6)?;
+    let integral = vec_arg(integral, "integral", 6)?;
+    screwkit::ensure_finite("integral", &integral).or_raise()?;
+    let arr = |v: &[f64]| -> [f64; 6] { [v[0], v[1], v[2], v[3], v[4], v[5]] };
+    let mut c = TaskSpacePi::new(arr(&g6.kp), arr(&g6.ki));
+    c.integral = Vector6::from_column_slice(&integral);
+    let out = c.command(&robot.inner, &q, &x_d, &v_d, dt).or_raise()?;
+    Ok((
+        to_array(py, out.v_b.to_vector().as_slice().to_vec(), &[6])?,
+        to_array(py, out.x_err.to_vector().as_slice().to_vec(), &[6])?,
+        to_array(py, out.dq.as_slice().to_vec(), &[n])?,
+        to_array(py, c.integral.as_slice().to_vec(), &[6])?,
+    ))
+}
+
+/// Adds this module's functions.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(integrate_step, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_torques, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_controlled, m)?)?;
+    m.add_function(wrap_pyfunction!(computed_torque, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_control_book, m)?)?;
+    m.add_function(wrap_pyfunction!(task_space_command, m)?)?;
+    Ok(())
+}

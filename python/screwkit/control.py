@@ -1,0 +1,162 @@
+"""Chapter 11: robot control and simulation.
+
+- Controllers, with per-joint gain vectors (a number applies to every joint): :class:`PID`
+  (with gravity compensation when given a model, MR eq. 11.36) and :class:`ComputedTorque`
+  (MR eq. 11.35), both tracking a reference given per simulation step; the law itself as
+  :func:`computed_torque`; task-space feedforward plus PI control as :class:`TaskSpacePI`
+  (MR eq. 11.16).
+- :func:`simulate`: the motion of a robot under constant torques, a torque table, a controller
+  or any Python callable (t, q, dq) -> tau, integrated by "euler" (the book library's
+  EulerStep), "semi-implicit-euler" or "rk4" at a fixed step, the torque held over each step.
+
+>>> import numpy as np
+>>> from screwkit import control, robots
+>>> ur5 = robots.load("ur5")
+>>> run = control.simulate(ur5, np.zeros(6), np.zeros(6), ur5.gravity_forces(np.zeros(6)), 1e-3, 100)
+>>> run.q.shape, run.tau.shape, bool(np.allclose(run.q, 0.0))
+((101, 6), (100, 6), True)
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from screwkit import _core
+
+__all__ = ["PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque", "simulate"]
+
+#: Runs of at least this many steps show their progress on stderr when it is a terminal.
+PROGRESS_MIN_STEPS = 20_000
+
+
+@dataclass(frozen=True)
+class PID:
+    """PID control τ = K_p θ_e + K_i ∫θ_e dt + K_d θ̇_e (+ g̃(θ) from ``model`` if given),
+    θ_e = θ_d − θ, tracking ``q_d`` ((steps, n), or a set point (n,)) and ``dq_d`` (default 0)."""
+
+    kp: Any
+    ki: Any
+    kd: Any
+    q_d: Any
+    dq_d: Any = None
+    model: _core.Robot | None = None
+    model_gravity: Any = None
+
+
+@dataclass(frozen=True)
+class ComputedTorque:
+    """Computed-torque control τ = M̃(θ)(θ̈_d + K_p θ_e + K_i ∫θ_e dt + K_d θ̇_e) + h̃(θ, θ̇)
+    with the model ``model`` (default: the simulated robot itself) and its gravity
+    ``model_gravity`` (default: the simulation's), tracking ``q_d``, ``dq_d``, ``ddq_d``
+    (rows per step, or a set point). With an exact model the error obeys
+    θ̈_e + K_d θ̇_e + K_p θ_e + K_i ∫θ_e = 0 (MR eq. 11.34)."""
+
+    kp: Any
+    ki: Any
+    kd: Any
+    q_d: Any
+    dq_d: Any = None
+    ddq_d: Any = None
+    model: _core.Robot | None = None
+    model_gravity: Any = None
+
+
+def computed_torque(model: _core.Robot, q: Any, dq: Any, e_int: Any, q_d: Any, dq_d: Any, ddq_d: Any, kp: Any,
+                    ki: Any, kd: Any, gravity: Any = (0.0, 0.0, -9.81)) -> np.ndarray:
+    """The computed-torque law τ = M̃(θ)(θ̈_d + K_p θ_e + K_i e_int + K_d θ̇_e) + h̃(θ, θ̇) with the
+    error integral e_int given (MR eq. 11.35), one Newton-Euler pass of ``model``."""
+    return _core.computed_torque(model, q, dq, e_int, gravity, q_d, dq_d, ddq_d, kp, ki, kd)
+
+
+class TaskSpacePI:
+    """Task-space feedforward plus PI control (MR eq. 11.16):
+    V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e dt with [X_e] = log(X⁻¹ X_d), commanding
+    joint velocities θ̇ = J_b†(θ) V_b. Gains are numbers or per twist component (6,).
+
+    >>> from screwkit import robots
+    >>> ur5 = robots.load("ur5")
+    >>> q = np.array([0.1, -1.0, 1.2, -0.5, 0.4, 0.3])
+    >>> c = TaskSpacePI(kp=1.0, ki=0.0)
+    >>> V_b, dq = c.command(ur5, q, ur5.fk(q), np.zeros(6), 0.01)
+    >>> bool(np.allclose(dq, 0.0))
+    True
+    """
+
+    def __init__(self, kp: Any, ki: Any) -> None:
+        self.kp, self.ki = kp, ki
+        self.integral = np.zeros(6)
+        self.last_error = np.zeros(6)
+
+    def command(self, robot: _core.Robot, q: Any, X_d: Any, V_d: Any, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """(V_b, θ̇) at θ towards X_d moving with V_d (its body twist); accumulates ∫X_e."""
+        V_b, X_err, dq, self.integral = _core.task_space_command(robot, q, X_d, V_d, self.kp, self.ki, self.integral,
+                                                                 float(dt))
+        self.last_error = X_err
+        return V_b, dq
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """A simulated motion: ``t``, ``q``, ``dq`` at steps + 1 instants (row 0 the initial state)
+    and ``tau`` (steps, n), row k the torque held over [t_k, t_{k+1}]."""
+
+    t: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    tau: np.ndarray
+
+
+def _show_progress(progress: bool | None, steps: int) -> bool:
+    if progress is not None:
+        return bool(progress)
+    isatty = getattr(sys.stderr, "isatty", None)
+    return steps >= PROGRESS_MIN_STEPS and bool(isatty and isatty())
+
+
+def simulate(robot: _core.Robot, q0: Any, dq0: Any, controller_or_torques: Any, dt: float, steps: int,
+             integrator: str = "rk4", *, gravity: Any = None, progress: bool | None = None) -> SimulationResult:
+    """Simulates ``steps`` steps of ``dt`` from (q0, dq0) under ``controller_or_torques``: a
+    torque vector (n,) held throughout, a table (steps, n) with one row per step, a
+    :class:`PID` or :class:`ComputedTorque` (the whole loop runs in the core), or a callable
+    ``f(t, q, dq) -> tau`` called at the start of each step. ``integrator`` is "euler",
+    "semi-implicit-euler" or "rk4". A long run (≥ ``PROGRESS_MIN_STEPS``) shows its progress on
+    stderr when that is a terminal; ``progress`` forces it on or off."""
+    show = _show_progress(progress, int(steps))
+    c = controller_or_torques
+    if isinstance(c, (PID, ComputedTorque)):
+        kind = "pid" if isinstance(c, PID) else "computed_torque"
+        ddq_d = c.ddq_d if isinstance(c, ComputedTorque) else None
+        t, q, dq, tau = _core.simulate_controlled(
+            robot, q0, dq0, kind, c.kp, c.ki, c.kd, c.q_d, c.dq_d, ddq_d, float(dt), int(steps), integrator,
+            gravity=gravity, model=c.model, model_gravity=c.model_gravity, progress=show)
+    elif callable(c):
+        t, q, dq, tau = _simulate_callable(robot, q0, dq0, c, float(dt), int(steps), integrator, gravity, show)
+    else:
+        t, q, dq, tau = _core.simulate_torques(robot, q0, dq0, c, float(dt), int(steps), integrator,
+                                               gravity=gravity, progress=show)
+    return SimulationResult(t=t, q=q, dq=dq, tau=tau)
+
+
+def _simulate_callable(robot: _core.Robot, q0: Any, dq0: Any, f: Callable[..., Any], dt: float, steps: int,
+                       integrator: str, gravity: Any, show: bool) -> tuple[np.ndarray, ...]:
+    if steps < 1:
+        raise _core.ScrewkitError(f"steps: simulate at least one step, got {steps}")
+    n = robot.dof
+    q = np.zeros((steps + 1, n))
+    dq = np.zeros((steps + 1, n))
+    tau = np.zeros((steps, n))
+    q[0], dq[0] = np.asarray(q0, dtype=float), np.asarray(dq0, dtype=float)
+    every = max(steps // 100, 1)
+    for k in range(steps):
+        tau[k] = np.asarray(f(k * dt, q[k].copy(), dq[k].copy()), dtype=float)
+        q[k + 1], dq[k + 1] = _core.integrate_step(robot, q[k], dq[k], tau[k], dt, integrator, gravity=gravity)
+        if show and ((k + 1) % every == 0 or k + 1 == steps):
+            print(f"\rsimulate: {k + 1}/{steps} steps ({100 * (k + 1) // steps}%)", end="", file=sys.stderr)
+    if show:
+        print(file=sys.stderr)
+    return np.arange(steps + 1) * dt, q, dq, tau

@@ -1,0 +1,249 @@
+"""Chapter 9: trajectory generation.
+
+- Time scalings s(t) from 0 to 1, at rest at both ends (MR §9.2.2): :func:`cubic`,
+  :func:`quintic`, :func:`trapezoidal` (any two of v, a, T, with the book's feasibility checks)
+  and the jerk-limited :func:`s_curve`. Each is a :class:`TimeScaling`; calling it with times
+  gives (s, ṡ, s̈).
+- Joint paths θ(s), s ∈ [0, 1] (:class:`JointPath`): :func:`joint_line`, :func:`waypoints`
+  (smooth through them) and :func:`from_callable` for any θ(s) with its derivatives.
+- Task-space paths: :func:`screw_path` and :func:`cartesian_path` (MR §9.2.1).
+- Via-point trajectories in time: :func:`via_points` (MR §9.3), cubic or quintic.
+- :func:`time_optimal`: the minimum-time motion along a joint path under torque (and optional
+  speed and acceleration) limits (MR §9.4).
+
+>>> import numpy as np
+>>> from screwkit import trajectory
+>>> s, s_dot, s_ddot = trajectory.cubic(2.0)(0.6)
+>>> round(s, 6)
+0.216
+>>> line = trajectory.joint_line([0.0, 0.0], [1.0, 2.0])
+>>> line(0.5).tolist()
+[0.5, 1.0]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from screwkit import _core
+from screwkit._core import TimeScaling
+
+__all__ = [
+    "JointPath",
+    "TimeOptimalResult",
+    "TimeScaling",
+    "cartesian_path",
+    "cubic",
+    "from_callable",
+    "joint_line",
+    "quintic",
+    "s_curve",
+    "screw_path",
+    "time_optimal",
+    "trapezoidal",
+    "via_points",
+    "waypoints",
+]
+
+#: Samples of s on which :func:`time_optimal` works when no grid is given.
+DEFAULT_GRID = 1001
+
+
+def cubic(T: float) -> TimeScaling:
+    """The cubic time scaling s = 3(t/T)² − 2(t/T)³ (MR eq. 9.4-9.5).
+
+    >>> cubic(2.0).duration
+    2.0
+    """
+    return TimeScaling.cubic(T)
+
+
+def quintic(T: float) -> TimeScaling:
+    """The quintic time scaling s = 10(t/T)³ − 15(t/T)⁴ + 6(t/T)⁵, zero acceleration at the ends.
+
+    >>> round(quintic(2.0)(0.6)[0], 5)
+    0.16308
+    """
+    return TimeScaling.quintic(T)
+
+
+def trapezoidal(*, v: float | None = None, a: float | None = None, T: float | None = None) -> TimeScaling:
+    """The trapezoidal time scaling from exactly two of the coasting velocity v, the
+    acceleration a and the duration T (MR §9.2.2.2); infeasible pairs (v²/a > 1, vT ∉ (1, 2],
+    aT² < 4) raise :class:`screwkit.ScrewkitError` saying which condition fails.
+
+    >>> trapezoidal(v=1.0, a=2.0).duration
+    1.5
+    """
+    return TimeScaling.trapezoidal(v=v, a=a, T=T)
+
+
+def s_curve(v: float, a: float, j: float) -> TimeScaling:
+    """The shortest jerk-limited (S-curve) time scaling with |ṡ| ≤ v, |s̈| ≤ a, |s⃛| ≤ j.
+
+    >>> ts = s_curve(1.0, 2.0, 10.0)
+    >>> [round(float(x), 9) for x in ts(ts.duration)]
+    [1.0, 0.0, 0.0]
+    """
+    return TimeScaling.s_curve(v, a, j)
+
+
+class JointPath:
+    """A joint path θ(s), s ∈ [0, 1]. ``sample(s)`` gives (θ, θ', θ'') at the values s, each
+    (N, n); calling the path gives θ alone ((n,) for a number s)."""
+
+    dof: int
+
+    def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        raise NotImplementedError
+
+    def __call__(self, s: Any) -> np.ndarray:
+        scalar = np.ndim(s) == 0
+        q = self.sample(np.atleast_1d(np.asarray(s, dtype=float)))[0]
+        return q[0] if scalar else q
+
+
+class _JointLine(JointPath):
+    def __init__(self, q_start: Any, q_end: Any) -> None:
+        self._args = (q_start, q_end)
+        self.dof = len(_core.joint_line_sample(q_start, q_end, [0.0])[0][0])
+
+    def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return _core.joint_line_sample(*self._args, s)
+
+    def __repr__(self) -> str:
+        return f"joint_line({np.asarray(self._args[0]).tolist()}, {np.asarray(self._args[1]).tolist()})"
+
+
+class _Waypoints(JointPath):
+    def __init__(self, qs: Any) -> None:
+        self._qs = qs
+        self.dof = _core.waypoints_sample(qs, [0.0])[0].shape[1]
+
+    def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return _core.waypoints_sample(self._qs, s)
+
+    def __repr__(self) -> str:
+        return f"waypoints({np.asarray(self._qs).tolist()})"
+
+
+class _Callable(JointPath):
+    def __init__(self, theta: Callable[[float], Any], dtheta: Callable[[float], Any],
+                 ddtheta: Callable[[float], Any]) -> None:
+        self._f = (theta, dtheta, ddtheta)
+        self.dof = int(np.size(theta(0.0)))
+
+    def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        rows = [np.array([np.asarray(f(float(x)), dtype=float).reshape(-1) for x in s]) for f in self._f]
+        return rows[0], rows[1], rows[2]
+
+
+def joint_line(q_start: Any, q_end: Any) -> JointPath:
+    """The straight line θ(s) = θ_start + s(θ_end − θ_start) in joint space (MR eq. 9.1).
+
+    >>> joint_line([0.0], [2.0]).sample([0.25])[1].tolist()
+    [[2.0]]
+    """
+    return _JointLine(q_start, q_end)
+
+
+def waypoints(qs: Any) -> JointPath:
+    """The smooth path through the waypoints qs (k, n): the natural C² cubic spline with its k
+    knots evenly spaced in s.
+
+    >>> waypoints([[0.0], [1.0], [0.0]])(0.5).round(12).tolist()
+    [1.0]
+    """
+    return _Waypoints(qs)
+
+
+def from_callable(theta: Callable[[float], Any], dtheta: Callable[[float], Any],
+                  ddtheta: Callable[[float], Any]) -> JointPath:
+    """Any path θ(s), s ∈ [0, 1], given as callables for θ, θ' = dθ/ds and θ'' = d²θ/ds² (each
+    taking a float s and returning (n,)). They are sampled in Python on the grid; the dynamics
+    and the time scaling run in the core.
+
+    >>> p = from_callable(lambda s: [np.sin(s)], lambda s: [np.cos(s)], lambda s: [-np.sin(s)])
+    >>> p.sample([0.0])[1].tolist()
+    [[1.0]]
+    """
+    return _Callable(theta, dtheta, ddtheta)
+
+
+def screw_path(X_start: Any, X_end: Any, s: Any) -> np.ndarray:
+    """The constant screw motion X(s) = X_start exp(log(X_start⁻¹ X_end) s) (MR eq. 9.7):
+    (4, 4) for a number s, (N, 4, 4) for N values. Exact at s = 1, also for rotations by π.
+
+    >>> bool(np.allclose(screw_path(np.eye(4), np.diag([1.0, -1.0, -1.0, 1.0]), 1.0), np.diag([1, -1, -1, 1])))
+    True
+    """
+    return _core.screw_path(X_start, X_end, s)
+
+
+def cartesian_path(X_start: Any, X_end: Any, s: Any) -> np.ndarray:
+    """The decoupled motion: the origin on the straight line p(s), the rotation
+    R(s) = R_start exp(log(R_startᵀ R_end) s) (MR eq. 9.8-9.9)."""
+    return _core.cartesian_path(X_start, X_end, s)
+
+
+def via_points(times: Any, points: Any, t: Any, *, order: int = 3, velocities: Any = None,
+               accelerations: Any = None, ends: str = "natural") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The via-point trajectory through ``points`` (k, n) at ``times`` (k,) (MR §9.3), cubic
+    (``order=3``, positions and velocities at the knots, MR eq. 9.27-9.30) or quintic
+    (``order=5``, also accelerations), evaluated at t (N,): (θ, θ̇, θ̈), each (N, n). Knot
+    velocities and accelerations default to those of the C² cubic spline with ``ends``
+    "natural" (zero second derivative) or "rest" (zero velocity).
+
+    >>> q, dq, ddq = via_points([0.0, 1.0, 2.0], [[0.0], [1.0], [0.0]], [1.0], ends="rest")
+    >>> q.tolist(), dq.round(12).tolist()
+    ([[1.0]], [[0.0]])
+    """
+    return _core.via_points(times, points, t, order=order, velocities=velocities, accelerations=accelerations,
+                            ends=ends)
+
+
+@dataclass(frozen=True)
+class TimeOptimalResult:
+    """A time-optimal motion, sampled where the path was: ``t``, ``s``, ``s_dot``, ``s_ddot``
+    (N,), and ``q``, ``dq``, ``ddq``, ``tau`` (N, n); ``duration`` is ``t[-1]``. s̈ is constant
+    between samples (the value of the segment starting at each), and every sampled torque is
+    within the limits."""
+
+    duration: float
+    t: np.ndarray
+    s: np.ndarray
+    s_dot: np.ndarray
+    s_ddot: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    tau: np.ndarray
+
+
+def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any, tau_max: Any, *, dq_max: Any = None,
+                 ddq_max: Any = None, gravity: Any = None, grid: Any = DEFAULT_GRID) -> TimeOptimalResult:
+    """The minimum-time, rest-to-rest motion along ``path`` with τ_min ≤ τ ≤ τ_max (and, if
+    given, |θ̇| ≤ dq_max and |θ̈| ≤ θ̈_max), by the path dynamics m(s)s̈ + c(s)ṡ² + g(s) = τ,
+    the velocity-limit curve and the bang-bang switching structure (MR §9.4), computed on
+    ``grid`` (a number of evenly spaced samples of s, or the samples themselves, from 0 to 1).
+
+    A path on which the robot cannot hold still (a static torque limit violated) raises
+    :class:`screwkit.ScrewkitError` saying at which s and for which joint.
+
+    >>> from screwkit import robots
+    >>> ur5 = robots.load("ur5")
+    >>> path = joint_line([0.0, -1.0, 1.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.5, 0.5, 0.5, 0.5])
+    >>> best = time_optimal(ur5, path, -np.full(6, 150.0), np.full(6, 150.0))
+    >>> bool(best.duration > 0 and np.all(np.abs(best.tau) <= 150.0 + 1e-6))
+    True
+    """
+    s = np.linspace(0.0, 1.0, int(grid)) if np.ndim(grid) == 0 else np.asarray(grid, dtype=float)
+    theta, dtheta, ddtheta = path.sample(s)
+    out = _core.time_optimal(robot, s, theta, dtheta, ddtheta, tau_min, tau_max, dq_max=dq_max, ddq_max=ddq_max,
+                             gravity=gravity)
+    return TimeOptimalResult(**out)
