@@ -53,6 +53,40 @@ VALID["dthetalist"] = VALID["ddthetalist"] = DYN["dthetalist"]
 VALID["dt"] = 0.01
 MR_OVERRIDES = {("VecTose3", "V"): V, ("ProjectToSE3", "mat"): T, ("DistanceToSE3", "mat"): T, ("TestIfSE3", "mat"): T}
 
+# Chapters 9 and 11: the native functions on a UR5, and the book's trajectory and control functions.
+UR5 = screwkit.robots.load("ur5")
+_S = np.linspace(0.0, 1.0, 5)
+_Q6 = np.array([0.1, -1.0, 1.2, -0.5, 0.8, 0.3])
+_ROWS = np.tile(_Q6, (5, 1))
+CH9_11 = {
+    "robot": UR5, "model": UR5, "q_start": [0.1, 0.2], "q_end": [0.3, 0.5], "times": [0.0, 1.0, 2.0],
+    "points": [[0.0, 1.0], [1.0, 0.0], [0.5, 0.5]], "t": [0.5, 1.5], "X_start": T, "X_end": T, "s": _S,
+    "theta": _ROWS, "dtheta": _ROWS * 0 + 1.0, "ddtheta": _ROWS * 0, "tau_min": -np.full(6, 150.0),
+    "tau_max": np.full(6, 150.0), "q": _Q6, "dq": np.zeros(6), "tau": np.zeros(6),
+    "dt": 0.01, "q0": _Q6, "dq0": np.zeros(6), "steps": 3, "kind": "computed_torque", "kp": 10.0, "ki": 1.0,
+    "kd": 2.0, "q_d": _Q6, "dq_d": np.zeros(6), "ddq_d": np.zeros(6), "e_int": np.zeros(6), "gravity": [0, 0, -9.81],
+    "gravity_model": [0, 0, -9.81], "f_tips": np.zeros((5, 6)), "int_res": 2, "X_d": T, "V_d": np.zeros(6),
+    "integral": np.zeros(6),
+}
+CH9_11_FUNCS = ["joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path", "path_dynamics",
+                "time_optimal", "integrate_step", "simulate_torques", "simulate_controlled", "computed_torque",
+                "simulate_control_book", "task_space_command"]
+OVERRIDES.update({(f, p): v for f in CH9_11_FUNCS for p, v in CH9_11.items()})
+OVERRIDES.update({("simulate_control_book", p): _ROWS for p in ("q_d", "dq_d", "ddq_d")})
+VALID.update({k: v for k, v in CH9_11.items() if k not in VALID})
+# Arguments the signature types (a Robot, a count; float gains of simulate_control_book): other types
+# are a TypeError there.
+TYPED = {"robot", "model", "steps", "int_res", "kp", "ki", "kd"}
+DYN.update({
+    "Tf": 2.0, "t": 0.6, "thetastart": [0.1, 0.2], "thetaend": [0.5, -0.2], "N": 5, "method": 3, "Xstart": T,
+    "Xend": T @ T, "eint": [0.1, 0.1, 0.1], "thetalistd": [0.2, 0.2, 0.2], "dthetalistd": [0.1, 0.1, 0.1],
+    "ddthetalistd": [0.1, 0.1, 0.1], "Kp": 1.3, "Ki": 1.2, "Kd": 1.1, "thetamatd": np.ones((4, 3)),
+    "dthetamatd": np.ones((4, 3)), "ddthetamatd": np.ones((4, 3)), "gtilde": [0, 0, -9.8],
+    "Mtildelist": THREE.link_frames, "Gtildelist": THREE.inertias,
+})
+DYN_FUNCS |= {"CubicTimeScaling", "QuinticTimeScaling", "JointTrajectory", "ScrewTrajectory", "CartesianTrajectory",
+              "ComputedTorque", "SimulateControl"}
+
 
 class Opaque:
     pass
@@ -96,6 +130,9 @@ def test_every_native_function_refuses_garbage_cleanly(name):
             plain_float = ("h", "dt", "mass", "a", "b", "c", "radius", "height", "length")
             if (pname in plain_float and not isinstance(g, float)) or (pname == "name" and not isinstance(g, str)):
                 continue  # h is a float, name a str: other types there are a TypeError from the signature
+            if (pname in TYPED and (pname in ("robot", "model", "steps", "int_res") or not isinstance(g, float))) or (
+                    pname == "kind" and not isinstance(g, str)):
+                continue  # typed by the signature
             call_with(func, args[:i] + [g] + args[i + 1 :])
 
 

@@ -62,7 +62,7 @@ def test_trajectories_match_the_book_on_random_inputs(seed):
 
 def test_fewer_than_two_points_and_unknown_methods_are_clear_errors():
     for N in (0, 1, 2.5, "abc"):
-        with pytest.raises(screwkit.ScrewkitError, match="N: expected a (whole )?number"):
+        with pytest.raises(screwkit.ScrewkitError, match="N: expected a (whole|real) number"):
             mr.JointTrajectory([0.0], [1.0], 1.0, N, 3)
     with pytest.raises(screwkit.ScrewkitError, match="method"):
         mr.ScrewTrajectory(XSTART, XEND, 1.0, 5, 4)

@@ -525,10 +525,10 @@ __all__ += ["CubicTimeScaling", "QuinticTimeScaling", "JointTrajectory", "ScrewT
 
 
 def _number(x: Any, what: str) -> float:
-    try:
-        return float(np.asarray(x, dtype=float).reshape(()))
-    except (TypeError, ValueError):
-        raise _core.ScrewkitError(f"{what}: expected a number, got {x!r}") from None
+    a = np.asarray(x) if isinstance(x, (int, float, np.number, np.ndarray)) else None
+    if a is None or a.shape != () or a.dtype.kind not in "biuf":
+        raise _core.ScrewkitError(f"{what}: expected a real number, got {x!r}")
+    return float(a)
 
 
 def _times(Tf: Any, N: Any, method: Any) -> tuple[Any, np.ndarray]:
