@@ -131,6 +131,9 @@ def main() -> None:
         print(f"| `{name}` | {fmt(b[0])} | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) | {ratio:.0f}x "
               f"| {f'≥ {goal}x' if goal else ''} |")
     print_robot_rows(robot_rows)
+    from trajectory_bench import print_trajectory_section  # Chapters 9 and 11 (benches/trajectory_bench.py)
+
+    print_trajectory_section(example_robot_data(), args.quick)
 
 
 def example_robot_data() -> str:

@@ -18,7 +18,8 @@ RNG_SEEDS = range(5)
 def test_docstring_examples():
     assert mr.CubicTimeScaling(2, 0.6) == pytest.approx(0.216, abs=1e-15)
     assert mr.QuinticTimeScaling(2, 0.6) == pytest.approx(0.16308, abs=1e-15)
-    traj = mr.JointTrajectory(np.array([1, 0, 0, 1, 1, 0.2, 0, 1]), np.array([1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1]), 4, 6, 3)
+    start, end = np.array([1, 0, 0, 1, 1, 0.2, 0, 1]), np.array([1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1])
+    traj = mr.JointTrajectory(start, end, 4, 6, 3)
     expected = [[1, 0, 0, 1, 1, 0.2, 0, 1], [1.0208, 0.052, 0.0624, 1.0104, 1.104, 0.3872, 0.0936, 1],
                 [1.0704, 0.176, 0.2112, 1.0352, 1.352, 0.8336, 0.3168, 1],
                 [1.1296, 0.324, 0.3888, 1.0648, 1.648, 1.3664, 0.5832, 1],

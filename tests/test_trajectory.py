@@ -7,7 +7,8 @@ from screwkit import se3, trajectory
 
 SCALINGS = [trajectory.cubic(2.0), trajectory.quintic(0.5), trajectory.trapezoidal(v=1.0, a=2.0),
             trajectory.trapezoidal(v=1.2, T=1.5), trajectory.trapezoidal(a=5.0, T=1.0),
-            trajectory.s_curve(1.0, 2.0, 10.0), trajectory.s_curve(10.0, 2.0, 10.0), trajectory.s_curve(3.0, 50.0, 20.0)]
+            trajectory.s_curve(1.0, 2.0, 10.0), trajectory.s_curve(10.0, 2.0, 10.0),
+            trajectory.s_curve(3.0, 50.0, 20.0)]
 
 
 @pytest.mark.parametrize("ts", SCALINGS, ids=repr)

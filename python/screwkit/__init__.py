@@ -38,11 +38,6 @@ from screwkit._core import (
 )
 from screwkit._ellipsoid import Ellipsoid
 
-# Chapters 9 and 11
-from screwkit import control, trajectory  # noqa: E402, I001
-from screwkit.control import simulate  # noqa: E402
-from screwkit.trajectory import time_optimal  # noqa: E402
-
 __all__ = [
     "Ellipsoid",
     "ModelError",
@@ -62,6 +57,12 @@ __all__ = [
     "se3",
     "so3",
 ]
+
+# Chapters 9 and 11
+from screwkit import control, trajectory  # noqa: E402
+from screwkit.control import simulate  # noqa: E402
+from screwkit.trajectory import time_optimal  # noqa: E402
+
 __all__ += ["control", "simulate", "time_optimal", "trajectory"]
 
 

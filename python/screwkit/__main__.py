@@ -79,6 +79,42 @@ def demo_dynamics() -> None:
           f"θ̇ = {np.round(dq + dt * ddq, 4).tolist()}")
 
 
+def demo_trajectory() -> None:
+    """Chapters 9 and 11 on the UR5: a time-optimal move, tracked by computed-torque control."""
+    import screwkit
+    from screwkit import control, robots, trajectory
+
+    ur5 = robots.load("ur5")
+    # Two fixed configurations for now; the lead swaps in IK solutions: q_start, q_end = ur5.ik(T).q, ...
+    q_start = np.array([0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0])
+    q_end = np.array([1.2, -1.0, 1.9, -2.0, -1.2, 0.8])
+    limits = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])  # the UR5's rated joint torques (N·m)
+    best = screwkit.time_optimal(ur5, trajectory.joint_line(q_start, q_end), -limits, limits)
+    print("\nChapters 9 and 11: a time-optimal UR5 move along the joint-space line, tracked by computed torque")
+    _show("from θ", q_start)
+    _show("to θ", q_end)
+    print(f"  {'time-optimal duration':<28}{best.duration:.4f} s under |τ| ≤ {limits.tolist()} N·m")
+    _show("peak |τ| / limit", np.abs(best.tau).max(axis=0) / limits)
+    # The motion resampled at the 1 ms control rate (and held at the goal for 0.2 s after), then tracked
+    # with a model 10% heavier than the robot.
+    dt = 1e-3
+    t = np.arange(0.0, best.duration + 0.2, dt)
+    ref = [np.column_stack([np.interp(t, best.t, x[:, j]) for j in range(ur5.dof)])
+           for x in (best.q, best.dq, best.ddq)]
+    ref[1][t > best.duration] = ref[2][t > best.duration] = 0.0  # at rest at the goal
+    inertias = ur5.inertias
+    assert inertias is not None  # the built-in UR5 has them
+    model = screwkit.Robot.from_screws(ur5.home, ur5.screws_space, link_frames=ur5.link_frames,
+                                       inertias=inertias * 1.1)
+    # Gains per (s + 20)³ = s³ + 60s² + 1200s + 8000: a triple pole at −20 rad/s.
+    ct = control.ComputedTorque(kp=1200.0, ki=8000.0, kd=60.0, q_d=ref[0], dq_d=ref[1], ddq_d=ref[2], model=model)
+    run = screwkit.simulate(ur5, q_start, np.zeros(6), ct, dt, len(t) - 1)
+    err = np.abs(run.q - ref[0])
+    print(f"  {'simulated':<28}{len(t) - 1} RK4 steps of 1 ms, model inertias 10% too large")
+    _show("max tracking error (rad)", err.max(axis=0))
+    print(f"  {'‖θ − θ_end‖ 0.2 s after':<28}{np.linalg.norm(run.q[-1] - q_end):.2e} rad")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="screwkit", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -88,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         demo()
         demo_robot()
         demo_dynamics()
+        demo_trajectory()
     return 0
 
 

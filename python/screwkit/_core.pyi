@@ -330,7 +330,12 @@ def waypoints_sample(points: ArrayLike, s: ArrayLike) -> _Triple: ...
 def screw_path(X_start: ArrayLike, X_end: ArrayLike, s: ArrayLike, *, tol: float = ...) -> NDArray[np.float64]: ...
 def cartesian_path(X_start: ArrayLike, X_end: ArrayLike, s: ArrayLike, *, tol: float = ...) -> NDArray[np.float64]: ...
 def path_dynamics(
-    robot: Robot, s: ArrayLike, theta: ArrayLike, dtheta: ArrayLike, ddtheta: ArrayLike, gravity: ArrayLike | None = None
+    robot: Robot,
+    s: ArrayLike,
+    theta: ArrayLike,
+    dtheta: ArrayLike,
+    ddtheta: ArrayLike,
+    gravity: ArrayLike | None = None,
 ) -> _Triple: ...
 def time_optimal(
     robot: Robot,

@@ -622,7 +622,8 @@ def ComputedTorque(thetalist: Any, dthetalist: Any, eint: Any, g: Any, Mlist: An
 
 def SimulateControl(thetalist: Any, dthetalist: Any, g: Any, Ftipmat: Any, Mlist: Any, Glist: Any, Slist: Any,
                     thetamatd: Any, dthetamatd: Any, ddthetamatd: Any, gtilde: Any, Mtildelist: Any,
-                    Gtildelist: Any, Kp: Any, Ki: Any, Kd: Any, dt: float, intRes: Any) -> tuple[np.ndarray, np.ndarray]:
+                    Gtildelist: Any, Kp: Any, Ki: Any, Kd: Any, dt: float,
+                    intRes: Any) -> tuple[np.ndarray, np.ndarray]:
     """Simulates computed-torque control with the model (gtilde, Mtildelist, Gtildelist) of the
     robot (g, Mlist, Glist), tracking the reference rows, ``intRes`` Euler steps per ``dt``; the
     loop runs in the core. Returns (taumat, thetamat), N×n each, and opens no plot window (the
@@ -638,8 +639,8 @@ def SimulateControl(thetalist: Any, dthetalist: Any, g: Any, Ftipmat: Any, Mlist
     steps = _number(intRes, "intRes")
     if not (1 <= steps <= 2**32 and steps.is_integer()):
         raise _core.ScrewkitError(f"intRes: expected a whole number of Euler steps from 1 to 2**32, got {intRes!r}")
-    gains = [_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd"))]
+    kp, ki, kd = (_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd")))
     robot = _robot(Mlist, Glist, Slist)
     model = _robot(Mtildelist, Gtildelist, Slist)
     return _core.simulate_control_book(robot, model, thetalist, dthetalist, g, gtilde, _tip_wrenches(Ftipmat),
-                                       thetamatd, dthetamatd, ddthetamatd, *gains, float(dt), int(steps))
+                                       thetamatd, dthetamatd, ddthetamatd, kp, ki, kd, float(dt), int(steps))

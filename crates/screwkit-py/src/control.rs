@@ -11,6 +11,12 @@ use screwkit::rigid::{Twist, Wrench};
 use screwkit::Error;
 
 type Pair<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
+type Sim<'py> = (
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+);
 
 fn integrator(name: &str) -> PyResult<Integrator> {
     Integrator::from_name(name).or_raise()
@@ -95,6 +101,7 @@ fn progress_printer(steps: usize) -> impl FnMut(usize) + Send {
     }
 }
 
+#[allow(clippy::too_many_arguments)] // the robot, the start, the torques, the stepping, gravity, reporting
 fn run<'py>(
     py: Python<'py>,
     robot: &PyRobot,
@@ -104,7 +111,7 @@ fn run<'py>(
     (dt, steps, integ): (f64, usize, Integrator),
     g: &nalgebra::Vector3<f64>,
     progress: bool,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let r = &*robot.inner;
     let mut printer = progress_printer(steps);
@@ -119,8 +126,6 @@ fn run<'py>(
         to_array(py, sim.tau, &[steps, n])?,
     ))
 }
-
-type Sim<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>);
 
 /// simulate_torques(robot, q0, dq0, tau, dt, steps, integrator="rk4", gravity=(0, 0, -9.81),
 /// progress=False) -> (t (steps+1,), q (steps+1, n), dq (steps+1, n), tau (steps, n)): the
@@ -260,7 +265,17 @@ pub(crate) fn computed_torque<'py>(
     let g = self::gravity(Some(gravity))?;
     let gains = self::gains(kp, ki, kd, n)?;
     let tau = if book_integral {
-        ctl::computed_torque_book(&model.inner, &q, &dq, &e, &g, &qd, &dqd, &ddqd, [gains.kp[0], gains.ki[0], gains.kd[0]])
+        ctl::computed_torque_book(
+            &model.inner,
+            &q,
+            &dq,
+            &e,
+            &g,
+            &qd,
+            &dqd,
+            &ddqd,
+            [gains.kp[0], gains.ki[0], gains.kd[0]],
+        )
     } else {
         ctl::computed_torque(&model.inner, &q, &dq, &e, &g, &qd, &dqd, &ddqd, &gains)
     }
@@ -304,7 +319,23 @@ pub(crate) fn simulate_control_book<'py>(
     let (g, gm) = (self::gravity(Some(gravity))?, self::gravity(Some(gravity_model))?);
     let (r, m) = (&*robot.inner, &*model.inner);
     let (taus, qs) = py
-        .detach(|| ctl::simulate_control_book(r, m, &q0, &dq0, &g, &gm, &f, &qd, &dqd, &ddqd, [kp, ki, kd], dt, int_res))
+        .detach(|| {
+            ctl::simulate_control_book(
+                r,
+                m,
+                &q0,
+                &dq0,
+                &g,
+                &gm,
+                &f,
+                &qd,
+                &dqd,
+                &ddqd,
+                [kp, ki, kd],
+                dt,
+                int_res,
+            )
+        })
         .or_raise()?;
     Ok((to_array(py, taus, &[rows, n])?, to_array(py, qs, &[rows, n])?))
 }
@@ -326,7 +357,7 @@ pub(crate) fn task_space_command<'py>(
     ki: &Bound<'py, PyAny>,
     integral: &Bound<'py, PyAny>,
     dt: f64,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let q = vec_arg(q, "q", n)?;
     let x_d = transform(X_d, "X_d", screwkit::rigid::DEFAULT_TOLERANCE)?;

@@ -33,7 +33,11 @@ pub(crate) fn times(t: &Bound<'_, PyAny>, what: &'static str) -> PyResult<(Vec<f
 pub(crate) fn vec_arg(obj: &Bound<'_, PyAny>, what: &'static str, n: usize) -> PyResult<Vec<f64>> {
     let x = Input::new(obj, what)?;
     if x.shape().len() != 1 || (n > 0 && x.shape()[0] != n) || x.shape()[0] == 0 {
-        let expected = if n > 0 { format!("({n},)") } else { "(n,) with n ≥ 1".into() };
+        let expected = if n > 0 {
+            format!("({n},)")
+        } else {
+            "(n,) with n ≥ 1".into()
+        };
         return Err(shape_err(what, expected, x.shape()));
     }
     Ok(x.values().into_owned())
@@ -154,7 +158,11 @@ impl PyTimeScaling {
         let x = Input::new(t, "t")?;
         let vals = x.values();
         screwkit::ensure_finite("t", &vals).or_raise()?;
-        let (mut s, mut sd, mut sdd) = (Vec::with_capacity(vals.len()), Vec::with_capacity(vals.len()), Vec::new());
+        let (mut s, mut sd, mut sdd) = (
+            Vec::with_capacity(vals.len()),
+            Vec::with_capacity(vals.len()),
+            Vec::new(),
+        );
         for &ti in vals.iter() {
             let (a, b, c) = self.inner.eval(ti);
             s.push(a);
@@ -162,7 +170,11 @@ impl PyTimeScaling {
             sdd.push(c);
         }
         let shape = x.shape().to_vec();
-        Ok((to_array(py, s, &shape)?, to_array(py, sd, &shape)?, to_array(py, sdd, &shape)?))
+        Ok((
+            to_array(py, s, &shape)?,
+            to_array(py, sd, &shape)?,
+            to_array(py, sdd, &shape)?,
+        ))
     }
 
     fn __repr__(&self) -> String {
@@ -184,7 +196,11 @@ fn eval_rows<'py>(
         f(tk, &mut q[r.clone()], &mut dq[r.clone()], &mut ddq[r]);
     }
     let shape = [t.len(), n];
-    Ok((to_array(py, q, &shape)?, to_array(py, dq, &shape)?, to_array(py, ddq, &shape)?))
+    Ok((
+        to_array(py, q, &shape)?,
+        to_array(py, dq, &shape)?,
+        to_array(py, ddq, &shape)?,
+    ))
 }
 
 /// joint_line_sample(q_start, q_end, s) -> (theta, dtheta, ddtheta), each (N, n): the straight
@@ -225,7 +241,8 @@ pub(crate) fn via_points<'py>(
 ) -> PyResult<Triple<'py>> {
     let knots = vec_arg(times, "times", 0)?;
     let (p, _, n) = matrix_arg(points, "points", knots.len(), 0)?;
-    let opt = |x: Option<&Bound<'py, PyAny>>, what| x.map(|x| matrix_arg(x, what, knots.len(), n).map(|m| m.0)).transpose();
+    let opt =
+        |x: Option<&Bound<'py, PyAny>>, what| x.map(|x| matrix_arg(x, what, knots.len(), n).map(|m| m.0)).transpose();
     let (v, a) = (opt(velocities, "velocities")?, opt(accelerations, "accelerations")?);
     let ends = match ends {
         "natural" => SplineEnds::Natural,
@@ -318,7 +335,14 @@ pub(crate) fn cartesian_path<'py>(
     s: &Bound<'py, PyAny>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    pose_path(py, X_start, X_end, s, crate::convert::tolerance(tol)?, tr::cartesian_path)
+    pose_path(
+        py,
+        X_start,
+        X_end,
+        s,
+        crate::convert::tolerance(tol)?,
+        tr::cartesian_path,
+    )
 }
 
 fn sampled_path(
@@ -353,7 +377,11 @@ pub(crate) fn path_dynamics<'py>(
     let r = &*robot.inner;
     let d = py.detach(|| tr::path_dynamics(r, &path, &g)).or_raise()?;
     let shape = [path.len(), path.n];
-    Ok((to_array(py, d.m, &shape)?, to_array(py, d.c, &shape)?, to_array(py, d.g, &shape)?))
+    Ok((
+        to_array(py, d.m, &shape)?,
+        to_array(py, d.c, &shape)?,
+        to_array(py, d.g, &shape)?,
+    ))
 }
 
 /// time_optimal(robot, s, theta, dtheta, ddtheta, tau_min, tau_max, dq_max=None, ddq_max=None,

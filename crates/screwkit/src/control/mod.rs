@@ -147,7 +147,7 @@ impl Reference {
     /// assert_eq!(r.row(7).0, &[0.5, 1.5]);
     /// ```
     pub fn new(n: usize, q: Vec<f64>, dq: Option<Vec<f64>>, ddq: Option<Vec<f64>>) -> Result<Self> {
-        let rows = if n == 0 { 0 } else { q.len() / n };
+        let rows = q.len().checked_div(n).unwrap_or(0);
         if rows == 0 || q.len() != rows * n {
             return Err(Error::Shape {
                 what: "q_d",

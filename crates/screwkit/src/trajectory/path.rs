@@ -73,7 +73,10 @@ impl SampledPath {
             ensure_finite(what, x)?;
         }
         ensure_finite("s", &s)?;
-        if s[0] != 0.0 || s[m - 1] != 1.0 || s.windows(2).any(|w| w[1] <= w[0]) {
+        // The ends are exact by contract (a grid made by linspace ends at exactly 0 and 1).
+        #[allow(clippy::float_cmp)]
+        let ends_ok = s[0] == 0.0 && s[m - 1] == 1.0;
+        if !ends_ok || s.windows(2).any(|w| w[1] <= w[0]) {
             return Err(Error::InvalidArgument {
                 what: "s",
                 reason: "the grid must increase strictly from 0 to 1".into(),
@@ -443,7 +446,7 @@ impl JointPath for ViaPoints {
 /// approx::assert_relative_eq!(q[0], 1.0, epsilon = 1e-15);
 /// ```
 pub fn waypoints_path(points: &[f64], n: usize) -> Result<ViaPoints> {
-    let k = if n == 0 { 0 } else { points.len() / n };
+    let k = points.len().checked_div(n).unwrap_or(0);
     ViaPoints::cubic(&uniform_grid(k), points, n, None, &SplineEnds::Natural)
 }
 
