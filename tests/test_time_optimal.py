@@ -49,6 +49,8 @@ def test_torques_within_limits_and_one_joint_saturates(name, seed):
     assert ratio.max() <= 1.0 + TORQUE_TOLERANCE
     assert ratio.max() >= SATURATED
     assert best.s_dot[0] == 0.0 and best.s_dot[-1] == 0.0
+    # Under the velocity-limit curve, and on it somewhere (a bang-bang motion touches it or switches).
+    assert np.all(best.s_dot <= best.s_dot_limit * (1 + 1e-9))
     assert best.duration == best.t[-1] and np.all(np.diff(best.t) > 0)
     # The torques are the robot's inverse dynamics of the sampled motion.
     tau = robot.inverse_dynamics(best.q, best.dq, best.ddq)

@@ -212,13 +212,15 @@ class TimeOptimalResult:
     """A time-optimal motion, sampled where the path was: ``t``, ``s``, ``s_dot``, ``s_ddot``
     (N,), and ``q``, ``dq``, ``ddq``, ``tau`` (N, n); ``duration`` is ``t[-1]``. s̈ is constant
     between samples (the value of the segment starting at each), and every sampled torque is
-    within the limits."""
+    within the limits. ``s_dot_limit`` is the velocity-limit curve (MR §9.4.1): the largest ṡ
+    at each s with some admissible s̈ (inf where nothing bounds it); ``s_dot`` stays under it."""
 
     duration: float
     t: np.ndarray
     s: np.ndarray
     s_dot: np.ndarray
     s_ddot: np.ndarray
+    s_dot_limit: np.ndarray
     q: np.ndarray
     dq: np.ndarray
     ddq: np.ndarray

@@ -385,7 +385,7 @@ pub(crate) fn path_dynamics<'py>(
 }
 
 /// time_optimal(robot, s, theta, dtheta, ddtheta, tau_min, tau_max, dq_max=None, ddq_max=None,
-/// gravity=(0, 0, -9.81)) -> dict of duration and the arrays t, s, s_dot, s_ddot (N,) and q,
+/// gravity=(0, 0, -9.81)) -> dict of duration and the arrays t, s, s_dot, s_ddot, s_dot_limit (N,) and q,
 /// dq, ddq, tau (N, n): the time-optimal, rest-to-rest time scaling of the sampled path
 /// (MR §9.4). An infeasible path raises ScrewkitError saying at which s.
 #[pyfunction]
@@ -418,7 +418,13 @@ pub(crate) fn time_optimal<'py>(
     let d = PyDict::new(py);
     let m = out.t.len();
     d.set_item("duration", out.duration)?;
-    for (k, v) in [("t", out.t), ("s", out.s), ("s_dot", out.s_dot), ("s_ddot", out.s_ddot)] {
+    for (k, v) in [
+        ("t", out.t),
+        ("s", out.s),
+        ("s_dot", out.s_dot),
+        ("s_ddot", out.s_ddot),
+        ("s_dot_limit", out.s_dot_limit),
+    ] {
         d.set_item(k, to_array(py, v, &[m])?)?;
     }
     for (k, v) in [("q", out.q), ("dq", out.dq), ("ddq", out.ddq), ("tau", out.tau)] {

@@ -54,6 +54,9 @@ pub struct TimeOptimal {
     pub s_dot: Vec<f64>,
     /// s̈ at each sample (constant on [s_k, s_{k+1}], the value of the segment starting there).
     pub s_ddot: Vec<f64>,
+    /// The velocity-limit curve ṡ_lim(s_k) (MR §9.4.1): the largest ṡ at which some s̈ satisfies
+    /// every limit (+∞ where nothing bounds ṡ). The motion stays on or below it.
+    pub s_dot_limit: Vec<f64>,
     /// θ(s_k).
     pub q: Vec<f64>,
     /// θ̇ = θ' ṡ.
@@ -355,6 +358,11 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
     u[samples - 1] = u[samples - 2].clamp(lo.min(hi), hi);
     // Times: constant s̈ between samples gives Δt = 2Δs/(ṡ_k + ṡ_{k+1}).
     let s_dot: Vec<f64> = x.iter().map(|v| v.sqrt()).collect();
+    let unbounded = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
+    let s_dot_limit: Vec<f64> = stages
+        .iter()
+        .map(|st| st.max_x(unbounded.0, unbounded.1).map_or(0.0, f64::sqrt))
+        .collect();
     let mut t = vec![0.0; samples];
     for k in 0..samples - 1 {
         let v = s_dot[k] + s_dot[k + 1];
@@ -382,6 +390,7 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
         s: path.s.clone(),
         s_dot,
         s_ddot: u,
+        s_dot_limit,
         q: path.q.clone(),
         dq,
         ddq,
@@ -418,6 +427,11 @@ mod tests {
         let peak = best.tau.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
         assert!(peak > 80.0 * (1.0 - 1e-6), "peak {peak}");
         assert!(best.s_dot[0] == 0.0 && best.s_dot[300] == 0.0);
+        assert!(best
+            .s_dot
+            .iter()
+            .zip(&best.s_dot_limit)
+            .all(|(v, l)| *v <= l * (1.0 + 1e-9)));
         // Twice the torque (gravity aside) is faster.
         let faster = time_optimal(&r, &path, &limits(160.0), &G).unwrap();
         assert!(faster.duration < best.duration);
