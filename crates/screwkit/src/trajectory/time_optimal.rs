@@ -5,6 +5,10 @@ use crate::error::{ensure_finite, Error, Result};
 use crate::model::Robot;
 use crate::rigid::Wrench;
 use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Paths with at least this many samples compute their dynamics on several threads.
+pub const PARALLEL_MIN_SAMPLES: usize = 256;
 
 /// Below this fraction of the largest |m_i(s)| along the path, a coefficient m_i(s) counts as
 /// zero: the constraint no longer bounds s̈, only ṡ² (a "zero-inertia point", MR §9.4.2).
@@ -67,7 +71,8 @@ pub struct TimeOptimal {
     pub tau: Vec<f64>,
 }
 
-/// The path dynamics of a sampled path (three Newton-Euler passes per sample).
+/// The path dynamics of a sampled path (three Newton-Euler passes per sample; on several threads
+/// from [`PARALLEL_MIN_SAMPLES`] samples).
 ///
 /// # Errors
 /// As [`Robot::inverse_dynamics`], and [`Error::Shape`] if the path is not of n joints.
@@ -97,15 +102,25 @@ pub fn path_dynamics(robot: &Robot, path: &SampledPath, gravity: &Vector3<f64>) 
         vec![0.0; path.q.len()],
         vec![0.0; path.q.len()],
     );
-    let mut ws = robot.workspace();
     let zeros = vec![0.0; n];
     let none = Wrench::default();
-    for k in 0..path.len() {
+    let one = |ws: &mut crate::model::Workspace, k: usize, mk: &mut [f64], ck: &mut [f64], gk: &mut [f64]| {
         let (q, dq, ddq) = path.row(k);
-        let r = k * n..(k + 1) * n;
-        robot.inverse_dynamics_into(&mut ws, q, &zeros, dq, &Vector3::zeros(), &none, &mut m[r.clone()])?;
-        robot.inverse_dynamics_into(&mut ws, q, dq, ddq, &Vector3::zeros(), &none, &mut c[r.clone()])?;
-        robot.inverse_dynamics_into(&mut ws, q, &zeros, &zeros, gravity, &none, &mut g[r])?;
+        robot.inverse_dynamics_into(ws, q, &zeros, dq, &Vector3::zeros(), &none, mk)?;
+        robot.inverse_dynamics_into(ws, q, dq, ddq, &Vector3::zeros(), &none, ck)?;
+        robot.inverse_dynamics_into(ws, q, &zeros, &zeros, gravity, &none, gk)
+    };
+    let rows = m.chunks_mut(n).zip(c.chunks_mut(n)).zip(g.chunks_mut(n)).enumerate();
+    if path.len() >= PARALLEL_MIN_SAMPLES {
+        // Samples are independent: split them across threads, a workspace each.
+        let rows: Vec<_> = rows.collect();
+        rows.into_par_iter()
+            .try_for_each_init(|| robot.workspace(), |ws, (k, ((mk, ck), gk))| one(ws, k, mk, ck, gk))?;
+    } else {
+        let mut ws = robot.workspace();
+        for (k, ((mk, ck), gk)) in rows {
+            one(&mut ws, k, mk, ck, gk)?;
+        }
     }
     Ok(PathDynamics { m, c, g })
 }
@@ -122,7 +137,7 @@ struct Row {
 
 /// The constraints at one sample, split into bounds on u = s̈ that are linear in x = ṡ²
 /// (u ≥ p + q x, u ≤ r + t x) and direct bounds on x (α x ≤ β).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 struct Stage {
     lower: Vec<(f64, f64)>,
     upper: Vec<(f64, f64)>,
@@ -133,8 +148,10 @@ struct Stage {
 impl Stage {
     fn new(rows: &[Row], x_max: f64, zero_a: f64) -> Stage {
         let mut st = Stage {
+            lower: Vec::with_capacity(rows.len()),
+            upper: Vec::with_capacity(rows.len()),
+            direct: Vec::new(),
             x_max,
-            ..Stage::default()
         };
         for r in rows {
             if r.a.abs() <= zero_a {
@@ -301,15 +318,14 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
             let r = k * n..(k + 1) * n;
             let (m, c, g) = (&pd.m[r.clone()], &pd.c[r.clone()], &pd.g[r.clone()]);
             let (_, dq, ddq) = path.row(k);
-            let mut rows: Vec<Row> = (0..n)
-                .map(|j| Row {
-                    a: m[j],
-                    b: c[j],
-                    c: g[j],
-                    lo: limits.tau_min[j],
-                    hi: limits.tau_max[j],
-                })
-                .collect();
+            let mut rows: Vec<Row> = Vec::with_capacity(2 * n);
+            rows.extend((0..n).map(|j| Row {
+                a: m[j],
+                b: c[j],
+                c: g[j],
+                lo: limits.tau_min[j],
+                hi: limits.tau_max[j],
+            }));
             if let Some(amax) = &limits.ddq_max {
                 rows.extend((0..n).map(|j| Row {
                     a: dq[j],
