@@ -140,3 +140,6 @@ def test_a_path_the_robot_cannot_hold_says_where():
         screwkit.time_optimal(robot, path, effort, -effort, grid=51)
     with pytest.raises(screwkit.ShapeError):
         screwkit.time_optimal(robot, path, -effort[:5], effort, grid=51)
+    still = trajectory.joint_line(np.full(6, 0.3), np.full(6, 0.3))
+    with pytest.raises(screwkit.ScrewkitError, match="does not move"):
+        screwkit.time_optimal(robot, still, -effort, effort, grid=51)

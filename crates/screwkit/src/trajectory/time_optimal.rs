@@ -272,8 +272,9 @@ fn check_limits(l: &Limits, n: usize) -> Result<()> {
 /// [`Error::Shape`] or [`Error::InvalidArgument`] for limits of the wrong length, NaN,
 /// τ_min ≥ τ_max or non-positive speed/acceleration limits; [`Error::InvalidArgument`] naming
 /// the sample s and the joint when the robot cannot hold still somewhere on the path (the
-/// gravity torque is outside the limits there), or when the path cannot be traversed (the
-/// envelope is empty at some s).
+/// gravity torque is outside the limits there), when the path cannot be traversed (the
+/// envelope is empty at some s), or when nothing bounds ṡ somewhere (a path that does not move
+/// there).
 ///
 /// # Example
 /// ```
@@ -358,6 +359,16 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
         k_max[k] = stages[k]
             .max_x(lower, upper)
             .ok_or_else(|| infeasible(k, "no admissible acceleration reaches the end of the path from here"))?;
+        if !k_max[k].is_finite() {
+            return Err(Error::InvalidArgument {
+                what: "path",
+                reason: format!(
+                    "ṡ is unbounded at s = {:.6} (sample {k}): the path does not move there (θ' = θ'' = 0) and no \
+                     limit bounds ṡ",
+                    path.s[k]
+                ),
+            });
+        }
     }
     // Forward pass: accelerate as hard as the envelope allows.
     let mut x = vec![0.0; samples];
@@ -485,6 +496,12 @@ mod tests {
             .unwrap();
         let err = time_optimal(&r, &path, &limits(5.0), &G).unwrap_err();
         assert!(err.to_string().contains("infeasible at s = "), "{err}");
+        let still = JointLine::new(&[0.3; 6], &[0.3; 6])
+            .unwrap()
+            .sample(&uniform_grid(11))
+            .unwrap();
+        let err = time_optimal(&r, &still, &limits(150.0), &G).unwrap_err();
+        assert!(err.to_string().contains("does not move"), "{err}");
         assert!(time_optimal(&r, &path, &limits(-1.0), &G).is_err());
     }
 }
