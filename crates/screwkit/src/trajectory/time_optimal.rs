@@ -2,8 +2,9 @@
 
 use super::path::SampledPath;
 use crate::error::{ensure_finite, Error, Result};
+use crate::model::robot::DynamicsModel;
 use crate::model::Robot;
-use crate::rigid::Wrench;
+use crate::rigid::{Se3, Twist, Wrench};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -71,8 +72,9 @@ pub struct TimeOptimal {
     pub tau: Vec<f64>,
 }
 
-/// The path dynamics of a sampled path (three Newton-Euler passes per sample; on several threads
-/// from [`PARALLEL_MIN_SAMPLES`] samples).
+/// The path dynamics of a sampled path: per sample, the three Newton-Euler passes that give m, c
+/// and g in one sweep of the chain sharing the link transforms (on several threads from
+/// [`PARALLEL_MIN_SAMPLES`] samples).
 ///
 /// # Errors
 /// As [`Robot::inverse_dynamics`], and [`Error::Shape`] if the path is not of n joints.
@@ -97,32 +99,111 @@ pub fn path_dynamics(robot: &Robot, path: &SampledPath, gravity: &Vector3<f64>) 
         });
     }
     ensure_finite("gravity", gravity.as_slice())?;
+    let Some(d) = robot.dynamics.as_ref() else {
+        // No link frames or inertias: inverse dynamics says which.
+        let (q, _, _) = path.row(0);
+        robot.inverse_dynamics(q, q, q, gravity, &Wrench::default())?;
+        unreachable!("inverse dynamics succeeded on a robot without a dynamics model")
+    };
     let (mut m, mut c, mut g) = (
         vec![0.0; path.q.len()],
         vec![0.0; path.q.len()],
         vec![0.0; path.q.len()],
     );
-    let zeros = vec![0.0; n];
-    let none = Wrench::default();
-    let one = |ws: &mut crate::model::Workspace, k: usize, mk: &mut [f64], ck: &mut [f64], gk: &mut [f64]| {
-        let (q, dq, ddq) = path.row(k);
-        robot.inverse_dynamics_into(ws, q, &zeros, dq, &Vector3::zeros(), &none, mk)?;
-        robot.inverse_dynamics_into(ws, q, dq, ddq, &Vector3::zeros(), &none, ck)?;
-        robot.inverse_dynamics_into(ws, q, &zeros, &zeros, gravity, &none, gk)
-    };
     let rows = m.chunks_mut(n).zip(c.chunks_mut(n)).zip(g.chunks_mut(n)).enumerate();
+    let scratch = || Scratch::new(n);
     if path.len() >= PARALLEL_MIN_SAMPLES {
-        // Samples are independent: split them across threads, a workspace each.
+        // Samples are independent: split them across threads, scratch space each.
         let rows: Vec<_> = rows.collect();
-        rows.into_par_iter()
-            .try_for_each_init(|| robot.workspace(), |ws, (k, ((mk, ck), gk))| one(ws, k, mk, ck, gk))?;
+        rows.into_par_iter().for_each_init(scratch, |sc, (k, ((mk, ck), gk))| {
+            fused_row(d, sc, path.row(k), gravity, mk, ck, gk);
+        });
     } else {
-        let mut ws = robot.workspace();
+        let mut sc = scratch();
         for (k, ((mk, ck), gk)) in rows {
-            one(&mut ws, k, mk, ck, gk)?;
+            fused_row(d, &mut sc, path.row(k), gravity, mk, ck, gk);
         }
     }
     Ok(PathDynamics { m, c, g })
+}
+
+/// Per-thread buffers of [`fused_row`].
+struct Scratch {
+    t: Vec<Se3>,
+    v: Vec<Twist>,
+    vdot_c: Vec<Twist>,
+    vdot_g: Vec<Twist>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Scratch {
+            t: vec![Se3::identity(); n],
+            v: vec![Twist::default(); n],
+            vdot_c: vec![Twist::default(); n],
+            vdot_g: vec![Twist::default(); n],
+        }
+    }
+}
+
+/// [Ad_T]ᵀ F for T = T_{i+1,i}: the wrench of link i + 1 moved to frame {i}.
+fn ad_transpose(t: &Se3, f: &Wrench) -> Wrench {
+    let r_t = t.rotation().matrix().transpose();
+    Wrench::new(r_t * (f.m - t.translation().cross(&f.f)), r_t * f.f)
+}
+
+fn add(a: &Wrench, b: &Wrench) -> Wrench {
+    Wrench::new(a.m + b.m, a.f + b.f)
+}
+
+/// m, c and g at one sample in one sweep of the chain: the three Newton-Euler passes
+/// ID(θ, 0, θ', 0) = m, ID(θ, θ', θ'', 0) = c and ID(θ, 0, 0, g) = g (MR eq. 8.50-8.54) share
+/// the link transforms T_{i,i−1}, and the link twists V_i of θ̇ = θ' are also the accelerations of
+/// the first pass (V̇_i = [Ad_{T_{i,i−1}}] V̇_{i−1} + A_i θ'_i, the same recursion with V = 0).
+fn fused_row(
+    d: &DynamicsModel,
+    sc: &mut Scratch,
+    (q, dq, ddq): (&[f64], &[f64], &[f64]),
+    gravity: &Vector3<f64>,
+    m: &mut [f64],
+    c: &mut [f64],
+    g: &mut [f64],
+) {
+    let n = q.len();
+    let (mut v, mut vdot_c) = (Twist::default(), Twist::default());
+    let mut vdot_g = Twist::new(Vector3::zeros(), -gravity);
+    for i in 0..n {
+        let a = &d.a[i];
+        let t = Se3::exp_screw(a, -q[i]) * d.m_inv[i];
+        v = t.transform_twist(&v) + *a * dq[i];
+        vdot_c = t.transform_twist(&vdot_c) + v.bracket(a) * dq[i] + *a * ddq[i];
+        vdot_g = t.transform_twist(&vdot_g);
+        sc.t[i] = t;
+        sc.v[i] = v;
+        sc.vdot_c[i] = vdot_c;
+        sc.vdot_g[i] = vdot_g;
+    }
+    let (mut fm, mut fc, mut fg) = (Wrench::default(), Wrench::default(), Wrench::default());
+    for i in (0..n).rev() {
+        let gi = &d.g[i];
+        let body = |x: &Twist| Wrench::from_vector(&(gi * x.to_vector()));
+        if i + 1 < n {
+            let t_next = &sc.t[i + 1];
+            fm = ad_transpose(t_next, &fm);
+            fc = ad_transpose(t_next, &fc);
+            fg = ad_transpose(t_next, &fg);
+        }
+        let vi = &sc.v[i];
+        let gv = body(vi);
+        // −[ad_V]ᵀ G V = (ω × m + v × f, ω × f) for G V = (m, f).
+        let bias = Wrench::new(vi.w.cross(&gv.m) + vi.v.cross(&gv.f), vi.w.cross(&gv.f));
+        fm = add(&fm, &gv);
+        fc = add(&add(&fc, &body(&sc.vdot_c[i])), &bias);
+        fg = add(&fg, &body(&sc.vdot_g[i]));
+        m[i] = fm.power(&d.a[i]);
+        c[i] = fc.power(&d.a[i]);
+        g[i] = fg.power(&d.a[i]);
+    }
 }
 
 /// One linear constraint lo ≤ a s̈ + b ṡ² + c ≤ hi.
@@ -462,6 +543,40 @@ mod tests {
         // Twice the torque (gravity aside) is faster.
         let faster = time_optimal(&r, &path, &limits(160.0), &G).unwrap();
         assert!(faster.duration < best.duration);
+    }
+
+    #[test]
+    fn fused_path_dynamics_are_three_newton_euler_passes() {
+        for name in ["ur5", "three_link", "planar_2r"] {
+            let r = load(name).unwrap();
+            let n = r.dof();
+            let q0: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 0.4).collect();
+            let q1: Vec<f64> = (0..n).map(|i| 1.1 - 0.5 * i as f64).collect();
+            let via: Vec<f64> = q0.iter().chain(&q1).chain(&q0).copied().collect();
+            let path = crate::trajectory::waypoints_path(&via, n).unwrap();
+            for samples in [7, 300] {
+                let p = path.sample(&uniform_grid(samples)).unwrap();
+                let d = path_dynamics(&r, &p, &G).unwrap();
+                let none = Wrench::default();
+                let zeros = vec![0.0; n];
+                for k in 0..samples {
+                    let (q, dq, ddq) = p.row(k);
+                    let rows = k * n..(k + 1) * n;
+                    let m = r.inverse_dynamics(q, &zeros, dq, &Vector3::zeros(), &none).unwrap();
+                    let c = r.inverse_dynamics(q, dq, ddq, &Vector3::zeros(), &none).unwrap();
+                    let g = r.inverse_dynamics(q, &zeros, &zeros, &G, &none).unwrap();
+                    for (ours, theirs) in [(&d.m, m), (&d.c, c), (&d.g, g)] {
+                        approx::assert_relative_eq!(&ours[rows.clone()], theirs.as_slice(), epsilon = 1e-10);
+                    }
+                }
+            }
+        }
+        let panda = load("panda").unwrap(); // no inertias: the error says so
+        let p = JointLine::new(&[0.0; 7], &[1.0; 7])
+            .unwrap()
+            .sample(&uniform_grid(3))
+            .unwrap();
+        assert!(matches!(path_dynamics(&panda, &p, &G), Err(Error::Model { .. })));
     }
 
     #[test]
