@@ -14,8 +14,8 @@ from screwkit import trajectory
 ROBOTS = {"ur5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
           "panda": ("panda_description/urdf/panda.urdf", "panda_hand")}
 GRID = 301
-# Every sampled torque is within its limit to this relative tolerance (the core's slack is 1e-12).
-TORQUE_TOLERANCE = 1e-9
+# Every sampled torque is within its limit to this relative tolerance (measured: up to 5e-14).
+TORQUE_TOLERANCE = 1e-12
 # A joint counts as saturated when it reaches this fraction of its limit somewhere.
 SATURATED = 1.0 - 1e-6
 TOPPRA_RTOL = 0.01

@@ -15,8 +15,9 @@ pub const PARALLEL_MIN_SAMPLES: usize = 256;
 /// zero: the constraint no longer bounds s̈, only ṡ² (a "zero-inertia point", MR §9.4.2).
 pub const ZERO_INERTIA_TOLERANCE: f64 = 1e-10;
 
-/// Relative slack on each linear inequality of the (ṡ², s̈) constraints, so that rounding does
-/// not turn a tangency into an infeasibility.
+/// Relative slack on the bounds of ṡ² at a sample, so that rounding does not turn a tangency
+/// (two bounds meeting, as on the velocity-limit curve) into an infeasibility; the bound taken is
+/// always the conservative one.
 pub const FEASIBILITY_SLACK: f64 = 1e-12;
 
 /// The actuator and joint limits for [`time_optimal`]: τ_min ≤ τ ≤ τ_max, and optionally
@@ -268,14 +269,14 @@ impl Stage {
     /// `extra_lower` and `extra_upper` (of the same linear form); None if there is none.
     fn max_x(&self, extra_lower: (f64, f64), extra_upper: (f64, f64)) -> Option<f64> {
         let (mut lo, mut hi) = (0.0_f64, self.x_max);
+        let mut feasible = true;
         let mut half_line = |alpha: f64, beta: f64| {
-            let slack = FEASIBILITY_SLACK * (beta.abs() + 1.0);
             if alpha > 0.0 {
-                hi = hi.min((beta + slack) / alpha);
+                hi = hi.min(beta / alpha);
             } else if alpha < 0.0 {
-                lo = lo.max((beta + slack) / alpha);
-            } else if beta + slack < 0.0 {
-                hi = f64::NEG_INFINITY;
+                lo = lo.max(beta / alpha);
+            } else if beta < -FEASIBILITY_SLACK * (beta.abs() + 1.0) {
+                feasible = false;
             }
         };
         for &(alpha, beta) in &self.direct {
@@ -287,7 +288,10 @@ impl Stage {
                 half_line(q - t, r - p);
             }
         }
-        (lo <= hi && hi >= 0.0).then_some(hi)
+        // A tangency (lo = hi in exact arithmetic) may come out with lo a rounding above hi: the
+        // answer is then hi, the conservative end.
+        let slack = FEASIBILITY_SLACK * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
+        (feasible && lo <= hi + slack && hi >= -slack).then_some(hi.max(0.0))
     }
 }
 
@@ -458,9 +462,10 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
         let h2 = 2.0 * (path.s[k + 1] - path.s[k]);
         let (_, upper) = stages[k].u_bounds(x[k]);
         let cap = (k_max[k + 1] - x[k]) / h2;
-        u[k] = upper.min(cap);
-        x[k + 1] = (x[k] + h2 * u[k]).clamp(0.0, k_max[k + 1]);
-        u[k] = (x[k + 1] - x[k]) / h2;
+        // The largest admissible s̈ that stays under the envelope (and ṡ² ≥ 0); ṡ²_{k+1} follows
+        // from it, so that (ṡ², s̈) at each sample are exactly what its torques are computed from.
+        u[k] = upper.min(cap).max(-x[k] / h2);
+        x[k + 1] = (x[k] + h2 * u[k]).max(0.0);
     }
     let (lo, hi) = stages[samples - 1].u_bounds(x[samples - 1]);
     u[samples - 1] = u[samples - 2].clamp(lo.min(hi), hi);
@@ -531,7 +536,7 @@ mod tests {
             .sample(&uniform_grid(301))
             .unwrap();
         let best = time_optimal(&r, &path, &limits(80.0), &G).unwrap();
-        assert!(best.tau.iter().all(|t| t.abs() <= 80.0 * (1.0 + 1e-9)));
+        assert!(best.tau.iter().all(|t| t.abs() <= 80.0 * (1.0 + 1e-12)));
         let peak = best.tau.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
         assert!(peak > 80.0 * (1.0 - 1e-6), "peak {peak}");
         assert!(best.s_dot[0] == 0.0 && best.s_dot[300] == 0.0);
