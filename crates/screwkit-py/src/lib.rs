@@ -3,6 +3,7 @@
 //! One file per core module, plus `errors` (the exception hierarchy) and `convert` (numpy in and
 //! out). No math lives here: every function extracts its inputs, calls the core, converts back.
 
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
@@ -10,6 +11,7 @@ mod ik;
 mod inertia;
 mod model;
 mod rigid;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -25,6 +27,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     inertia::register(m)?;
     dynamics::register(m)?;
     ik::register(m)?;
+    trajectory::register(m)?;
+    control::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
