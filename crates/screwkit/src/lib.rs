@@ -9,6 +9,8 @@
 //! - [`fk`]: Chapter 4, forward kinematics.
 //! - [`velocity`]: Chapter 5, Jacobians, statics, manipulability.
 //! - [`dynamics`]: Chapter 8, rigid-body inertia and the dynamics of open chains.
+//! - [`mechanisms`]: Chapter 2, Grübler's formula and Pfaffian constraints.
+//! - [`mobile`]: Chapter 13, wheeled mobile robots and mobile manipulation.
 //! - [`batch`]: applying one function to many items, in parallel.
 //! - [`Error`]: the one error type.
 #![deny(missing_docs)]
@@ -30,6 +32,8 @@ pub mod batch;
 pub mod dynamics;
 mod error;
 pub mod fk;
+pub mod mechanisms;
+pub mod mobile;
 pub mod model;
 pub mod rigid;
 pub mod velocity;
