@@ -6,6 +6,8 @@ Modules follow the book's chapters:
 - :class:`screwkit.Robot` and :mod:`screwkit.robots`: Chapters 4-5 and 8, robot models (URDF, DH,
   the book's screw lists), forward kinematics, Jacobians, statics, manipulability and dynamics.
 - :mod:`screwkit.inertia`: Chapter 8 (§8.2), inertia of rigid bodies.
+- :mod:`screwkit.mechanisms`: Chapter 2, Grübler's formula and Pfaffian constraints.
+- :mod:`screwkit.mobile`: Chapter 13, wheeled bases, odometry, mobile manipulation, Lie brackets.
 - :mod:`screwkit.mr`: the book library's function names and signatures, a drop-in.
 
 Conventions: twists are (ω, v), wrenches (m, f), SI units, radians. Every function takes one item
@@ -35,6 +37,8 @@ from screwkit._core import (
     __version__,
 )
 from screwkit._ellipsoid import Ellipsoid
+from screwkit import mechanisms, mobile  # noqa: I001 - after _core, as a block of their own
+from screwkit.mobile import lie_bracket
 
 __all__ = [
     "Ellipsoid",
@@ -51,6 +55,9 @@ __all__ = [
     "ZeroVectorError",
     "__version__",
     "inertia",
+    "lie_bracket",
+    "mechanisms",
+    "mobile",
     "robots",
     "se3",
     "so3",

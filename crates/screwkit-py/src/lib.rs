@@ -7,6 +7,8 @@ mod convert;
 mod dynamics;
 mod errors;
 mod inertia;
+mod mechanisms;
+mod mobile;
 mod model;
 mod rigid;
 
@@ -23,6 +25,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     inertia::register(m)?;
     dynamics::register(m)?;
+    mechanisms::register(m)?;
+    mobile::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
