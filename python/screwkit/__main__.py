@@ -79,15 +79,66 @@ def demo_dynamics() -> None:
           f"θ̇ = {np.round(dq + dt * ddq, 4).tolist()}")
 
 
+def demo_mobile() -> None:
+    """Chapters 2 and 13: Grübler's count of a Stewart-Gough platform, and mecanum odometry along a square."""
+    from screwkit import mechanisms, mobile
+
+    print("\nChapter 2: the Stewart-Gough platform, 14 links (with the ground) and six UPS legs")
+    m = mechanisms.dof(14, "UPS" * 6, space="spatial")
+    print(f"  {'6(14 − 1 − 18) + 6·6':<28}dof = {m.dof} ({m.note})")
+    base = mobile.mecanum_base(0.0475, 0.235, 0.15)
+    print("\nChapter 13: the youBot's mecanum base drives a 1 m square by odometry, V_b = F Δθ on SE(2)")
+    _show("F = H(0)⁺", base.F)
+    r, lw = 0.0475, 0.235 + 0.15
+    forward, left = np.full(4, 1.0 / r), np.array([-1.0, 1.0, -1.0, 1.0]) / r  # 1 m each
+    turn = np.array([-1.0, 1.0, 1.0, -1.0]) * (np.pi / 2) * lw / r            # +π/2 in place
+    q = np.zeros(3)
+    for label, dtheta in [("1 m forward", forward), ("1 m left (strafing)", left), ("1 m back", -forward),
+                          ("1 m right", -left)]:
+        q = base.odometry(q, dtheta)
+        _show(f"{label} → q", q)
+    q = np.zeros(3)
+    for _ in range(4):
+        q = base.odometry(base.odometry(q, forward), turn)
+    _show("4 × (1 m, turn π/2) → q", q)
+    arc = base.odometry(np.zeros(3), forward + turn)  # both at once: a quarter circle of radius 2/π
+    _show("1 m turning π/2 at once → q", arc)
+    _show("  the arc: (π/2, 2/π, 2/π)", [np.pi / 2, 2 / np.pi, 2 / np.pi])
+
+
+def capstone_cli(args: argparse.Namespace) -> None:
+    """Runs the course's default pick and place and writes its CSV files."""
+    from screwkit.mobile import capstone
+
+    result = capstone.pick_and_place(Kp=args.kp, Ki=args.ki)
+    capstone.write_csv(args.csv, result.configs)
+    if args.trajectory:
+        capstone.write_csv(args.trajectory, result.reference)
+    if args.errors:
+        capstone.write_csv(args.errors, result.X_err)
+    e = np.linalg.norm(result.X_err, axis=1)
+    print(f"wrote {len(result.configs)} configurations ({len(result.configs) * capstone.TRAJECTORY_DT:.2f} s) "
+          f"to {args.csv}; ‖X_err‖ first {e[0]:.3f}, last {e[-1]:.1e}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="screwkit", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("demo", help="a short tour of what screwkit computes")
+    cap = sub.add_parser("capstone", help="the youBot pick and place of the course's capstone, as its CSV")
+    cap.add_argument("csv", help="where to write the configurations (N rows of 13)")
+    cap.add_argument("--trajectory", help="also write the reference end-effector trajectory (N rows of 13)")
+    cap.add_argument("--errors", help="also write X_err (N - 1 rows of 6)")
+    cap.add_argument("--kp", type=float, default=2.0, help="proportional gain (default 2)")
+    cap.add_argument("--ki", type=float, default=0.0, help="integral gain (default 0)")
     args = parser.parse_args(argv)
     if args.command == "demo":
         demo()
         demo_robot()
         demo_dynamics()
+        demo_mobile()
+    elif args.command == "capstone":
+        capstone_cli(args)
     return 0
 
 

@@ -291,3 +291,131 @@ def inertia_check(I: ArrayLike, *, tol: float = ...) -> None: ...
 def inertia_check_spatial(G: ArrayLike, *, tol: float = ...) -> None: ...
 def inertia_body_wrench(G: ArrayLike, V: ArrayLike, Vdot: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_kinetic_energy(G: ArrayLike, V: ArrayLike) -> float | NDArray[np.float64]: ...
+
+# ---------------------------------------------------------------- Chapters 2 and 13: mechanisms.rs, mobile.rs
+# (screwkit.mechanisms, screwkit.mobile, screwkit.mobile.capstone). Callables take q (n,) as a float64 array.
+
+__all__ += [
+    "mechanisms_joint",
+    "mechanisms_dof",
+    "mechanisms_pfaffian",
+    "mobile_lie_bracket",
+    "mobile_lie_algebra_rank",
+    "mobile_youbot",
+    "WheeledBase",
+    "MobileManipulator",
+    "capstone_next_state",
+    "capstone_trajectory_generator",
+    "capstone_feedback_control",
+    "capstone_simulate",
+    "LIE_RANK_TOLERANCE",
+    "LIE_MAX_DEPTH",
+    "CAPSTONE_PINV_TOLERANCE",
+    "TRAJECTORY_DT",
+]
+
+from collections.abc import Callable, Iterable
+
+LIE_RANK_TOLERANCE: Final[float]
+LIE_MAX_DEPTH: Final[int]
+CAPSTONE_PINV_TOLERANCE: Final[float]
+TRAJECTORY_DT: Final[float]
+
+_Field = Callable[[NDArray[np.float64]], ArrayLike]
+_LieTuple = tuple[int, int, list[int], NDArray[np.float64]]
+
+def mechanisms_joint(letter: str) -> tuple[str, int, int | None, int | None]: ...
+def mechanisms_dof(n_links: int, joints: str | Iterable[str | int], space: str = "planar") -> tuple[int, int, int, int, int]: ...
+def mechanisms_pfaffian(
+    A: _Field, q: ArrayLike, *, depth: int = ..., tol: float = ...
+) -> tuple[int, int, int, int, _LieTuple | None]: ...
+def mobile_lie_bracket(g1: _Field, g2: _Field, q: ArrayLike, *, step: float | None = None) -> NDArray[np.float64]: ...
+def mobile_lie_algebra_rank(fields: Iterable[_Field], q: ArrayLike, *, depth: int = ..., tol: float = ...) -> _LieTuple: ...
+@final
+class WheeledBase:
+    @staticmethod
+    def mecanum(r: float, l: float, w: float) -> WheeledBase: ...  # noqa: E741
+    @staticmethod
+    def omni(r: float, d: float) -> WheeledBase: ...
+    @staticmethod
+    def diff_drive(r: float, d: float) -> WheeledBase: ...
+    @staticmethod
+    def car(r: float, d: float, wheelbase: float, max_steer: float) -> WheeledBase: ...
+    @staticmethod
+    def omnidirectional(positions: ArrayLike, betas: ArrayLike, gammas: ArrayLike, radii: ArrayLike) -> WheeledBase: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def n_wheels(self) -> int: ...
+    @property
+    def H0(self) -> NDArray[np.float64]: ...
+    @property
+    def F(self) -> NDArray[np.float64]: ...
+    @property
+    def F6(self) -> NDArray[np.float64]: ...
+    def H(self, phi: float) -> NDArray[np.float64]: ...
+    def odometry(self, q: ArrayLike, dtheta: ArrayLike) -> NDArray[np.float64]: ...
+    def car_twist(self, speed: float, steer: float) -> NDArray[np.float64]: ...
+
+@final
+class MobileManipulator:
+    def __new__(
+        cls, base: WheeledBase, T_b0: ArrayLike, M_0e: ArrayLike, B_list: ArrayLike, chassis_height: float = 0.0
+    ) -> MobileManipulator: ...
+    @property
+    def base(self) -> WheeledBase: ...
+    @property
+    def T_b0(self) -> NDArray[np.float64]: ...
+    @property
+    def M_0e(self) -> NDArray[np.float64]: ...
+    @property
+    def B_list(self) -> NDArray[np.float64]: ...
+    @property
+    def chassis_height(self) -> float: ...
+    @property
+    def n_joints(self) -> int: ...
+    def jacobian(self, theta: ArrayLike) -> NDArray[np.float64]: ...
+    def chassis_pose(self, q: ArrayLike) -> NDArray[np.float64]: ...
+    def end_effector(self, q: ArrayLike, theta: ArrayLike) -> NDArray[np.float64]: ...
+
+def mobile_youbot() -> MobileManipulator: ...
+def capstone_next_state(
+    robot: MobileManipulator, config: ArrayLike, speeds: ArrayLike, dt: float, max_speed: float
+) -> NDArray[np.float64]: ...
+def capstone_trajectory_generator(
+    Tse_initial: ArrayLike,
+    Tsc_initial: ArrayLike,
+    Tsc_final: ArrayLike,
+    Tce_grasp: ArrayLike,
+    Tce_standoff: ArrayLike,
+    k: int,
+    *,
+    linear_speed: float = 0.25,
+    angular_speed: float = 0.5,
+    min_move_time: float = 1.0,
+    gripper_time: float = 0.63,
+) -> NDArray[np.float64]: ...
+def capstone_feedback_control(
+    robot: MobileManipulator,
+    config: ArrayLike,
+    X: ArrayLike,
+    Xd: ArrayLike,
+    Xd_next: ArrayLike,
+    Kp: ArrayLike,
+    Ki: ArrayLike,
+    dt: float,
+    *,
+    integral: ArrayLike | None = None,
+    pinv_tol: float = ...,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+def capstone_simulate(
+    robot: MobileManipulator,
+    config: ArrayLike,
+    reference: ArrayLike,
+    Kp: ArrayLike,
+    Ki: ArrayLike,
+    dt: float,
+    max_speed: float,
+    *,
+    pinv_tol: float = ...,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
