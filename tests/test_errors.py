@@ -51,6 +51,18 @@ DYN_FUNCS = {"ad", "InverseDynamics", "MassMatrix", "VelQuadraticForces", "Gravi
 VALID.update({k: DYN[k] for k in ("Mlist", "Glist", "Slist")})
 VALID["dthetalist"] = VALID["ddthetalist"] = DYN["dthetalist"]
 VALID["dt"] = 0.01
+# Chapters 2 and 13 (mechanisms, mobile, capstone): fields that work in any dimension.
+YOUBOT = screwkit.mobile.youbot()
+YB_CONFIG = np.array([0.1, 0.2, -0.1, 0.3, -0.4, 0.5, -1.2, 0.2, 0.0, 0.0, 0.0, 0.0])
+YB_X = YOUBOT.end_effector(YB_CONFIG[:3], YB_CONFIG[3:8])
+YB_ROW = np.r_[YB_X[:3, :3].ravel(), YB_X[:3, 3], 0.0]
+VALID.update({
+    "letter": "R", "n_links": 4, "joints": "RRRR", "A": lambda q: np.atleast_2d(q), "g1": lambda q: np.roll(q, 1),
+    "g2": lambda q: np.sin(q), "fields": [lambda q: np.roll(q, 1), np.sin], "robot": YOUBOT, "config": YB_CONFIG,
+    "speeds": np.zeros(9), "max_speed": 10.0, "Tse_initial": T, "Tsc_initial": T, "Tsc_final": T, "Tce_grasp": T,
+    "Tce_standoff": T, "k": 1, "X": YB_X, "Xd": YB_X, "Xd_next": YB_X, "Kp": np.eye(6), "Ki": np.eye(6),
+    "reference": np.array([YB_ROW, YB_ROW, YB_ROW]),
+})
 MR_OVERRIDES = {("VecTose3", "V"): V, ("ProjectToSE3", "mat"): T, ("DistanceToSE3", "mat"): T, ("TestIfSE3", "mat"): T}
 
 
@@ -175,3 +187,23 @@ def test_the_hierarchy_is_rooted_at_value_error():
                 screwkit.NotSkewSymmetricError, screwkit.ZeroVectorError, screwkit.NotAUnitQuaternionError]:
         assert issubclass(cls, screwkit.ScrewkitError)
     assert issubclass(screwkit.ScrewkitError, ValueError)
+
+
+MOBILE_METHODS = {"H": (0.3,), "odometry": ([0.0, 0.0, 0.0], np.ones(4)), "car_twist": (1.0, 0.1)}
+ARM_METHODS = {"jacobian": (np.zeros(5),), "chassis_pose": (np.zeros(3),), "end_effector": (np.zeros(3), np.zeros(5))}
+BASE_MAKERS = {"mecanum": (0.05, 0.2, 0.1), "omni": (0.05, 0.2), "diff_drive": (0.1, 0.2), "car": (0.1, 0.2, 1.0, 0.5),
+               "omnidirectional": ([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]], [0.0, 1.0, 2.0], [0.0, 0.1, 0.2], [0.1] * 3)}
+
+
+def test_every_mobile_method_and_constructor_refuses_garbage_cleanly():
+    base = screwkit.mobile.mecanum_base(0.05, 0.2, 0.1)
+    calls = [(getattr(base, n), a) for n, a in MOBILE_METHODS.items() if n != "car_twist"]
+    calls += [(getattr(screwkit.mobile.car(0.1, 0.2, 1.0, 0.5), "car_twist"), MOBILE_METHODS["car_twist"])]
+    calls += [(getattr(YOUBOT, n), a) for n, a in ARM_METHODS.items()]
+    calls += [(getattr(screwkit.mobile.WheeledBase, n), a) for n, a in BASE_MAKERS.items()]
+    calls += [(screwkit.mobile.MobileManipulator, (base, YOUBOT.T_b0, YOUBOT.M_0e, YOUBOT.B_list))]
+    for method, args in calls:
+        method(*args)
+        for g in GARBAGE:
+            for i in range(len(args)):
+                call_with(method, [*args[:i], g, *args[i + 1 :]])

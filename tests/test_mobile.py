@@ -86,7 +86,7 @@ def test_rotations_on_a_sphere_are_not_controllable_in_space():
     g2 = lambda q: np.cross([0, 1.0, 0], q)  # noqa: E731
     r = mobile.lie_algebra_rank([g1, g2], [0.3, -0.4, 0.5])
     assert r.rank == 2 and not r.controllable
-    assert r.rank_by_depth == [2, 2, 2, 2]
+    assert r.rank_by_depth == [2, 2]  # depth 1 adds nothing, so no deeper bracket can
 
 
 def test_rank_test_refuses_bad_depths_and_fields():

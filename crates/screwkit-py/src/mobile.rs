@@ -392,7 +392,7 @@ impl PyMobileManipulator {
     #[new]
     #[pyo3(signature = (base, T_b0, M_0e, B_list, chassis_height = 0.0))]
     fn new(
-        base: &PyWheeledBase,
+        base: &Bound<'_, PyAny>,
         T_b0: &Bound<'_, PyAny>,
         M_0e: &Bound<'_, PyAny>,
         B_list: &Bound<'_, PyAny>,
@@ -401,7 +401,10 @@ impl PyMobileManipulator {
         let t_b0 = se3_arg(T_b0, "T_b0", DEFAULT_TOLERANCE)?;
         let m_0e = se3_arg(M_0e, "M_0e", DEFAULT_TOLERANCE)?;
         let b = crate::model::screw_columns(&Input::new(B_list, "B_list")?)?;
-        MobileManipulator::new(base.inner.clone(), t_b0, m_0e, b, chassis_height)
+        let base = base
+            .cast::<PyWheeledBase>()
+            .map_err(|_| ScrewkitError::new_err(format!("base: expected a WheeledBase, got {}", type_name(base))))?;
+        MobileManipulator::new(base.get().inner.clone(), t_b0, m_0e, b, chassis_height)
             .or_raise()
             .map(|inner| Self { inner })
     }
@@ -492,11 +495,21 @@ pub(crate) fn mobile_youbot() -> PyMobileManipulator {
 
 // ---------------------------------------------------------------- capstone
 
+/// The `robot` argument: a MobileManipulator, else a ScrewkitError.
+fn robot_arg<'a, 'py>(obj: &'a Bound<'py, PyAny>) -> PyResult<&'a Bound<'py, PyMobileManipulator>> {
+    obj.cast::<PyMobileManipulator>().map_err(|_| {
+        ScrewkitError::new_err(format!(
+            "robot: expected a screwkit.mobile.MobileManipulator, got {}",
+            type_name(obj)
+        ))
+    })
+}
+
 /// capstone_next_state(robot, config, speeds, dt, max_speed) -> (3 + n + m,): NextState.
 #[pyfunction]
 pub(crate) fn capstone_next_state<'py>(
     py: Python<'py>,
-    robot: &PyMobileManipulator,
+    robot: &Bound<'py, PyAny>,
     config: &Bound<'py, PyAny>,
     speeds: &Bound<'py, PyAny>,
     dt: &Bound<'py, PyAny>,
@@ -504,7 +517,7 @@ pub(crate) fn capstone_next_state<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = vector_arg(config, "config")?;
     let s = vector_arg(speeds, "speeds")?;
-    let out = capstone::next_state(&robot.inner, &c, &s, number(dt, "dt")?, number(max_speed, "max_speed")?).or_raise()?;
+    let out = capstone::next_state(&robot_arg(robot)?.get().inner, &c, &s, number(dt, "dt")?, number(max_speed, "max_speed")?).or_raise()?;
     vec_array(py, &out)
 }
 
@@ -555,7 +568,7 @@ pub(crate) fn capstone_trajectory_generator<'py>(
 #[allow(non_snake_case, clippy::too_many_arguments)]
 pub(crate) fn capstone_feedback_control<'py>(
     py: Python<'py>,
-    robot: &PyMobileManipulator,
+    robot: &Bound<'py, PyAny>,
     config: &Bound<'py, PyAny>,
     X: &Bound<'py, PyAny>,
     Xd: &Bound<'py, PyAny>,
@@ -573,7 +586,7 @@ pub(crate) fn capstone_feedback_control<'py>(
         None => Vector6::zeros(),
     };
     let out = capstone::feedback_control(
-        &robot.inner,
+        &robot_arg(robot)?.get().inner,
         &c,
         &se3_arg(X, "X", tol)?,
         &se3_arg(Xd, "Xd", tol)?,
@@ -601,7 +614,7 @@ pub(crate) fn capstone_feedback_control<'py>(
 #[allow(non_snake_case, clippy::too_many_arguments)]
 pub(crate) fn capstone_simulate<'py>(
     py: Python<'py>,
-    robot: &PyMobileManipulator,
+    robot: &Bound<'py, PyAny>,
     config: &Bound<'py, PyAny>,
     reference: &Bound<'py, PyAny>,
     Kp: &Bound<'py, PyAny>,
@@ -621,7 +634,7 @@ pub(crate) fn capstone_simulate<'py>(
         .map(|r| r.try_into().unwrap_or([f64::NAN; 13]))
         .collect();
     let sim = capstone::simulate(
-        &robot.inner,
+        &robot_arg(robot)?.get().inner,
         &c,
         &rows,
         &matrix6_arg(Kp, "Kp")?,

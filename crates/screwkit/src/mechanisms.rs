@@ -225,19 +225,20 @@ pub struct PfaffianClass {
 
 /// Unit vectors spanning the row space of `a` (n × r), the right singular vectors of its r largest
 /// singular values.
-fn row_space(a: &DMatrix<f64>, r: usize) -> DMatrix<f64> {
+fn row_space(a: &DMatrix<f64>, r: usize) -> Result<DMatrix<f64>> {
     let n = a.ncols();
     // Zero rows make the thin SVD return all n right singular vectors.
     let mut padded = DMatrix::zeros(a.nrows().max(n), n);
     padded.rows_mut(0, a.nrows()).copy_from(a);
-    let svd = padded.svd(false, true);
-    let v_t = svd.v_t.expect("asked for");
+    let svd = crate::mobile::lie::svd("A", &padded, false, true)?;
+    let Some(v_t) = svd.v_t else {
+        return Ok(DMatrix::zeros(n, r)); // not reached: v_t was asked for
+    };
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
-    DMatrix::from_columns(&order.iter().map(|&i| v_t.row(i).transpose()).collect::<Vec<_>>())
+    Ok(DMatrix::from_columns(&order.iter().map(|&i| v_t.row(i).transpose()).collect::<Vec<_>>())
         .columns(0, r)
-        .into_owned()
-        .resize(n, r, 0.0)
+        .into_owned())
 }
 
 /// Tells holonomic from nonholonomic Pfaffian constraints A(q) q̇ = 0 at q (MR §2.4, §13.3.2).
@@ -298,7 +299,7 @@ pub fn classify_pfaffian(
         Ok(m)
     };
     let a0 = eval(q)?;
-    let r = numerical_rank(&a0.transpose(), tol);
+    let r = numerical_rank("A", &a0.transpose(), tol)?;
     if r == n {
         return Ok(PfaffianClass {
             n,
@@ -308,14 +309,14 @@ pub fn classify_pfaffian(
             lie: None,
         });
     }
-    let basis = row_space(&a0, n);
+    let basis = row_space(&a0, n)?;
     let nulls: Vec<DVector<f64>> = (r..n).map(|j| basis.column(j).into_owned()).collect();
     let eval = &eval;
     let fields: Vec<Box<dyn VectorField + '_>> = nulls
         .into_iter()
         .map(|nj| {
             let f = move |x: &[f64]| -> Result<DVector<f64>> {
-                let rows = row_space(&eval(x)?, r);
+                let rows = row_space(&eval(x)?, r)?;
                 Ok(&nj - &rows * (rows.transpose() * &nj))
             };
             Box::new(f) as Box<dyn VectorField + '_>

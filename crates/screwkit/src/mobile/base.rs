@@ -121,10 +121,18 @@ impl WheeledBase {
         }
         let rows: Vec<f64> = wheels.iter().flat_map(Wheel::row).collect();
         let h0 = DMatrix::from_row_slice(wheels.len(), 3, &rows);
-        let f = h0.clone().pseudo_inverse(f64::EPSILON).map_err(|e| Error::InvalidArgument {
-            what: "wheels",
-            reason: format!("no pseudo-inverse of H(0): {e}"),
-        })?;
+        if h0.iter().any(|x| !x.is_finite()) {
+            return Err(Error::InvalidArgument {
+                what: "wheels",
+                reason: "H(0) overflows: positions or radii out of any physical range".to_string(),
+            });
+        }
+        let f = crate::mobile::lie::svd("H(0)", &h0, true, true)?
+            .pseudo_inverse(f64::EPSILON)
+            .map_err(|e| Error::InvalidArgument {
+                what: "wheels",
+                reason: format!("no pseudo-inverse of H(0): {e}"),
+            })?;
         Ok(WheeledBase { kind, wheels, h0, f })
     }
 
@@ -151,7 +159,7 @@ impl WheeledBase {
     /// ```
     pub fn omnidirectional(wheels: Vec<Wheel>) -> Result<Self> {
         let base = Self::build(BaseKind::Omnidirectional, wheels)?;
-        let rank = crate::mobile::lie::numerical_rank(&base.h0, BASE_RANK_TOLERANCE);
+        let rank = crate::mobile::lie::numerical_rank("H(0)", &base.h0, BASE_RANK_TOLERANCE)?;
         if rank < 3 {
             return Err(Error::InvalidArgument {
                 what: "wheels",
@@ -485,6 +493,8 @@ mod tests {
         };
         assert!(WheeledBase::omnidirectional(vec![w, w, w]).is_err()); // all parallel: rank 1
         assert!(WheeledBase::car(0.3, 0.8, 2.5, 2.0).is_err());
+        // An H(0) that overflows is refused (an SVD of infinities would never end).
+        assert!(WheeledBase::mecanum(0.05, 1e308, 0.1).is_err());
         let base = WheeledBase::diff_drive(0.1, 0.2).unwrap();
         assert!(matches!(base.odometry(&Vector3::zeros(), &[1.0]), Err(Error::Shape { .. })));
         assert!(base.car_twist(1.0, 0.1).is_err());

@@ -386,7 +386,10 @@ pub fn feedback_control(
     let integral = integral + x_err * dt;
     let v = x_inv_xd.adjoint() * vd + kp * x_err + ki * integral;
     let j = robot.jacobian(theta)?;
-    let pinv = j.pseudo_inverse(pinv_tol).map_err(|e| Error::InvalidArgument {
+    crate::ensure_finite("V", v.as_slice())?;
+    let pinv = crate::mobile::lie::svd("J_e", &j, true, true)?
+        .pseudo_inverse(pinv_tol)
+        .map_err(|e| Error::InvalidArgument {
         what: "pinv_tol",
         reason: format!("no pseudo-inverse of J_e: {e}"),
     })?;

@@ -155,7 +155,8 @@ pub struct LieRank {
     pub rank: usize,
     /// The rank after the fields alone (index 0), then after brackets of depth 1, 2, ….
     pub rank_by_depth: Vec<usize>,
-    /// Every vector evaluated at q, as columns (n × count), in the order fields, depth 1, ….
+    /// The fields and brackets that added a direction, evaluated at q, as columns (n × rank), in
+    /// the order fields, depth 1, ….
     pub vectors: DMatrix<f64>,
 }
 
@@ -168,14 +169,45 @@ impl LieRank {
     }
 }
 
+/// The most sweeps [`svd`] allows before it gives up (nalgebra's own default is unbounded).
+pub(crate) const SVD_MAX_ITERATIONS: usize = 1000;
+
+/// The SVD of `m`, refusing NaN and infinities and bounded in iterations, so that it always ends.
+///
+/// # Errors
+/// [`Error::NonFinite`] for NaN or infinities; [`Error::InvalidArgument`] if it does not converge.
+pub(crate) fn svd(what: &'static str, m: &DMatrix<f64>, u: bool, v: bool) -> Result<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    crate::ensure_finite(what, m.as_slice())?;
+    nalgebra::linalg::SVD::try_new(m.clone(), u, v, f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(|| Error::InvalidArgument {
+        what,
+        reason: format!("the SVD did not converge in {SVD_MAX_ITERATIONS} iterations (entries of extreme magnitude?)"),
+    })
+}
+
 /// The numerical rank of the columns of `m`: singular values above `tol`·max(1, σ_max).
-pub(crate) fn numerical_rank(m: &DMatrix<f64>, tol: f64) -> usize {
+///
+/// # Errors
+/// [`Error::NonFinite`] (naming `what`) for NaN or infinities, on which the SVD would not end.
+pub(crate) fn numerical_rank(what: &'static str, m: &DMatrix<f64>, tol: f64) -> Result<usize> {
     if m.ncols() == 0 || m.nrows() == 0 {
-        return 0;
+        return Ok(0);
     }
-    let s = m.clone().svd(false, false).singular_values;
+    let s = svd(what, m, false, false)?.singular_values;
     let max = s.iter().fold(0.0_f64, |a, &b| a.max(b));
-    s.iter().filter(|&&x| x > tol * max.max(1.0)).count()
+    Ok(s.iter().filter(|&&x| x > tol * max.max(1.0)).count())
+}
+
+/// Appends `v` to `columns` if it raises their numerical rank; says whether it did.
+fn adds_direction(columns: &mut Vec<DVector<f64>>, v: DVector<f64>, rank: &mut usize, tol: f64) -> Result<bool> {
+    columns.push(v);
+    let r = numerical_rank("Lie bracket", &DMatrix::from_columns(columns), tol)?;
+    if r > *rank {
+        *rank = r;
+        Ok(true)
+    } else {
+        columns.pop();
+        Ok(false)
+    }
 }
 
 /// Evaluates the bracket word [g_{w₀}, [g_{w₁}, … g_{w_last}]] at q with step h.
@@ -190,8 +222,14 @@ fn eval_word(fields: &[&dyn VectorField], word: &[usize], q: &[f64], h: f64) -> 
 
 /// The Lie algebra rank test for the driftless system q̇ = Σ gᵢ(q)uᵢ (MR §13.3.2): the rank at q of
 /// the fields gᵢ and their iterated brackets [gᵢ, gⱼ], [gᵢ, [gⱼ, g_k]], … up to `max_depth`
-/// nested brackets (at most [`LIE_MAX_DEPTH`]), stopping as soon as the rank is n. Rank n means
+/// nested brackets (at most [`LIE_MAX_DEPTH`]), stopping as soon as the rank is n or a depth adds
+/// nothing (then no deeper bracket can). Rank n means
 /// the system is small-time locally controllable at q (Chow's theorem).
+///
+/// Only brackets that add a new direction at q are bracketed again: if h = Σ cₖ hₖ near q then
+/// [g, h] = Σ cₖ[g, hₖ] + (L_g cₖ) hₖ adds nothing new. This is exact where the rank of the
+/// brackets is constant near q (a generic q), and keeps the work at most (fields × n) brackets per
+/// depth.
 ///
 /// Brackets of depth d use the step [`bracket_step`]`(d, ‖q‖∞)`; see the module docs for the
 /// accuracy. `tol` is relative to the largest singular value ([`LIE_RANK_TOLERANCE`] by default).
@@ -234,39 +272,51 @@ pub fn lie_algebra_rank(fields: &[&dyn VectorField], q: &[f64], max_depth: usize
     let n = q.len();
     let scale = q.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let mut columns: Vec<DVector<f64>> = Vec::new();
-    let mut words: Vec<Vec<usize>> = (0..fields.len()).map(|i| vec![i]).collect();
-    for w in &words {
-        columns.push(eval_word(fields, w, q, 1.0)?);
+    let mut rank = 0;
+    // The words of the previous depth that added a direction; only they are bracketed further.
+    let mut tails: Vec<Vec<usize>> = Vec::new();
+    for i in 0..fields.len() {
+        let v = eval_word(fields, &[i], q, 1.0)?;
+        if adds_direction(&mut columns, v, &mut rank, tol)? {
+            tails.push(vec![i]);
+        }
     }
-    let as_matrix = |c: &[DVector<f64>]| DMatrix::from_columns(c);
-    let mut rank = numerical_rank(&as_matrix(&columns), tol);
     let mut rank_by_depth = vec![rank];
     for depth in 1..=max_depth {
-        if rank == n {
+        if rank == n || tails.is_empty() {
             break;
         }
         let h = bracket_step(depth, scale);
         let mut next = Vec::new();
-        for i in 0..fields.len() {
-            for w in &words {
+        'heads: for i in 0..fields.len() {
+            for w in &tails {
                 if w.len() == 1 && w[0] == i {
                     continue; // [gᵢ, gᵢ] = 0
                 }
                 let mut word = vec![i];
                 word.extend_from_slice(w);
-                columns.push(eval_word(fields, &word, q, h)?);
-                next.push(word);
+                let v = eval_word(fields, &word, q, h)?;
+                if adds_direction(&mut columns, v, &mut rank, tol)? {
+                    next.push(word);
+                }
+                if rank == n {
+                    break 'heads;
+                }
             }
         }
-        words = next;
-        rank = numerical_rank(&as_matrix(&columns), tol);
+        tails = next;
         rank_by_depth.push(rank);
     }
     Ok(LieRank {
         n,
         rank,
         rank_by_depth,
-        vectors: as_matrix(&columns),
+        // from_columns needs at least one column: fields that all vanish at q give none.
+        vectors: if columns.is_empty() {
+            DMatrix::zeros(n, 0)
+        } else {
+            DMatrix::from_columns(&columns)
+        },
     })
 }
 
@@ -325,5 +375,8 @@ mod tests {
         let fields: [&dyn VectorField; 1] = [&f];
         assert!(lie_algebra_rank(&fields, &[1.0], 9, 1e-5).is_err());
         assert!(lie_algebra_rank(&[], &[1.0], 1, 1e-5).is_err());
+        // Fields that vanish at q span nothing (and no bracket is taken).
+        let r = lie_algebra_rank(&fields, &[0.0], 2, 1e-5).unwrap();
+        assert_eq!((r.rank, r.vectors.shape()), (0, (1, 0)));
     }
 }
