@@ -198,7 +198,7 @@ BASE_MAKERS = {"mecanum": (0.05, 0.2, 0.1), "omni": (0.05, 0.2), "diff_drive": (
 def test_every_mobile_method_and_constructor_refuses_garbage_cleanly():
     base = screwkit.mobile.mecanum_base(0.05, 0.2, 0.1)
     calls = [(getattr(base, n), a) for n, a in MOBILE_METHODS.items() if n != "car_twist"]
-    calls += [(getattr(screwkit.mobile.car(0.1, 0.2, 1.0, 0.5), "car_twist"), MOBILE_METHODS["car_twist"])]
+    calls += [(screwkit.mobile.car(0.1, 0.2, 1.0, 0.5).car_twist, MOBILE_METHODS["car_twist"])]
     calls += [(getattr(YOUBOT, n), a) for n, a in ARM_METHODS.items()]
     calls += [(getattr(screwkit.mobile.WheeledBase, n), a) for n, a in BASE_MAKERS.items()]
     calls += [(screwkit.mobile.MobileManipulator, (base, YOUBOT.T_b0, YOUBOT.M_0e, YOUBOT.B_list))]

@@ -21,7 +21,7 @@ input.
 True
 """
 
-from screwkit import inertia, robots, se3, so3
+from screwkit import inertia, mechanisms, mobile, robots, se3, so3
 from screwkit._core import (
     ModelError,
     NonFiniteError,
@@ -37,7 +37,6 @@ from screwkit._core import (
     __version__,
 )
 from screwkit._ellipsoid import Ellipsoid
-from screwkit import mechanisms, mobile  # noqa: I001 - after _core, as a block of their own
 from screwkit.mobile import lie_bracket
 
 __all__ = [

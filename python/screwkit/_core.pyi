@@ -10,6 +10,7 @@
 # __text_signature__ does (pyo3 renders a non-literal default that way) and stubtest compares them.
 
 import os
+from collections.abc import Callable, Iterable
 from typing import Final, final
 
 import numpy as np
@@ -314,8 +315,6 @@ __all__ += [
     "TRAJECTORY_DT",
 ]
 
-from collections.abc import Callable, Iterable
-
 LIE_RANK_TOLERANCE: Final[float]
 LIE_MAX_DEPTH: Final[int]
 CAPSTONE_PINV_TOLERANCE: Final[float]
@@ -325,12 +324,16 @@ _Field = Callable[[NDArray[np.float64]], ArrayLike]
 _LieTuple = tuple[int, int, list[int], NDArray[np.float64]]
 
 def mechanisms_joint(letter: str) -> tuple[str, int, int | None, int | None]: ...
-def mechanisms_dof(n_links: int, joints: str | Iterable[str | int], space: str = "planar") -> tuple[int, int, int, int, int]: ...
+def mechanisms_dof(
+    n_links: int, joints: str | Iterable[str | int], space: str = "planar"
+) -> tuple[int, int, int, int, int]: ...
 def mechanisms_pfaffian(
     A: _Field, q: ArrayLike, *, depth: int = ..., tol: float = ...
 ) -> tuple[int, int, int, int, _LieTuple | None]: ...
 def mobile_lie_bracket(g1: _Field, g2: _Field, q: ArrayLike, *, step: float | None = None) -> NDArray[np.float64]: ...
-def mobile_lie_algebra_rank(fields: Iterable[_Field], q: ArrayLike, *, depth: int = ..., tol: float = ...) -> _LieTuple: ...
+def mobile_lie_algebra_rank(
+    fields: Iterable[_Field], q: ArrayLike, *, depth: int = ..., tol: float = ...
+) -> _LieTuple: ...
 @final
 class WheeledBase:
     @staticmethod

@@ -36,7 +36,12 @@ pub(crate) fn mechanisms_joint(letter: &Bound<'_, PyAny>) -> PyResult<(char, usi
         .cast::<PyString>()
         .map_err(|_| ScrewkitError::new_err("letter: expected a one-letter string"))?;
     let j = letter_arg(&s.to_cow()?)?;
-    Ok((j.letter(), j.freedoms(), j.constraints(Space::Planar), j.constraints(Space::Spatial)))
+    Ok((
+        j.letter(),
+        j.freedoms(),
+        j.constraints(Space::Planar),
+        j.constraints(Space::Spatial),
+    ))
 }
 
 /// mechanisms_dof(n_links, joints, space="planar") -> (dof, m, N, J, Σf): Grübler's formula

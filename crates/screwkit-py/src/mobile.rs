@@ -12,7 +12,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use screwkit::mobile::capstone::{self, Timing, CAPSTONE_PINV_TOLERANCE};
-use screwkit::mobile::{self, BaseKind, LieRank, MobileManipulator, Wheel, WheeledBase, LIE_MAX_DEPTH, LIE_RANK_TOLERANCE};
+use screwkit::mobile::{
+    self, BaseKind, LieRank, MobileManipulator, Wheel, WheeledBase, LIE_MAX_DEPTH, LIE_RANK_TOLERANCE,
+};
 use screwkit::rigid::{Se3, DEFAULT_TOLERANCE};
 use screwkit::Error;
 use std::cell::RefCell;
@@ -31,14 +33,19 @@ pub(crate) fn number(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<f64> {
 /// A Python int ≥ 0; anything else is a ScrewkitError naming the argument.
 pub(crate) fn count(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<usize> {
     if obj.is_instance_of::<pyo3::types::PyBool>() || !obj.is_instance_of::<pyo3::types::PyInt>() {
-        return Err(ScrewkitError::new_err(format!("{what}: expected an int, got {}", type_name(obj))));
+        return Err(ScrewkitError::new_err(format!(
+            "{what}: expected an int, got {}",
+            type_name(obj)
+        )));
     }
     obj.extract::<usize>()
         .map_err(|_| ScrewkitError::new_err(format!("{what}: expected a non-negative int")))
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_string(), |n| n.to_string())
 }
 
 fn shape_error(what: &'static str, expected: String, got: &[usize]) -> PyErr {
@@ -253,19 +260,25 @@ impl PyWheeledBase {
     /// mecanum(r, l, w): four mecanum wheels in the youBot layout (MR eq. 13.10).
     #[staticmethod]
     fn mecanum(r: &Bound<'_, PyAny>, l: &Bound<'_, PyAny>, w: &Bound<'_, PyAny>) -> PyResult<Self> {
-        WheeledBase::mecanum(number(r, "r")?, number(l, "l")?, number(w, "w")?).or_raise().map(|inner| Self { inner })
+        WheeledBase::mecanum(number(r, "r")?, number(l, "l")?, number(w, "w")?)
+            .or_raise()
+            .map(|inner| Self { inner })
     }
 
     /// omni(r, d): three omniwheels at distance d, 120° apart (MR eq. 13.9).
     #[staticmethod]
     fn omni(r: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        WheeledBase::omni(number(r, "r")?, number(d, "d")?).or_raise().map(|inner| Self { inner })
+        WheeledBase::omni(number(r, "r")?, number(d, "d")?)
+            .or_raise()
+            .map(|inner| Self { inner })
     }
 
     /// diff_drive(r, d): wheels of radius r at (0, ±d), left then right.
     #[staticmethod]
     fn diff_drive(r: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        WheeledBase::diff_drive(number(r, "r")?, number(d, "d")?).or_raise().map(|inner| Self { inner })
+        WheeledBase::diff_drive(number(r, "r")?, number(d, "d")?)
+            .or_raise()
+            .map(|inner| Self { inner })
     }
 
     /// car(r, d, wheelbase, max_steer): a car-like robot driving its rear axle.
@@ -277,7 +290,9 @@ impl PyWheeledBase {
         max_steer: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let (r, d) = (number(r, "r")?, number(d, "d")?);
-        WheeledBase::car(r, d, number(wheelbase, "wheelbase")?, number(max_steer, "max_steer")?).or_raise().map(|inner| Self { inner })
+        WheeledBase::car(r, d, number(wheelbase, "wheelbase")?, number(max_steer, "max_steer")?)
+            .or_raise()
+            .map(|inner| Self { inner })
     }
 
     /// omnidirectional(positions, betas, gammas, radii): wheels at positions (m, 2) in {b},
@@ -302,7 +317,9 @@ impl PyWheeledBase {
                 radius: radius[i],
             })
             .collect();
-        WheeledBase::omnidirectional(wheels).or_raise().map(|inner| Self { inner })
+        WheeledBase::omnidirectional(wheels)
+            .or_raise()
+            .map(|inner| Self { inner })
     }
 
     /// "omnidirectional", "diff_drive" or "car".
@@ -373,7 +390,11 @@ impl PyWheeledBase {
     }
 
     fn __repr__(&self) -> String {
-        format!("WheeledBase(kind={:?}, n_wheels={})", self.kind(), self.inner.n_wheels())
+        format!(
+            "WheeledBase(kind={:?}, n_wheels={})",
+            self.kind(),
+            self.inner.n_wheels()
+        )
     }
 }
 
@@ -517,7 +538,14 @@ pub(crate) fn capstone_next_state<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = vector_arg(config, "config")?;
     let s = vector_arg(speeds, "speeds")?;
-    let out = capstone::next_state(&robot_arg(robot)?.get().inner, &c, &s, number(dt, "dt")?, number(max_speed, "max_speed")?).or_raise()?;
+    let out = capstone::next_state(
+        &robot_arg(robot)?.get().inner,
+        &c,
+        &s,
+        number(dt, "dt")?,
+        number(max_speed, "max_speed")?,
+    )
+    .or_raise()?;
     vec_array(py, &out)
 }
 
@@ -626,7 +654,11 @@ pub(crate) fn capstone_simulate<'py>(
     let c = vector_arg(config, "config")?;
     let x = Input::new(reference, "reference")?;
     if x.shape().len() != 2 || x.shape()[1] != 13 {
-        return Err(shape_error("reference", "(N, 13): rows of the course's CSV".into(), x.shape()));
+        return Err(shape_error(
+            "reference",
+            "(N, 13): rows of the course's CSV".into(),
+            x.shape(),
+        ));
     }
     let rows: Vec<[f64; 13]> = x
         .values()

@@ -169,7 +169,10 @@ pub fn dof(n_links: usize, freedoms: &[usize], space: Space) -> Result<Mobility>
     if let Some((i, f)) = freedoms.iter().enumerate().find(|(_, &f)| f == 0 || f >= m) {
         return Err(Error::InvalidArgument {
             what: "joints",
-            reason: format!("joint {i} has {f} freedoms; a {space:?} joint has 1 to {} of them", m - 1),
+            reason: format!(
+                "joint {i} has {f} freedoms; a {space:?} joint has 1 to {} of them",
+                m - 1
+            ),
         });
     }
     let count = |x: usize| i64::try_from(x).unwrap_or(i64::MAX / 8);
@@ -200,7 +203,10 @@ pub fn dof_of_joints(n_links: usize, joints: &[JointType], space: Space) -> Resu
     if let Some((i, j)) = joints.iter().enumerate().find(|(_, j)| j.constraints(space).is_none()) {
         return Err(Error::InvalidArgument {
             what: "joints",
-            reason: format!("joint {i} ({}) has no planar version; only R and P joints are planar", j.letter()),
+            reason: format!(
+                "joint {i} ({}) has no planar version; only R and P joints are planar",
+                j.letter()
+            ),
         });
     }
     let freedoms: Vec<usize> = joints.iter().map(|j| j.freedoms()).collect();
@@ -236,9 +242,11 @@ fn row_space(a: &DMatrix<f64>, r: usize) -> Result<DMatrix<f64>> {
     };
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
-    Ok(DMatrix::from_columns(&order.iter().map(|&i| v_t.row(i).transpose()).collect::<Vec<_>>())
-        .columns(0, r)
-        .into_owned())
+    Ok(
+        DMatrix::from_columns(&order.iter().map(|&i| v_t.row(i).transpose()).collect::<Vec<_>>())
+            .columns(0, r)
+            .into_owned(),
+    )
 }
 
 /// Tells holonomic from nonholonomic Pfaffian constraints A(q) q̇ = 0 at q (MR §2.4, §13.3.2).
@@ -353,7 +361,7 @@ mod tests {
         assert_eq!(spatial(14, &"UPS".repeat(6)), 6); // Stewart-Gough, 6×UPS
         assert_eq!(spatial(14, &"SPS".repeat(6)), 12); // 6×SPS: six legs spin freely
         assert_eq!(spatial(17, &"RRRSSSS".repeat(3)), 15); // Delta
-        // Overconstrained: a parallelogram with a fifth link, and the four-bar counted as spatial.
+                                                           // Overconstrained: a parallelogram with a fifth link, and the four-bar counted as spatial.
         assert_eq!(planar(5, "RRRRRR"), 0);
         assert_eq!(spatial(4, "RRRR"), -2);
     }

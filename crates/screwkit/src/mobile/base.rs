@@ -50,7 +50,10 @@ impl Wheel {
 
     fn check(&self, i: usize) -> Result<()> {
         let what = "wheels";
-        crate::ensure_finite(what, &[self.position[0], self.position[1], self.beta, self.gamma, self.radius])?;
+        crate::ensure_finite(
+            what,
+            &[self.position[0], self.position[1], self.beta, self.gamma, self.radius],
+        )?;
         if self.radius <= 0.0 {
             return Err(Error::InvalidArgument {
                 what,
@@ -194,7 +197,12 @@ impl WheeledBase {
             gamma,
             radius: r,
         };
-        Self::omnidirectional(vec![wheel(l, w, -q), wheel(l, -w, q), wheel(-l, -w, -q), wheel(-l, w, q)])
+        Self::omnidirectional(vec![
+            wheel(l, w, -q),
+            wheel(l, -w, q),
+            wheel(-l, -w, -q),
+            wheel(-l, w, q),
+        ])
     }
 
     /// Three omniwheels at distance d from the centre, 120° apart, driving tangentially
@@ -440,7 +448,20 @@ mod tests {
         let f = DMatrix::from_row_slice(
             3,
             4,
-            &[-1.0 / lw, 1.0 / lw, 1.0 / lw, -1.0 / lw, 1.0, 1.0, 1.0, 1.0, -1.0, 1.0, -1.0, 1.0],
+            &[
+                -1.0 / lw,
+                1.0 / lw,
+                1.0 / lw,
+                -1.0 / lw,
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+                -1.0,
+                1.0,
+                -1.0,
+                1.0,
+            ],
         ) * (r / 4.0);
         assert_relative_eq!(*base.f(), f, epsilon = 1e-12);
     }
@@ -473,7 +494,11 @@ mod tests {
         for w in [0.0, 1e-12, 1e-8, 0.999e-6, 1.001e-6, 1e-4] {
             let q = integrate_planar_twist(&Vector3::new(0.2, 0.0, 0.0), &Vector3::new(w, 1.0, 0.5));
             // 1 − cos ω = 2 sin²(ω/2) keeps its digits at small ω, where 1 − cos ω cancels.
-            let (s, k) = if w == 0.0 { (1.0, 0.0) } else { (w.sin() / w, 2.0 * (w / 2.0).sin().powi(2) / w) };
+            let (s, k) = if w == 0.0 {
+                (1.0, 0.0)
+            } else {
+                (w.sin() / w, 2.0 * (w / 2.0).sin().powi(2) / w)
+            };
             let dq = Vector3::new(w, s - 0.5 * k, 0.5 * s + k);
             let (sp, cp) = 0.2_f64.sin_cos();
             let expect = Vector3::new(0.2 + dq[0], cp * dq[1] - sp * dq[2], sp * dq[1] + cp * dq[2]);
@@ -496,7 +521,10 @@ mod tests {
         // An H(0) that overflows is refused (an SVD of infinities would never end).
         assert!(WheeledBase::mecanum(0.05, 1e308, 0.1).is_err());
         let base = WheeledBase::diff_drive(0.1, 0.2).unwrap();
-        assert!(matches!(base.odometry(&Vector3::zeros(), &[1.0]), Err(Error::Shape { .. })));
+        assert!(matches!(
+            base.odometry(&Vector3::zeros(), &[1.0]),
+            Err(Error::Shape { .. })
+        ));
         assert!(base.car_twist(1.0, 0.1).is_err());
     }
 }

@@ -38,6 +38,9 @@ pub const CAPSTONE_PINV_TOLERANCE: f64 = 1e-4;
 /// B₁ = (0, 0, 1, 0, 0.033, 0), B₂ = (0, −1, 0, −0.5076, 0, 0), B₃ = (0, −1, 0, −0.3526, 0, 0),
 /// B₄ = (0, −1, 0, −0.2176, 0, 0), B₅ = (0, 0, 1, 0, 0, 0) (the course's capstone page).
 ///
+/// # Panics
+/// Never: the base's dimensions are positive constants, which [`WheeledBase::mecanum`] accepts.
+///
 /// # Example
 /// ```
 /// let youbot = screwkit::mobile::capstone::youbot();
@@ -87,14 +90,22 @@ fn check_positive(what: &'static str, x: f64) -> Result<()> {
 
 impl MobileManipulator {
     fn config_meaning(&self) -> String {
-        format!("chassis (φ, x, y), {} arm joints, {} wheels", self.n_joints(), self.base.n_wheels())
+        format!(
+            "chassis (φ, x, y), {} arm joints, {} wheels",
+            self.n_joints(),
+            self.base.n_wheels()
+        )
     }
 
     /// Splits a configuration into chassis q, arm θ and wheels.
     fn split<'a>(&self, config: &'a [f64]) -> Result<(Vector3<f64>, &'a [f64], &'a [f64])> {
         let n = self.n_joints();
         check_len("config", config, 3 + n + self.base.n_wheels(), &self.config_meaning())?;
-        Ok((Vector3::new(config[0], config[1], config[2]), &config[3..3 + n], &config[3 + n..]))
+        Ok((
+            Vector3::new(config[0], config[1], config[2]),
+            &config[3..3 + n],
+            &config[3 + n..],
+        ))
     }
 
     /// X = T_se of a full configuration (chassis, arm, wheels).
@@ -129,7 +140,13 @@ impl MobileManipulator {
 /// }
 /// approx::assert_relative_eq!(config[1], 0.475, epsilon = 1e-12);
 /// ```
-pub fn next_state(robot: &MobileManipulator, config: &[f64], speeds: &[f64], dt: f64, max_speed: f64) -> Result<Vec<f64>> {
+pub fn next_state(
+    robot: &MobileManipulator,
+    config: &[f64],
+    speeds: &[f64],
+    dt: f64,
+    max_speed: f64,
+) -> Result<Vec<f64>> {
     let (q, theta, wheels) = robot.split(config)?;
     let (m, n) = (robot.base.n_wheels(), robot.n_joints());
     check_len("speeds", speeds, m + n, "wheel speeds, then arm joint speeds")?;
@@ -390,11 +407,16 @@ pub fn feedback_control(
     let pinv = crate::mobile::lie::svd("J_e", &j, true, true)?
         .pseudo_inverse(pinv_tol)
         .map_err(|e| Error::InvalidArgument {
-        what: "pinv_tol",
-        reason: format!("no pseudo-inverse of J_e: {e}"),
-    })?;
+            what: "pinv_tol",
+            reason: format!("no pseudo-inverse of J_e: {e}"),
+        })?;
     let speeds = pinv * DVector::from_column_slice(v.as_slice());
-    Ok(Control { v, speeds, x_err, integral })
+    Ok(Control {
+        v,
+        speeds,
+        x_err,
+        integral,
+    })
 }
 
 /// The result of [`simulate`].
@@ -465,7 +487,18 @@ pub fn simulate(
     let mut x_errs = Vec::with_capacity(reference.len() - 1);
     for i in 0..reference.len() - 1 {
         let x = robot.end_effector_of(&current)?;
-        let c = feedback_control(robot, &current, &x, &poses[i], &poses[i + 1], kp, ki, dt, &integral, pinv_tol)?;
+        let c = feedback_control(
+            robot,
+            &current,
+            &x,
+            &poses[i],
+            &poses[i + 1],
+            kp,
+            ki,
+            dt,
+            &integral,
+            pinv_tol,
+        )?;
         integral = c.integral;
         x_errs.push(c.x_err);
         current = next_state(robot, &current, c.speeds.as_slice(), dt, max_speed)?;
@@ -515,15 +548,19 @@ mod tests {
         let c = feedback_control(&robot, &config, &x, &x, &xd_next, &z, &z, 0.01, &Vector6::zeros(), 1e-4).unwrap();
         assert_relative_eq!(c.v, vd.to_vector(), epsilon = 1e-12);
         let j = robot.jacobian(&config[3..8]).unwrap();
-        assert_relative_eq!(j * &c.speeds, DVector::from_column_slice(vd.to_vector().as_slice()), epsilon = 1e-10);
+        assert_relative_eq!(
+            j * &c.speeds,
+            DVector::from_column_slice(vd.to_vector().as_slice()),
+            epsilon = 1e-10
+        );
     }
 }
 
 #[cfg(test)]
 mod course_tests {
     use super::*;
-    use nalgebra::DMatrix;
     use approx::assert_relative_eq;
+    use nalgebra::DMatrix;
 
     /// The course's FeedbackControl test (Capstone Project page), Kp = Ki = 0 and Kp = I; its
     /// published numbers carry three decimals, and its X is FK of the configuration rounded.
@@ -542,13 +579,41 @@ mod course_tests {
         let published_x = m([0.170, 0.0, 0.985, 0.387, 0.0, 1.0, 0.0, 0.0, -0.985, 0.0, 0.170, 0.570]);
         assert_relative_eq!(x.to_matrix(), published_x.to_matrix(), epsilon = 1e-3);
         let z = Matrix6::zeros();
-        let c = feedback_control(&robot, &config, &x, &xd, &xd_next, &z, &z, 0.01, &Vector6::zeros(), 1e-4).unwrap();
+        let c = feedback_control(
+            &robot,
+            &config,
+            &x,
+            &xd,
+            &xd_next,
+            &z,
+            &z,
+            0.01,
+            &Vector6::zeros(),
+            1e-4,
+        )
+        .unwrap();
         assert_relative_eq!(c.v, Vector6::new(0.0, 0.0, 0.0, 21.409, 0.0, 6.455), epsilon = 1e-3);
-        assert_relative_eq!(c.x_err, Vector6::new(0.0, 0.171, 0.0, 0.080, 0.0, 0.107), epsilon = 1e-3);
+        assert_relative_eq!(
+            c.x_err,
+            Vector6::new(0.0, 0.171, 0.0, 0.080, 0.0, 0.107),
+            epsilon = 1e-3
+        );
         let speeds = DVector::from_vec(vec![157.2, 157.2, 157.2, 157.2, 0.0, -652.9, 1398.6, -745.7, 0.0]);
         assert_relative_eq!(c.speeds, speeds, epsilon = 0.1);
         let i = Matrix6::identity();
-        let c = feedback_control(&robot, &config, &x, &xd, &xd_next, &i, &z, 0.01, &Vector6::zeros(), 1e-4).unwrap();
+        let c = feedback_control(
+            &robot,
+            &config,
+            &x,
+            &xd,
+            &xd_next,
+            &i,
+            &z,
+            0.01,
+            &Vector6::zeros(),
+            1e-4,
+        )
+        .unwrap();
         assert_relative_eq!(c.v, Vector6::new(0.0, 0.171, 0.0, 21.488, 0.0, 6.562), epsilon = 1e-3);
         let j = robot.jacobian(&config[3..8]).unwrap();
         #[rustfmt::skip]

@@ -47,7 +47,11 @@ fn evaluate(what: &'static str, g: &dyn VectorField, q: &[f64]) -> Result<DVecto
     if v.len() != q.len() {
         return Err(Error::Shape {
             what,
-            expected: format!("({},): a vector field on the {}-dimensional configuration space", q.len(), q.len()),
+            expected: format!(
+                "({},): a vector field on the {}-dimensional configuration space",
+                q.len(),
+                q.len()
+            ),
             got: format!("({},)", v.len()),
         });
     }
@@ -176,11 +180,20 @@ pub(crate) const SVD_MAX_ITERATIONS: usize = 1000;
 ///
 /// # Errors
 /// [`Error::NonFinite`] for NaN or infinities; [`Error::InvalidArgument`] if it does not converge.
-pub(crate) fn svd(what: &'static str, m: &DMatrix<f64>, u: bool, v: bool) -> Result<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+pub(crate) fn svd(
+    what: &'static str,
+    m: &DMatrix<f64>,
+    u: bool,
+    v: bool,
+) -> Result<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
     crate::ensure_finite(what, m.as_slice())?;
-    nalgebra::linalg::SVD::try_new(m.clone(), u, v, f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(|| Error::InvalidArgument {
-        what,
-        reason: format!("the SVD did not converge in {SVD_MAX_ITERATIONS} iterations (entries of extreme magnitude?)"),
+    nalgebra::linalg::SVD::try_new(m.clone(), u, v, f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(|| {
+        Error::InvalidArgument {
+            what,
+            reason: format!(
+                "the SVD did not converge in {SVD_MAX_ITERATIONS} iterations (entries of extreme magnitude?)"
+            ),
+        }
     })
 }
 
@@ -260,7 +273,9 @@ pub fn lie_algebra_rank(fields: &[&dyn VectorField], q: &[f64], max_depth: usize
     if max_depth > LIE_MAX_DEPTH {
         return Err(Error::InvalidArgument {
             what: "depth",
-            reason: format!("at most {LIE_MAX_DEPTH} nested brackets (finite differences lose accuracy beyond), got {max_depth}"),
+            reason: format!(
+                "at most {LIE_MAX_DEPTH} nested brackets (finite differences lose accuracy beyond), got {max_depth}"
+            ),
         });
     }
     if !(tol.is_finite() && tol >= 0.0) {
@@ -368,10 +383,19 @@ mod tests {
     #[test]
     fn bad_input_is_refused() {
         let g = |q: &[f64]| Ok(v(&q[..1]));
-        assert!(matches!(lie_bracket(&g, &g, &[1.0, 2.0], 1e-6), Err(Error::Shape { .. })));
+        assert!(matches!(
+            lie_bracket(&g, &g, &[1.0, 2.0], 1e-6),
+            Err(Error::Shape { .. })
+        ));
         let f = |q: &[f64]| Ok(v(q));
-        assert!(matches!(lie_bracket(&f, &f, &[f64::NAN], 1e-6), Err(Error::NonFinite { .. })));
-        assert!(matches!(lie_bracket(&f, &f, &[1.0], 0.0), Err(Error::InvalidArgument { .. })));
+        assert!(matches!(
+            lie_bracket(&f, &f, &[f64::NAN], 1e-6),
+            Err(Error::NonFinite { .. })
+        ));
+        assert!(matches!(
+            lie_bracket(&f, &f, &[1.0], 0.0),
+            Err(Error::InvalidArgument { .. })
+        ));
         let fields: [&dyn VectorField; 1] = [&f];
         assert!(lie_algebra_rank(&fields, &[1.0], 9, 1e-5).is_err());
         assert!(lie_algebra_rank(&[], &[1.0], 1, 1e-5).is_err());
