@@ -212,7 +212,7 @@ def test_the_youbot_at_home():
 
 def test_the_mobile_jacobian_is_the_derivative_of_the_pose():
     # Column by column: turn one wheel (through odometry) or one joint by ±h and take
-    # log(X⁻¹ X(±h))/(2h), the body twist; J_e = [J_base J_arm] must match (MR eq. 13.37).
+    # log(X⁻¹ X(±h))/(2h), the body twist; J_e = [J_base J_arm] must match (MR §13.5).
     yb = mobile.youbot()
     q, theta, h = np.array([0.4, 0.5, -0.2]), np.array([0.3, -0.4, 0.5, -1.2, 0.2]), 1e-6
     X = yb.end_effector(q, theta)

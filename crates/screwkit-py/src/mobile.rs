@@ -473,7 +473,7 @@ impl PyMobileManipulator {
         self.inner.n_joints()
     }
 
-    /// jacobian(theta) -> (6, m + n): J_e = [J_base J_arm] in {e} (MR eq. 13.37).
+    /// jacobian(theta) -> (6, m + n): J_e = [J_base J_arm] in {e} (MR §13.5).
     fn jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let t = vector_arg(theta, "theta")?;
         dmatrix(py, &self.inner.jacobian(&t).or_raise()?)

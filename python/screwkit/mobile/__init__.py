@@ -6,7 +6,7 @@ book. Every base (:class:`WheeledBase`) has ``H0`` (m, 3): wheel speeds u = H(0)
 body twist V_b = F Δθ integrated exactly on SE(2) (MR §13.4). Build bases with
 :func:`mecanum_base` (the youBot's layout), :func:`omni_base` (three omniwheels),
 :func:`omnidirectional` (any wheels), :func:`diff_drive` and :func:`car`.
-:class:`MobileManipulator` adds an arm: ``jacobian(theta)`` is J_e = [J_base J_arm] (MR eq. 13.37);
+:class:`MobileManipulator` adds an arm: ``jacobian(theta)`` is J_e = [J_base J_arm] (MR §13.5);
 :func:`youbot` is the course's KUKA youBot, and :mod:`screwkit.mobile.capstone` its pick and place.
 :func:`lie_bracket` and :func:`lie_algebra_rank` test controllability of driftless systems
 (MR §13.3.2).

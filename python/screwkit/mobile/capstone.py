@@ -160,7 +160,7 @@ def feedback_control(
     """FeedbackControl: V = [Ad_{X⁻¹X_d}] V_d + K_p X_err + K_i ∫X_err dt (MR eq. 11.16), and J_e⁺ V.
 
     V_d = log(X_d⁻¹ X_d,next)∨/Δt; X_err = log(X⁻¹X_d)∨. ``config`` (12,) gives the arm angles for
-    J_e (MR eq. 13.37); gains are scalars, 6-vectors (diagonals) or (6, 6); ``integral`` is the
+    J_e (MR §13.5); gains are scalars, 6-vectors (diagonals) or (6, 6); ``integral`` is the
     running ∫X_err dt (zero if None). Singular values of J_e below ``pinv_tol`` are cut in the
     pseudo-inverse.
     """

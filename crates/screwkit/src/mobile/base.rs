@@ -321,7 +321,7 @@ impl WheeledBase {
     }
 
     /// F₆ = [0; 0; F; 0], 6 × m: the body twist (ω, v) of the chassis in SE(3) from the wheel
-    /// speeds (MR eq. 13.33).
+    /// speeds (MR §13.5).
     #[must_use]
     pub fn f6(&self) -> DMatrix<f64> {
         let mut f6 = DMatrix::zeros(6, self.n_wheels());
@@ -375,7 +375,7 @@ impl WheeledBase {
 
     /// Odometry: the chassis configuration after the wheels turned by `dtheta` (m values, rad),
     /// for a constant wheel speed over the step (MR §13.4): V_b = F Δθ, integrated exactly on
-    /// SE(2) (eqs. 13.35-13.36): Δq_b = (0, v_bx, v_by) if ω_bz = 0, else
+    /// SE(2): Δq_b = (0, v_bx, v_by) if ω_bz = 0, else
     /// (ω_bz, (v_bx sin ω_bz + v_by(cos ω_bz − 1))/ω_bz, (v_by sin ω_bz + v_bx(1 − cos ω_bz))/ω_bz);
     /// then q ← q + Rot(φ) Δq_b.
     ///
@@ -406,7 +406,7 @@ impl WheeledBase {
 }
 
 /// q ⊕ V_b: the chassis configuration after following the constant body twist
-/// V_b = (ω_bz, v_bx, v_by) for unit time from q = (φ, x, y), exactly (MR eqs. 13.35-13.36).
+/// V_b = (ω_bz, v_bx, v_by) for unit time from q = (φ, x, y), exactly (MR §13.4).
 ///
 /// # Example
 /// ```

@@ -225,7 +225,7 @@ impl Timing {
     }
 }
 
-/// The quintic time scaling s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (MR eq. 9.12 family), zero velocity and
+/// The quintic time scaling s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (MR §9.2.2), zero velocity and
 /// acceleration at both ends.
 fn quintic(tau: f64) -> f64 {
     tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))

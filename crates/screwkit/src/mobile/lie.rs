@@ -113,7 +113,7 @@ fn bracket_with(
     Ok(directional("vector field", b, q, &va, h)? - directional("vector field", a, q, &vb, h)?)
 }
 
-/// The Lie bracket [g₁, g₂](q) = (∂g₂/∂q) g₁ − (∂g₁/∂q) g₂ (MR eq. 13.29, §13.3.2) of two vector
+/// The Lie bracket [g₁, g₂](q) = (∂g₂/∂q) g₁ − (∂g₁/∂q) g₂ (MR §13.3.2) of two vector
 /// fields on ℝⁿ at q, with derivatives by central finite differences of step `step`
 /// (relative to max(1, ‖q‖∞); pass [`bracket_step`]`(1, 0.0)` ≈ 6.1e-6 for a relative error of
 /// about 1e-10).
@@ -166,7 +166,7 @@ pub struct LieRank {
 
 impl LieRank {
     /// Whether the rank is n: the driftless system q̇ = G(q)u is small-time locally controllable
-    /// at q (MR Theorem 13.? (Chow), §13.3.2).
+    /// at q (Chow's theorem, MR §13.3.2).
     #[must_use]
     pub fn controllable(&self) -> bool {
         self.rank == self.n

@@ -110,7 +110,7 @@ impl MobileManipulator {
         Ok(self.chassis_pose(q)? * self.t_b0 * self.arm_pose(theta)?)
     }
 
-    /// J_e(θ) = [J_base J_arm], 6 × (m + n), in the end-effector frame (MR eq. 13.37):
+    /// J_e(θ) = [J_base J_arm], 6 × (m + n), in the end-effector frame (MR §13.5):
     /// V_e = J_e (u, θ̇), with J_base = [Ad_{T_0e⁻¹(θ) T_b0⁻¹}] F₆ and J_arm the arm's body Jacobian.
     /// It does not depend on the chassis configuration.
     ///
