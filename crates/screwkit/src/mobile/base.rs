@@ -38,6 +38,14 @@ pub struct Wheel {
 impl Wheel {
     /// The row h_i(0) of H(0) (MR eq. 13.5):
     /// (1/r_i)·[1, tan γ_i]·[[cos β_i, sin β_i], [−sin β_i, cos β_i]]·[[−y_i, 1, 0], [x_i, 0, 1]].
+    ///
+    /// # Example
+    /// ```
+    /// use screwkit::mobile::Wheel;
+    /// // A conventional wheel at (0, 0.2) driving along x: u = (v_bx − 0.2 ω_bz)/r.
+    /// let w = Wheel { position: [0.0, 0.2], beta: 0.0, gamma: 0.0, radius: 0.1 };
+    /// approx::assert_relative_eq!(w.row().as_slice(), [-2.0, 10.0, 0.0].as_slice(), epsilon = 1e-12);
+    /// ```
     #[must_use]
     pub fn row(&self) -> [f64; 3] {
         let [x, y] = self.position;
@@ -356,6 +364,13 @@ impl WheeledBase {
     /// # Errors
     /// [`Error::InvalidArgument`] for a base that is not a car or |ψ| > max_steer;
     /// [`Error::NonFinite`] for NaN or infinities.
+    ///
+    /// # Example
+    /// ```
+    /// let car = screwkit::mobile::WheeledBase::car(0.3, 0.8, 2.5, 0.6).unwrap();
+    /// assert_eq!(car.car_twist(1.0, 0.0).unwrap()[1], 1.0);
+    /// assert!(car.car_twist(1.0, 0.7).is_err()); // beyond the steering limit
+    /// ```
     pub fn car_twist(&self, speed: f64, steer: f64) -> Result<Vector3<f64>> {
         crate::ensure_finite("speed, steer", &[speed, steer])?;
         let BaseKind::Car { wheelbase, max_steer } = self.kind else {
@@ -491,7 +506,8 @@ mod tests {
 
     #[test]
     fn the_series_branch_is_continuous() {
-        for w in [0.0, 1e-12, 1e-8, 0.999e-6, 1.001e-6, 1e-4] {
+        let pi = std::f64::consts::PI;
+        for w in [0.0, 1e-12, 1e-8, 0.999e-6, 1.001e-6, 1e-4, pi - 1e-6, pi] {
             let q = integrate_planar_twist(&Vector3::new(0.2, 0.0, 0.0), &Vector3::new(w, 1.0, 0.5));
             // 1 − cos ω = 2 sin²(ω/2) keeps its digits at small ω, where 1 − cos ω cancels.
             let (s, k) = if w == 0.0 {

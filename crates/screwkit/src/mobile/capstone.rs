@@ -112,6 +112,14 @@ impl MobileManipulator {
     ///
     /// # Errors
     /// [`Error::Shape`] unless `config` has 3 + n + m values; [`Error::NonFinite`] for NaN.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let youbot = screwkit::mobile::capstone::youbot();
+    /// let x = youbot.end_effector_of(&[0.0; 12]).unwrap();
+    /// assert_eq!(x, youbot.end_effector(&Vector3::zeros(), &[0.0; 5]).unwrap());
+    /// ```
     pub fn end_effector_of(&self, config: &[f64]) -> Result<Se3> {
         let (q, theta, _) = self.split(config)?;
         self.end_effector(&q, theta)
@@ -257,6 +265,13 @@ fn row(x: &Se3, gripper: f64) -> [f64; 13] {
 ///
 /// # Errors
 /// [`Error::NotARotation`] when the 3 × 3 block is not a rotation to `tol`.
+///
+/// # Example
+/// ```
+/// use screwkit::mobile::capstone::row_pose;
+/// let row = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.2, 1.0];
+/// assert_eq!(row_pose(&row, 1e-6).unwrap().translation()[0], 0.5);
+/// ```
 pub fn row_pose(row: &[f64; 13], tol: f64) -> Result<Se3> {
     let m = Matrix4::new(
         row[0], row[1], row[2], row[9], row[3], row[4], row[5], row[10], row[6], row[7], row[8], row[11], 0.0, 0.0,

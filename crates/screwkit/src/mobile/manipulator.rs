@@ -78,6 +78,14 @@ impl MobileManipulator {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for NaN or infinities.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let youbot = screwkit::mobile::capstone::youbot();
+    /// let t_sb = youbot.chassis_pose(&Vector3::new(0.0, 1.0, 2.0)).unwrap();
+    /// assert_eq!(*t_sb.translation(), Vector3::new(1.0, 2.0, 0.0963));
+    /// ```
     pub fn chassis_pose(&self, q: &Vector3<f64>) -> Result<Se3> {
         crate::ensure_finite("q", q.as_slice())?;
         let rotation = So3::exp(&Vector3::new(0.0, 0.0, q[0]));
@@ -88,6 +96,13 @@ impl MobileManipulator {
     ///
     /// # Errors
     /// [`Error::Shape`] unless θ has n values; [`Error::NonFinite`] for NaN.
+    ///
+    /// # Example
+    /// ```
+    /// let youbot = screwkit::mobile::capstone::youbot();
+    /// assert_eq!(youbot.arm_pose(&[0.0; 5]).unwrap(), youbot.m_0e);
+    /// assert!(youbot.arm_pose(&[0.0; 4]).is_err());
+    /// ```
     pub fn arm_pose(&self, theta: &[f64]) -> Result<Se3> {
         self.check_arm(theta)?;
         Ok(fk_body(&self.m_0e, &self.b_list, theta))
