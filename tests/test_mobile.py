@@ -92,6 +92,8 @@ def test_rotations_on_a_sphere_are_not_controllable_in_space():
 def test_rank_test_refuses_bad_depths_and_fields():
     with pytest.raises(screwkit.ScrewkitError, match="depth"):
         mobile.lie_algebra_rank([drive, turn], [0.0, 0.0, 0.0], depth=4)
+    with pytest.raises(screwkit.ScrewkitError, match="depth"):
+        mobile.lie_algebra_rank([drive, turn], [0.0, 0.0, 0.0], depth=-1)
     with pytest.raises(screwkit.ScrewkitError, match="at least one"):
         mobile.lie_algebra_rank([], [0.0, 0.0, 0.0])
 

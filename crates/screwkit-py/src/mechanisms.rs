@@ -90,15 +90,16 @@ pub(crate) fn mechanisms_dof(
 /// lie): classifies the Pfaffian constraints A(q) q̇ = 0 at q (MR §2.4) by the Lie algebra of the
 /// null-space vector fields; `lie` is (rank, n, rank_by_depth, vectors) or None.
 #[pyfunction]
-#[pyo3(name = "mechanisms_pfaffian", signature = (A, q, *, depth = LIE_MAX_DEPTH, tol = LIE_RANK_TOLERANCE))]
+#[pyo3(name = "mechanisms_pfaffian", signature = (A, q, *, depth = None, tol = LIE_RANK_TOLERANCE))]
 #[allow(non_snake_case)]
 pub(crate) fn mechanisms_pfaffian<'py>(
     py: Python<'py>,
     A: &Bound<'py, PyAny>,
     q: &Bound<'py, PyAny>,
-    depth: usize,
+    depth: Option<&Bound<'py, PyAny>>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
+    let depth = depth.map_or(Ok(LIE_MAX_DEPTH), |d| count(d, "depth"))?;
     let a = Callback::new(A, "A")?;
     let q = vector_arg(q, "q")?;
     let f = |x: &[f64]| a.matrix(x);

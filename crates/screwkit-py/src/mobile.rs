@@ -215,18 +215,19 @@ pub(crate) fn mobile_lie_bracket<'py>(
     vec_array(py, r.as_slice())
 }
 
-/// lie_algebra_rank(fields, q, *, depth=3, tol=1e-5) -> (rank, n, rank_by_depth, vectors): the Lie
+/// lie_algebra_rank(fields, q, *, depth=None (3), tol=1e-5) -> (rank, n, rank_by_depth, vectors): the Lie
 /// algebra rank test for the driftless system q̇ = Σ g_i(q) u_i at q (MR §13.3.2), up to `depth`
 /// nested brackets (at most 3), stopping at rank n.
 #[pyfunction]
-#[pyo3(signature = (fields, q, *, depth = LIE_MAX_DEPTH, tol = LIE_RANK_TOLERANCE))]
+#[pyo3(signature = (fields, q, *, depth = None, tol = LIE_RANK_TOLERANCE))]
 pub(crate) fn mobile_lie_algebra_rank<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyAny>,
     q: &Bound<'py, PyAny>,
-    depth: usize,
+    depth: Option<&Bound<'py, PyAny>>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
+    let depth = depth.map_or(Ok(LIE_MAX_DEPTH), |d| count(d, "depth"))?;
     let items: Vec<Bound<'py, PyAny>> = fields
         .try_iter()
         .map_err(|_| ScrewkitError::new_err("fields: expected a sequence of callables"))?
