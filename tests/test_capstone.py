@@ -185,3 +185,24 @@ def test_the_cli_writes_the_courses_csv(tmp_path):
 def test_the_demo_shows_chapters_2_and_13():
     out = subprocess.run([sys.executable, "-m", "screwkit", "demo"], capture_output=True, text=True, check=True).stdout
     assert "Stewart-Gough" in out and "dof = 6" in out and "mecanum" in out
+
+
+class Opaque:
+    pass
+
+
+@pytest.mark.parametrize("gain", [np.nan, "abc", None, Opaque(), np.ones(5), np.ones((6, 5)), [1.0, [2.0]]])
+def test_bad_gains_are_a_screwkit_error(gain):
+    X = youbot_X(CONFIG)
+    with pytest.raises(screwkit.ScrewkitError):
+        capstone.feedback_control(CONFIG, X, XD, XD_NEXT, gain, 0.0, 0.01)
+    row = np.r_[X[:3, :3].ravel(), X[:3, 3], 0.0]
+    capstone.simulate(CONFIG, [row, row], 1.0, 0.0)  # valid
+    with pytest.raises(screwkit.ScrewkitError):
+        capstone.simulate(CONFIG, [row, row], 1.0, gain)
+
+
+def test_a_finer_reference_k_2_converges_too():
+    result = capstone.pick_and_place(k=2)
+    assert len(result.configs) == 2 * (len(capstone.pick_and_place().configs) - 1) + 1
+    assert np.linalg.norm(result.X_err, axis=1)[600:].max() < 2e-3

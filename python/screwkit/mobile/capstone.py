@@ -86,10 +86,10 @@ def _gain(K: ArrayLike, what: str) -> NDArray[np.float64]:  # noqa: N803
     except (TypeError, ValueError) as e:
         raise _core.ScrewkitError(f"{what}: expected a number, a 6-vector or a (6, 6) matrix") from e
     if k.ndim == 0:
-        return float(k) * np.eye(6)
+        return k * np.eye(6)
     if k.shape == (6,):
         return np.diag(k)
-    return k
+    return k  # the core checks the shape
 
 
 def next_state(
