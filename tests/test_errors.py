@@ -51,18 +51,23 @@ DYN_FUNCS = {"ad", "InverseDynamics", "MassMatrix", "VelQuadraticForces", "Gravi
 VALID.update({k: DYN[k] for k in ("Mlist", "Glist", "Slist")})
 VALID["dthetalist"] = VALID["ddthetalist"] = DYN["dthetalist"]
 VALID["dt"] = 0.01
-# Chapters 2 and 13 (mechanisms, mobile, capstone): fields that work in any dimension.
+# Chapters 2 and 13 (mechanisms, mobile, capstone): per-function values, fields that work in any dimension.
 YOUBOT = screwkit.mobile.youbot()
 YB_CONFIG = np.array([0.1, 0.2, -0.1, 0.3, -0.4, 0.5, -1.2, 0.2, 0.0, 0.0, 0.0, 0.0])
 YB_X = YOUBOT.end_effector(YB_CONFIG[:3], YB_CONFIG[3:8])
 YB_ROW = np.r_[YB_X[:3, :3].ravel(), YB_X[:3, 3], 0.0]
-VALID.update({
+CH2_13 = {
     "letter": "R", "n_links": 4, "joints": "RRRR", "A": lambda q: np.atleast_2d(q), "g1": lambda q: np.roll(q, 1),
     "g2": lambda q: np.sin(q), "fields": [lambda q: np.roll(q, 1), np.sin], "robot": YOUBOT, "config": YB_CONFIG,
     "speeds": np.zeros(9), "max_speed": 10.0, "Tse_initial": T, "Tsc_initial": T, "Tsc_final": T, "Tce_grasp": T,
     "Tce_standoff": T, "k": 1, "X": YB_X, "Xd": YB_X, "Xd_next": YB_X, "Kp": np.eye(6), "Ki": np.eye(6),
-    "reference": np.array([YB_ROW, YB_ROW, YB_ROW]),
-})
+    "reference": np.array([YB_ROW, YB_ROW, YB_ROW]), "q": Q, "dt": 0.01,
+}
+CH2_13_FUNCS = ["mechanisms_joint", "mechanisms_dof", "mechanisms_pfaffian", "mobile_lie_bracket",
+                "mobile_lie_algebra_rank", "mobile_youbot", "capstone_next_state", "capstone_trajectory_generator",
+                "capstone_feedback_control", "capstone_simulate"]
+OVERRIDES.update({(f, p): v for f in CH2_13_FUNCS for p, v in CH2_13.items()})
+VALID.update({k: v for k, v in CH2_13.items() if k not in VALID})
 MR_OVERRIDES = {("VecTose3", "V"): V, ("ProjectToSE3", "mat"): T, ("DistanceToSE3", "mat"): T, ("TestIfSE3", "mat"): T}
 
 
