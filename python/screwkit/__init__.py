@@ -9,6 +9,8 @@ Modules follow the book's chapters:
 - :mod:`screwkit.inertia`: Chapter 8 (§8.2), inertia of rigid bodies.
 - :mod:`screwkit.trajectory` and :func:`screwkit.time_optimal`: Chapter 9, trajectory generation.
 - :mod:`screwkit.control` and :func:`screwkit.simulate`: Chapter 11, control and simulation.
+- :mod:`screwkit.mechanisms`: Chapter 2, Grübler's formula and Pfaffian constraints.
+- :mod:`screwkit.mobile`: Chapter 13, wheeled bases, odometry, mobile manipulation, Lie brackets.
 - :mod:`screwkit.mr`: the book library's function names and signatures, a drop-in.
 
 Conventions: twists are (ω, v), wrenches (m, f), SI units, radians. Every function takes one item
@@ -22,7 +24,7 @@ input.
 True
 """
 
-from screwkit import ik, inertia, robots, se3, so3
+from screwkit import ik, inertia, mechanisms, mobile, robots, se3, so3
 from screwkit._core import (
     IkNotConvergedError,
     IkResult,
@@ -40,6 +42,7 @@ from screwkit._core import (
     __version__,
 )
 from screwkit._ellipsoid import Ellipsoid
+from screwkit.mobile import lie_bracket
 
 __all__ = [
     "Ellipsoid",
@@ -59,6 +62,9 @@ __all__ = [
     "__version__",
     "ik",
     "inertia",
+    "lie_bracket",
+    "mechanisms",
+    "mobile",
     "robots",
     "se3",
     "so3",

@@ -9,6 +9,8 @@ mod dynamics;
 mod errors;
 mod ik;
 mod inertia;
+mod mechanisms;
+mod mobile;
 mod model;
 mod rigid;
 mod trajectory;
@@ -29,6 +31,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ik::register(m)?;
     trajectory::register(m)?;
     control::register(m)?;
+    mechanisms::register(m)?;
+    mobile::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

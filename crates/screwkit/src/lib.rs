@@ -12,6 +12,8 @@
 //! - [`dynamics`]: Chapter 8, rigid-body inertia and the dynamics of open chains.
 //! - [`trajectory`]: Chapter 9, time scalings, paths and time-optimal time scaling.
 //! - [`control`]: Chapter 11, controllers, integrators and simulation.
+//! - [`mechanisms`]: Chapter 2, Grübler's formula and Pfaffian constraints.
+//! - [`mobile`]: Chapter 13, wheeled mobile robots and mobile manipulation.
 //! - [`batch`]: applying one function to many items, in parallel.
 //! - [`Error`]: the one error type.
 #![deny(missing_docs)]
@@ -35,6 +37,8 @@ pub mod dynamics;
 mod error;
 pub mod fk;
 pub mod ik;
+pub mod mechanisms;
+pub mod mobile;
 pub mod model;
 pub mod rigid;
 pub mod trajectory;
