@@ -108,7 +108,8 @@ pub struct WheeledBase {
     f: DMatrix<f64>,
 }
 
-fn positive(what: &'static str, x: f64) -> Result<()> {
+/// An argument that must be positive and finite.
+pub(crate) fn positive(what: &'static str, x: f64) -> Result<()> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {

@@ -11,7 +11,7 @@
 //! 12 and 9.
 
 use crate::error::{Error, Result};
-use crate::mobile::base::WheeledBase;
+use crate::mobile::base::{positive, WheeledBase};
 use crate::mobile::manipulator::MobileManipulator;
 use crate::rigid::{Se3, So3, Twist};
 use nalgebra::{DVector, Matrix4, Matrix6, Vector3, Vector6};
@@ -75,17 +75,6 @@ fn check_len(what: &'static str, x: &[f64], n: usize, meaning: &str) -> Result<(
         });
     }
     crate::ensure_finite(what, x)
-}
-
-fn check_positive(what: &'static str, x: f64) -> Result<()> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidArgument {
-            what,
-            reason: format!("must be positive and finite, got {x}"),
-        })
-    }
 }
 
 impl MobileManipulator {
@@ -158,7 +147,7 @@ pub fn next_state(
     let (q, theta, wheels) = robot.split(config)?;
     let (m, n) = (robot.base.n_wheels(), robot.n_joints());
     check_len("speeds", speeds, m + n, "wheel speeds, then arm joint speeds")?;
-    check_positive("dt", dt)?;
+    positive("dt", dt)?;
     if max_speed.is_nan() || max_speed < 0.0 {
         return Err(Error::InvalidArgument {
             what: "max_speed",
@@ -206,10 +195,10 @@ impl Default for Timing {
 
 impl Timing {
     fn check(&self) -> Result<()> {
-        check_positive("linear_speed", self.linear_speed)?;
-        check_positive("angular_speed", self.angular_speed)?;
-        check_positive("min_move_time", self.min_move_time)?;
-        check_positive("gripper_time", self.gripper_time)
+        positive("linear_speed", self.linear_speed)?;
+        positive("angular_speed", self.angular_speed)?;
+        positive("min_move_time", self.min_move_time)?;
+        positive("gripper_time", self.gripper_time)
     }
 
     fn steps(t: f64) -> usize {
@@ -402,7 +391,7 @@ pub fn feedback_control(
     pinv_tol: f64,
 ) -> Result<Control> {
     let (_, theta, _) = robot.split(config)?;
-    check_positive("dt", dt)?;
+    positive("dt", dt)?;
     crate::ensure_finite("Kp", kp.as_slice())?;
     crate::ensure_finite("Ki", ki.as_slice())?;
     crate::ensure_finite("integral", integral.as_slice())?;
