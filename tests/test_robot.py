@@ -248,3 +248,39 @@ def test_the_book_three_link_robot_keeps_its_unnormalised_axis():
     r = robots.load("three_link")
     assert np.allclose(r.screws_space[:, 0], [1, 0, 1, 0, 1, 0])
     assert r.inertias.shape == (3, 6, 6) and r.link_frames.shape == (4, 4, 4)
+
+
+# --- velocity and effort limits ------------------------------------------------------------------
+
+
+def test_urdf_velocity_and_effort_limits_are_kept():
+    import xml.etree.ElementTree as ET
+    from pathlib import Path
+
+    from pinocchio_helpers import urdf_path
+
+    ur5 = screwkit.Robot.from_urdf(urdf_path("ur_description/urdf/ur5_robot.urdf"), tip="tool0")
+    text = Path(urdf_path("ur_description/urdf/ur5_robot.urdf")).read_text()
+    limits = {j.get("name"): j.find("limit") for j in ET.fromstring(text).iter("joint") if j.find("limit") is not None}
+    expected_effort = [float(limits[n].get("effort")) for n in ur5.joint_names]
+    expected_velocity = [float(limits[n].get("velocity")) for n in ur5.joint_names]
+    np.testing.assert_array_equal(ur5.effort_limits, expected_effort)
+    np.testing.assert_array_equal(ur5.velocity_limits, expected_velocity)
+
+
+def test_builtin_limits_and_defaults():
+    ur5 = robots.load("ur5")
+    np.testing.assert_array_equal(ur5.effort_limits, [150.0, 150.0, 150.0, 28.0, 28.0, 28.0])
+    assert np.all(robots.load("panda").velocity_limits > 2.0)
+    three = robots.load("three_link")
+    assert np.all(np.isinf(three.effort_limits)) and np.all(np.isinf(three.velocity_limits))
+
+
+def test_limits_survive_pickling_and_bad_limits_are_refused():
+    r = screwkit.Robot.from_screws(np.eye(4), np.array([[0, 0, 1, 0, 0, 0]], dtype=float).T,
+                                   velocity_limits=[2.0], effort_limits=[7.5])
+    clone = pickle.loads(pickle.dumps(r))
+    assert clone.velocity_limits.tolist() == [2.0] and clone.effort_limits.tolist() == [7.5]
+    for bad in ([-1.0], [np.nan], [1.0, 2.0]):
+        with pytest.raises(screwkit.ScrewkitError):
+            screwkit.Robot.from_screws(np.eye(4), np.array([[0, 0, 1, 0, 0, 0]], dtype=float).T, effort_limits=bad)

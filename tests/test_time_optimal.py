@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import screwkit
 from pinocchio_helpers import urdf_path
-from screwkit import trajectory
+from screwkit import robots, trajectory
 
 # URDF robots from example-robot-data: (file, tip). Their <limit effort> are the torque limits.
 ROBOTS = {"ur5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
@@ -143,3 +143,13 @@ def test_a_path_the_robot_cannot_hold_says_where():
     still = trajectory.joint_line(np.full(6, 0.3), np.full(6, 0.3))
     with pytest.raises(screwkit.ScrewkitError, match="does not move"):
         screwkit.time_optimal(robot, still, -effort, effort, grid=51)
+
+
+def test_torque_limits_default_to_the_robots_effort_limits():
+    ur5 = robots.load("ur5")
+    path = trajectory.joint_line([0.0, -1.0, 1.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.5, 0.5, 0.5, 0.5])
+    by_default = screwkit.time_optimal(ur5, path)
+    explicit = screwkit.time_optimal(ur5, path, -ur5.effort_limits, ur5.effort_limits)
+    assert by_default.duration == explicit.duration
+    with pytest.raises(screwkit.ScrewkitError, match="effort limits"):
+        screwkit.time_optimal(robots.load("three_link"), trajectory.joint_line([0.0] * 3, [0.5] * 3))

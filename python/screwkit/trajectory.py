@@ -227,13 +227,16 @@ class TimeOptimalResult:
     tau: np.ndarray
 
 
-def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any, tau_max: Any, *, dq_max: Any = None,
-                 ddq_max: Any = None, gravity: Any = None, grid: Any = DEFAULT_GRID) -> TimeOptimalResult:
+def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_max: Any = None, *,
+                 dq_max: Any = None, ddq_max: Any = None, gravity: Any = None,
+                 grid: Any = DEFAULT_GRID) -> TimeOptimalResult:
     """The minimum-time, rest-to-rest motion along ``path`` with τ_min ≤ τ ≤ τ_max (and, if
     given, |θ̇| ≤ dq_max and |θ̈| ≤ θ̈_max), by the path dynamics m(s)s̈ + c(s)ṡ² + g(s) = τ,
     the velocity-limit curve and the bang-bang switching structure (MR §9.4), computed on
     ``grid`` (a number of evenly spaced samples of s, or the samples themselves, from 0 to 1).
 
+    ``tau_min`` and ``tau_max`` default to ∓ the robot's ``effort_limits`` (from the URDF's
+    ``<limit effort>``, or the built-in robot's ratings); a robot without them needs both given.
     A path on which the robot cannot hold still (a static torque limit violated) raises
     :class:`screwkit.ScrewkitError` saying at which s and for which joint.
 
@@ -243,7 +246,17 @@ def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any, tau_max: Any
     >>> best = time_optimal(ur5, path, -np.full(6, 150.0), np.full(6, 150.0))
     >>> bool(best.duration > 0 and np.all(np.abs(best.tau) <= 150.0 + 1e-6))
     True
+    >>> rated = time_optimal(ur5, path)          # the UR5's rated torques, 150 and 28 N·m
+    >>> bool(np.all(np.abs(rated.tau) <= ur5.effort_limits * (1 + 1e-9)) and rated.duration >= best.duration)
+    True
     """
+    if tau_min is None or tau_max is None:
+        effort = robot.effort_limits
+        if not np.all(np.isfinite(effort)):
+            raise _core.ScrewkitError("tau_min, tau_max: this robot has no effort limits (effort_limits is inf); "
+                                      "pass both")
+        tau_min = -effort if tau_min is None else tau_min
+        tau_max = effort if tau_max is None else tau_max
     s = np.linspace(0.0, 1.0, int(grid)) if np.ndim(grid) == 0 else np.asarray(grid, dtype=float)
     theta, dtheta, ddtheta = path.sample(s)
     out = _core.time_optimal(robot, s, theta, dtheta, ddtheta, tau_min, tau_max, dq_max=dq_max, ddq_max=ddq_max,

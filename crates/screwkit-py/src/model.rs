@@ -248,16 +248,18 @@ fn rows_of_6xn(m: &nalgebra::Matrix6xX<f64>) -> Vec<f64> {
 impl PyRobot {
     /// Robot.from_screws(M, screws, frame="space", link_frames=None, inertias=None, lower=None,
     /// upper=None, joint_types=None, names=None, link_names=None, name="robot",
-    /// allow_unnormalized=False)
+    /// allow_unnormalized=False, velocity_limits=None, effort_limits=None)
     ///
     /// The book's description: home pose M (4, 4); screw axes (6, n), one per column, in the
     /// space frame (Slist) or the body frame (Blist); optionally the link frames M_{i-1,i}
     /// (n + 1, 4, 4) whose product is M (Mlist), the spatial inertias G_i (n, 6, 6) (Glist), joint
-    /// limits (n,), joint types ("revolute", "continuous", "prismatic"; default from the screws)
-    /// and names. Raises ModelError for an inconsistent description.
+    /// limits (n,), joint types ("revolute", "continuous", "prismatic"; default from the screws),
+    /// names, and the largest joint speeds and efforts (n,) (default +∞). Raises ModelError for an
+    /// inconsistent description.
     #[staticmethod]
     #[pyo3(signature = (M, screws, frame = "space", link_frames = None, inertias = None, lower = None, upper = None,
-                        joint_types = None, names = None, link_names = None, name = "robot", allow_unnormalized = false))]
+                        joint_types = None, names = None, link_names = None, name = "robot", allow_unnormalized = false,
+                        velocity_limits = None, effort_limits = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn from_screws(
         M: &Bound<'_, PyAny>,
@@ -272,6 +274,8 @@ impl PyRobot {
         link_names: Option<Vec<String>>,
         name: &str,
         allow_unnormalized: bool,
+        velocity_limits: Option<&Bound<'_, PyAny>>,
+        effort_limits: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let home = transform_arg(M, "M", DEFAULT_TOLERANCE)?;
         let screws = screw_columns(&Input::new(screws, "screws")?)?;
@@ -310,6 +314,12 @@ impl PyRobot {
             .transpose()?;
         let lower = lower.map(|x| vector(&Input::new(x, "lower")?, n)).transpose()?;
         let upper = upper.map(|x| vector(&Input::new(x, "upper")?, n)).transpose()?;
+        let velocity_limits = velocity_limits
+            .map(|x| vector(&Input::new(x, "velocity_limits")?, n))
+            .transpose()?;
+        let effort_limits = effort_limits
+            .map(|x| vector(&Input::new(x, "effort_limits")?, n))
+            .transpose()?;
         Robot::new(RobotDescription {
             screws,
             link_frames,
@@ -317,6 +327,8 @@ impl PyRobot {
             joint_kinds,
             lower,
             upper,
+            velocity_limits,
+            effort_limits,
             joint_names: names,
             link_names,
             allow_unnormalized,
@@ -452,6 +464,18 @@ impl PyRobot {
     #[getter]
     fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.upper())
+    }
+
+    /// The largest joint speeds |θ̇_i| (n,), rad/s or m/s; inf where there is none.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.velocity_limits())
+    }
+
+    /// The largest joint efforts |τ_i| (n,), N·m or N; inf where there is none.
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.effort_limits())
     }
 
     /// The home pose M of the end-effector (4, 4).
@@ -622,21 +646,24 @@ impl PyRobot {
         let py = slf.py();
         let r = &slf.get().inner;
         let from_screws = py.get_type::<PyRobot>().getattr("from_screws")?;
-        let args = (
+        // from_screws's arguments, in order.
+        let args: Vec<Bound<'py, PyAny>> = vec![
             slf.getattr("home")?,
             slf.getattr("screws_space")?,
-            "space",
+            "space".into_pyobject(py)?.into_any(),
             slf.getattr("link_frames")?,
             slf.getattr("inertias")?,
             slf.getattr("lower")?,
             slf.getattr("upper")?,
             slf.getattr("joint_types")?,
-            PyList::new(py, r.joint_names())?,
-            PyList::new(py, r.link_names())?,
-            r.name(),
-            true,
-        );
-        PyTuple::new(py, [from_screws.into_any(), args.into_pyobject(py)?.into_any()])
+            PyList::new(py, r.joint_names())?.into_any(),
+            PyList::new(py, r.link_names())?.into_any(),
+            r.name().into_pyobject(py)?.into_any(),
+            pyo3::types::PyBool::new(py, true).to_owned().into_any(),
+            slf.getattr("velocity_limits")?,
+            slf.getattr("effort_limits")?,
+        ];
+        PyTuple::new(py, [from_screws.into_any(), PyTuple::new(py, args)?.into_any()])
     }
 }
 

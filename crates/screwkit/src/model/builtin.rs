@@ -108,6 +108,10 @@ fn ur5() -> Result<Robot> {
         inertias: Some(inertias),
         lower: Some(vec![-two_pi, -two_pi, -PI, -two_pi, -two_pi, -two_pi]),
         upper: Some(vec![two_pi, two_pi, PI, two_pi, two_pi, two_pi]),
+        // Universal Robots' ratings for the UR5 (as in its ROS description): 150 N·m at the
+        // shoulder and elbow, 28 N·m at the wrist, 3.15 rad/s at every joint.
+        velocity_limits: Some(vec![3.15; 6]),
+        effort_limits: Some(vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0]),
         joint_names: Some(
             [
                 "shoulder_pan_joint",
@@ -161,6 +165,9 @@ fn panda() -> Result<Robot> {
         link_frames: r.link_frames().map(<[Se3]>::to_vec),
         lower: Some(vec![-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]),
         upper: Some(vec![2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]),
+        // Franka's published joint speed and torque limits.
+        velocity_limits: Some(vec![2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]),
+        effort_limits: Some(vec![87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]),
         joint_names: Some((1..=7).map(|i| format!("panda_joint{i}")).collect()),
         link_names: Some((1..=8).map(|i| format!("panda_link{i}")).collect()),
         ..RobotDescription::new("panda", *r.home(), Frame::Space)

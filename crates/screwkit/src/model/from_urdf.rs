@@ -65,6 +65,8 @@ impl Robot {
             joint_kinds: Some(chain.joints.iter().map(|j| j.kind).collect()),
             lower: Some(chain.joints.iter().map(|j| j.lower).collect()),
             upper: Some(chain.joints.iter().map(|j| j.upper).collect()),
+            velocity_limits: Some(chain.joints.iter().map(|j| j.velocity_limit).collect()),
+            effort_limits: Some(chain.joints.iter().map(|j| j.effort_limit).collect()),
             joint_names: Some(chain.joints.iter().map(|j| j.name.clone()).collect()),
             link_names: Some(
                 chain

@@ -44,6 +44,8 @@ pub struct Robot {
     pub(crate) joint_kinds: Vec<JointKind>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
+    pub(crate) velocity_limits: Vec<f64>,
+    pub(crate) effort_limits: Vec<f64>,
     pub(crate) home: Se3,
     pub(crate) screws_space: Vec<Twist>,
     pub(crate) screws_body: Vec<Twist>,
@@ -91,6 +93,10 @@ pub struct RobotDescription {
     pub lower: Option<Vec<f64>>,
     /// Upper joint limits; default +∞.
     pub upper: Option<Vec<f64>>,
+    /// The largest joint speeds |θ̇_i| (rad/s or m/s, URDF `<limit velocity>`), each ≥ 0; default +∞.
+    pub velocity_limits: Option<Vec<f64>>,
+    /// The largest joint efforts |τ_i| (N·m or N, URDF `<limit effort>`), each ≥ 0; default +∞.
+    pub effort_limits: Option<Vec<f64>>,
     /// Joint names; default `joint1`, `joint2`, ….
     pub joint_names: Option<Vec<String>>,
     /// Link names for the frames {1}, …, {n+1}; default `link1`, …, `link{n}`, `end_effector`.
@@ -179,6 +185,8 @@ impl Robot {
         check_len("lower", &lower, n)?;
         check_len("upper", &upper, n)?;
         check_limits(&lower, &upper)?;
+        let velocity_limits = magnitude_limits("velocity_limits", d.velocity_limits, n)?;
+        let effort_limits = magnitude_limits("effort_limits", d.effort_limits, n)?;
         let joint_names = d
             .joint_names
             .unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
@@ -230,6 +238,8 @@ impl Robot {
             joint_kinds,
             lower,
             upper,
+            velocity_limits,
+            effort_limits,
             home: d.home,
             screws_space,
             screws_body,
@@ -259,6 +269,19 @@ fn check_screw(i: usize, s: &Twist, kind: JointKind, allow_unnormalized: bool) -
             kind.name()
         ),
     ))
+}
+
+/// Limits on |θ̇_i| or |τ_i|: n entries, each ≥ 0 (+∞ for none, the default).
+fn magnitude_limits(what: &str, v: Option<Vec<f64>>, n: usize) -> Result<Vec<f64>> {
+    let v = v.unwrap_or_else(|| vec![f64::INFINITY; n]);
+    check_len(what, &v, n)?;
+    match v.iter().find(|x| x.is_nan() || **x < 0.0) {
+        Some(x) => Err(model_err(
+            what,
+            format!("each limit must be ≥ 0 (+∞ for none), got {x}"),
+        )),
+        None => Ok(v),
+    }
 }
 
 fn check_limits(lower: &[f64], upper: &[f64]) -> Result<()> {
@@ -326,6 +349,8 @@ impl RobotDescription {
             joint_kinds: None,
             lower: None,
             upper: None,
+            velocity_limits: None,
+            effort_limits: None,
             joint_names: None,
             link_names: None,
             allow_unnormalized: false,
@@ -405,6 +430,18 @@ impl Robot {
     #[must_use]
     pub fn upper(&self) -> &[f64] {
         &self.upper
+    }
+
+    /// The largest joint speeds |θ̇_i| (+∞ where there is none).
+    #[must_use]
+    pub fn velocity_limits(&self) -> &[f64] {
+        &self.velocity_limits
+    }
+
+    /// The largest joint efforts |τ_i| (+∞ where there is none).
+    #[must_use]
+    pub fn effort_limits(&self) -> &[f64] {
+        &self.effort_limits
     }
 
     /// A fresh workspace sized for this robot.
