@@ -267,30 +267,34 @@ impl Robot {
                 got: format!("{} entries", m.len()),
             });
         }
-        for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {
-            *t = Se3::exp_screw(a, -qi) * *m_inv;
-        }
-        let t = &ws.t;
         let mut set = |i: usize, j: usize, x: f64| {
             m[i * n + j] = x;
             m[j * n + i] = x;
         };
-        if let Some(rigid) = d.rigid.as_ref().filter(|_| n > 0) {
-            // The same recursion on the 10-number form of the inertias.
-            let mut composite = rigid[n - 1];
+        if let Some(joints) = d.aligned.as_ref().filter(|_| n > 0) {
+            // The same recursion in joint-aligned frames (dynamics::aligned).
+            for ((t, joint), &qi) in ws.t.iter_mut().zip(joints).zip(q) {
+                *t = joint.transform(qi);
+            }
+            let t = &ws.t;
+            let mut composite = joints[n - 1].g;
             for i in (0..n).rev() {
                 if i + 1 < n {
-                    composite = rigid[i].add(&composite.congruence(&t[i + 1]));
+                    composite = joints[i].g.add(&composite.congruence(&t[i + 1]));
                 }
-                let mut f = composite.times(&d.a[i]);
-                set(i, i, dot(&f, &d.a[i]));
+                let mut f = joints[i].times(&composite);
+                set(i, i, joints[i].dot(&f));
                 for j in (0..i).rev() {
                     f = ad_transpose(&t[j + 1], &f);
-                    set(i, j, dot(&f, &d.a[j]));
+                    set(i, j, joints[j].dot(&f));
                 }
             }
             return Ok(());
         }
+        for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {
+            *t = Se3::exp_screw(a, -qi) * *m_inv;
+        }
+        let t = &ws.t;
         let mut composite = Matrix6::zeros();
         for i in (0..n).rev() {
             composite = if i + 1 < n {
@@ -738,11 +742,11 @@ mod tests {
 
     #[test]
     fn the_mass_matrix_fast_path_equals_the_general_one_to_1e12() {
-        for name in ["ur5", "three_link"] {
+        for name in ["ur5", "three_link", "planar_3r"] {
             let fast = load(name).unwrap();
-            assert!(fast.dynamics.as_ref().unwrap().rigid.is_some());
+            assert!(fast.dynamics.as_ref().unwrap().aligned.is_some());
             let mut general = fast.clone();
-            general.dynamics.as_mut().unwrap().rigid = None;
+            general.dynamics.as_mut().unwrap().aligned = None;
             for k in 0..20 {
                 let q: Vec<f64> = (0..fast.dof())
                     .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)

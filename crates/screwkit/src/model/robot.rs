@@ -66,9 +66,36 @@ pub(crate) struct DynamicsModel {
     pub(crate) m_inv: Vec<Se3>,
     /// G_i.
     pub(crate) g: Vec<Matrix6<f64>>,
-    /// The G_i in their 10-number form, when every one has the rigid-body form (they do unless
+    /// The chain in joint-aligned frames, when every G_i has the rigid-body form (they do unless
     /// built from arbitrary matrices): the mass matrix then takes its fast path.
-    pub(crate) rigid: Option<Vec<crate::dynamics::rigid_inertia::RigidInertia>>,
+    pub(crate) aligned: Option<Vec<crate::dynamics::aligned::AlignedJoint>>,
+}
+
+impl DynamicsModel {
+    /// The Newton-Euler quantities of a chain with link frames and inertias.
+    fn of(frames: &[Se3], g: &[Matrix6<f64>], screws_space: &[Twist]) -> Self {
+        let mut m_i = Se3::identity();
+        let a: Vec<Twist> = frames
+            .iter()
+            .zip(screws_space)
+            .map(|(f, s)| {
+                m_i = m_i * *f;
+                m_i.inverse().transform_twist(s)
+            })
+            .collect();
+        let m_inv: Vec<Se3> = frames.iter().map(Se3::inverse).collect();
+        let rigid: Option<Vec<_>> = g
+            .iter()
+            .map(crate::dynamics::rigid_inertia::RigidInertia::from_matrix)
+            .collect();
+        let aligned = rigid.and_then(|r| crate::dynamics::aligned::align(&a, &m_inv, &r));
+        DynamicsModel {
+            a,
+            m_inv,
+            g: g.to_vec(),
+            aligned,
+        }
+    }
 }
 
 /// Everything [`Robot::new`] needs; `None` fields take the defaults documented on each.
@@ -209,26 +236,7 @@ impl Robot {
             }
         }
         let dynamics = match (&d.link_frames, &d.inertias) {
-            (Some(frames), Some(g)) => {
-                let mut m_i = Se3::identity();
-                let a = frames
-                    .iter()
-                    .zip(&screws_space)
-                    .map(|(f, s)| {
-                        m_i = m_i * *f;
-                        m_i.inverse().transform_twist(s)
-                    })
-                    .collect();
-                Some(DynamicsModel {
-                    a,
-                    m_inv: frames.iter().map(Se3::inverse).collect(),
-                    g: g.clone(),
-                    rigid: g
-                        .iter()
-                        .map(crate::dynamics::rigid_inertia::RigidInertia::from_matrix)
-                        .collect(),
-                })
-            }
+            (Some(frames), Some(g)) => Some(DynamicsModel::of(frames, g, &screws_space)),
             _ => None,
         };
         Ok(Robot {

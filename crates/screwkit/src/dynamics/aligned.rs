@@ -1,0 +1,170 @@
+//! Joint-aligned link frames for the mass matrix: the same chain with each link frame {i} moved to
+//! {i'} = {i}·N_i, whose z-axis is joint i's axis (through the origin for a revolute joint).
+//!
+//! The mass matrix does not depend on where the link frames sit (M = Σ J_iᵀ G_i J_i is the same in
+//! any frames), so the composite-rigid-body recursion may run in the frames where it is cheapest.
+//! There the joint screw is Z = s(ẑ, h ẑ) (revolute, pitch h; s is ‖ω‖, 1 unless the screw is not
+//! normalised) or Z = s(0, ẑ) (prismatic), and the joint transform T_{i',(i−1)'}(θ) = e^{−[Z]θ} K_i,
+//! with K_i = N_i⁻¹ M_{i−1,i}⁻¹ N_{i−1} fixed, is a rotation about z (a sine and a cosine) applied
+//! to K_i instead of a general screw exponential; G Z and Fᵀ Z pick out a column and an entry.
+
+use super::rigid_inertia::RigidInertia;
+use crate::rigid::{Se3, So3, Twist, Wrench};
+use nalgebra::{Matrix3, Vector3};
+
+/// How joint i moves in its aligned frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Motion {
+    /// Z = s(ẑ, h ẑ).
+    Turn { scale: f64, pitch: f64 },
+    /// Z = s(0, ẑ).
+    Slide { scale: f64 },
+}
+
+/// One joint of the chain in aligned frames.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AlignedJoint {
+    /// K_i = N_i⁻¹ M_{i−1,i}⁻¹ N_{i−1}.
+    k: Se3,
+    /// G_i in {i'}: [Ad_{N_i}]ᵀ G_i [Ad_{N_i}].
+    pub(crate) g: RigidInertia,
+    motion: Motion,
+}
+
+/// A frame at `origin` whose z-axis is the unit vector `u`.
+fn frame_along(u: &Vector3<f64>, origin: Vector3<f64>) -> Se3 {
+    let helper = if u.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let x = (helper - u * u.dot(&helper)).normalize();
+    let y = u.cross(&x);
+    Se3::from_parts(So3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, *u])), origin)
+}
+
+/// The chain in aligned frames, from the screws A_i in {i}, the M_{i−1,i}⁻¹ and the inertias.
+pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Option<Vec<AlignedJoint>> {
+    let mut previous = Se3::identity(); // N_0: the base frame stays
+    a.iter()
+        .zip(m_inv)
+        .zip(rigid)
+        .map(|((s, m_inv), g)| {
+            let wn = s.w.norm();
+            let (n, motion) = if wn > 0.0 {
+                let (u, v) = (s.w / wn, s.v / wn);
+                // v = −u × p + h u: the axis passes through p = u × v, the pitch is h = u · v.
+                (
+                    frame_along(&u, u.cross(&v)),
+                    Motion::Turn {
+                        scale: wn,
+                        pitch: u.dot(&v),
+                    },
+                )
+            } else {
+                let vn = s.v.norm();
+                if vn == 0.0 {
+                    return None;
+                }
+                (frame_along(&(s.v / vn), Vector3::zeros()), Motion::Slide { scale: vn })
+            };
+            let joint = AlignedJoint {
+                k: n.inverse() * *m_inv * previous,
+                g: g.congruence(&n),
+                motion,
+            };
+            previous = n;
+            Some(joint)
+        })
+        .collect()
+}
+
+impl AlignedJoint {
+    /// T_{i',(i−1)'}(θ) = e^{−[Z]θ} K_i.
+    pub(crate) fn transform(&self, q: f64) -> Se3 {
+        let r = self.k.rotation().matrix();
+        let p = self.k.translation();
+        match self.motion {
+            Motion::Turn { scale, pitch } => {
+                let theta = scale * q;
+                let (sn, c) = theta.sin_cos();
+                // R_z(−θ) = [[c, s, 0], [−s, c, 0], [0, 0, 1]] times K_i.
+                let rot = Matrix3::new(
+                    c * r[(0, 0)] + sn * r[(1, 0)],
+                    c * r[(0, 1)] + sn * r[(1, 1)],
+                    c * r[(0, 2)] + sn * r[(1, 2)],
+                    c * r[(1, 0)] - sn * r[(0, 0)],
+                    c * r[(1, 1)] - sn * r[(0, 1)],
+                    c * r[(1, 2)] - sn * r[(0, 2)],
+                    r[(2, 0)],
+                    r[(2, 1)],
+                    r[(2, 2)],
+                );
+                let t = Vector3::new(c * p.x + sn * p.y, c * p.y - sn * p.x, p.z - pitch * theta);
+                Se3::from_parts(So3::from_matrix_unchecked(rot), t)
+            }
+            Motion::Slide { scale } => Se3::from_parts(*self.k.rotation(), Vector3::new(p.x, p.y, p.z - scale * q)),
+        }
+    }
+
+    /// The wrench G Z of an inertia G = (m, b, A) in this joint's frame:
+    /// (A ω + b × v, ω × b + m v) with (ω, v) = Z.
+    pub(crate) fn times(&self, g: &RigidInertia) -> Wrench {
+        let (a, b, m) = (&g.a, &g.b, g.m);
+        let b_cross_z = Vector3::new(b.y, -b.x, 0.0);
+        match self.motion {
+            Motion::Turn { scale, pitch } => Wrench::new(
+                (a.column(2).into_owned() + b_cross_z * pitch) * scale,
+                Vector3::new(-b.y, b.x, m * pitch) * scale,
+            ),
+            Motion::Slide { scale } => Wrench::new(b_cross_z * scale, Vector3::new(0.0, 0.0, m * scale)),
+        }
+    }
+
+    /// Fᵀ Z.
+    pub(crate) fn dot(&self, f: &Wrench) -> f64 {
+        match self.motion {
+            Motion::Turn { scale, pitch } => scale * (f.m.z + pitch * f.f.z),
+            Motion::Slide { scale } => scale * f.f.z,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aligned_transforms_and_products_match_the_screw_forms() {
+        let screws = [
+            Twist::new(Vector3::new(0.0, 0.6, 0.8), Vector3::new(0.3, -0.4, 0.3)),
+            Twist::new(Vector3::zeros(), Vector3::new(0.0, 0.0, 2.0)),
+            Twist::new(Vector3::new(1.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 0.5)),
+        ];
+        let m_inv = [
+            Se3::from_parts(So3::exp(&Vector3::new(0.1, 0.2, 0.3)), Vector3::new(0.1, 0.0, -0.2)),
+            Se3::from_parts(So3::exp(&Vector3::new(-0.4, 0.0, 0.2)), Vector3::new(0.0, 0.3, 0.1)),
+            Se3::from_parts(So3::exp(&Vector3::new(0.0, 0.5, -0.1)), Vector3::new(0.2, 0.2, 0.0)),
+        ];
+        let g = RigidInertia::from_matrix(
+            &(nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::new(0.2, 0.3, 0.1, 1.5, 1.5, 1.5))),
+        )
+        .unwrap();
+        let joints = align(&screws, &m_inv, &[g; 3]).unwrap();
+        let mut previous = Se3::identity();
+        for (i, j) in joints.iter().enumerate() {
+            // N_i from K_i: N_i⁻¹ e^{−[A_i]θ} M⁻¹ N_{i−1} must equal e^{−[Z]θ} K_i for every θ.
+            let n = (j.k * previous.inverse() * m_inv[i].inverse()).inverse();
+            for q in [0.0, 0.7, -2.1] {
+                let direct = n.inverse() * Se3::exp_screw(&screws[i], -q) * m_inv[i] * previous;
+                assert!(
+                    (j.transform(q).to_matrix() - direct.to_matrix()).amax() < 1e-12,
+                    "joint {i} at {q}"
+                );
+            }
+            // Z = [Ad_{N⁻¹}] A_i, and G Z and Fᵀ Z agree with the 6×6 forms.
+            let z = n.inverse().transform_twist(&screws[i]);
+            let gz = j.g.to_matrix() * z.to_vector();
+            assert!((j.times(&j.g).to_vector() - gz).amax() < 1e-12);
+            let f = Wrench::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(1.0, 0.4, -0.7));
+            assert!((j.dot(&f) - f.power(&z)).abs() < 1e-12);
+            previous = n;
+        }
+    }
+}
