@@ -21,6 +21,14 @@ pub(crate) enum Motion {
     Slide { scale: f64 },
 }
 
+/// The chain in aligned frames: its joints, and T_{n+1,n'} for the tip wrench.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Aligned {
+    pub(crate) joints: Vec<AlignedJoint>,
+    /// M_{n,n+1}⁻¹ N_n: from the last aligned frame to the end-effector frame {n+1}.
+    pub(crate) tip: Se3,
+}
+
 /// One joint of the chain in aligned frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AlignedJoint {
@@ -29,6 +37,8 @@ pub(crate) struct AlignedJoint {
     /// G_i in {i'}: [Ad_{N_i}]ᵀ G_i [Ad_{N_i}].
     pub(crate) g: RigidInertia,
     motion: Motion,
+    /// Z as a twist.
+    pub(crate) z: Twist,
 }
 
 /// A frame at `origin` whose z-axis is the unit vector `u`.
@@ -39,10 +49,11 @@ fn frame_along(u: &Vector3<f64>, origin: Vector3<f64>) -> Se3 {
     Se3::from_parts(So3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, *u])), origin)
 }
 
-/// The chain in aligned frames, from the screws A_i in {i}, the M_{i−1,i}⁻¹ and the inertias.
-pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Option<Vec<AlignedJoint>> {
+/// The chain in aligned frames, from the screws A_i in {i}, the n + 1 M_{i−1,i}⁻¹ and the inertias.
+pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Option<Aligned> {
     let mut previous = Se3::identity(); // N_0: the base frame stays
-    a.iter()
+    let joints = a
+        .iter()
         .zip(m_inv)
         .zip(rigid)
         .map(|((s, m_inv), g)| {
@@ -64,15 +75,22 @@ pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Optio
                 }
                 (frame_along(&(s.v / vn), Vector3::zeros()), Motion::Slide { scale: vn })
             };
+            let z = match motion {
+                Motion::Turn { scale, pitch } => Twist::new(Vector3::z() * scale, Vector3::z() * (scale * pitch)),
+                Motion::Slide { scale } => Twist::new(Vector3::zeros(), Vector3::z() * scale),
+            };
             let joint = AlignedJoint {
                 k: n.inverse() * *m_inv * previous,
                 g: g.congruence(&n),
                 motion,
+                z,
             };
             previous = n;
             Some(joint)
         })
-        .collect()
+        .collect::<Option<Vec<_>>>()?;
+    let tip = *m_inv.get(a.len())? * previous;
+    Some(Aligned { joints, tip })
 }
 
 impl AlignedJoint {
@@ -146,7 +164,9 @@ mod tests {
             &(nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::new(0.2, 0.3, 0.1, 1.5, 1.5, 1.5))),
         )
         .unwrap();
-        let joints = align(&screws, &m_inv, &[g; 3]).unwrap();
+        let mut frames = m_inv.to_vec();
+        frames.push(Se3::identity());
+        let joints = align(&screws, &frames, &[g; 3]).unwrap().joints;
         let mut previous = Se3::identity();
         for (i, j) in joints.iter().enumerate() {
             // N_i from K_i: N_i⁻¹ e^{−[A_i]θ} M⁻¹ N_{i−1} must equal e^{−[Z]θ} K_i for every θ.
@@ -160,6 +180,7 @@ mod tests {
             }
             // Z = [Ad_{N⁻¹}] A_i, and G Z and Fᵀ Z agree with the 6×6 forms.
             let z = n.inverse().transform_twist(&screws[i]);
+            assert!((z.to_vector() - j.z.to_vector()).amax() < 1e-12);
             let gz = j.g.to_matrix() * z.to_vector();
             assert!((j.times(&j.g).to_vector() - gz).amax() < 1e-12);
             let f = Wrench::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(1.0, 0.4, -0.7));

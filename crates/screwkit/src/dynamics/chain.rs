@@ -1,5 +1,6 @@
 //! The algorithms on a robot (MR §8.3-8.7).
 
+use super::aligned::Aligned;
 use crate::error::{ensure_finite, Error, Result};
 use crate::model::robot::DynamicsModel;
 use crate::model::{Frame, Robot, Workspace};
@@ -200,9 +201,51 @@ impl Robot {
                 got: format!("({},)", tau.len()),
             });
         }
+        if let Some(aligned) = &d.aligned {
+            Self::newton_euler_aligned(aligned, ws, q, dq, ddq, gravity, f_tip, tau);
+            return Ok(());
+        }
         Self::forward_twists_accels(d, ws, q, dq, ddq, gravity);
         Self::backward_wrenches_torques(d, ws, f_tip, tau);
         Ok(())
+    }
+
+    /// Both Newton-Euler passes in joint-aligned frames (dynamics::aligned): the torques do not
+    /// depend on the link frames, and there the joint transforms are cheap.
+    #[allow(clippy::too_many_arguments)]
+    fn newton_euler_aligned(
+        aligned: &Aligned,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        ddq: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        tau: &mut [f64],
+    ) {
+        let joints = &aligned.joints;
+        let (mut v, mut vdot) = (Twist::default(), gravity_twist(gravity));
+        for (i, joint) in joints.iter().enumerate() {
+            let t = joint.transform(q[i]);
+            let z = &joint.z;
+            v = t.transform_twist(&v) + *z * dq[i];
+            vdot = t.transform_twist(&vdot) + v.bracket(z) * dq[i] + *z * ddq[i];
+            ws.t[i] = t;
+            ws.v[i] = v;
+            ws.vdot[i] = vdot;
+        }
+        let mut f = *f_tip;
+        let mut t_next = aligned.tip;
+        for i in (0..joints.len()).rev() {
+            let g = &joints[i].g;
+            let gv = g.times(&ws.v[i]);
+            let body = g.times(&ws.vdot[i]);
+            let pushed = ad_transpose(&t_next, &f);
+            let bias = ad_v_transpose(&ws.v[i], &gv);
+            f = Wrench::new(pushed.m + body.m - bias.m, pushed.f + body.f - bias.f);
+            tau[i] = joints[i].dot(&f);
+            t_next = ws.t[i];
+        }
     }
 
     /// Inverse dynamics (allocating; see [`Robot::inverse_dynamics_into`]).
@@ -271,7 +314,7 @@ impl Robot {
             m[i * n + j] = x;
             m[j * n + i] = x;
         };
-        if let Some(joints) = d.aligned.as_ref().filter(|_| n > 0) {
+        if let Some(joints) = d.aligned.as_ref().map(|a| &a.joints).filter(|_| n > 0) {
             // The same recursion in joint-aligned frames (dynamics::aligned).
             for ((t, joint), &qi) in ws.t.iter_mut().zip(joints).zip(q) {
                 *t = joint.transform(qi);
@@ -741,7 +784,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
-    fn the_mass_matrix_fast_path_equals_the_general_one_to_1e12() {
+    fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
         for name in ["ur5", "three_link", "planar_3r"] {
             let fast = load(name).unwrap();
             assert!(fast.dynamics.as_ref().unwrap().aligned.is_some());
@@ -753,6 +796,17 @@ mod tests {
                     .collect();
                 let (a, b) = (fast.mass_matrix(&q).unwrap(), general.mass_matrix(&q).unwrap());
                 assert!((&a - &b).amax() <= 1e-12 * b.amax(), "{name}: {}", (&a - &b).amax());
+                let dq: Vec<f64> = q.iter().map(|x| (2.0 * x).cos()).collect();
+                let ddq: Vec<f64> = q.iter().map(|x| (3.0 * x).sin() * 2.0).collect();
+                let g = Vector3::new(0.3, -0.2, -9.81);
+                let f_tip = Wrench::new(Vector3::new(0.5, -1.0, 0.2), Vector3::new(3.0, 1.0, -2.0));
+                let ta = fast.inverse_dynamics(&q, &dq, &ddq, &g, &f_tip).unwrap();
+                let tb = general.inverse_dynamics(&q, &dq, &ddq, &g, &f_tip).unwrap();
+                assert!(
+                    (&ta - &tb).amax() <= 1e-12 * tb.amax(),
+                    "{name}: τ {}",
+                    (&ta - &tb).amax()
+                );
             }
         }
     }

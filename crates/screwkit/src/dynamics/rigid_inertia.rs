@@ -6,9 +6,7 @@
 //! and sums and frame changes keep that form. Stored as (m, b, A), the congruence
 //! [Ad_T]ᵀ G [Ad_T] costs a 3×3 rotation and two rank-one updates instead of 6×6 products.
 
-use crate::rigid::Se3;
-#[cfg(test)]
-use crate::rigid::{Twist, Wrench};
+use crate::rigid::{Se3, Twist, Wrench};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// How far (relative to the largest entry, at least 1) a 6×6 inertia may be from the rigid-body
@@ -80,7 +78,6 @@ impl RigidInertia {
     }
 
     /// The wrench G V = (A ω + b × v, ω × b + m v).
-    #[cfg(test)]
     pub(crate) fn times(&self, v: &Twist) -> Wrench {
         Wrench::new(self.a * v.w + self.b.cross(&v.v), v.w.cross(&self.b) + v.v * self.m)
     }

@@ -68,7 +68,7 @@ pub(crate) struct DynamicsModel {
     pub(crate) g: Vec<Matrix6<f64>>,
     /// The chain in joint-aligned frames, when every G_i has the rigid-body form (they do unless
     /// built from arbitrary matrices): the mass matrix then takes its fast path.
-    pub(crate) aligned: Option<Vec<crate::dynamics::aligned::AlignedJoint>>,
+    pub(crate) aligned: Option<crate::dynamics::aligned::Aligned>,
 }
 
 impl DynamicsModel {
