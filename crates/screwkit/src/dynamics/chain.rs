@@ -478,29 +478,41 @@ impl Robot {
         ensure_finite("gravity", gravity.as_slice())?;
         ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
         let n = self.dof();
+        // In joint-aligned frames when the chain has them (dynamics::aligned): θ̈ does not depend
+        // on the link frames, and there the joint transforms are cheap.
+        let aligned = d.aligned.as_ref();
+        let axis = |i: usize| aligned.map_or(d.a[i], |al| al.joints[i].z);
         // Pass 1: link twists V_i, velocity-product accelerations c_i = [ad_{V_i}] A_i θ̇_i and bias
         // wrenches p_i = −[ad_{V_i}]ᵀ G_i V_i.
         let mut t = Vec::with_capacity(n);
         let (mut c, mut ia, mut pa) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
         let mut v = Twist::default();
         for i in 0..n {
-            let a = &d.a[i];
-            let ti = Se3::exp_screw(a, -q[i]) * d.m_inv[i];
-            v = ti.transform_twist(&v) + *a * dq[i];
-            c.push(v.bracket(a) * dq[i]);
-            let bias = ad_v_transpose(&v, &times(&d.g[i], &v));
+            let a = axis(i);
+            let ti = match aligned {
+                Some(al) => al.joints[i].transform(q[i]),
+                None => Se3::exp_screw(&a, -q[i]) * d.m_inv[i],
+            };
+            v = ti.transform_twist(&v) + a * dq[i];
+            c.push(v.bracket(&a) * dq[i]);
+            let (gv, g) = match aligned {
+                Some(al) => (al.joints[i].g.times(&v), al.joints[i].g.to_matrix()),
+                None => (times(&d.g[i], &v), d.g[i]),
+            };
+            let bias = ad_v_transpose(&v, &gv);
             pa.push(Vector6::new(
                 -bias.m.x, -bias.m.y, -bias.m.z, -bias.f.x, -bias.f.y, -bias.f.z,
             ));
-            ia.push(d.g[i]);
+            ia.push(g);
             t.push(ti);
         }
         // The tip wrench acts on the last link like F_{n+1} in Newton-Euler.
-        pa[n - 1] += ad_transpose(&d.m_inv[n], f_tip).to_vector();
+        let tip = aligned.map_or(d.m_inv[n], |al| al.tip);
+        pa[n - 1] += ad_transpose(&tip, f_tip).to_vector();
         // Pass 2 (tip to base): articulated inertias and bias wrenches.
         let (mut u, mut dd, mut uu) = (vec![Vector6::zeros(); n], vec![0.0; n], vec![0.0; n]);
         for i in (0..n).rev() {
-            let a = d.a[i].to_vector();
+            let a = axis(i).to_vector();
             u[i] = ia[i] * a;
             dd[i] = a.dot(&u[i]);
             if dd[i].abs() <= f64::EPSILON * ia[i].amax().max(1.0) {
@@ -521,7 +533,7 @@ impl Robot {
         let mut ddq = DVector::zeros(n);
         let mut vdot = gravity_twist(gravity).to_vector();
         for i in 0..n {
-            let a = d.a[i].to_vector();
+            let a = axis(i).to_vector();
             let ap = t[i].transform_twist(&Twist::from_vector(&vdot)).to_vector() + c[i].to_vector();
             ddq[i] = (uu[i] - u[i].dot(&ap)) / dd[i];
             vdot = ap + a * ddq[i];
