@@ -7,6 +7,57 @@ use crate::model::{Frame, Robot, Workspace};
 use crate::rigid::{Se3, Twist, Wrench};
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
+/// The link frames an algorithm runs in: the model's own {i}, or joint-aligned ones
+/// ([`super::aligned`]), where the joint transforms are cheaper. Joint-space results are the same.
+trait LinkFrames {
+    /// T_{i,i−1}(θ_i).
+    fn transform(&self, i: usize, q: f64) -> Se3;
+    /// Joint i's screw axis in frame i.
+    fn axis(&self, i: usize) -> Twist;
+    /// G_i V.
+    fn inertia_times(&self, i: usize, v: &Twist) -> Wrench;
+    /// G_i as a 6×6 matrix.
+    fn inertia(&self, i: usize) -> Matrix6<f64>;
+    /// T_{n+1,n}: from the last link frame to the end-effector.
+    fn tip(&self) -> Se3;
+}
+
+impl LinkFrames for DynamicsModel {
+    fn transform(&self, i: usize, q: f64) -> Se3 {
+        Se3::exp_screw(&self.a[i], -q) * self.m_inv[i]
+    }
+    fn axis(&self, i: usize) -> Twist {
+        self.a[i]
+    }
+    fn inertia_times(&self, i: usize, v: &Twist) -> Wrench {
+        times(&self.g[i], v)
+    }
+    fn inertia(&self, i: usize) -> Matrix6<f64> {
+        self.g[i]
+    }
+    fn tip(&self) -> Se3 {
+        self.m_inv[self.a.len()]
+    }
+}
+
+impl LinkFrames for Aligned {
+    fn transform(&self, i: usize, q: f64) -> Se3 {
+        self.joints[i].transform(q)
+    }
+    fn axis(&self, i: usize) -> Twist {
+        self.joints[i].z
+    }
+    fn inertia_times(&self, i: usize, v: &Twist) -> Wrench {
+        self.joints[i].g.times(v)
+    }
+    fn inertia(&self, i: usize) -> Matrix6<f64> {
+        self.joints[i].g.to_matrix()
+    }
+    fn tip(&self) -> Se3 {
+        self.tip
+    }
+}
+
 /// Gravity in {s} when none is given: 9.81 m/s² along −ẑ.
 pub const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
@@ -133,7 +184,7 @@ impl Robot {
     /// V̇_i = [Ad_{T_{i,i−1}}] V̇_{i−1} + [ad_{V_i}] A_i θ̇_i + A_i θ̈_i, from V_0 = 0 and
     /// V̇_0 = (0, −g).
     fn forward_twists_accels(
-        d: &DynamicsModel,
+        frames: &impl LinkFrames,
         ws: &mut Workspace,
         q: &[f64],
         dq: &[f64],
@@ -142,10 +193,10 @@ impl Robot {
     ) {
         let (mut v, mut vdot) = (Twist::default(), gravity_twist(gravity));
         for i in 0..q.len() {
-            let a = &d.a[i];
-            let t = Se3::exp_screw(a, -q[i]) * d.m_inv[i];
-            v = t.transform_twist(&v) + *a * dq[i];
-            vdot = t.transform_twist(&vdot) + v.bracket(a) * dq[i] + *a * ddq[i];
+            let a = frames.axis(i);
+            let t = frames.transform(i, q[i]);
+            v = t.transform_twist(&v) + a * dq[i];
+            vdot = t.transform_twist(&vdot) + v.bracket(&a) * dq[i] + a * ddq[i];
             ws.t[i] = t;
             ws.v[i] = v;
             ws.vdot[i] = vdot;
@@ -154,18 +205,17 @@ impl Robot {
 
     /// The backward pass (MR eq. 8.53-8.54): F_i = [Ad_{T_{i+1,i}}]ᵀ F_{i+1} + G_i V̇_i −
     /// [ad_{V_i}]ᵀ G_i V_i and τ_i = F_iᵀ A_i, from F_{n+1} = F_tip.
-    fn backward_wrenches_torques(d: &DynamicsModel, ws: &Workspace, f_tip: &Wrench, tau: &mut [f64]) {
+    fn backward_wrenches_torques(frames: &impl LinkFrames, ws: &Workspace, f_tip: &Wrench, tau: &mut [f64]) {
         let n = tau.len();
         let mut f = *f_tip;
-        let mut t_next = d.m_inv[n];
+        let mut t_next = frames.tip();
         for i in (0..n).rev() {
-            let g = &d.g[i];
-            let gv = times(g, &ws.v[i]);
-            let body = times(g, &ws.vdot[i]);
+            let gv = frames.inertia_times(i, &ws.v[i]);
+            let body = frames.inertia_times(i, &ws.vdot[i]);
             let pushed = ad_transpose(&t_next, &f);
             let bias = ad_v_transpose(&ws.v[i], &gv);
             f = Wrench::new(pushed.m + body.m - bias.m, pushed.f + body.f - bias.f);
-            tau[i] = dot(&f, &d.a[i]);
+            tau[i] = dot(&f, &frames.axis(i));
             t_next = ws.t[i];
         }
     }
@@ -201,51 +251,16 @@ impl Robot {
                 got: format!("({},)", tau.len()),
             });
         }
+        // In joint-aligned frames when the chain has them (dynamics::aligned): τ does not depend on
+        // the link frames, and there the joint transforms are cheap.
         if let Some(aligned) = &d.aligned {
-            Self::newton_euler_aligned(aligned, ws, q, dq, ddq, gravity, f_tip, tau);
-            return Ok(());
+            Self::forward_twists_accels(aligned, ws, q, dq, ddq, gravity);
+            Self::backward_wrenches_torques(aligned, ws, f_tip, tau);
+        } else {
+            Self::forward_twists_accels(d, ws, q, dq, ddq, gravity);
+            Self::backward_wrenches_torques(d, ws, f_tip, tau);
         }
-        Self::forward_twists_accels(d, ws, q, dq, ddq, gravity);
-        Self::backward_wrenches_torques(d, ws, f_tip, tau);
         Ok(())
-    }
-
-    /// Both Newton-Euler passes in joint-aligned frames (dynamics::aligned): the torques do not
-    /// depend on the link frames, and there the joint transforms are cheap.
-    #[allow(clippy::too_many_arguments)]
-    fn newton_euler_aligned(
-        aligned: &Aligned,
-        ws: &mut Workspace,
-        q: &[f64],
-        dq: &[f64],
-        ddq: &[f64],
-        gravity: &Vector3<f64>,
-        f_tip: &Wrench,
-        tau: &mut [f64],
-    ) {
-        let joints = &aligned.joints;
-        let (mut v, mut vdot) = (Twist::default(), gravity_twist(gravity));
-        for (i, joint) in joints.iter().enumerate() {
-            let t = joint.transform(q[i]);
-            let z = &joint.z;
-            v = t.transform_twist(&v) + *z * dq[i];
-            vdot = t.transform_twist(&vdot) + v.bracket(z) * dq[i] + *z * ddq[i];
-            ws.t[i] = t;
-            ws.v[i] = v;
-            ws.vdot[i] = vdot;
-        }
-        let mut f = *f_tip;
-        let mut t_next = aligned.tip;
-        for i in (0..joints.len()).rev() {
-            let g = &joints[i].g;
-            let gv = g.times(&ws.v[i]);
-            let body = g.times(&ws.vdot[i]);
-            let pushed = ad_transpose(&t_next, &f);
-            let bias = ad_v_transpose(&ws.v[i], &gv);
-            f = Wrench::new(pushed.m + body.m - bias.m, pushed.f + body.f - bias.f);
-            tau[i] = joints[i].dot(&f);
-            t_next = ws.t[i];
-        }
     }
 
     /// Inverse dynamics (allocating; see [`Robot::inverse_dynamics_into`]).
@@ -477,11 +492,25 @@ impl Robot {
         self.check_vector("tau", tau)?;
         ensure_finite("gravity", gravity.as_slice())?;
         ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        let n = self.dof();
         // In joint-aligned frames when the chain has them (dynamics::aligned): θ̈ does not depend
         // on the link frames, and there the joint transforms are cheap.
-        let aligned = d.aligned.as_ref();
-        let axis = |i: usize| aligned.map_or(d.a[i], |al| al.joints[i].z);
+        match &d.aligned {
+            Some(aligned) => Self::articulated_body(aligned, q, dq, tau, gravity, f_tip),
+            None => Self::articulated_body(d, q, dq, tau, gravity, f_tip),
+        }
+    }
+
+    /// The three passes of the articulated-body algorithm in the given link frames.
+    fn articulated_body(
+        frames: &impl LinkFrames,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+    ) -> Result<DVector<f64>> {
+        let n = q.len();
+        let axis = |i: usize| frames.axis(i);
         // Pass 1: link twists V_i, velocity-product accelerations c_i = [ad_{V_i}] A_i θ̇_i and bias
         // wrenches p_i = −[ad_{V_i}]ᵀ G_i V_i.
         let mut t = Vec::with_capacity(n);
@@ -489,26 +518,18 @@ impl Robot {
         let mut v = Twist::default();
         for i in 0..n {
             let a = axis(i);
-            let ti = match aligned {
-                Some(al) => al.joints[i].transform(q[i]),
-                None => Se3::exp_screw(&a, -q[i]) * d.m_inv[i],
-            };
+            let ti = frames.transform(i, q[i]);
             v = ti.transform_twist(&v) + a * dq[i];
             c.push(v.bracket(&a) * dq[i]);
-            let (gv, g) = match aligned {
-                Some(al) => (al.joints[i].g.times(&v), al.joints[i].g.to_matrix()),
-                None => (times(&d.g[i], &v), d.g[i]),
-            };
-            let bias = ad_v_transpose(&v, &gv);
+            let bias = ad_v_transpose(&v, &frames.inertia_times(i, &v));
             pa.push(Vector6::new(
                 -bias.m.x, -bias.m.y, -bias.m.z, -bias.f.x, -bias.f.y, -bias.f.z,
             ));
-            ia.push(g);
+            ia.push(frames.inertia(i));
             t.push(ti);
         }
         // The tip wrench acts on the last link like F_{n+1} in Newton-Euler.
-        let tip = aligned.map_or(d.m_inv[n], |al| al.tip);
-        pa[n - 1] += ad_transpose(&tip, f_tip).to_vector();
+        pa[n - 1] += ad_transpose(&frames.tip(), f_tip).to_vector();
         // Pass 2 (tip to base): articulated inertias and bias wrenches.
         let (mut u, mut dd, mut uu) = (vec![Vector6::zeros(); n], vec![0.0; n], vec![0.0; n]);
         for i in (0..n).rev() {
