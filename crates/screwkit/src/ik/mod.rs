@@ -16,6 +16,9 @@ use rayon::prelude::*;
 use solver::{wrap_to_pi, SplitMix64};
 use std::f64::consts::PI;
 
+/// The part of a joint's range, at each end, that edge restarts draw from.
+const EDGE_FRACTION: f64 = 0.05;
+
 /// The joint limits as the solvers use them: which joints turn (and so wrap by whole turns).
 #[derive(Debug, Clone)]
 pub(crate) struct Limits {
@@ -105,7 +108,10 @@ impl Limits {
     }
 
     /// A random configuration inside the limits (see [`solver::UNLIMITED_PRISMATIC_RANGE`]).
-    pub(crate) fn random(&self, rng: &mut SplitMix64, q: &mut [f64]) {
+    /// With `edges`, each joint with two finite limits is drawn, with probability 2/3, from the 5 %
+    /// of its range next to one limit or the other: solutions on the boundary of the joint box
+    /// have small basins that uniform draws rarely reach.
+    pub(crate) fn random(&self, rng: &mut SplitMix64, q: &mut [f64], edges: bool) {
         for (i, x) in q.iter_mut().enumerate() {
             let (mut lo, mut hi) = (self.lo[i], self.hi[i]);
             let half = if self.revolute[i] {
@@ -119,7 +125,19 @@ impl Limits {
                 (false, true) => lo = hi - 2.0 * half,
                 (false, false) => (lo, hi) = (-half, half),
             }
-            *x = lo + rng.uniform() * (hi - lo);
+            let u = rng.uniform();
+            *x = if edges && self.lo[i].is_finite() && self.hi[i].is_finite() {
+                let w = rng.uniform() * EDGE_FRACTION;
+                if u < 1.0 / 3.0 {
+                    lo + w * (hi - lo)
+                } else if u < 2.0 / 3.0 {
+                    hi - w * (hi - lo)
+                } else {
+                    lo + rng.uniform() * (hi - lo)
+                }
+            } else {
+                lo + u * (hi - lo)
+            };
         }
     }
 }

@@ -314,7 +314,8 @@ pub(crate) fn solve(
     s.q.copy_from_slice(q0);
     for k in 0..=opts.restarts {
         if k > 0 {
-            limits.random(&mut rng, &mut s.q);
+            // Odd restarts draw uniformly in the joint box, even ones next to its faces.
+            limits.random(&mut rng, &mut s.q, k % 2 == 0);
         }
         let (converged, iterations, energy) = attempt(robot, t_sd, opts, limits, s);
         total += iterations;
