@@ -73,6 +73,9 @@ fn main() {
         black_box(&m);
     });
     time_op("aba", calls, repeats, || {
-        black_box(robot.forward_dynamics(black_box(&q), &dq, &ddq, &g, &f_tip).unwrap());
+        robot
+            .forward_dynamics_into(&mut ws, black_box(&q), &dq, &ddq, &g, &f_tip, &mut tau)
+            .unwrap();
+        black_box(&tau);
     });
 }

@@ -50,7 +50,12 @@ impl Robot {
     /// ```
     pub fn fk(&self, q: &[f64]) -> Result<Se3> {
         self.check_joints("q", q)?;
-        Ok(fk_space(&self.home, &self.screws_space, q))
+        // In joint-aligned frames when the robot has joints (crate::kernels::kinematics): the same
+        // product, a rotation about z and a constant 3×3 product per joint.
+        Ok(match &self.kinematic_chain {
+            Some(chain) => chain.fk(q).to_se3(),
+            None => fk_space(&self.home, &self.screws_space, q),
+        })
     }
 
     /// The end-effector pose by the body form (MR eq. 4.16): T = M e^{[B₁]θ₁} ⋯ e^{[Bₙ]θₙ}.

@@ -9,7 +9,11 @@
 //! to K_i instead of a general screw exponential; G Z and Fᵀ Z pick out a column and an entry.
 
 use super::rigid_inertia::RigidInertia;
-use crate::rigid::{Se3, So3, Twist, Wrench};
+use crate::kernels::kinematics::{align_screw, Axis};
+use crate::rigid::{Se3, Twist};
+#[cfg(test)]
+use crate::rigid::{So3, Wrench};
+#[cfg(test)]
 use nalgebra::{Matrix3, Vector3};
 
 /// How joint i moves in its aligned frame.
@@ -41,14 +45,6 @@ pub(crate) struct AlignedJoint {
     pub(crate) z: Twist,
 }
 
-/// A frame at `origin` whose z-axis is the unit vector `u`.
-fn frame_along(u: &Vector3<f64>, origin: Vector3<f64>) -> Se3 {
-    let helper = if u.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    let x = (helper - u * u.dot(&helper)).normalize();
-    let y = u.cross(&x);
-    Se3::from_parts(So3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, *u])), origin)
-}
-
 /// The chain in aligned frames, from the screws A_i in {i}, the n + 1 M_{i−1,i}⁻¹ and the inertias.
 pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Option<Aligned> {
     let mut previous = Se3::identity(); // N_0: the base frame stays
@@ -57,33 +53,20 @@ pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Optio
         .zip(m_inv)
         .zip(rigid)
         .map(|((s, m_inv), g)| {
-            let wn = s.w.norm();
-            let (n, motion) = if wn > 0.0 {
-                let (u, v) = (s.w / wn, s.v / wn);
-                // v = −u × p + h u: the axis passes through p = u × v, the pitch is h = u · v.
-                (
-                    frame_along(&u, u.cross(&v)),
-                    Motion::Turn {
-                        scale: wn,
-                        pitch: u.dot(&v),
-                    },
-                )
-            } else {
-                let vn = s.v.norm();
-                if vn == 0.0 {
-                    return None;
+            let (n, axis) = align_screw(s)?;
+            let motion = if axis.turn {
+                Motion::Turn {
+                    scale: axis.scale,
+                    pitch: axis.pitch,
                 }
-                (frame_along(&(s.v / vn), Vector3::zeros()), Motion::Slide { scale: vn })
-            };
-            let z = match motion {
-                Motion::Turn { scale, pitch } => Twist::new(Vector3::z() * scale, Vector3::z() * (scale * pitch)),
-                Motion::Slide { scale } => Twist::new(Vector3::zeros(), Vector3::z() * scale),
+            } else {
+                Motion::Slide { scale: axis.scale }
             };
             let joint = AlignedJoint {
                 k: n.inverse() * *m_inv * previous,
                 g: g.congruence(&n),
                 motion,
-                z,
+                z: axis.twist(),
             };
             previous = n;
             Some(joint)
@@ -94,6 +77,24 @@ pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Optio
 }
 
 impl AlignedJoint {
+    /// K_i and Z_i, for the compiled kernels.
+    pub(crate) fn parts(&self) -> (Se3, Axis) {
+        let axis = match self.motion {
+            Motion::Turn { scale, pitch } => Axis {
+                turn: true,
+                scale,
+                pitch,
+            },
+            Motion::Slide { scale } => Axis {
+                turn: false,
+                scale,
+                pitch: 0.0,
+            },
+        };
+        (self.k, axis)
+    }
+
+    #[cfg(test)]
     /// T_{i',(i−1)'}(θ) = e^{−[Z]θ} K_i.
     pub(crate) fn transform(&self, q: f64) -> Se3 {
         let r = self.k.rotation().matrix();
@@ -123,6 +124,7 @@ impl AlignedJoint {
 
     /// The wrench G Z of an inertia G = (m, b, A) in this joint's frame:
     /// (A ω + b × v, ω × b + m v) with (ω, v) = Z.
+    #[cfg(test)]
     pub(crate) fn times(&self, g: &RigidInertia) -> Wrench {
         let (a, b, m) = (&g.a, &g.b, g.m);
         let b_cross_z = Vector3::new(b.y, -b.x, 0.0);
@@ -135,6 +137,7 @@ impl AlignedJoint {
         }
     }
 
+    #[cfg(test)]
     /// Fᵀ Z.
     pub(crate) fn dot(&self, f: &Wrench) -> f64 {
         match self.motion {

@@ -1,6 +1,5 @@
 //! The algorithms on a robot (MR §8.3-8.7).
 
-use super::aligned::Aligned;
 use crate::error::{ensure_finite, Error, Result};
 use crate::model::robot::DynamicsModel;
 use crate::model::{Frame, Robot, Workspace};
@@ -37,24 +36,6 @@ impl LinkFrames for DynamicsModel {
     }
     fn tip(&self) -> Se3 {
         self.m_inv[self.a.len()]
-    }
-}
-
-impl LinkFrames for Aligned {
-    fn transform(&self, i: usize, q: f64) -> Se3 {
-        self.joints[i].transform(q)
-    }
-    fn axis(&self, i: usize) -> Twist {
-        self.joints[i].z
-    }
-    fn inertia_times(&self, i: usize, v: &Twist) -> Wrench {
-        self.joints[i].g.times(v)
-    }
-    fn inertia(&self, i: usize) -> Matrix6<f64> {
-        self.joints[i].g.to_matrix()
-    }
-    fn tip(&self) -> Se3 {
-        self.tip
     }
 }
 
@@ -251,11 +232,11 @@ impl Robot {
                 got: format!("({},)", tau.len()),
             });
         }
-        // In joint-aligned frames when the chain has them (dynamics::aligned): τ does not depend on
-        // the link frames, and there the joint transforms are cheap.
-        if let Some(aligned) = &d.aligned {
-            Self::forward_twists_accels(aligned, ws, q, dq, ddq, gravity);
-            Self::backward_wrenches_torques(aligned, ws, f_tip, tau);
+        // In joint-aligned frames when the chain has them (crate::kernels::dynamics): τ does not
+        // depend on the link frames, and there the joint transforms are cheap.
+        if let Some(kernel) = &d.kernel {
+            let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
+            kernel.rnea(q, dq, ddq, [gravity.x, gravity.y, gravity.z], &f, &mut ws.rnea, tau);
         } else {
             Self::forward_twists_accels(d, ws, q, dq, ddq, gravity);
             Self::backward_wrenches_torques(d, ws, f_tip, tau);
@@ -329,24 +310,9 @@ impl Robot {
             m[i * n + j] = x;
             m[j * n + i] = x;
         };
-        if let Some(joints) = d.aligned.as_ref().map(|a| &a.joints).filter(|_| n > 0) {
-            // The same recursion in joint-aligned frames (dynamics::aligned).
-            for ((t, joint), &qi) in ws.t.iter_mut().zip(joints).zip(q) {
-                *t = joint.transform(qi);
-            }
-            let t = &ws.t;
-            let mut composite = joints[n - 1].g;
-            for i in (0..n).rev() {
-                if i + 1 < n {
-                    composite = joints[i].g.add(&composite.congruence(&t[i + 1]));
-                }
-                let mut f = joints[i].times(&composite);
-                set(i, i, joints[i].dot(&f));
-                for j in (0..i).rev() {
-                    f = ad_transpose(&t[j + 1], &f);
-                    set(i, j, joints[j].dot(&f));
-                }
-            }
+        if let Some(kernel) = &d.kernel {
+            // In joint-aligned frames (crate::kernels::dynamics).
+            kernel.crba(q, &mut ws.crba, m);
             return Ok(());
         }
         for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {
@@ -492,12 +458,74 @@ impl Robot {
         self.check_vector("tau", tau)?;
         ensure_finite("gravity", gravity.as_slice())?;
         ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        // In joint-aligned frames when the chain has them (dynamics::aligned): θ̈ does not depend
-        // on the link frames, and there the joint transforms are cheap.
-        match &d.aligned {
-            Some(aligned) => Self::articulated_body(aligned, q, dq, tau, gravity, f_tip),
+        match &d.kernel {
+            Some(kernel) => {
+                let mut ddq = DVector::zeros(q.len());
+                let mut scratch = vec![crate::kernels::dynamics::AbaJoint::zero(); q.len()];
+                Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut scratch, ddq.as_mut_slice())?;
+                Ok(ddq)
+            }
             None => Self::articulated_body(d, q, dq, tau, gravity, f_tip),
         }
+    }
+
+    /// [`Robot::forward_dynamics`] into `ddq` (n), with its scratch in the workspace: nothing is
+    /// allocated.
+    ///
+    /// # Errors
+    /// As [`Robot::forward_dynamics`]; [`Error::Shape`] unless `ddq` has n entries.
+    #[allow(clippy::too_many_arguments)] // the state (θ, θ̇, τ), gravity, the tip wrench and the output
+    pub fn forward_dynamics_into(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        ddq: &mut [f64],
+    ) -> Result<()> {
+        let d = self.dynamics_model()?;
+        self.check_vector("q", q)?;
+        self.check_vector("dq", dq)?;
+        self.check_vector("tau", tau)?;
+        ensure_finite("gravity", gravity.as_slice())?;
+        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
+        if ddq.len() != self.dof() {
+            return Err(Error::Shape {
+                what: "ddq",
+                expected: format!("({},)", self.dof()),
+                got: format!("({},)", ddq.len()),
+            });
+        }
+        match &d.kernel {
+            Some(kernel) => Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.aba, ddq),
+            None => {
+                ddq.copy_from_slice(Self::articulated_body(d, q, dq, tau, gravity, f_tip)?.as_slice());
+                Ok(())
+            }
+        }
+    }
+
+    /// The articulated-body algorithm in joint-aligned frames (crate::kernels::dynamics): θ̈ does
+    /// not depend on the link frames, and there the joint transforms are cheap.
+    #[allow(clippy::too_many_arguments)]
+    fn aba_kernel(
+        kernel: &crate::kernels::dynamics::DynamicsChain,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        scratch: &mut [crate::kernels::dynamics::AbaJoint<f64>],
+        ddq: &mut [f64],
+    ) -> Result<()> {
+        let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
+        let (worst, joint) = kernel.aba(q, dq, tau, [gravity.x, gravity.y, gravity.z], &f, scratch, ddq);
+        if worst <= f64::EPSILON {
+            return Err(massless_joint(joint));
+        }
+        Ok(())
     }
 
     /// The three passes of the articulated-body algorithm in the given link frames.
@@ -537,10 +565,7 @@ impl Robot {
             u[i] = ia[i] * a;
             dd[i] = a.dot(&u[i]);
             if dd[i].abs() <= f64::EPSILON * ia[i].amax().max(1.0) {
-                return Err(Error::Model {
-                    what: format!("joint {}", i + 1),
-                    reason: "its articulated inertia along its axis is zero: the joint moves no mass".into(),
-                });
+                return Err(massless_joint(i));
             }
             uu[i] = tau[i] - a.dot(&pa[i]);
             if i > 0 {
@@ -773,6 +798,14 @@ impl Robot {
     }
 }
 
+/// A joint whose articulated inertia along its axis vanishes (index from 0).
+fn massless_joint(i: usize) -> Error {
+    Error::Model {
+        what: format!("joint {}", i + 1),
+        reason: "its articulated inertia along its axis is zero: the joint moves no mass".into(),
+    }
+}
+
 fn dependent() -> Error {
     Error::InvalidArgument {
         what: "A",
@@ -818,11 +851,14 @@ mod tests {
 
     #[test]
     fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
-        for name in ["ur5", "three_link", "planar_3r"] {
-            let fast = load(name).unwrap();
-            assert!(fast.dynamics.as_ref().unwrap().aligned.is_some());
+        let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"].map(|n| load(n).unwrap()).into();
+        robots.push(crate::kernels::kinematics::tests::mixed_robot());
+        for fast in robots {
+            let name = fast.name.clone();
+            assert!(fast.dynamics.as_ref().unwrap().kernel.is_some());
             let mut general = fast.clone();
             general.dynamics.as_mut().unwrap().aligned = None;
+            general.dynamics.as_mut().unwrap().kernel = None;
             for k in 0..20 {
                 let q: Vec<f64> = (0..fast.dof())
                     .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)
@@ -840,6 +876,18 @@ mod tests {
                     "{name}: τ {}",
                     (&ta - &tb).amax()
                 );
+                let fa = fast.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
+                let fb = general.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
+                assert!(
+                    (&fa - &fb).amax() <= 1e-12 * fb.amax(),
+                    "{name}: θ̈ {}",
+                    (&fa - &fb).amax()
+                );
+                let mut ws = fast.workspace();
+                let mut into = vec![0.0; fast.dof()];
+                fast.forward_dynamics_into(&mut ws, &q, &dq, ta.as_slice(), &g, &f_tip, &mut into)
+                    .unwrap();
+                assert_eq!(into.as_slice(), fa.as_slice());
             }
         }
     }

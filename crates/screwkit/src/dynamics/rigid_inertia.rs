@@ -6,7 +6,9 @@
 //! and sums and frame changes keep that form. Stored as (m, b, A), the congruence
 //! [Ad_T]ᵀ G [Ad_T] costs a 3×3 rotation and two rank-one updates instead of 6×6 products.
 
-use crate::rigid::{Se3, Twist, Wrench};
+use crate::rigid::Se3;
+#[cfg(test)]
+use crate::rigid::{Twist, Wrench};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// How far (relative to the largest entry, at least 1) a 6×6 inertia may be from the rigid-body
@@ -47,14 +49,6 @@ impl RigidInertia {
         g
     }
 
-    pub(crate) fn add(&self, other: &RigidInertia) -> RigidInertia {
-        RigidInertia {
-            m: self.m + other.m,
-            b: self.b + other.b,
-            a: self.a + other.a,
-        }
-    }
-
     /// [Ad_T]ᵀ G [Ad_T] for T = (R, p) (MR eq. 8.42). With P = [p]:
     /// b' = Rᵀ(b − m p) and A' = Rᵀ (A + p bᵀ + b pᵀ − 2(b·p) 1 + m((p·p) 1 − p pᵀ)) R, which is
     /// A + [b]P + Pᵀ[b]ᵀ + m PᵀP written with [x][y] = y xᵀ − (x·y) 1.
@@ -78,6 +72,7 @@ impl RigidInertia {
     }
 
     /// The wrench G V = (A ω + b × v, ω × b + m v).
+    #[cfg(test)]
     pub(crate) fn times(&self, v: &Twist) -> Wrench {
         Wrench::new(self.a * v.w + self.b.cross(&v.v), v.w.cross(&self.b) + v.v * self.m)
     }

@@ -54,6 +54,8 @@ pub struct Robot {
     pub(crate) inertias: Option<Vec<Matrix6<f64>>>,
     /// What the dynamics algorithms need, present when the robot has link frames and inertias.
     pub(crate) dynamics: Option<DynamicsModel>,
+    /// The chain in joint-aligned frames for the kinematics kernels (`None` without joints).
+    pub(crate) kinematic_chain: Option<crate::kernels::kinematics::KinematicChain>,
 }
 
 /// The book's Newton-Euler quantities (MR §8.3.2), precomputed once: the screw axes A_i of the
@@ -69,6 +71,8 @@ pub(crate) struct DynamicsModel {
     /// The chain in joint-aligned frames, when every G_i has the rigid-body form (they do unless
     /// built from arbitrary matrices): the mass matrix then takes its fast path.
     pub(crate) aligned: Option<crate::dynamics::aligned::Aligned>,
+    /// The aligned chain compiled for the dynamics kernels.
+    pub(crate) kernel: Option<crate::kernels::dynamics::DynamicsChain>,
 }
 
 impl DynamicsModel {
@@ -89,11 +93,13 @@ impl DynamicsModel {
             .map(crate::dynamics::rigid_inertia::RigidInertia::from_matrix)
             .collect();
         let aligned = rigid.and_then(|r| crate::dynamics::aligned::align(&a, &m_inv, &r));
+        let kernel = aligned.as_ref().and_then(crate::kernels::dynamics::DynamicsChain::of);
         DynamicsModel {
             a,
             m_inv,
             g: g.to_vec(),
             aligned,
+            kernel,
         }
     }
 }
@@ -241,6 +247,7 @@ impl Robot {
         };
         Ok(Robot {
             dynamics,
+            kinematic_chain: crate::kernels::kinematics::KinematicChain::of(&screws_space, &d.home),
             name: d.name,
             joint_names,
             joint_kinds,
@@ -461,6 +468,9 @@ impl Robot {
             t: vec![Se3::identity(); n],
             v: vec![Twist::default(); n],
             vdot: vec![Twist::default(); n],
+            rnea: vec![[0.0; 9]; n],
+            crba: vec![[0.0; 3]; n],
+            aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
         }
     }
 
@@ -490,4 +500,8 @@ pub struct Workspace {
     pub(crate) v: Vec<Twist>,
     /// Link accelerations V̇_i.
     pub(crate) vdot: Vec<Twist>,
+    /// Scratch of the compiled kernels (`crate::kernels::dynamics`).
+    pub(crate) rnea: Vec<[f64; 9]>,
+    pub(crate) crba: Vec<[f64; 3]>,
+    pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
 }

@@ -45,7 +45,12 @@ impl Robot {
     /// As [`Robot::fk`].
     pub fn jacobian_space_into<'w>(&self, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w Matrix6xX<f64>> {
         self.check_joints("q", q)?;
-        jacobian_space_into(&self.screws_space, q, &mut ws.jacobian);
+        match &self.kinematic_chain {
+            Some(chain) => {
+                chain.jacobian_space(q, ws.jacobian.as_mut_slice());
+            }
+            None => jacobian_space_into(&self.screws_space, q, &mut ws.jacobian),
+        }
         Ok(&ws.jacobian)
     }
 
@@ -56,7 +61,12 @@ impl Robot {
     /// As [`Robot::fk`].
     pub fn jacobian_body_into<'w>(&self, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w Matrix6xX<f64>> {
         self.check_joints("q", q)?;
-        jacobian_body_into(&self.screws_body, q, &mut ws.jacobian);
+        match &self.kinematic_chain {
+            Some(chain) => {
+                chain.jacobian_body(q, ws.jacobian.as_mut_slice());
+            }
+            None => jacobian_body_into(&self.screws_body, q, &mut ws.jacobian),
+        }
         Ok(&ws.jacobian)
     }
 

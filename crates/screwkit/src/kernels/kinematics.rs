@@ -1,0 +1,417 @@
+//! Forward kinematics and the space and body Jacobians (MR eqs. 4.14, 5.11, 5.18) on the chain in
+//! joint-aligned frames.
+//!
+//! With a frame N_i at home on joint i's axis, its z-axis along the axis, e^{[S_i]θ} =
+//! N_i E_i(θ) N_i⁻¹, where E_i(θ) = e^{[Z_i]θ} is a rotation about z by sθ with a shift shθ along z
+//! (revolute or helical, Z = s(ẑ, hẑ)) or a shift sθ along z (prismatic, Z = s(0, ẑ)). The product
+//! of exponentials becomes T_sb = N_1 E_1 C_1 E_2 C_2 ⋯ E_n C_n with the fixed C_i = N_i⁻¹ N_{i+1}
+//! (C_n = N_n⁻¹ M): a rotation about z and a constant 3×3 product per joint.
+//!
+//! The space Jacobian's column i is Z_i moved by T_{s,i'} = N_1 E_1 C_1 ⋯ E_{i−1} C_{i−1};
+//! the body Jacobian's is Z_i moved by (E_i Q_i)⁻¹ with Q_i = C_i E_{i+1} ⋯ E_n C_n, and
+//! E_i commutes with Z_i, so only Q_i matters, built from the tip inward.
+
+use super::Real;
+use crate::rigid::{Se3, So3, Twist};
+use nalgebra::{Matrix3, Vector3};
+
+/// A rigid transform as numbers: R row-major, then p.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pose<S> {
+    pub(crate) r: [S; 9],
+    pub(crate) p: [S; 3],
+}
+
+impl Pose<f64> {
+    pub(crate) fn of(t: &Se3) -> Self {
+        let m = t.rotation().matrix();
+        Pose {
+            r: std::array::from_fn(|k| m[(k / 3, k % 3)]),
+            p: [t.translation().x, t.translation().y, t.translation().z],
+        }
+    }
+}
+
+impl Pose<f64> {
+    pub(crate) fn to_se3(self) -> Se3 {
+        let r = self.r;
+        Se3::from_parts(
+            So3::from_matrix_unchecked(Matrix3::new(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])),
+            Vector3::new(self.p[0], self.p[1], self.p[2]),
+        )
+    }
+}
+
+/// x · C for a variable x and a constant C.
+#[inline(always)]
+pub(crate) fn times_const<S: Real>(x: &Pose<S>, c: &Pose<f64>) -> Pose<S> {
+    let (a, b) = (&x.r, &c.r);
+    let r = std::array::from_fn(|k| {
+        let (i, j) = (k / 3, k % 3);
+        a[3 * i + 2].maddc(b[6 + j], a[3 * i + 1].maddc(b[3 + j], a[3 * i] * b[j]))
+    });
+    let p =
+        std::array::from_fn(|i| a[3 * i + 2].maddc(c.p[2], a[3 * i + 1].maddc(c.p[1], a[3 * i].maddc(c.p[0], x.p[i]))));
+    Pose { r, p }
+}
+
+/// C · y for a constant C and a variable y.
+#[inline(always)]
+pub(crate) fn const_times<S: Real>(c: &Pose<f64>, y: &Pose<S>) -> Pose<S> {
+    let (a, b) = (&c.r, &y.r);
+    let r = std::array::from_fn(|k| {
+        let (i, j) = (k / 3, k % 3);
+        b[6 + j].maddc(a[3 * i + 2], b[3 + j].maddc(a[3 * i + 1], b[j] * a[3 * i]))
+    });
+    let p = std::array::from_fn(|i| {
+        y.p[2].maddc(
+            a[3 * i + 2],
+            y.p[1].maddc(a[3 * i + 1], y.p[0].maddc(a[3 * i], S::splat(c.p[i]))),
+        )
+    });
+    Pose { r, p }
+}
+
+/// How a joint moves in its aligned frame: Z = s(ẑ, hẑ) (turn) or s(0, ẑ) (slide).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Axis {
+    pub(crate) turn: bool,
+    pub(crate) scale: f64,
+    pub(crate) pitch: f64,
+}
+
+impl Axis {
+    /// Z as a twist.
+    pub(crate) fn twist(self) -> Twist {
+        if self.turn {
+            Twist::new(Vector3::z() * self.scale, Vector3::z() * (self.scale * self.pitch))
+        } else {
+            Twist::new(Vector3::zeros(), Vector3::z() * self.scale)
+        }
+    }
+}
+
+/// The chain for forward kinematics and Jacobians: N_1, and per joint Z_i and C_i.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct KinematicChain {
+    base: Pose<f64>,
+    axes: Vec<Axis>,
+    c: Vec<Pose<f64>>,
+}
+
+/// A frame at `origin` whose z-axis is the unit vector `u`.
+pub(crate) fn frame_along(u: &Vector3<f64>, origin: Vector3<f64>) -> Se3 {
+    let helper = if u.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let x = (helper - u * u.dot(&helper)).normalize();
+    let y = u.cross(&x);
+    Se3::from_parts(So3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, *u])), origin)
+}
+
+/// The aligned frame of a screw S (in any frame), and how the joint moves in it; `None` for S = 0.
+pub(crate) fn align_screw(s: &Twist) -> Option<(Se3, Axis)> {
+    let wn = s.w.norm();
+    if wn > 0.0 {
+        let (u, v) = (s.w / wn, s.v / wn);
+        // v = −u × p + h u: the axis passes through p = u × v, the pitch is h = u · v.
+        let axis = Axis {
+            turn: true,
+            scale: wn,
+            pitch: u.dot(&v),
+        };
+        Some((frame_along(&u, u.cross(&v)), axis))
+    } else {
+        let vn = s.v.norm();
+        (vn > 0.0).then(|| {
+            let axis = Axis {
+                turn: false,
+                scale: vn,
+                pitch: 0.0,
+            };
+            (frame_along(&(s.v / vn), Vector3::zeros()), axis)
+        })
+    }
+}
+
+impl KinematicChain {
+    /// The chain of space screws S_i and home pose M; `None` without joints or for a zero screw.
+    pub(crate) fn of(screws_space: &[Twist], home: &Se3) -> Option<Self> {
+        let aligned: Vec<(Se3, Axis)> = screws_space.iter().map(align_screw).collect::<Option<_>>()?;
+        let first = aligned.first()?.0;
+        let c = aligned
+            .iter()
+            .enumerate()
+            .map(|(i, (n, _))| {
+                let next = aligned.get(i + 1).map_or(*home, |x| x.0);
+                Pose::of(&(n.inverse() * next))
+            })
+            .collect();
+        Some(KinematicChain {
+            base: Pose::of(&first),
+            axes: aligned.iter().map(|x| x.1).collect(),
+            c,
+        })
+    }
+
+    /// x · E(θ): the first two columns of R turn by sθ, p moves along R's third column.
+    #[inline(always)]
+    fn times_motion<S: Real>(axis: Axis, x: &mut Pose<S>, q: S) {
+        let (s, c) = (q * axis.scale).sin_cos();
+        let r = &mut x.r;
+        if axis.turn {
+            for i in 0..3 {
+                let (a, b) = (r[3 * i], r[3 * i + 1]);
+                r[3 * i] = a.madd(c, b * s);
+                r[3 * i + 1] = b.madd(c, -(a * s));
+            }
+            if axis.pitch != 0.0 {
+                let t = q * (axis.scale * axis.pitch);
+                for i in 0..3 {
+                    x.p[i] = r[3 * i + 2].madd(t, x.p[i]);
+                }
+            }
+        } else {
+            let t = q * axis.scale;
+            for i in 0..3 {
+                x.p[i] = r[3 * i + 2].madd(t, x.p[i]);
+            }
+        }
+    }
+
+    /// E(θ) · y: the first two rows of R and of p turn by sθ, p_z shifts.
+    #[inline(always)]
+    fn motion_times<S: Real>(axis: Axis, y: &mut Pose<S>, q: S) {
+        if axis.turn {
+            let (s, c) = (q * axis.scale).sin_cos();
+            for j in 0..3 {
+                let (a, b) = (y.r[j], y.r[3 + j]);
+                y.r[j] = a.madd(c, -(b * s));
+                y.r[3 + j] = b.madd(c, a * s);
+            }
+            let (a, b) = (y.p[0], y.p[1]);
+            y.p[0] = a.madd(c, -(b * s));
+            y.p[1] = b.madd(c, a * s);
+            if axis.pitch != 0.0 {
+                y.p[2] = q.maddc(axis.scale * axis.pitch, y.p[2]);
+            }
+        } else {
+            y.p[2] = q.maddc(axis.scale, y.p[2]);
+        }
+    }
+
+    /// T_sb(θ).
+    #[inline(always)]
+    pub(crate) fn fk<S: Real>(&self, q: &[S]) -> Pose<S> {
+        let b = &self.base;
+        let mut x = Pose {
+            r: b.r.map(S::splat),
+            p: b.p.map(S::splat),
+        };
+        for ((axis, c), &qi) in self.axes.iter().zip(&self.c).zip(q) {
+            Self::times_motion(*axis, &mut x, qi);
+            x = times_const(&x, c);
+        }
+        x
+    }
+
+    /// Column i of a Jacobian from the transform T that moves Z_i into its frame: Ad_T Z_i.
+    #[inline(always)]
+    fn moved_axis<S: Real>(axis: Axis, t: &Pose<S>, out: &mut [S]) {
+        // Ad_T (ω, v) = (Rω, p × Rω + Rv), with ω = sẑ (or 0) and v = shẑ (or sẑ): Rẑ is R's
+        // third column.
+        let (r, p) = (&t.r, &t.p);
+        let z = [r[2], r[5], r[8]];
+        let sc = axis.scale;
+        if axis.turn {
+            let pz = [
+                p[1].madd(z[2], -(p[2] * z[1])),
+                p[2].madd(z[0], -(p[0] * z[2])),
+                p[0].madd(z[1], -(p[1] * z[0])),
+            ];
+            for k in 0..3 {
+                out[k] = z[k] * sc;
+                out[3 + k] = z[k].maddc(axis.pitch, pz[k]) * sc;
+            }
+        } else {
+            for k in 0..3 {
+                out[k] = S::splat(0.0);
+                out[3 + k] = z[k] * sc;
+            }
+        }
+    }
+
+    /// The space Jacobian (6×n, column-major into `j`), and T_sb.
+    #[inline(always)]
+    pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
+        let b = &self.base;
+        let mut x = Pose {
+            r: b.r.map(S::splat),
+            p: b.p.map(S::splat),
+        };
+        for (i, ((axis, c), &qi)) in self.axes.iter().zip(&self.c).zip(q).enumerate() {
+            Self::moved_axis(*axis, &x, &mut j[6 * i..6 * i + 6]);
+            Self::times_motion(*axis, &mut x, qi);
+            x = times_const(&x, c);
+        }
+        x
+    }
+
+    /// The body Jacobian (6×n, column-major into `j`), and T_sb.
+    #[inline(always)]
+    pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
+        let n = self.axes.len();
+        let last = &self.c[n - 1];
+        let mut y = Pose {
+            r: last.r.map(S::splat),
+            p: last.p.map(S::splat),
+        };
+        for i in (0..n).rev() {
+            // Column i is Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for Q_i = (R, p).
+            let axis = self.axes[i];
+            let (r, p) = (&y.r, &y.p);
+            let col = &mut j[6 * i..6 * i + 6];
+            let sc = axis.scale;
+            if axis.turn {
+                // Rᵀ ẑ is R's third row; v − p × ω = s(−p_y, p_x, h).
+                let u = [-p[1], p[0]];
+                for k in 0..3 {
+                    col[k] = r[6 + k] * sc;
+                    col[3 + k] = r[6 + k].maddc(axis.pitch, u[1].madd(r[3 + k], u[0] * r[k])) * sc;
+                }
+            } else {
+                for k in 0..3 {
+                    col[k] = S::splat(0.0);
+                    col[3 + k] = r[6 + k] * sc;
+                }
+            }
+            Self::motion_times(axis, &mut y, q[i]);
+            if i > 0 {
+                y = const_times(&self.c[i - 1], &y);
+            }
+        }
+        const_times(&self.base, &y)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::model::load;
+    use crate::model::Frame;
+    use nalgebra::Matrix6xX;
+
+    /// A chain with every kind of joint: revolute, prismatic, helical, one unnormalised screw.
+    pub(crate) fn mixed_robot() -> crate::model::Robot {
+        use crate::model::{Frame, Robot, RobotDescription};
+        use crate::rigid::So3;
+        let home = Se3::from_parts(So3::exp(&Vector3::new(0.2, -0.1, 0.4)), Vector3::new(0.5, 0.3, 0.9));
+        let screws = vec![
+            Twist::new(Vector3::new(0.0, 0.0, 1.0), Vector3::zeros()),
+            Twist::new(Vector3::zeros(), Vector3::new(0.6, 0.0, 0.8)),
+            Twist::new(Vector3::new(0.0, 0.6, 0.8), Vector3::new(0.3, -0.4, 0.35)),
+            Twist::new(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.2, 0.1, -0.3)),
+            Twist::new(Vector3::new(0.0, 2.0, 0.0), Vector3::new(0.0, 0.0, 1.0)),
+        ];
+        // Link frames whose product is M, and box-like inertias away from the frames' origins.
+        let mut frames: Vec<Se3> = (0..5)
+            .map(|i| {
+                let x = f64::from(i);
+                Se3::from_parts(
+                    So3::exp(&Vector3::new(0.3 * x - 0.5, 0.2, -0.1 * x)),
+                    Vector3::new(0.1, -0.05 * x, 0.2),
+                )
+            })
+            .collect();
+        let so_far = frames.iter().fold(Se3::identity(), |t, f| t * *f);
+        frames.push(so_far.inverse() * home);
+        let inertias = (0..5)
+            .map(|i| {
+                let x = f64::from(i);
+                let g_c = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::new(
+                    0.02 + 0.01 * x,
+                    0.03,
+                    0.015,
+                    1.5 + x,
+                    1.5 + x,
+                    1.5 + x,
+                ));
+                let t = Se3::from_parts(
+                    So3::exp(&Vector3::new(0.1, -0.3 * x, 0.2)),
+                    Vector3::new(0.05, 0.02 * x, -0.1),
+                );
+                t.adjoint().transpose() * g_c * t.adjoint()
+            })
+            .collect();
+        Robot::new(RobotDescription {
+            screws,
+            allow_unnormalized: true,
+            link_frames: Some(frames),
+            inertias: Some(inertias),
+            ..RobotDescription::new("mixed", home, Frame::Space)
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn aligned_kinematics_equal_the_product_of_exponentials_to_1e12() {
+        let mut robots: Vec<crate::model::Robot> = ["ur5", "panda", "three_link", "planar_2r", "planar_3r"]
+            .map(|n| load(n).unwrap())
+            .into();
+        robots.push(mixed_robot());
+        for robot in &robots {
+            let name = robot.name.clone();
+            let chain = robot.kinematic_chain.as_ref().unwrap();
+            let n = robot.dof();
+            for k in 0..50 {
+                let q: Vec<f64> = (0..n)
+                    .map(|i| (0.37 * f64::from(k) + 1.1 * i as f64).sin() * 4.0)
+                    .collect();
+                // The book's forms: the product of exponentials and eqs. 5.11 and 5.18.
+                let t = crate::fk::fk_space(&robot.home, &robot.screws_space, &q).to_matrix();
+                let fk = chain.fk(&q).to_se3().to_matrix();
+                assert!((fk - t).amax() <= 1e-12 * t.amax(), "{name} fk");
+                let mut j = vec![0.0; 6 * n];
+                for frame in [Frame::Space, Frame::Body] {
+                    let mut reference = Matrix6xX::zeros(n);
+                    let tb = match frame {
+                        Frame::Space => {
+                            crate::velocity::jacobian_space_into(&robot.screws_space, &q, &mut reference);
+                            chain.jacobian_space(&q, &mut j)
+                        }
+                        Frame::Body => {
+                            crate::velocity::jacobian_body_into(&robot.screws_body, &q, &mut reference);
+                            chain.jacobian_body(&q, &mut j)
+                        }
+                    };
+                    assert!((tb.to_se3().to_matrix() - t).amax() <= 1e-12 * t.amax());
+                    let got = Matrix6xX::from_column_slice(&j);
+                    assert!(
+                        (&got - &reference).amax() <= 1e-12 * reference.amax(),
+                        "{name} {frame:?}: {}",
+                        (&got - &reference).amax()
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_give_each_state_its_own_result() {
+        use crate::kernels::Lanes;
+        let robot = load("ur5").unwrap();
+        let chain = KinematicChain::of(&robot.screws_space, &robot.home).unwrap();
+        let states: Vec<Vec<f64>> = (0..4)
+            .map(|k| (0..6).map(|i| f64::from(k) - 0.5 * i as f64).collect())
+            .collect();
+        let lanes: Vec<Lanes<4>> = (0..6).map(|i| Lanes(std::array::from_fn(|k| states[k][i]))).collect();
+        let mut j4 = vec![Lanes([0.0; 4]); 36];
+        let t4 = chain.jacobian_body(&lanes, &mut j4);
+        for (k, q) in states.iter().enumerate() {
+            let mut j = vec![0.0; 36];
+            let t = chain.jacobian_body(q, &mut j);
+            assert_eq!(t.p[0], t4.p[0].0[k]);
+            for e in 0..36 {
+                assert_eq!(j[e], j4[e].0[k]);
+            }
+        }
+    }
+}

@@ -1,0 +1,323 @@
+//! The hot loops of Chapters 4, 5 and 8 as straight-line arithmetic on a compiled chain, written
+//! once over a number type [`Real`]: `f64` for one robot state, [`Lanes`] for several states at
+//! once (structure of arrays: lane k of every quantity belongs to state k), which the compiler
+//! turns into SIMD instructions.
+//!
+//! The chains are the robot's joints in joint-aligned frames (z along the joint axis, see
+//! [`crate::dynamics::aligned`]): a joint's transform is a rotation about z (a sine and a cosine)
+//! and a fixed transform, so each step is a handful of 3×3 products with constants. Every kernel
+//! equals the book-form path it replaces to 1e-12 relative (tested in [`kinematics`] and
+//! [`dynamics`]).
+
+pub(crate) mod dynamics;
+pub(crate) mod kinematics;
+
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+/// A number the kernels compute with: `f64`, or [`Lanes`] of them.
+pub(crate) trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + Mul<f64, Output = Self>
+{
+    /// Every lane equal to `x`.
+    fn splat(x: f64) -> Self;
+    /// `self · a + b`, fused where the target has FMA.
+    fn madd(self, a: Self, b: Self) -> Self;
+    /// `self · c + b` for a constant c, fused where the target has FMA.
+    fn maddc(self, c: f64, b: Self) -> Self;
+    /// (sin x, cos x) lane by lane.
+    fn sin_cos(self) -> (Self, Self);
+    /// The largest |x| over the lanes.
+    fn abs_max(self) -> f64;
+    /// The smallest |x| over the lanes.
+    fn abs_min(self) -> f64;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn madd(self, a: Self, b: Self) -> Self {
+        fused(self, a, b)
+    }
+    #[inline(always)]
+    fn maddc(self, c: f64, b: Self) -> Self {
+        fused(self, c, b)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos(self)
+    }
+    #[inline(always)]
+    fn abs_max(self) -> f64 {
+        self.abs()
+    }
+    #[inline(always)]
+    fn abs_min(self) -> f64 {
+        self.abs()
+    }
+}
+
+#[inline(always)]
+fn fused(a: f64, b: f64, c: f64) -> f64 {
+    // Without FMA in the target, `mul_add` is a call into libm: far slower than two operations.
+    #[cfg(target_feature = "fma")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        a * b + c
+    }
+}
+
+/// N states side by side, one per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct Lanes<const N: usize>(pub(crate) [f64; N]);
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for Lanes<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Lanes(std::array::from_fn(|k| self.0[k] $op o.0[k]))
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl<const N: usize> Mul<f64> for Lanes<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, c: f64) -> Self {
+        Lanes(self.0.map(|x| x * c))
+    }
+}
+impl<const N: usize> Neg for Lanes<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Lanes(self.0.map(|x| -x))
+    }
+}
+impl<const N: usize> AddAssign for Lanes<N> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+impl<const N: usize> SubAssign for Lanes<N> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Self) {
+        *self = *self - o;
+    }
+}
+
+impl<const N: usize> Real for Lanes<N> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes([x; N])
+    }
+    #[inline(always)]
+    fn madd(self, a: Self, b: Self) -> Self {
+        Lanes(std::array::from_fn(|k| fused(self.0[k], a.0[k], b.0[k])))
+    }
+    #[inline(always)]
+    fn maddc(self, c: f64, b: Self) -> Self {
+        Lanes(std::array::from_fn(|k| fused(self.0[k], c, b.0[k])))
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        if self.abs_max() <= SIN_COS_REDUCED_MAX {
+            let both: [(f64, f64); N] = self.0.map(sin_cos_reduced);
+            (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
+        } else {
+            let both: [(f64, f64); N] = self.0.map(f64::sin_cos);
+            (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
+        }
+    }
+    #[inline(always)]
+    fn abs_max(self) -> f64 {
+        self.0
+            .iter()
+            .fold(0.0_f64, |m, x| if x.abs() > m { x.abs() } else { m })
+    }
+    #[inline(always)]
+    fn abs_min(self) -> f64 {
+        self.0
+            .iter()
+            .fold(f64::INFINITY, |m, x| if x.abs() < m { x.abs() } else { m })
+    }
+}
+
+/// Up to this |x|, [`sin_cos`] reduces by π/2 in three exact parts (Cody and Waite) and evaluates
+/// polynomials: within 2 ulp of the correctly rounded result (tested). Beyond it (and for NaN), it
+/// calls the standard library.
+pub(crate) const SIN_COS_REDUCED_MAX: f64 = 1.0e5;
+
+/// π/2 in three parts of 33 bits each, so k·part is exact for |k| < 2²⁰ (the values of fdlibm's
+/// `PIO2_1`, `PIO2_2`, `PIO2_3`).
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+const PIO2_2: f64 = 6.077_100_506_506_192_249_32e-11;
+const PIO2_3: f64 = 2.022_266_248_795_950_631_54e-21;
+/// 1.5·2⁵²: adding it rounds a float below 2⁵¹ in magnitude to an integer, whose low bits land
+/// in the mantissa.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// (sin x, cos x), fast and branch-free for |x| ≤ [`SIN_COS_REDUCED_MAX`].
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() <= SIN_COS_REDUCED_MAX {
+        sin_cos_reduced(x)
+    } else {
+        x.sin_cos()
+    }
+}
+
+/// (sin x, cos x) for |x| ≤ [`SIN_COS_REDUCED_MAX`]: x = kπ/2 + r with |r| ≤ π/4 (to rounding),
+/// Taylor polynomials in r to degree 17 and 18 (remainders below 1e-19), and the quadrant k mod 4
+/// choosing and signing them.
+#[inline(always)]
+#[allow(clippy::cast_possible_truncation, clippy::unreadable_literal)]
+pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
+    let shifted = x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC;
+    let quadrant = shifted.to_bits();
+    let k = shifted - ROUND_MAGIC;
+    let r = fused(-k, PIO2_3, fused(-k, PIO2_2, fused(-k, PIO2_1, x)));
+    let z = r * r;
+    // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …
+    let sp = fused(
+        fused(
+            fused(
+                fused(
+                    fused(
+                        fused(
+                            fused(2.8114572543455206e-15, z, -7.647163731819816e-13),
+                            z,
+                            1.6059043836821613e-10,
+                        ),
+                        z,
+                        -2.505210838544172e-8,
+                    ),
+                    z,
+                    2.7557319223985893e-6,
+                ),
+                z,
+                -1.984126984126984e-4,
+            ),
+            z,
+            8.333333333333333e-3,
+        ),
+        z,
+        -1.6666666666666666e-1,
+    );
+    let s = fused(r * z, sp, r);
+    let cp = fused(
+        fused(
+            fused(
+                fused(
+                    fused(
+                        fused(
+                            fused(
+                                fused(1.5619206968586225e-16, z, -4.779477332387385e-14),
+                                z,
+                                1.1470745597729725e-11,
+                            ),
+                            z,
+                            -2.08767569878681e-9,
+                        ),
+                        z,
+                        2.755731922398589e-7,
+                    ),
+                    z,
+                    -2.48015873015873e-5,
+                ),
+                z,
+                1.388888888888889e-3,
+            ),
+            z,
+            -4.1666666666666664e-2,
+        ),
+        z,
+        0.5,
+    );
+    let c = fused(-z, cp, 1.0);
+    // Quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) for q = 0, 1, 2, 3.
+    let odd = quadrant & 1 == 1;
+    let (a, b) = if odd { (c, s) } else { (s, c) };
+    let sin_sign = (quadrant & 2) << 62;
+    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+    (
+        f64::from_bits(a.to_bits() ^ sin_sign),
+        f64::from_bits(b.to_bits() ^ cos_sign),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ulps(a: f64, b: f64) -> f64 {
+        (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE))
+    }
+
+    #[test]
+    fn sin_cos_is_within_two_ulps_of_the_standard_library_and_exact_at_the_special_points() {
+        let mut state = 7_u64;
+        let mut worst: f64 = 0.0;
+        for i in 0..200_000 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            // Spread over magnitudes from 1e-9 to 1e5, both signs.
+            let x = (2.0 * unit - 1.0) * 10f64.powf(f64::from(i % 15) - 9.0);
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            // Near a zero of sin or cos the absolute error is what is bounded (by the reduction).
+            let es = ulps(s, s0).min((s - s0).abs() / f64::EPSILON);
+            let ec = ulps(c, c0).min((c - c0).abs() / f64::EPSILON);
+            worst = worst.max(es).max(ec);
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos(-0.0).1, 1.0);
+        let (s, c) = sin_cos(std::f64::consts::FRAC_PI_2);
+        assert!((s - 1.0).abs() <= f64::EPSILON && c.abs() < 1e-16);
+        let tiny = 1e-300;
+        assert_eq!(sin_cos(tiny), (tiny, 1.0));
+        // Beyond the reduced range, and NaN, the standard library answers.
+        assert_eq!(sin_cos(1e9), 1e9_f64.sin_cos());
+        assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn lanes_compute_lane_by_lane() {
+        let x = Lanes([0.3, -2.0, 4.0, 1e7]);
+        let y = Lanes([1.0, 2.0, -0.5, 3.0]);
+        let (s, c) = x.sin_cos();
+        for k in 0..4 {
+            assert_eq!((x + y).0[k], x.0[k] + y.0[k]);
+            assert_eq!((x * y).0[k], x.0[k] * y.0[k]);
+            assert_eq!((x / y).0[k], x.0[k] / y.0[k]);
+            assert_eq!(x.madd(y, y).0[k], fused(x.0[k], y.0[k], y.0[k]));
+            assert_eq!((s.0[k], c.0[k]), sin_cos(x.0[k]));
+        }
+        assert_eq!(x.abs_max(), 1e7);
+    }
+}
