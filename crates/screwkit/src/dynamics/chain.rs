@@ -236,7 +236,16 @@ impl Robot {
         // depend on the link frames, and there the joint transforms are cheap.
         if let Some(kernel) = &d.kernel {
             let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
-            kernel.rnea(q, dq, ddq, [gravity.x, gravity.y, gravity.z], &f, &mut ws.rnea, tau);
+            kernel.rnea(
+                q,
+                dq,
+                ddq,
+                [gravity.x, gravity.y, gravity.z],
+                &f,
+                &mut ws.motions,
+                &mut ws.rnea,
+                tau,
+            );
         } else {
             Self::forward_twists_accels(d, ws, q, dq, ddq, gravity);
             Self::backward_wrenches_torques(d, ws, f_tip, tau);
@@ -312,7 +321,7 @@ impl Robot {
         };
         if let Some(kernel) = &d.kernel {
             // In joint-aligned frames (crate::kernels::dynamics).
-            kernel.crba(q, &mut ws.crba, m);
+            kernel.crba(q, &mut ws.motions, &mut ws.crba, m);
             return Ok(());
         }
         for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {
@@ -462,7 +471,18 @@ impl Robot {
             Some(kernel) => {
                 let mut ddq = DVector::zeros(q.len());
                 let mut scratch = vec![crate::kernels::dynamics::AbaJoint::zero(); q.len()];
-                Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut scratch, ddq.as_mut_slice())?;
+                let mut motions = vec![[0.0; 3]; q.len()];
+                Self::aba_kernel(
+                    kernel,
+                    q,
+                    dq,
+                    tau,
+                    gravity,
+                    f_tip,
+                    &mut motions,
+                    &mut scratch,
+                    ddq.as_mut_slice(),
+                )?;
                 Ok(ddq)
             }
             None => Self::articulated_body(d, q, dq, tau, gravity, f_tip),
@@ -499,7 +519,7 @@ impl Robot {
             });
         }
         match &d.kernel {
-            Some(kernel) => Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.aba, ddq),
+            Some(kernel) => Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq),
             None => {
                 ddq.copy_from_slice(Self::articulated_body(d, q, dq, tau, gravity, f_tip)?.as_slice());
                 Ok(())
@@ -517,11 +537,12 @@ impl Robot {
         tau: &[f64],
         gravity: &Vector3<f64>,
         f_tip: &Wrench,
+        motions: &mut [[f64; 3]],
         scratch: &mut [crate::kernels::dynamics::AbaJoint<f64>],
         ddq: &mut [f64],
     ) -> Result<()> {
         let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
-        let (worst, joint) = kernel.aba(q, dq, tau, [gravity.x, gravity.y, gravity.z], &f, scratch, ddq);
+        let (worst, joint) = kernel.aba(q, dq, tau, [gravity.x, gravity.y, gravity.z], &f, motions, scratch, ddq);
         if worst <= f64::EPSILON {
             return Err(massless_joint(joint));
         }
@@ -853,6 +874,8 @@ mod tests {
     fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
         let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"].map(|n| load(n).unwrap()).into();
         robots.push(crate::kernels::kinematics::tests::mixed_robot());
+        robots.push(crate::kernels::kinematics::tests::random_chain(3));
+        robots.push(crate::kernels::kinematics::tests::random_chain(20));
         for fast in robots {
             let name = fast.name.clone();
             assert!(fast.dynamics.as_ref().unwrap().kernel.is_some());
@@ -878,10 +901,21 @@ mod tests {
                 );
                 let fa = fast.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
                 let fb = general.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
+                // θ̈ is as exact as M's conditioning allows: on the short chains the two paths agree
+                // to 1e-12 relative, and on every chain the fast θ̈ reproduces τ to 1e-12 relative
+                // (its backward error, the measure that does not depend on cond(M)).
+                if fast.dof() <= 6 {
+                    assert!(
+                        (&fa - &fb).amax() <= 1e-12 * fb.amax(),
+                        "{name}: θ̈ {}",
+                        (&fa - &fb).amax()
+                    );
+                }
+                let back = general.inverse_dynamics(&q, &dq, fa.as_slice(), &g, &f_tip).unwrap();
                 assert!(
-                    (&fa - &fb).amax() <= 1e-12 * fb.amax(),
-                    "{name}: θ̈ {}",
-                    (&fa - &fb).amax()
+                    (&back - &ta).amax() <= 1e-12 * ta.amax(),
+                    "{name}: τ(θ̈) {}",
+                    (&back - &ta).amax()
                 );
                 let mut ws = fast.workspace();
                 let mut into = vec![0.0; fast.dof()];

@@ -6,8 +6,8 @@
 //! rotation about z, and every congruence [Ad_T]ᵀ X [Ad_T] is a cheap one about z followed by one
 //! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
-use super::kinematics::{Axis, Pose};
-use super::Real;
+use super::kinematics::{times_const, Axis, Pose};
+use super::{MotionScales, Real};
 use crate::dynamics::aligned::Aligned;
 
 type V3<S> = [S; 3];
@@ -16,6 +16,8 @@ type V3<S> = [S; 3];
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Joint {
     k: Pose<f64>,
+    /// K_i⁻¹.
+    k_inv: Pose<f64>,
     axis: Axis,
     m: f64,
     b: V3<f64>,
@@ -28,6 +30,8 @@ pub(crate) struct DynamicsChain {
     joints: Vec<Joint>,
     /// T_{n+1,n'}.
     tip: Pose<f64>,
+    /// T_z(θ) = (R_z(−a_iθ), d_iθ ẑ).
+    motions: MotionScales,
 }
 
 impl DynamicsChain {
@@ -35,7 +39,7 @@ impl DynamicsChain {
         if aligned.joints.is_empty() {
             return None;
         }
-        let joints = aligned
+        let joints: Vec<Joint> = aligned
             .joints
             .iter()
             .map(|j| {
@@ -43,6 +47,7 @@ impl DynamicsChain {
                 let g = &j.g;
                 Joint {
                     k: Pose::of(&k),
+                    k_inv: Pose::of(&k.inverse()),
                     axis,
                     m: g.m,
                     b: [g.b.x, g.b.y, g.b.z],
@@ -57,9 +62,18 @@ impl DynamicsChain {
                 }
             })
             .collect();
+        let motions = MotionScales::new(joints.iter().map(|j: &Joint| {
+            let a = j.axis;
+            if a.turn {
+                (a.scale, -a.scale * a.pitch)
+            } else {
+                (0.0, -a.scale)
+            }
+        }));
         Some(DynamicsChain {
             joints,
             tip: Pose::of(&aligned.tip),
+            motions,
         })
     }
 }
@@ -118,18 +132,6 @@ fn ad_k<S: Real>(k: &Pose<f64>, v: &Six<S>) -> Six<S> {
 #[inline(always)]
 fn ad_k_t<S: Real>(k: &Pose<f64>, f: &Six<S>) -> Six<S> {
     [rot_t(&k.r, sub3(f[0], cross_c(&k.p, f[1]))), rot_t(&k.r, f[1])]
-}
-
-/// The joint's (cos sθ, sin sθ, d) with d the shift of T_z along z.
-#[inline(always)]
-fn joint_motion<S: Real>(axis: Axis, q: S) -> [S; 3] {
-    if axis.turn {
-        let theta = q * axis.scale;
-        let (s, c) = theta.sin_cos();
-        [c, s, theta * (-axis.pitch)]
-    } else {
-        [S::splat(1.0), S::splat(0.0), q * (-axis.scale)]
-    }
 }
 
 /// R_z(−θ) x.
@@ -267,17 +269,19 @@ impl DynamicsChain {
         ddq: &[S],
         gravity: V3<S>,
         f_tip: &Six<S>,
-        scratch: &mut [[S; 9]],
+        motions: &mut [[S; 3]],
+        scratch: &mut [[S; 6]],
         tau: &mut [S],
     ) {
+        self.motions.fill(q, motions);
         let zero = S::splat(0.0);
         let mut v: Six<S> = [[zero; 3]; 2];
         let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
         for (i, j) in self.joints.iter().enumerate() {
-            let cs = joint_motion(j.axis, q[i]);
-            v = ad_joint(j, &cs, &v);
+            let cs = &motions[i];
+            v = ad_joint(j, cs, &v);
             add_axis(j.axis, &mut v, dq[i]);
-            a = ad_joint(j, &cs, &a);
+            a = ad_joint(j, cs, &a);
             let c = ad_v_axis(j.axis, &v, dq[i]);
             a = [add3(a[0], c[0]), add3(a[1], c[1])];
             add_axis(j.axis, &mut a, ddq[i]);
@@ -286,128 +290,16 @@ impl DynamicsChain {
             let ga = inertia_times(j, &a);
             let m = add3(add3(ga[0], cross(v[0], h[0])), cross(v[1], h[1]));
             let f = add3(ga[1], cross(v[0], h[1]));
-            scratch[i] = [cs[0], cs[1], cs[2], m[0], m[1], m[2], f[0], f[1], f[2]];
+            scratch[i] = [m[0], m[1], m[2], f[0], f[1], f[2]];
         }
         let mut f = ad_k_t(&self.tip, f_tip);
         for (i, j) in self.joints.iter().enumerate().rev() {
             let s = &scratch[i];
-            f = [add3(f[0], [s[3], s[4], s[5]]), add3(f[1], [s[6], s[7], s[8]])];
+            f = [add3(f[0], [s[0], s[1], s[2]]), add3(f[1], [s[3], s[4], s[5]])];
             tau[i] = dot_axis(j.axis, &f);
             if i > 0 {
-                f = ad_joint_t(j, &[s[0], s[1], s[2]], &f);
+                f = ad_joint_t(j, &motions[i], &f);
             }
-        }
-    }
-}
-
-/// A composite rigid-body inertia (m, b, A) in the kernels' numbers.
-#[derive(Clone, Copy)]
-struct Rigid<S> {
-    m: S,
-    b: V3<S>,
-    a: [S; 6],
-}
-
-impl<S: Real> Rigid<S> {
-    fn of(j: &Joint) -> Self {
-        Rigid {
-            m: S::splat(j.m),
-            b: j.b.map(S::splat),
-            a: j.a.map(S::splat),
-        }
-    }
-
-    /// [Ad_{T_z}]ᵀ X [Ad_{T_z}] for T_z = (R_z(−θ), dẑ): the shift along z, then the rotation
-    /// about z (b' = R_z(θ) b, A' = R_z(θ) A R_z(θ)ᵀ).
-    #[inline(always)]
-    fn congruence_z(mut self, axis: Axis, cs: &[S; 3]) -> Self {
-        if axis.pitch != 0.0 || !axis.turn {
-            self = self.shifted(&[S::splat(0.0), S::splat(0.0), cs[2]]);
-        }
-        if axis.turn {
-            let (c, s) = (cs[0], cs[1]);
-            let b = turn_back(cs, self.b);
-            let a = &self.a;
-            let (c2, s2) = (c.madd(c, -(s * s)), (c * s) * 2.0);
-            let u = (a[0] + a[3]) * 0.5;
-            let w = (a[0] - a[3]) * 0.5;
-            let xx = c2.madd(w, u) - s2 * a[1];
-            let yy = u - c2.madd(w, -(s2 * a[1]));
-            let xy = s2.madd(w, c2 * a[1]);
-            let xz = c.madd(a[2], -(s * a[4]));
-            let yz = s.madd(a[2], c * a[4]);
-            Rigid {
-                m: self.m,
-                b,
-                a: [xx, xy, xz, yy, yz, a[5]],
-            }
-        } else {
-            self
-        }
-    }
-
-    /// The shift part of the congruence with T = (1, p): b' = b − m p and
-    /// A' = A + p bᵀ + b pᵀ − 2(b·p) 1 + m((p·p) 1 − p pᵀ), that is A + [b][p] + [p]ᵀ[b]ᵀ ... in
-    /// the form of `RigidInertia::congruence`.
-    #[inline(always)]
-    fn shifted(self, p: &V3<S>) -> Self {
-        let (m, b) = (self.m, self.b);
-        let bp = b[2].madd(p[2], b[1].madd(p[1], b[0] * p[0]));
-        let pp = p[2].madd(p[2], p[1].madd(p[1], p[0] * p[0]));
-        let diag = m.madd(pp, -(bp * 2.0));
-        let mp = [m * p[0], m * p[1], m * p[2]];
-        // entry (r, c): a + p_r b_c + b_r p_c − m p_r p_c (+ diag on the diagonal)
-        let e = |r: usize, c: usize, base: S| p[r].madd(b[c], b[r].madd(p[c], base)) - mp[r] * p[c];
-        let a = &self.a;
-        Rigid {
-            m,
-            b: [b[0] - mp[0], b[1] - mp[1], b[2] - mp[2]],
-            a: [
-                e(0, 0, a[0] + diag),
-                e(0, 1, a[1]),
-                e(0, 2, a[2]),
-                e(1, 1, a[3] + diag),
-                e(1, 2, a[4]),
-                e(2, 2, a[5] + diag),
-            ],
-        }
-    }
-
-    /// [Ad_K]ᵀ X [Ad_K] for a constant K = (R, p): shift by p, then b' = Rᵀ b, A' = Rᵀ A R.
-    #[inline(always)]
-    fn congruence_k(self, k: &Pose<f64>) -> Self {
-        let x = self.shifted(&k.p.map(S::splat));
-        Rigid {
-            m: x.m,
-            b: rot_t(&k.r, x.b),
-            a: sym_rot_t(&k.r, &x.a),
-        }
-    }
-
-    #[inline(always)]
-    fn add_joint(self, j: &Joint) -> Self {
-        Rigid {
-            m: self.m + S::splat(j.m),
-            b: std::array::from_fn(|k| self.b[k] + S::splat(j.b[k])),
-            a: std::array::from_fn(|k| self.a[k] + S::splat(j.a[k])),
-        }
-    }
-
-    /// G Z = (A Z_ω + b × Z_v, m Z_v − b × Z_ω).
-    #[inline(always)]
-    fn times_axis(&self, axis: Axis) -> Six<S> {
-        let (a, b) = (&self.a, &self.b);
-        let zero = S::splat(0.0);
-        let bz = [b[1], -b[0], zero]; // b × ẑ
-        let sc = axis.scale;
-        if axis.turn {
-            let h = axis.pitch;
-            [
-                [bz[0].maddc(h, a[2]) * sc, bz[1].maddc(h, a[4]) * sc, a[5] * sc],
-                [-(bz[0] * sc), -(bz[1] * sc), self.m * (h * sc)],
-            ]
-        } else {
-            [[bz[0] * sc, bz[1] * sc, zero], [zero, zero, self.m * sc]]
         }
     }
 }
@@ -432,36 +324,137 @@ fn symc_col<S: Real>(a: &[S; 6], x: V3<f64>) -> V3<S> {
     ]
 }
 
+impl DynamicsChain {}
+
 impl DynamicsChain {
-    /// The mass matrix into `m` (n², symmetric); `scratch` holds n entries.
+    /// The mass matrix (n², symmetric, into `m`) in the base frame, where each of its n(n+1)/2
+    /// entries is one 6-vector dot product (in link frames it would be a wrench transform each:
+    /// slower from n = 6 up, measured). `motions` and `base` (S_i, then G_i) hold n entries.
+    ///
+    /// X_i the pose of {i'} in the base, S_i = [Ad_{X_i}] Z_i,
+    /// G_i moved to the base (b' = R b + m p, A' = R A Rᵀ + m((p·p)1 − p pᵀ) + 2(p·Rb)1 − Rb pᵀ −
+    /// p (Rb)ᵀ), the composite inertias as sums from the tip, F_i = I^c_i S_i and M_ij = S_jᵀ F_i
+    /// for j ≤ i (Σ_k J_kᵀ G_k J_k with every Jacobian in the base frame).
     #[inline(always)]
-    pub(crate) fn crba<S: Real>(&self, q: &[S], scratch: &mut [[S; 3]], m: &mut [S]) {
+    #[allow(clippy::many_single_char_names)]
+    pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], base: &mut [[S; 16]], m: &mut [S]) {
         let n = self.joints.len();
+        self.motions.fill(q, motions);
+        let zero = S::splat(0.0);
+        let mut x = Pose {
+            r: [
+                S::splat(1.0),
+                zero,
+                zero,
+                zero,
+                S::splat(1.0),
+                zero,
+                zero,
+                zero,
+                S::splat(1.0),
+            ],
+            p: [zero; 3],
+        };
         for (i, j) in self.joints.iter().enumerate() {
-            scratch[i] = joint_motion(j.axis, q[i]);
-        }
-        let mut composite = Rigid::of(&self.joints[n - 1]);
-        for i in (0..n).rev() {
-            let ji = &self.joints[i];
-            if i + 1 < n {
-                let next = &self.joints[i + 1];
-                composite = composite
-                    .congruence_z(next.axis, &scratch[i + 1])
-                    .congruence_k(&next.k)
-                    .add_joint(ji);
+            x = times_const(&x, &j.k_inv);
+            let [c, s, d] = motions[i];
+            let r = &mut x.r;
+            if j.axis.turn {
+                for row in 0..3 {
+                    let (a, b) = (r[3 * row], r[3 * row + 1]);
+                    r[3 * row] = a.madd(c, b * s);
+                    r[3 * row + 1] = b.madd(c, -(a * s));
+                }
             }
-            let mut f = composite.times_axis(ji.axis);
-            let d = dot_axis(ji.axis, &f);
-            m[i * n + i] = d;
-            for jj in (0..i).rev() {
-                let child = &self.joints[jj + 1];
-                f = ad_joint_t(child, &scratch[jj + 1], &f);
-                let x = dot_axis(self.joints[jj].axis, &f);
+            if !j.axis.turn || j.axis.pitch != 0.0 {
+                for row in 0..3 {
+                    x.p[row] = r[3 * row + 2].madd(-d, x.p[row]);
+                }
+            }
+            let (r, p) = (&x.r, &x.p);
+            // S_i = Ad_X Z_i, then G_i in the base frame.
+            let out = &mut base[i];
+            let z = [r[2], r[5], r[8]];
+            let sc = j.axis.scale;
+            if j.axis.turn {
+                let pz = cross(*p, z);
+                for k in 0..3 {
+                    out[k] = z[k] * sc;
+                    out[3 + k] = z[k].maddc(j.axis.pitch, pz[k]) * sc;
+                }
+            } else {
+                for k in 0..3 {
+                    out[k] = zero;
+                    out[3 + k] = z[k] * sc;
+                }
+            }
+            // G_i in the base frame.
+            let rb = rot_var(r, &j.b);
+            let mass = j.m;
+            let bw: V3<S> = std::array::from_fn(|k| p[k].maddc(mass, rb[k]));
+            let ra: [S; 9] = std::array::from_fn(|e| {
+                let (row, col) = (e / 3, e % 3);
+                let a = &j.a;
+                let ac = [a[SYM[col]], a[SYM[3 + col]], a[SYM[6 + col]]];
+                r[3 * row + 2].maddc(ac[2], r[3 * row + 1].maddc(ac[1], r[3 * row] * ac[0]))
+            });
+            let pp = p[2].madd(p[2], p[1].madd(p[1], p[0] * p[0]));
+            let pb = p[2].madd(rb[2], p[1].madd(rb[1], p[0] * rb[0]));
+            let diag = pp.maddc(mass, pb * 2.0);
+            let entry = |a: usize, b: usize| {
+                let rar = ra[3 * a + 2].madd(r[3 * b + 2], ra[3 * a + 1].madd(r[3 * b + 1], ra[3 * a] * r[3 * b]));
+                rar - (p[a] * p[b]) * mass - rb[a] * p[b] - p[a] * rb[b]
+            };
+            out[6] = S::splat(mass);
+            out[7] = bw[0];
+            out[8] = bw[1];
+            out[9] = bw[2];
+            out[10] = entry(0, 0) + diag;
+            out[11] = entry(0, 1);
+            out[12] = entry(0, 2);
+            out[13] = entry(1, 1) + diag;
+            out[14] = entry(1, 2);
+            out[15] = entry(2, 2) + diag;
+        }
+        let mut ic = [zero; 10];
+        for i in (0..n).rev() {
+            for (c, g) in ic.iter_mut().zip(&base[i][6..]) {
+                *c += *g;
+            }
+            // F = I^c S = (A ω + b × v, m v − b × ω)
+            let s = &base[i];
+            let (w, v) = ([s[0], s[1], s[2]], [s[3], s[4], s[5]]);
+            let (mass, b) = (ic[0], [ic[1], ic[2], ic[3]]);
+            let a = [ic[4], ic[5], ic[6], ic[7], ic[8], ic[9]];
+            let fm = add3(sym_times(&a, w), cross(b, v));
+            let bw = cross(b, w);
+            let ff = [
+                v[0].madd(mass, -bw[0]),
+                v[1].madd(mass, -bw[1]),
+                v[2].madd(mass, -bw[2]),
+            ];
+            for (jj, s) in base[..=i].iter().enumerate() {
+                let x = s[5].madd(
+                    ff[2],
+                    s[4].madd(
+                        ff[1],
+                        s[3].madd(ff[0], s[2].madd(fm[2], s[1].madd(fm[1], s[0] * fm[0]))),
+                    ),
+                );
                 m[i * n + jj] = x;
                 m[jj * n + i] = x;
             }
         }
     }
+}
+
+/// Where entry (r, c) of a symmetric 3×3 sits in (xx, xy, xz, yy, yz, zz).
+const SYM: [usize; 9] = [0, 1, 2, 1, 3, 4, 2, 4, 5];
+
+/// R b for a variable R and a constant b.
+#[inline(always)]
+fn rot_var<S: Real>(r: &[S; 9], b: &V3<f64>) -> V3<S> {
+    std::array::from_fn(|i| r[3 * i + 2].maddc(b[2], r[3 * i + 1].maddc(b[1], r[3 * i] * b[0])))
 }
 
 /// A symmetric 6×6 [[A, B], [Bᵀ, C]] (A, C symmetric, B row-major), acting on (ω, v).
@@ -660,7 +653,6 @@ impl<S: Real> Sym6<S> {
 /// The scratch of one joint for the articulated-body algorithm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AbaJoint<S> {
-    cs: [S; 3],
     c: Six<S>,
     p: Six<S>,
     ia: Sym6<S>,
@@ -673,7 +665,6 @@ impl<S: Real> AbaJoint<S> {
     pub(crate) fn zero() -> Self {
         let z = S::splat(0.0);
         AbaJoint {
-            cs: [z; 3],
             c: [[z; 3]; 2],
             p: [[z; 3]; 2],
             ia: Sym6 {
@@ -701,19 +692,19 @@ impl DynamicsChain {
         tau: &[S],
         gravity: V3<S>,
         f_tip: &Six<S>,
+        motions: &mut [[S; 3]],
         scratch: &mut [AbaJoint<S>],
         ddq: &mut [S],
     ) -> (f64, usize) {
         let n = self.joints.len();
+        self.motions.fill(q, motions);
         let zero = S::splat(0.0);
         let mut v: Six<S> = [[zero; 3]; 2];
         for (i, j) in self.joints.iter().enumerate() {
-            let cs = joint_motion(j.axis, q[i]);
-            v = ad_joint(j, &cs, &v);
+            v = ad_joint(j, &motions[i], &v);
             add_axis(j.axis, &mut v, dq[i]);
             let h = inertia_times(j, &v);
             let s = &mut scratch[i];
-            s.cs = cs;
             s.c = ad_v_axis(j.axis, &v, dq[i]);
             s.p = [add3(cross(v[0], h[0]), cross(v[1], h[1])), cross(v[0], h[1])];
             s.ia = Sym6::of(j);
@@ -746,17 +737,17 @@ impl DynamicsChain {
                 let k = s.uu * inv_d;
                 let pa: Six<S> =
                     std::array::from_fn(|r| std::array::from_fn(|e| u[r][e].madd(k, s.p[r][e] + icx[r][e])));
-                let moved = ia.congruence_z(j.axis, &s.cs).congruence_k(&j.k);
+                let moved = ia.congruence_z(j.axis, &motions[i]).congruence_k(&j.k);
                 let parent = &mut head[i - 1];
                 parent.ia.add(&moved);
-                let pm = ad_joint_t(j, &s.cs, &pa);
+                let pm = ad_joint_t(j, &motions[i], &pa);
                 parent.p = [add3(parent.p[0], pm[0]), add3(parent.p[1], pm[1])];
             }
         }
         let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
         for (i, j) in self.joints.iter().enumerate() {
             let s = &scratch[i];
-            let x = ad_joint(j, &s.cs, &a);
+            let x = ad_joint(j, &motions[i], &a);
             a = [add3(x[0], s.c[0]), add3(x[1], s.c[1])];
             let ua = s.u[0][2].madd(
                 a[0][2],

@@ -11,7 +11,7 @@
 //! the body Jacobian's is Z_i moved by (E_i Q_i)⁻¹ with Q_i = C_i E_{i+1} ⋯ E_n C_n, and
 //! E_i commutes with Z_i, so only Q_i matters, built from the tip inward.
 
-use super::Real;
+use super::{MotionScales, Real};
 use crate::rigid::{Se3, So3, Twist};
 use nalgebra::{Matrix3, Vector3};
 
@@ -97,6 +97,8 @@ pub(crate) struct KinematicChain {
     base: Pose<f64>,
     axes: Vec<Axis>,
     c: Vec<Pose<f64>>,
+    /// E_i(θ) = (R_z(a_iθ), d_iθ ẑ).
+    motions: MotionScales,
 }
 
 /// A frame at `origin` whose z-axis is the unit vector `u`.
@@ -145,17 +147,27 @@ impl KinematicChain {
                 Pose::of(&(n.inverse() * next))
             })
             .collect();
+        let axes: Vec<Axis> = aligned.iter().map(|x| x.1).collect();
+        let motions = MotionScales::new(axes.iter().map(|a| {
+            if a.turn {
+                (a.scale, a.scale * a.pitch)
+            } else {
+                (0.0, a.scale)
+            }
+        }));
         Some(KinematicChain {
             base: Pose::of(&first),
-            axes: aligned.iter().map(|x| x.1).collect(),
+            axes,
             c,
+            motions,
         })
     }
 
-    /// x · E(θ): the first two columns of R turn by sθ, p moves along R's third column.
+    /// x · E(θ): the first two columns of R turn by aθ, p moves by dθ along R's third column;
+    /// `m` = (cos aθ, sin aθ, dθ).
     #[inline(always)]
-    fn times_motion<S: Real>(axis: Axis, x: &mut Pose<S>, q: S) {
-        let (s, c) = (q * axis.scale).sin_cos();
+    fn times_motion<S: Real>(axis: Axis, x: &mut Pose<S>, m: &[S; 3]) {
+        let (c, s, t) = (m[0], m[1], m[2]);
         let r = &mut x.r;
         if axis.turn {
             for i in 0..3 {
@@ -163,25 +175,19 @@ impl KinematicChain {
                 r[3 * i] = a.madd(c, b * s);
                 r[3 * i + 1] = b.madd(c, -(a * s));
             }
-            if axis.pitch != 0.0 {
-                let t = q * (axis.scale * axis.pitch);
-                for i in 0..3 {
-                    x.p[i] = r[3 * i + 2].madd(t, x.p[i]);
-                }
-            }
-        } else {
-            let t = q * axis.scale;
+        }
+        if !axis.turn || axis.pitch != 0.0 {
             for i in 0..3 {
                 x.p[i] = r[3 * i + 2].madd(t, x.p[i]);
             }
         }
     }
 
-    /// E(θ) · y: the first two rows of R and of p turn by sθ, p_z shifts.
+    /// E(θ) · y: the first two rows of R and of p turn by aθ, p_z shifts by dθ.
     #[inline(always)]
-    fn motion_times<S: Real>(axis: Axis, y: &mut Pose<S>, q: S) {
+    fn motion_times<S: Real>(axis: Axis, y: &mut Pose<S>, m: &[S; 3]) {
+        let (c, s, t) = (m[0], m[1], m[2]);
         if axis.turn {
-            let (s, c) = (q * axis.scale).sin_cos();
             for j in 0..3 {
                 let (a, b) = (y.r[j], y.r[3 + j]);
                 y.r[j] = a.madd(c, -(b * s));
@@ -190,11 +196,9 @@ impl KinematicChain {
             let (a, b) = (y.p[0], y.p[1]);
             y.p[0] = a.madd(c, -(b * s));
             y.p[1] = b.madd(c, a * s);
-            if axis.pitch != 0.0 {
-                y.p[2] = q.maddc(axis.scale * axis.pitch, y.p[2]);
-            }
-        } else {
-            y.p[2] = q.maddc(axis.scale, y.p[2]);
+        }
+        if !axis.turn || axis.pitch != 0.0 {
+            y.p[2] += t;
         }
     }
 
@@ -206,10 +210,12 @@ impl KinematicChain {
             r: b.r.map(S::splat),
             p: b.p.map(S::splat),
         };
-        for ((axis, c), &qi) in self.axes.iter().zip(&self.c).zip(q) {
-            Self::times_motion(*axis, &mut x, qi);
-            x = times_const(&x, c);
-        }
+        self.motions.for_each_chunk(q, |start, ms| {
+            for (k, m) in ms.iter().enumerate() {
+                Self::times_motion(self.axes[start + k], &mut x, m);
+                x = times_const(&x, &self.c[start + k]);
+            }
+        });
         x
     }
 
@@ -247,18 +253,22 @@ impl KinematicChain {
             r: b.r.map(S::splat),
             p: b.p.map(S::splat),
         };
-        for (i, ((axis, c), &qi)) in self.axes.iter().zip(&self.c).zip(q).enumerate() {
-            Self::moved_axis(*axis, &x, &mut j[6 * i..6 * i + 6]);
-            Self::times_motion(*axis, &mut x, qi);
-            x = times_const(&x, c);
-        }
+        self.motions.for_each_chunk(q, |start, ms| {
+            for (k, m) in ms.iter().enumerate() {
+                let i = start + k;
+                Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
+                Self::times_motion(self.axes[i], &mut x, m);
+                x = times_const(&x, &self.c[i]);
+            }
+        });
         x
     }
 
-    /// The body Jacobian (6×n, column-major into `j`), and T_sb.
+    /// The body Jacobian (6×n, column-major into `j`), and T_sb; `motions` holds n entries.
     #[inline(always)]
-    pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
+    pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
         let n = self.axes.len();
+        self.motions.fill(q, motions);
         let last = &self.c[n - 1];
         let mut y = Pose {
             r: last.r.map(S::splat),
@@ -283,7 +293,7 @@ impl KinematicChain {
                     col[3 + k] = r[6 + k] * sc;
                 }
             }
-            Self::motion_times(axis, &mut y, q[i]);
+            Self::motion_times(axis, &mut y, &motions[i]);
             if i > 0 {
                 y = const_times(&self.c[i - 1], &y);
             }
@@ -301,9 +311,6 @@ pub(crate) mod tests {
 
     /// A chain with every kind of joint: revolute, prismatic, helical, one unnormalised screw.
     pub(crate) fn mixed_robot() -> crate::model::Robot {
-        use crate::model::{Frame, Robot, RobotDescription};
-        use crate::rigid::So3;
-        let home = Se3::from_parts(So3::exp(&Vector3::new(0.2, -0.1, 0.4)), Vector3::new(0.5, 0.3, 0.9));
         let screws = vec![
             Twist::new(Vector3::new(0.0, 0.0, 1.0), Vector3::zeros()),
             Twist::new(Vector3::zeros(), Vector3::new(0.6, 0.0, 0.8)),
@@ -311,10 +318,36 @@ pub(crate) mod tests {
             Twist::new(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.2, 0.1, -0.3)),
             Twist::new(Vector3::new(0.0, 2.0, 0.0), Vector3::new(0.0, 0.0, 1.0)),
         ];
-        // Link frames whose product is M, and box-like inertias away from the frames' origins.
-        let mut frames: Vec<Se3> = (0..5)
+        chain_of(screws)
+    }
+
+    /// A chain of `n` joints, mostly revolute, about seeded random axes.
+    pub(crate) fn random_chain(n: usize) -> crate::model::Robot {
+        let screws = (0..n)
             .map(|i| {
-                let x = f64::from(i);
+                let x = i as f64;
+                let w = Vector3::new((1.3 * x).sin(), (0.7 * x + 1.0).cos(), 0.5).normalize();
+                let p = Vector3::new(0.1 * x, (0.3 * x).sin(), 0.05 * x);
+                if i % 7 == 3 {
+                    Twist::new(Vector3::zeros(), w)
+                } else {
+                    Twist::new(w, -w.cross(&p))
+                }
+            })
+            .collect();
+        chain_of(screws)
+    }
+
+    /// A robot with these space screws, link frames whose product is M and box-like inertias
+    /// away from the frames' origins.
+    fn chain_of(screws: Vec<Twist>) -> crate::model::Robot {
+        use crate::model::{Frame, Robot, RobotDescription};
+        use crate::rigid::So3;
+        let n = screws.len();
+        let home = Se3::from_parts(So3::exp(&Vector3::new(0.2, -0.1, 0.4)), Vector3::new(0.5, 0.3, 0.9));
+        let mut frames: Vec<Se3> = (0..n)
+            .map(|i| {
+                let x = (i % 5) as f64;
                 Se3::from_parts(
                     So3::exp(&Vector3::new(0.3 * x - 0.5, 0.2, -0.1 * x)),
                     Vector3::new(0.1, -0.05 * x, 0.2),
@@ -323,9 +356,9 @@ pub(crate) mod tests {
             .collect();
         let so_far = frames.iter().fold(Se3::identity(), |t, f| t * *f);
         frames.push(so_far.inverse() * home);
-        let inertias = (0..5)
+        let inertias = (0..n)
             .map(|i| {
-                let x = f64::from(i);
+                let x = (i % 5) as f64;
                 let g_c = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::new(
                     0.02 + 0.01 * x,
                     0.03,
@@ -346,7 +379,7 @@ pub(crate) mod tests {
             allow_unnormalized: true,
             link_frames: Some(frames),
             inertias: Some(inertias),
-            ..RobotDescription::new("mixed", home, Frame::Space)
+            ..RobotDescription::new(&format!("chain{n}"), home, Frame::Space)
         })
         .unwrap()
     }
@@ -379,7 +412,7 @@ pub(crate) mod tests {
                         }
                         Frame::Body => {
                             crate::velocity::jacobian_body_into(&robot.screws_body, &q, &mut reference);
-                            chain.jacobian_body(&q, &mut j)
+                            chain.jacobian_body(&q, &mut vec![[0.0; 3]; n], &mut j)
                         }
                     };
                     assert!((tb.to_se3().to_matrix() - t).amax() <= 1e-12 * t.amax());
@@ -404,10 +437,10 @@ pub(crate) mod tests {
             .collect();
         let lanes: Vec<Lanes<4>> = (0..6).map(|i| Lanes(std::array::from_fn(|k| states[k][i]))).collect();
         let mut j4 = vec![Lanes([0.0; 4]); 36];
-        let t4 = chain.jacobian_body(&lanes, &mut j4);
+        let t4 = chain.jacobian_body(&lanes, &mut [[Lanes([0.0; 4]); 3]; 6], &mut j4);
         for (k, q) in states.iter().enumerate() {
             let mut j = vec![0.0; 36];
-            let t = chain.jacobian_body(q, &mut j);
+            let t = chain.jacobian_body(q, &mut [[0.0; 3]; 6], &mut j);
             assert_eq!(t.p[0], t4.p[0].0[k]);
             for e in 0..36 {
                 assert_eq!(j[e], j4[e].0[k]);

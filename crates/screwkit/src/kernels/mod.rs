@@ -34,6 +34,8 @@ pub(crate) trait Real:
     fn maddc(self, c: f64, b: Self) -> Self;
     /// (sin x, cos x) lane by lane.
     fn sin_cos(self) -> (Self, Self);
+    /// (sin x, cos x) lane by lane, for |x| ≤ [`SIN_COS_REDUCED_MAX`] in every lane.
+    fn sin_cos_in_range(self) -> (Self, Self);
     /// The largest |x| over the lanes.
     fn abs_max(self) -> f64;
     /// The smallest |x| over the lanes.
@@ -56,6 +58,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         sin_cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_in_range(self) -> (Self, Self) {
+        sin_cos_reduced(self)
     }
     #[inline(always)]
     fn abs_max(self) -> f64 {
@@ -152,6 +158,11 @@ impl<const N: usize> Real for Lanes<N> {
         }
     }
     #[inline(always)]
+    fn sin_cos_in_range(self) -> (Self, Self) {
+        let both: [(f64, f64); N] = self.0.map(sin_cos_reduced);
+        (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
+    }
+    #[inline(always)]
     fn abs_max(self) -> f64 {
         self.0
             .iter()
@@ -162,6 +173,53 @@ impl<const N: usize> Real for Lanes<N> {
         self.0
             .iter()
             .fold(f64::INFINITY, |m, x| if x.abs() < m { x.abs() } else { m })
+    }
+}
+
+/// Joints are prepared this many at a time: their sines and cosines in one vectorisable loop.
+pub(crate) const CHUNK: usize = 8;
+
+/// What turns the joint values θ_i into their motions (cos a_iθ_i, sin a_iθ_i, d_iθ_i): a rotation
+/// about z by a_iθ_i (a_i = 0 for a prismatic joint) and a shift d_iθ_i along z. Padded with zeros
+/// to whole chunks.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct MotionScales {
+    angle: Vec<f64>,
+    shift: Vec<f64>,
+}
+
+impl MotionScales {
+    /// From (a_i, d_i) per joint.
+    pub(crate) fn new(scales: impl Iterator<Item = (f64, f64)>) -> Self {
+        let (mut angle, mut shift): (Vec<f64>, Vec<f64>) = scales.unzip();
+        let padded = angle.len().div_ceil(CHUNK) * CHUNK;
+        angle.resize(padded, 0.0);
+        shift.resize(padded, 0.0);
+        MotionScales { angle, shift }
+    }
+
+    /// Calls `f(first joint, motions)` for each chunk of joints, in order.
+    #[inline(always)]
+    pub(crate) fn for_each_chunk<S: Real>(&self, q: &[S], mut f: impl FnMut(usize, &[[S; 3]])) {
+        for (c, qc) in q.chunks(CHUNK).enumerate() {
+            let start = c * CHUNK;
+            let mut qs = [S::splat(0.0); CHUNK];
+            qs[..qc.len()].copy_from_slice(qc);
+            let theta: [S; CHUNK] = std::array::from_fn(|k| qs[k] * self.angle[start + k]);
+            let sc: [(S, S); CHUNK] = if theta.iter().all(|t| t.abs_max() <= SIN_COS_REDUCED_MAX) {
+                theta.map(Real::sin_cos_in_range)
+            } else {
+                theta.map(Real::sin_cos)
+            };
+            let out: [[S; 3]; CHUNK] = std::array::from_fn(|k| [sc[k].1, sc[k].0, qs[k] * self.shift[start + k]]);
+            f(start, &out[..qc.len()]);
+        }
+    }
+
+    /// The motions of every joint into `out` (at least as long as `q`).
+    #[inline(always)]
+    pub(crate) fn fill<S: Real>(&self, q: &[S], out: &mut [[S; 3]]) {
+        self.for_each_chunk(q, |start, m| out[start..start + m.len()].copy_from_slice(m));
     }
 }
 

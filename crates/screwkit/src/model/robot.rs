@@ -468,8 +468,9 @@ impl Robot {
             t: vec![Se3::identity(); n],
             v: vec![Twist::default(); n],
             vdot: vec![Twist::default(); n],
-            rnea: vec![[0.0; 9]; n],
-            crba: vec![[0.0; 3]; n],
+            motions: vec![[0.0; 3]; n],
+            rnea: vec![[0.0; 6]; n],
+            crba: vec![[0.0; 16]; n],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
         }
     }
@@ -501,7 +502,8 @@ pub struct Workspace {
     /// Link accelerations V̇_i.
     pub(crate) vdot: Vec<Twist>,
     /// Scratch of the compiled kernels (`crate::kernels::dynamics`).
-    pub(crate) rnea: Vec<[f64; 9]>,
-    pub(crate) crba: Vec<[f64; 3]>,
+    pub(crate) motions: Vec<[f64; 3]>,
+    pub(crate) rnea: Vec<[f64; 6]>,
+    pub(crate) crba: Vec<[f64; 16]>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
 }
