@@ -2,7 +2,8 @@
 
 Run with `make bench` (or `python benches/compare.py`). Prints a markdown table with the machine,
 versions and commit, ready for docs/benchmarks.md. Each figure is the median of REPEATS timings
-(each of `number` calls), with the spread (min-max over the repeats) beside it.
+(each of `number` calls), with the spread (min-max over the repeats) beside it. The section against every
+Python peer (Pinocchio, dynibo, the Robotics Toolbox, `modern_robotics`) is in peers.py; `--only-peers` runs it alone.
 """
 
 from __future__ import annotations
@@ -55,8 +56,15 @@ def commit() -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer calls per timing (a smoke run)")
+    parser.add_argument("--only-peers", action="store_true", help="only the section against all peers (peers.py)")
     args = parser.parse_args()
     scale = 0.1 if args.quick else 1.0
+    from peers import print_peers_section  # Chapters 4-5 and 8 against every peer (benches/peers.py)
+
+    if args.only_peers:
+        print_header()
+        print_peers_section(example_robot_data(), args.quick)
+        return
 
     rng = np.random.default_rng(0)
     twist = np.array([0.3, -1.1, 0.7, 0.5, 0.2, -1.4])
@@ -110,14 +118,9 @@ def main() -> None:
         o = tuple(x / BATCH for x in per_call(ours, n_batch))
         batch_rows.append((name, b, o, b[0] / o[0], goal))
 
-    from importlib.metadata import version
-
     robot_rows = robot_benchmarks(scale)
 
-    print(f"screwkit {screwkit.__version__} (commit {commit()}), modern-robotics {version('modern-robotics')}, "
-          f"numpy {np.__version__}, Python {platform.python_version()}")
-    print(f"{cpu_name()}, {platform.machine()}, {len(__import__('os').sched_getaffinity(0))} cores; "
-          f"{datetime.date.today().isoformat()}; median of {REPEATS} repeats, spread min-max\n")
+    print_header()
     print("Single calls, `screwkit.mr` against `modern_robotics` (same function, same input):\n")
     print("| function | modern_robotics | screwkit.mr | speed-up | goal |")
     print("|---|---|---|---|---|")
@@ -131,9 +134,19 @@ def main() -> None:
         print(f"| `{name}` | {fmt(b[0])} | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) | {ratio:.0f}x "
               f"| {f'≥ {goal}x' if goal else ''} |")
     print_robot_rows(robot_rows)
+    print_peers_section(example_robot_data(), args.quick)
     from trajectory_bench import print_trajectory_section  # Chapters 9 and 11 (benches/trajectory_bench.py)
 
     print_trajectory_section(example_robot_data(), args.quick)
+
+
+def print_header() -> None:
+    from importlib.metadata import version
+
+    print(f"screwkit {screwkit.__version__} (commit {commit()}), modern-robotics {version('modern-robotics')}, "
+          f"numpy {np.__version__}, Python {platform.python_version()}")
+    print(f"{cpu_name()}, {platform.machine()}, {len(__import__('os').sched_getaffinity(0))} cores; "
+          f"{datetime.date.today().isoformat()}; median of {REPEATS} repeats, spread min-max\n")
 
 
 def example_robot_data() -> str:
