@@ -93,6 +93,15 @@ impl PyRobot {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
+        if let (None, None) = (gravity, f_tip) {
+            let fixed: [&[f64]; 2] = [&DEFAULT_GRAVITY, &[0.0; 6]];
+            let args = [(q, "q"), (dq, "dq"), (ddq, "ddq")];
+            if let Some(done) = self.single(py, args, &fixed, &[n], |r, ws, x, out| {
+                r.inverse_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
+            }) {
+                return done;
+            }
+        }
         let (q, dq, ddq) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(ddq, "ddq")?);
         let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
         self.per_rows(
@@ -106,6 +115,11 @@ impl PyRobot {
     /// mass_matrix(q) -> (..., n, n): M(θ) (MR eq. 8.57), by the composite-rigid-body algorithm.
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
+        if let Some(done) = self.single(py, [(q, "q")], &[], &[n, n], |r, ws, x, out| {
+            r.mass_matrix_into(ws, x[0], out)
+        }) {
+            return done;
+        }
         let q = Input::new(q, "q")?;
         self.per_rows(py, &[(&q, n)], &[n, n], |r, ws, x, out| {
             r.mass_matrix_into(ws, x[0], out)
@@ -201,19 +215,22 @@ impl PyRobot {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
+        if let (None, None) = (gravity, f_tip) {
+            let fixed: [&[f64]; 2] = [&DEFAULT_GRAVITY, &[0.0; 6]];
+            let args = [(q, "q"), (dq, "dq"), (tau, "tau")];
+            if let Some(done) = self.single(py, args, &fixed, &[n], |r, ws, x, out| {
+                r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
+            }) {
+                return done;
+            }
+        }
         let (q, dq, tau) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(tau, "tau")?);
         let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
         self.per_rows(
             py,
             &[(&q, n), (&dq, n), (&tau, n), (&g, 3), (&f, 6)],
             &[n],
-            |r, _, x, out| {
-                out.copy_from_slice(
-                    r.forward_dynamics(x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]))?
-                        .as_slice(),
-                );
-                Ok(())
-            },
+            |r, ws, x, out| r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out),
         )
     }
 
@@ -439,7 +456,7 @@ pub(crate) fn robot_from_lists(
     if let Ok(cache) = LAST_ROBOT.lock() {
         if let Some((k, robot)) = cache.as_ref() {
             if k.len() == key.len() && k.iter().zip(&key).all(|(a, b)| a.to_bits() == b.to_bits()) {
-                return Ok(PyRobot { inner: robot.clone() });
+                return Ok(PyRobot::of(robot.clone()));
             }
         }
     }
@@ -447,7 +464,7 @@ pub(crate) fn robot_from_lists(
     if let Ok(mut cache) = LAST_ROBOT.lock() {
         *cache = Some((key, robot.clone()));
     }
-    Ok(PyRobot { inner: robot })
+    Ok(PyRobot::of(robot))
 }
 
 /// The last robot `robot_from_lists` built, with the values it was built from.

@@ -4,10 +4,10 @@
 //! Every method that takes joints takes one vector (n,) or a batch (..., n); batches run in
 //! parallel with one workspace per thread.
 
-use crate::convert::{m4, rows4, to_array, tolerance, Input};
+use crate::convert::{m4, rows4, slice_to_array, to_array, tolerance, Input};
 use crate::errors::{OrRaise, ScrewkitError};
 use numpy::ndarray::Array2;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use screwkit::batch;
@@ -94,11 +94,28 @@ fn vector(x: &Input, n: usize) -> PyResult<Vec<f64>> {
 #[pyclass(name = "Robot", module = "screwkit", frozen)]
 pub(crate) struct PyRobot {
     pub(crate) inner: Arc<Robot>,
+    /// A workspace kept for single calls (building one costs more than a small robot's dynamics).
+    scratch: std::sync::Mutex<Option<Workspace>>,
 }
 
 impl PyRobot {
     fn wrap(r: Robot) -> Self {
-        PyRobot { inner: Arc::new(r) }
+        Self::of(Arc::new(r))
+    }
+
+    pub(crate) fn of(inner: Arc<Robot>) -> Self {
+        PyRobot {
+            inner,
+            scratch: std::sync::Mutex::new(None),
+        }
+    }
+
+    /// Runs `f` with the kept workspace, or a fresh one while another thread holds it.
+    fn with_workspace<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
+        match self.scratch.try_lock() {
+            Ok(mut kept) => f(kept.get_or_insert_with(|| self.inner.workspace())),
+            Err(_) => f(&mut self.inner.workspace()),
+        }
     }
 
     /// Runs `f` on each configuration of `q` ((n,) or (..., n)), each writing its result of shape
@@ -116,6 +133,13 @@ impl PyRobot {
         let robot = &*self.inner;
         let item_len: usize = item.iter().product();
         let values = x.values();
+        if lead.is_empty() {
+            // One configuration: no batch machinery, and the kept workspace.
+            let mut out = vec![0.0; item_len];
+            screwkit::ensure_finite(what, &values).or_raise()?;
+            self.with_workspace(|ws| f(robot, ws, &values, &mut out)).or_raise()?;
+            return to_array(py, out, item);
+        }
         let mut out = vec![0.0; values.len() / n * item_len];
         let batched = !lead.is_empty();
         let run = |v: &[f64], out: &mut [f64]| {
@@ -138,6 +162,58 @@ impl PyRobot {
         .or_raise()?;
         let shape: Vec<usize> = lead.iter().chain(item).copied().collect();
         to_array(py, out, &shape)
+    }
+}
+
+impl PyRobot {
+    /// The single-call fast path of the hot methods: every joint argument a float64 vector of
+    /// length n, copied out with no batch bookkeeping, and the kept workspace. `None` when an
+    /// argument is anything else: the general path then handles it, or reports what is wrong.
+    /// `fixed` follows the joint arguments (defaults such as gravity).
+    pub(crate) fn single<'py, const K: usize>(
+        &self,
+        py: Python<'py>,
+        args: [(&Bound<'py, PyAny>, &'static str); K],
+        fixed: &[&[f64]],
+        item: &[usize],
+        f: impl FnOnce(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()>,
+    ) -> Option<PyResult<Bound<'py, PyAny>>> {
+        let n = self.inner.dof();
+        let mut values: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+        for (v, (obj, _)) in values.iter_mut().zip(&args) {
+            let a = obj.cast::<PyArray1<f64>>().ok()?;
+            if PyUntypedArrayMethods::len(a) != n {
+                return None;
+            }
+            *v = a.to_vec().ok()?;
+        }
+        for (v, (_, what)) in values.iter().zip(&args) {
+            if let Err(e) = screwkit::ensure_finite(what, v) {
+                return Some(Err(crate::errors::to_py(&e)));
+            }
+        }
+        let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+        for (part, v) in parts
+            .iter_mut()
+            .zip(values.iter().map(Vec::as_slice).chain(fixed.iter().copied()))
+        {
+            *part = v;
+        }
+        let parts = &parts[..(K + fixed.len()).min(MAX_INPUTS)];
+        let len: usize = item.iter().product();
+        let (mut stack, mut heap) = ([0.0; 64], Vec::new());
+        let out: &mut [f64] = if len <= stack.len() {
+            &mut stack[..len]
+        } else {
+            heap.resize(len, 0.0);
+            &mut heap
+        };
+        let robot = &*self.inner;
+        Some(
+            self.with_workspace(|ws| f(robot, ws, parts, out))
+                .or_raise()
+                .and_then(|()| slice_to_array(py, out, item)),
+        )
     }
 }
 
@@ -169,6 +245,21 @@ impl PyRobot {
                 lead = l;
             }
         }
+        let robot = &*self.inner;
+        let item_len: usize = item.iter().product();
+        if lead.is_empty() {
+            // One row of each input: no batch machinery, and the kept workspace.
+            let values: Vec<_> = inputs.iter().map(|(x, _)| x.values()).collect();
+            let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            for ((part, v), (x, _)) in parts.iter_mut().zip(&values).zip(inputs) {
+                screwkit::ensure_finite(x.what, v).or_raise()?;
+                *part = v;
+            }
+            let mut out = vec![0.0; item_len];
+            let parts = &parts[..inputs.len().min(MAX_INPUTS)];
+            self.with_workspace(|ws| f(robot, ws, parts, &mut out)).or_raise()?;
+            return to_array(py, out, item);
+        }
         let rows: usize = lead.iter().product();
         let width: usize = inputs.iter().map(|(_, len)| len).sum();
         // One combined row per item: the inputs side by side (a single row repeated).
@@ -181,8 +272,6 @@ impl PyRobot {
             }
         }
         let lens: Vec<usize> = inputs.iter().map(|(_, len)| *len).collect();
-        let robot = &*self.inner;
-        let item_len: usize = item.iter().product();
         let mut out = vec![0.0; rows * item_len];
         let batched = !lead.is_empty();
         let what = inputs.first().map_or("q", |(x, _)| x.what);
@@ -525,6 +614,19 @@ impl PyRobot {
     #[pyo3(signature = (q, frame = "space"))]
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
         let frame = frame_arg(frame)?;
+        let fk = move |r: &Robot, q: &[f64], out: &mut [f64]| -> screwkit::Result<()> {
+            write_se3(
+                &match frame {
+                    Frame::Space => r.fk(q)?,
+                    Frame::Body => r.fk_body(q)?,
+                },
+                out,
+            );
+            Ok(())
+        };
+        if let Some(done) = self.single(py, [(q, "q")], &[], &[4, 4], |r, _, x, out| fk(r, x[0], out)) {
+            return done;
+        }
         self.per_q(py, q, "q", &[4, 4], move |r, _, q, out| {
             write_se3(
                 &match frame {
@@ -554,11 +656,14 @@ impl PyRobot {
     #[pyo3(signature = (q, frame = "space"))]
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
         let (frame, n) = (frame_arg(frame)?, self.inner.dof());
-        self.per_q(py, q, "q", &[6, n], move |r, ws, q, out| {
-            let j = r.jacobian_into(ws, q, frame)?;
-            write_6xn(j, out);
+        let jacobian = move |r: &Robot, ws: &mut Workspace, q: &[f64], out: &mut [f64]| {
+            write_6xn(r.jacobian_into(ws, q, frame)?, out);
             Ok(())
-        })
+        };
+        if let Some(done) = self.single(py, [(q, "q")], &[], &[6, n], |r, ws, x, out| jacobian(r, ws, x[0], out)) {
+            return done;
+        }
+        self.per_q(py, q, "q", &[6, n], jacobian)
     }
 
     /// joint_torques(q, wrench, frame="space") -> (..., n): τ = Jᵀ F (MR eq. 5.26), the torques

@@ -1,5 +1,5 @@
 //! Native timings of screwkit's core, the counterpart of benches/native/pinocchio_bench.cpp:
-//! `native_timing URDF TIP CALLS REPEATS` prints "op median_ns min_ns max_ns" per operation, the
+//! `native_timing URDF TIP CALLS REPEATS [OP]` prints "op median_ns min_ns max_ns" per operation, the
 //! time per call over REPEATS timings of CALLS calls, inputs seeded and uniform in [-1, 1].
 //! benches/native.py runs both, interleaved, and prints the ratios.
 use nalgebra::Vector3;
@@ -9,6 +9,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 fn time_op(name: &str, calls: usize, repeats: usize, mut f: impl FnMut()) {
+    // An optional fifth argument times that operation only (for profiling).
+    if std::env::args().nth(5).is_some_and(|only| only != name) {
+        return;
+    }
     for _ in 0..calls {
         f();
     }
