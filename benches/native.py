@@ -139,9 +139,13 @@ def run(cmd: list[str]) -> dict[str, float]:
     res = {}
     for line in out.splitlines():
         parts = line.split()
-        if parts[0] in OPS:
+        if parts[0] in OPS or parts[0].startswith("batch_"):
             res[parts[0]] = float(parts[1])
     return res
+
+
+PLANS = [("scalar", "one lane, one thread"), ("simd", "4 SIMD lanes, one thread"),
+         ("simd_threads", "4 SIMD lanes, all threads")]
 
 
 def main() -> None:
@@ -178,6 +182,20 @@ def main() -> None:
     for label, res in results.items():
         cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p, _, _ in (res[op] for op in OPS)]
         print(f"| {label} | " + " | ".join(cells) + " |")
+    # Batches: per item, against Pinocchio's single call measured in the same rounds.
+    batch_count = "2000" if args.quick else "10000"
+    print(f"\n### Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "
+          "in brackets, Pinocchio's single call / this\n")
+    print("| robot | plan | " + " | ".join(OPS) + " |")
+    print("|---|---|" + "---|" * len(OPS))
+    for label, urdf, tip in robots[:2]:
+        runs = [run([str(ours_bin), urdf, tip, batch_count, str(repeats), "batch"]) for _ in range(rounds)]
+        for plan, what in PLANS:
+            cells = []
+            for op in OPS:
+                t = statistics.median(r[f"batch_{op}_{plan}"] for r in runs)
+                cells.append(f"{t:.0f} ({results[label][op][1] / t:.1f}x)")
+            print(f"| {label} | {what} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

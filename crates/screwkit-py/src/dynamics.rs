@@ -8,6 +8,7 @@ use crate::model::PyRobot;
 use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 use pyo3::prelude::*;
 use screwkit::dynamics::DEFAULT_GRAVITY;
+use screwkit::kernels::BatchPlan;
 use screwkit::model::{Frame, Robot, RobotDescription};
 use screwkit::rigid::{Se3, Wrench};
 use screwkit::Error;
@@ -104,6 +105,14 @@ impl PyRobot {
         }
         let (q, dq, ddq) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(ddq, "ddq")?);
         let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
+        if g.shape() == [3] && f.shape() == [6] {
+            let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
+            if let Some(done) = self.batched(py, &[&q, &dq, &ddq], &[n], |r, x, out| {
+                r.inverse_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out, BatchPlan::default())
+            }) {
+                return done;
+            }
+        }
         self.per_rows(
             py,
             &[(&q, n), (&dq, n), (&ddq, n), (&g, 3), (&f, 6)],
@@ -121,6 +130,11 @@ impl PyRobot {
             return done;
         }
         let q = Input::new(q, "q")?;
+        if let Some(done) = self.batched(py, &[&q], &[n, n], |r, x, out| {
+            r.mass_matrix_batch(x[0], out, BatchPlan::default())
+        }) {
+            return done;
+        }
         self.per_rows(py, &[(&q, n)], &[n, n], |r, ws, x, out| {
             r.mass_matrix_into(ws, x[0], out)
         })
@@ -226,6 +240,14 @@ impl PyRobot {
         }
         let (q, dq, tau) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(tau, "tau")?);
         let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
+        if g.shape() == [3] && f.shape() == [6] {
+            let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
+            if let Some(done) = self.batched(py, &[&q, &dq, &tau], &[n], |r, x, out| {
+                r.forward_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out, BatchPlan::default())
+            }) {
+                return done;
+            }
+        }
         self.per_rows(
             py,
             &[(&q, n), (&dq, n), (&tau, n), (&g, 3), (&f, 6)],

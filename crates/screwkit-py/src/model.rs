@@ -11,6 +11,7 @@ use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use screwkit::batch;
+use screwkit::kernels::BatchPlan;
 use screwkit::model::{self, DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription, Workspace};
 use screwkit::rigid::{Se3, Twist, DEFAULT_TOLERANCE};
 use screwkit::velocity::{EllipsoidPart, SINGULARITY_TOLERANCE};
@@ -128,7 +129,19 @@ impl PyRobot {
         item: &[usize],
         f: impl Fn(&Robot, &mut Workspace, &[f64], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (x, n) = (Input::new(q, what)?, self.inner.dof());
+        self.per_input(py, &Input::new(q, what)?, what, item, f)
+    }
+
+    /// [`PyRobot::per_q`] on an input already converted.
+    fn per_input<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Input,
+        what: &'static str,
+        item: &[usize],
+        f: impl Fn(&Robot, &mut Workspace, &[f64], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.inner.dof();
         let lead = x.leading(&[n])?;
         let robot = &*self.inner;
         let item_len: usize = item.iter().product();
@@ -214,6 +227,42 @@ impl PyRobot {
                 .or_raise()
                 .and_then(|()| slice_to_array(py, out, item)),
         )
+    }
+}
+
+impl PyRobot {
+    /// The batch path of the hot methods, through the core's batch kernels (SIMD lanes across
+    /// items, threads across chunks): every input a batch of rows of n with the same leading
+    /// dimensions. `None` otherwise (the general path then handles it).
+    pub(crate) fn batched<'py>(
+        &self,
+        py: Python<'py>,
+        inputs: &[&Input],
+        item: &[usize],
+        f: impl FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
+    ) -> Option<PyResult<Bound<'py, PyAny>>> {
+        let n = self.inner.dof();
+        let lead = inputs.first()?.leading(&[n]).ok()?;
+        if lead.is_empty() || n == 0 {
+            return None;
+        }
+        for x in inputs {
+            if x.leading(&[n]).ok()? != lead {
+                return None;
+            }
+        }
+        let rows: usize = lead.iter().product();
+        let mut out = vec![0.0; rows * item.iter().product::<usize>()];
+        let values: Vec<_> = inputs.iter().map(|x| x.values()).collect();
+        let parts: Vec<&[f64]> = values.iter().map(|v| &**v).collect();
+        let robot = &*self.inner;
+        let result = if rows >= 64 {
+            py.detach(|| f(robot, &parts, &mut out))
+        } else {
+            f(robot, &parts, &mut out)
+        };
+        let shape: Vec<usize> = lead.iter().chain(item).copied().collect();
+        Some(result.or_raise().and_then(|()| to_array(py, out, &shape)))
     }
 }
 
@@ -627,16 +676,15 @@ impl PyRobot {
         if let Some(done) = self.single(py, [(q, "q")], &[], &[4, 4], |r, _, x, out| fk(r, x[0], out)) {
             return done;
         }
-        self.per_q(py, q, "q", &[4, 4], move |r, _, q, out| {
-            write_se3(
-                &match frame {
-                    Frame::Space => r.fk(q)?,
-                    Frame::Body => r.fk_body(q)?,
-                },
-                out,
-            );
-            Ok(())
-        })
+        let x = Input::new(q, "q")?;
+        if frame == Frame::Space {
+            if let Some(done) = self.batched(py, &[&x], &[4, 4], |r, p, out| {
+                r.fk_batch(p[0], out, BatchPlan::default())
+            }) {
+                return done;
+            }
+        }
+        self.per_input(py, &x, "q", &[4, 4], move |r, _, q, out| fk(r, q, out))
     }
 
     /// link_poses(q) -> (..., n + 1, 4, 4): the poses of the link frames {1}, …, {n+1} (the last
@@ -663,7 +711,13 @@ impl PyRobot {
         if let Some(done) = self.single(py, [(q, "q")], &[], &[6, n], |r, ws, x, out| jacobian(r, ws, x[0], out)) {
             return done;
         }
-        self.per_q(py, q, "q", &[6, n], jacobian)
+        let x = Input::new(q, "q")?;
+        if let Some(done) = self.batched(py, &[&x], &[6, n], |r, p, out| {
+            r.jacobian_batch(p[0], frame, out, BatchPlan::default())
+        }) {
+            return done;
+        }
+        self.per_input(py, &x, "q", &[6, n], jacobian)
     }
 
     /// joint_torques(q, wrench, frame="space") -> (..., n): τ = Jᵀ F (MR eq. 5.26), the torques

@@ -1,9 +1,12 @@
 //! Native timings of screwkit's core, the counterpart of benches/native/pinocchio_bench.cpp:
 //! `native_timing URDF TIP CALLS REPEATS [OP]` prints "op median_ns min_ns max_ns" per operation, the
 //! time per call over REPEATS timings of CALLS calls, inputs seeded and uniform in [-1, 1].
-//! benches/native.py runs both, interleaved, and prints the ratios.
+//! benches/native.py runs both, interleaved, and prints the ratios. With OP = `batch` it times
+//! batches of CALLS states instead, per item, for each [`BatchPlan`]: one lane and one thread,
+//! SIMD lanes on one thread, and SIMD lanes across all threads.
 use nalgebra::Vector3;
-use screwkit::model::Robot;
+use screwkit::kernels::BatchPlan;
+use screwkit::model::{Frame, Robot};
 use screwkit::rigid::Wrench;
 use std::hint::black_box;
 use std::time::Instant;
@@ -59,6 +62,10 @@ fn main() {
     let mut ws = robot.workspace();
     let mut tau = vec![0.0; n];
     println!("nv {n}");
+    if args.get(5).is_some_and(|op| op == "batch") {
+        batches(&robot, calls, repeats, &mut uniform);
+        return;
+    }
     time_op("fk", calls, repeats, || {
         black_box(robot.fk(black_box(&q)).unwrap());
     });
@@ -82,4 +89,70 @@ fn main() {
             .unwrap();
         black_box(&tau);
     });
+}
+
+/// Per-item times of batches of `count` states, for each plan.
+fn batches(robot: &Robot, count: usize, repeats: usize, uniform: &mut impl FnMut() -> f64) {
+    let n = robot.dof();
+    let mut rows = || (0..count * n).map(|_| uniform()).collect::<Vec<f64>>();
+    let (q, dq, x) = (rows(), rows(), rows());
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let f_tip = Wrench::default();
+    let plans = [
+        (
+            "scalar",
+            BatchPlan {
+                simd: false,
+                threads: false,
+            },
+        ),
+        (
+            "simd",
+            BatchPlan {
+                simd: true,
+                threads: false,
+            },
+        ),
+        ("simd_threads", BatchPlan::default()),
+    ];
+    let (mut pose, mut jac, mut tau, mut mm) = (
+        vec![0.0; 16 * count],
+        vec![0.0; 6 * n * count],
+        vec![0.0; n * count],
+        vec![0.0; n * n * count],
+    );
+    for (label, plan) in plans {
+        let per_item = |name: &str, f: &mut dyn FnMut()| {
+            let mut t: Vec<f64> = (0..repeats)
+                .map(|_| {
+                    let t0 = Instant::now();
+                    f();
+                    t0.elapsed().as_secs_f64() * 1e9 / count as f64
+                })
+                .collect();
+            t.sort_by(f64::total_cmp);
+            println!(
+                "batch_{name}_{label} {:.2} {:.2} {:.2}",
+                t[t.len() / 2],
+                t[0],
+                t[t.len() - 1]
+            );
+        };
+        per_item("fk", &mut || robot.fk_batch(&q, &mut pose, plan).unwrap());
+        per_item("jacobian", &mut || {
+            robot.jacobian_batch(&q, Frame::Body, &mut jac, plan).unwrap()
+        });
+        per_item("rnea", &mut || {
+            robot
+                .inverse_dynamics_batch(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
+                .unwrap();
+        });
+        per_item("crba", &mut || robot.mass_matrix_batch(&q, &mut mm, plan).unwrap());
+        per_item("aba", &mut || {
+            robot
+                .forward_dynamics_batch(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
+                .unwrap();
+        });
+        black_box((&pose, &jac, &tau, &mm));
+    }
 }

@@ -37,7 +37,7 @@ pub mod dynamics;
 mod error;
 pub mod fk;
 pub mod ik;
-mod kernels;
+pub mod kernels;
 pub mod mechanisms;
 pub mod mobile;
 pub mod model;

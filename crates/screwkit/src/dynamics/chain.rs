@@ -143,7 +143,7 @@ pub struct ConstrainedDynamics {
 
 /// # Dynamics (Chapter 8)
 impl Robot {
-    fn dynamics_model(&self) -> Result<&DynamicsModel> {
+    pub(crate) fn dynamics_model(&self) -> Result<&DynamicsModel> {
         self.dynamics.as_ref().ok_or_else(|| Error::Model {
             what: "dynamics".into(),
             reason: match (self.link_frames.is_some(), self.inertias.is_some()) {
@@ -820,7 +820,7 @@ impl Robot {
 }
 
 /// A joint whose articulated inertia along its axis vanishes (index from 0).
-fn massless_joint(i: usize) -> Error {
+pub(crate) fn massless_joint(i: usize) -> Error {
     Error::Model {
         what: format!("joint {}", i + 1),
         reason: "its articulated inertia along its axis is zero: the joint moves no mass".into(),

@@ -11,4 +11,5 @@ mod chain;
 pub mod inertia;
 pub(crate) mod rigid_inertia;
 
+pub(crate) use chain::massless_joint;
 pub use chain::{euler_step, ConstrainedDynamics, TaskSpaceDynamics, DEFAULT_GRAVITY};

@@ -7,7 +7,7 @@
 //! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
 use super::kinematics::{times_const, Axis, Pose};
-use super::{MotionScales, Real};
+use super::{build, splat_all, MotionScales, Real};
 use crate::dynamics::aligned::Aligned;
 
 type V3<S> = [S; 3];
@@ -109,13 +109,13 @@ fn sub3<S: Real>(a: V3<S>, b: V3<S>) -> V3<S> {
 /// R x for a constant R.
 #[inline(always)]
 fn rot<S: Real>(r: &[f64; 9], x: V3<S>) -> V3<S> {
-    std::array::from_fn(|i| x[2].maddc(r[3 * i + 2], x[1].maddc(r[3 * i + 1], x[0] * r[3 * i])))
+    build(|i| x[2].maddc(r[3 * i + 2], x[1].maddc(r[3 * i + 1], x[0] * r[3 * i])))
 }
 
 /// Rᵀ x for a constant R.
 #[inline(always)]
 fn rot_t<S: Real>(r: &[f64; 9], x: V3<S>) -> V3<S> {
-    std::array::from_fn(|j| x[2].maddc(r[6 + j], x[1].maddc(r[3 + j], x[0] * r[j])))
+    build(|j| x[2].maddc(r[6 + j], x[1].maddc(r[3 + j], x[0] * r[j])))
 }
 
 /// Twists and wrenches as (angular, linear).
@@ -391,8 +391,8 @@ impl DynamicsChain {
             // G_i in the base frame.
             let rb = rot_var(r, &j.b);
             let mass = j.m;
-            let bw: V3<S> = std::array::from_fn(|k| p[k].maddc(mass, rb[k]));
-            let ra: [S; 9] = std::array::from_fn(|e| {
+            let bw: V3<S> = build(|k| p[k].maddc(mass, rb[k]));
+            let ra: [S; 9] = build(|e| {
                 let (row, col) = (e / 3, e % 3);
                 let a = &j.a;
                 let ac = [a[SYM[col]], a[SYM[3 + col]], a[SYM[6 + col]]];
@@ -454,7 +454,7 @@ const SYM: [usize; 9] = [0, 1, 2, 1, 3, 4, 2, 4, 5];
 /// R b for a variable R and a constant b.
 #[inline(always)]
 fn rot_var<S: Real>(r: &[S; 9], b: &V3<f64>) -> V3<S> {
-    std::array::from_fn(|i| r[3 * i + 2].maddc(b[2], r[3 * i + 1].maddc(b[1], r[3 * i] * b[0])))
+    build(|i| r[3 * i + 2].maddc(b[2], r[3 * i + 1].maddc(b[1], r[3 * i] * b[0])))
 }
 
 /// A symmetric 6×6 [[A, B], [Bᵀ, C]] (A, C symmetric, B row-major), acting on (ω, v).
@@ -472,7 +472,7 @@ impl<S: Real> Sym6<S> {
         let m = S::splat(j.m);
         // B = [b]
         Sym6 {
-            a: j.a.map(S::splat),
+            a: splat_all(&j.a),
             b: [zero, -bz, by, bz, zero, -bx, -by, bx, zero],
             c: [m, zero, zero, m, zero, m],
         }
@@ -481,9 +481,8 @@ impl<S: Real> Sym6<S> {
     #[inline(always)]
     fn times(&self, x: &Six<S>) -> Six<S> {
         let b = &self.b;
-        let bv: V3<S> =
-            std::array::from_fn(|i| b[3 * i + 2].madd(x[1][2], b[3 * i + 1].madd(x[1][1], b[3 * i] * x[1][0])));
-        let btw: V3<S> = std::array::from_fn(|j| b[6 + j].madd(x[0][2], b[3 + j].madd(x[0][1], b[j] * x[0][0])));
+        let bv: V3<S> = build(|i| b[3 * i + 2].madd(x[1][2], b[3 * i + 1].madd(x[1][1], b[3 * i] * x[1][0])));
+        let btw: V3<S> = build(|j| b[6 + j].madd(x[0][2], b[3 + j].madd(x[0][1], b[j] * x[0][0])));
         [add3(sym_times(&self.a, x[0]), bv), add3(btw, sym_times(&self.c, x[1]))]
     }
 
@@ -631,14 +630,14 @@ impl<S: Real> Sym6<S> {
     /// [Ad_K]ᵀ X [Ad_K] for a constant K = (R, p): the shift, then Rᵀ · R on every block.
     #[inline(always)]
     fn congruence_k(&self, k: &Pose<f64>) -> Self {
-        let x = self.shifted(&k.p.map(S::splat));
+        let x = self.shifted(&splat_all(&k.p));
         let r = &k.r;
         // Rᵀ B R: (B R) columns B r_j, then rows.
-        let br: [V3<S>; 3] = std::array::from_fn(|j| {
+        let br: [V3<S>; 3] = build(|j| {
             let col = [r[j], r[3 + j], r[6 + j]];
-            std::array::from_fn(|i| x.b[3 * i + 2].maddc(col[2], x.b[3 * i + 1].maddc(col[1], x.b[3 * i] * col[0])))
+            build(|i| x.b[3 * i + 2].maddc(col[2], x.b[3 * i + 1].maddc(col[1], x.b[3 * i] * col[0])))
         });
-        let b = std::array::from_fn(|e| {
+        let b = build(|e| {
             let (i, j) = (e / 3, e % 3);
             br[j][2].maddc(r[6 + i], br[j][1].maddc(r[3 + i], br[j][0] * r[i]))
         });
@@ -735,8 +734,7 @@ impl DynamicsChain {
                 ia.minus_outer(&u, inv_d);
                 let icx = ia.times(&s.c);
                 let k = s.uu * inv_d;
-                let pa: Six<S> =
-                    std::array::from_fn(|r| std::array::from_fn(|e| u[r][e].madd(k, s.p[r][e] + icx[r][e])));
+                let pa: Six<S> = build(|r| build(|e| u[r][e].madd(k, s.p[r][e] + icx[r][e])));
                 let moved = ia.congruence_z(j.axis, &motions[i]).congruence_k(&j.k);
                 let parent = &mut head[i - 1];
                 parent.ia.add(&moved);

@@ -11,7 +11,7 @@
 //! the body Jacobian's is Z_i moved by (E_i Q_i)⁻¹ with Q_i = C_i E_{i+1} ⋯ E_n C_n, and
 //! E_i commutes with Z_i, so only Q_i matters, built from the tip inward.
 
-use super::{MotionScales, Real};
+use super::{build, splat_all, MotionScales, Real};
 use crate::rigid::{Se3, So3, Twist};
 use nalgebra::{Matrix3, Vector3};
 
@@ -26,7 +26,7 @@ impl Pose<f64> {
     pub(crate) fn of(t: &Se3) -> Self {
         let m = t.rotation().matrix();
         Pose {
-            r: std::array::from_fn(|k| m[(k / 3, k % 3)]),
+            r: build(|k| m[(k / 3, k % 3)]),
             p: [t.translation().x, t.translation().y, t.translation().z],
         }
     }
@@ -46,12 +46,11 @@ impl Pose<f64> {
 #[inline(always)]
 pub(crate) fn times_const<S: Real>(x: &Pose<S>, c: &Pose<f64>) -> Pose<S> {
     let (a, b) = (&x.r, &c.r);
-    let r = std::array::from_fn(|k| {
+    let r = build(|k| {
         let (i, j) = (k / 3, k % 3);
         a[3 * i + 2].maddc(b[6 + j], a[3 * i + 1].maddc(b[3 + j], a[3 * i] * b[j]))
     });
-    let p =
-        std::array::from_fn(|i| a[3 * i + 2].maddc(c.p[2], a[3 * i + 1].maddc(c.p[1], a[3 * i].maddc(c.p[0], x.p[i]))));
+    let p = build(|i| a[3 * i + 2].maddc(c.p[2], a[3 * i + 1].maddc(c.p[1], a[3 * i].maddc(c.p[0], x.p[i]))));
     Pose { r, p }
 }
 
@@ -59,11 +58,11 @@ pub(crate) fn times_const<S: Real>(x: &Pose<S>, c: &Pose<f64>) -> Pose<S> {
 #[inline(always)]
 pub(crate) fn const_times<S: Real>(c: &Pose<f64>, y: &Pose<S>) -> Pose<S> {
     let (a, b) = (&c.r, &y.r);
-    let r = std::array::from_fn(|k| {
+    let r = build(|k| {
         let (i, j) = (k / 3, k % 3);
         b[6 + j].maddc(a[3 * i + 2], b[3 + j].maddc(a[3 * i + 1], b[j] * a[3 * i]))
     });
-    let p = std::array::from_fn(|i| {
+    let p = build(|i| {
         y.p[2].maddc(
             a[3 * i + 2],
             y.p[1].maddc(a[3 * i + 1], y.p[0].maddc(a[3 * i], S::splat(c.p[i]))),
@@ -207,8 +206,8 @@ impl KinematicChain {
     pub(crate) fn fk<S: Real>(&self, q: &[S]) -> Pose<S> {
         let b = &self.base;
         let mut x = Pose {
-            r: b.r.map(S::splat),
-            p: b.p.map(S::splat),
+            r: splat_all(&b.r),
+            p: splat_all(&b.p),
         };
         self.motions.for_each_chunk(q, |start, ms| {
             for (k, m) in ms.iter().enumerate() {
@@ -250,8 +249,8 @@ impl KinematicChain {
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
         let b = &self.base;
         let mut x = Pose {
-            r: b.r.map(S::splat),
-            p: b.p.map(S::splat),
+            r: splat_all(&b.r),
+            p: splat_all(&b.p),
         };
         self.motions.for_each_chunk(q, |start, ms| {
             for (k, m) in ms.iter().enumerate() {
@@ -270,9 +269,9 @@ impl KinematicChain {
         let n = self.axes.len();
         self.motions.fill(q, motions);
         let last = &self.c[n - 1];
-        let mut y = Pose {
-            r: last.r.map(S::splat),
-            p: last.p.map(S::splat),
+        let mut y: Pose<S> = Pose {
+            r: splat_all(&last.r),
+            p: splat_all(&last.p),
         };
         for i in (0..n).rev() {
             // Column i is Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for Q_i = (R, p).
@@ -435,7 +434,7 @@ pub(crate) mod tests {
         let states: Vec<Vec<f64>> = (0..4)
             .map(|k| (0..6).map(|i| f64::from(k) - 0.5 * i as f64).collect())
             .collect();
-        let lanes: Vec<Lanes<4>> = (0..6).map(|i| Lanes(std::array::from_fn(|k| states[k][i]))).collect();
+        let lanes: Vec<Lanes<4>> = (0..6).map(|i| Lanes(build(|k| states[k][i]))).collect();
         let mut j4 = vec![Lanes([0.0; 4]); 36];
         let t4 = chain.jacobian_body(&lanes, &mut [[Lanes([0.0; 4]); 3]; 6], &mut j4);
         for (k, q) in states.iter().enumerate() {

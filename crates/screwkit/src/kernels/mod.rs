@@ -9,14 +9,18 @@
 //! equals the book-form path it replaces to 1e-12 relative (tested in [`kinematics`] and
 //! [`dynamics`]).
 
+mod batch;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
+
+pub use batch::BatchPlan;
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// A number the kernels compute with: `f64`, or [`Lanes`] of them.
 pub(crate) trait Real:
     Copy
+    + Default
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
@@ -91,13 +95,49 @@ fn fused(a: f64, b: f64, c: f64) -> f64 {
 #[repr(C, align(64))]
 pub(crate) struct Lanes<const N: usize>(pub(crate) [f64; N]);
 
+impl<const N: usize> Default for Lanes<N> {
+    fn default() -> Self {
+        Lanes([0.0; N])
+    }
+}
+
+/// `[f(0), …, f(N − 1)]` as a plain loop: `std::array::from_fn` and `map` are not always inlined,
+/// and then neither vectorised nor built for the caller's target features.
+#[inline(always)]
+pub(crate) fn build<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (i, x) in out.iter_mut().enumerate() {
+        *x = f(i);
+    }
+    out
+}
+
+/// Every constant of `a` splatted across the lanes.
+#[inline(always)]
+pub(crate) fn splat_all<S: Real, const N: usize>(a: &[f64; N]) -> [S; N] {
+    build(|i| S::splat(a[i]))
+}
+
+/// `Lanes(out)` with `out[k] = body(k)`, as a plain loop (closures through `array::from_fn` or
+/// `map` are not always inlined, and then neither vectorised nor built for the caller's target
+/// features).
+macro_rules! each_lane {
+    ($n:expr, |$k:ident| $body:expr) => {{
+        let mut out = [0.0; $n];
+        for $k in 0..$n {
+            out[$k] = $body;
+        }
+        Lanes(out)
+    }};
+}
+
 macro_rules! lanewise {
     ($tr:ident, $f:ident, $op:tt) => {
         impl<const N: usize> $tr for Lanes<N> {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
-                Lanes(std::array::from_fn(|k| self.0[k] $op o.0[k]))
+                each_lane!(N, |k| self.0[k] $op o.0[k])
             }
         }
     };
@@ -111,14 +151,14 @@ impl<const N: usize> Mul<f64> for Lanes<N> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, c: f64) -> Self {
-        Lanes(self.0.map(|x| x * c))
+        each_lane!(N, |k| self.0[k] * c)
     }
 }
 impl<const N: usize> Neg for Lanes<N> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Lanes(self.0.map(|x| -x))
+        each_lane!(N, |k| -self.0[k])
     }
 }
 impl<const N: usize> AddAssign for Lanes<N> {
@@ -141,38 +181,44 @@ impl<const N: usize> Real for Lanes<N> {
     }
     #[inline(always)]
     fn madd(self, a: Self, b: Self) -> Self {
-        Lanes(std::array::from_fn(|k| fused(self.0[k], a.0[k], b.0[k])))
+        each_lane!(N, |k| fused(self.0[k], a.0[k], b.0[k]))
     }
     #[inline(always)]
     fn maddc(self, c: f64, b: Self) -> Self {
-        Lanes(std::array::from_fn(|k| fused(self.0[k], c, b.0[k])))
+        each_lane!(N, |k| fused(self.0[k], c, b.0[k]))
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        if self.abs_max() <= SIN_COS_REDUCED_MAX {
-            let both: [(f64, f64); N] = self.0.map(sin_cos_reduced);
-            (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
-        } else {
-            let both: [(f64, f64); N] = self.0.map(f64::sin_cos);
-            (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
+        // Lane by lane as for one f64, so a lane equals the single computation bit for bit.
+        let (mut s, mut c) = ([0.0; N], [0.0; N]);
+        for k in 0..N {
+            (s[k], c[k]) = sin_cos(self.0[k]);
         }
+        (Lanes(s), Lanes(c))
     }
     #[inline(always)]
     fn sin_cos_in_range(self) -> (Self, Self) {
-        let both: [(f64, f64); N] = self.0.map(sin_cos_reduced);
-        (Lanes(both.map(|x| x.0)), Lanes(both.map(|x| x.1)))
+        let (mut s, mut c) = ([0.0; N], [0.0; N]);
+        for k in 0..N {
+            (s[k], c[k]) = sin_cos_reduced(self.0[k]);
+        }
+        (Lanes(s), Lanes(c))
     }
     #[inline(always)]
     fn abs_max(self) -> f64 {
-        self.0
-            .iter()
-            .fold(0.0_f64, |m, x| if x.abs() > m { x.abs() } else { m })
+        let mut m = 0.0_f64;
+        for x in self.0 {
+            m = if x.abs() > m { x.abs() } else { m };
+        }
+        m
     }
     #[inline(always)]
     fn abs_min(self) -> f64 {
-        self.0
-            .iter()
-            .fold(f64::INFINITY, |m, x| if x.abs() < m { x.abs() } else { m })
+        let mut m = f64::INFINITY;
+        for x in self.0 {
+            m = if x.abs() < m { x.abs() } else { m };
+        }
+        m
     }
 }
 
@@ -205,13 +251,28 @@ impl MotionScales {
             let start = c * CHUNK;
             let mut qs = [S::splat(0.0); CHUNK];
             qs[..qc.len()].copy_from_slice(qc);
-            let theta: [S; CHUNK] = std::array::from_fn(|k| qs[k] * self.angle[start + k]);
-            let sc: [(S, S); CHUNK] = if theta.iter().all(|t| t.abs_max() <= SIN_COS_REDUCED_MAX) {
-                theta.map(Real::sin_cos_in_range)
+            let mut theta = [S::splat(0.0); CHUNK];
+            for k in 0..CHUNK {
+                theta[k] = qs[k] * self.angle[start + k];
+            }
+            let mut in_range = true;
+            for t in &theta {
+                in_range &= t.abs_max() <= SIN_COS_REDUCED_MAX;
+            }
+            let (mut sin, mut cos) = ([S::splat(0.0); CHUNK], [S::splat(0.0); CHUNK]);
+            if in_range {
+                for k in 0..CHUNK {
+                    (sin[k], cos[k]) = theta[k].sin_cos_in_range();
+                }
             } else {
-                theta.map(Real::sin_cos)
-            };
-            let out: [[S; 3]; CHUNK] = std::array::from_fn(|k| [sc[k].1, sc[k].0, qs[k] * self.shift[start + k]]);
+                for k in 0..CHUNK {
+                    (sin[k], cos[k]) = theta[k].sin_cos();
+                }
+            }
+            let mut out = [[S::splat(0.0); 3]; CHUNK];
+            for k in 0..CHUNK {
+                out[k] = [cos[k], sin[k], qs[k] * self.shift[start + k]];
+            }
             f(start, &out[..qc.len()]);
         }
     }
