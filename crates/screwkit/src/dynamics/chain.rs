@@ -518,12 +518,11 @@ impl Robot {
                 got: format!("({},)", ddq.len()),
             });
         }
-        match &d.kernel {
-            Some(kernel) => Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq),
-            None => {
-                ddq.copy_from_slice(Self::articulated_body(d, q, dq, tau, gravity, f_tip)?.as_slice());
-                Ok(())
-            }
+        if let Some(kernel) = &d.kernel {
+            Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq)
+        } else {
+            ddq.copy_from_slice(Self::articulated_body(d, q, dq, tau, gravity, f_tip)?.as_slice());
+            Ok(())
         }
     }
 

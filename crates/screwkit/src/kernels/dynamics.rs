@@ -336,7 +336,7 @@ impl DynamicsChain {
     /// p (Rb)ᵀ), the composite inertias as sums from the tip, F_i = I^c_i S_i and M_ij = S_jᵀ F_i
     /// for j ≤ i (Σ_k J_kᵀ G_k J_k with every Jacobian in the base frame).
     #[inline(always)]
-    #[allow(clippy::many_single_char_names)]
+    #[allow(clippy::many_single_char_names, clippy::too_many_lines)] // one pass over the chain, then one back
     pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], base: &mut [[S; 16]], m: &mut [S]) {
         let n = self.joints.len();
         self.motions.fill(q, motions);
@@ -517,6 +517,7 @@ impl<S: Real> Sym6<S> {
 
     /// X − U Uᵀ / D.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // B's rows and columns index U's two halves
     fn minus_outer(&mut self, u: &Six<S>, inv_d: S) {
         let (w, l) = (&u[0], &u[1]);
         let ws = [w[0] * inv_d, w[1] * inv_d, w[2] * inv_d];

@@ -432,7 +432,7 @@ pub(crate) mod tests {
         let robot = load("ur5").unwrap();
         let chain = KinematicChain::of(&robot.screws_space, &robot.home).unwrap();
         let states: Vec<Vec<f64>> = (0..4)
-            .map(|k| (0..6).map(|i| f64::from(k) - 0.5 * i as f64).collect())
+            .map(|k| (0..6).map(|i| f64::from(k) - 0.5 * f64::from(i)).collect())
             .collect();
         let lanes: Vec<Lanes<4>> = (0..6).map(|i| Lanes(build(|k| states[k][i]))).collect();
         let mut j4 = vec![Lanes([0.0; 4]); 36];

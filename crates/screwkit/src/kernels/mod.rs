@@ -8,6 +8,11 @@
 //! and a fixed transform, so each step is a handful of 3×3 products with constants. Every kernel
 //! equals the book-form path it replaces to 1e-12 relative (tested in [`kinematics`] and
 //! [`dynamics`]).
+//!
+//! Everything on the hot path is `#[inline(always)]`: the batch entry point compiled with AVX2
+//! (`batch`) only gets 256-bit code for what is inlined into it, and the lane types must not be
+//! passed through calls.
+#![allow(clippy::inline_always)]
 
 mod batch;
 pub(crate) mod dynamics;
@@ -289,11 +294,11 @@ impl MotionScales {
 /// calls the standard library.
 pub(crate) const SIN_COS_REDUCED_MAX: f64 = 1.0e5;
 
-/// π/2 in three parts of 33 bits each, so k·part is exact for |k| < 2²⁰ (the values of fdlibm's
-/// `PIO2_1`, `PIO2_2`, `PIO2_3`).
-const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-const PIO2_2: f64 = 6.077_100_506_506_192_249_32e-11;
-const PIO2_3: f64 = 2.022_266_248_795_950_631_54e-21;
+/// π/2 as PIO2_1 + PIO2_2 + PIO2_2T: the first two of 33 bits each, so k·part is exact for
+/// |k| < 2²⁰, and the rest rounded (fdlibm's `pio2_1`, `pio2_2`, `pio2_2t`).
+const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+const PIO2_2T: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
 /// 1.5·2⁵²: adding it rounds a float below 2⁵¹ in magnitude to an integer, whose low bits land
 /// in the mantissa.
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
@@ -317,7 +322,7 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let shifted = x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC;
     let quadrant = shifted.to_bits();
     let k = shifted - ROUND_MAGIC;
-    let r = fused(-k, PIO2_3, fused(-k, PIO2_2, fused(-k, PIO2_1, x)));
+    let r = fused(-k, PIO2_2T, fused(-k, PIO2_2, fused(-k, PIO2_1, x)));
     let z = r * r;
     // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …
     let sp = fused(
@@ -423,6 +428,16 @@ mod tests {
         // Beyond the reduced range, and NaN, the standard library answers.
         assert_eq!(sin_cos(1e9), 1e9_f64.sin_cos());
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn the_parts_of_pi_over_2_add_up() {
+        assert_eq!(PIO2_1 + PIO2_2 + PIO2_2T, std::f64::consts::FRAC_PI_2);
+        assert_eq!(PIO2_1.to_bits() & 0xF_FFFF, 0); // 33 significant bits
+        assert_eq!(PIO2_2.to_bits() & 0xF_FFFF, 0);
+        // sin of the double nearest π is π's remainder, 1.2246e-16, to full precision.
+        let (s, _) = sin_cos(std::f64::consts::PI);
+        assert!((s - std::f64::consts::PI.sin()).abs() <= f64::EPSILON * s.abs());
     }
 
     #[test]
