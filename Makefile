@@ -5,7 +5,10 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-# maturin and pip look at VIRTUAL_ENV; cargo and maturin share target/.
+# maturin and pip look at VIRTUAL_ENV. `make build` tunes the module for this machine's CPU
+# (-C target-cpu=native: FMA, AVX2 and wider where present) in target/native/cargo, which
+# benches/native.py shares; `pip install .` builds a portable module (its batches still pick AVX2
+# at run time).
 export VIRTUAL_ENV := $(CURDIR)/$(VENV)
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
@@ -33,8 +36,8 @@ $(VENV)/.bench-deps: pyproject.toml | $(VENV)/.deps
 install: $(VENV)/.deps  ## create .venv and install the test dependencies
 
 .PHONY: build
-build: install  ## build the native module (release) and install the package into .venv, editable
-	$(BIN)/maturin develop --release --quiet
+build: install  ## build the native module (release, tuned for this CPU) and install it into .venv, editable
+	RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=target/native/cargo $(BIN)/maturin develop --release --quiet
 
 .PHONY: demo
 demo: build  ## build, then run the tour (python -m screwkit demo)
@@ -74,7 +77,7 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(BIN)/python benches/compare.py
 	$(BIN)/python benches/ik.py
 	$(BIN)/python benches/native.py
-	cargo bench -p screwkit -- --quiet --warm-up-time 1 --measurement-time 2
+	cargo bench -p screwkit -- --quiet --warm-up-time 0.3 --measurement-time 1
 
 .PHONY: clean
 clean:  ## remove build products and the virtual environment

@@ -122,7 +122,11 @@ fn batches(robot: &Robot, count: usize, repeats: usize, uniform: &mut impl FnMut
         vec![0.0; n * n * count],
     );
     for (label, plan) in plans {
+        let only = std::env::var("SK_BATCH_ONLY").ok();
         let per_item = |name: &str, f: &mut dyn FnMut()| {
+            if only.as_ref().is_some_and(|o| *o != format!("{name}_{label}")) {
+                return;
+            }
             let mut t: Vec<f64> = (0..repeats)
                 .map(|_| {
                     let t0 = Instant::now();

@@ -340,8 +340,9 @@ impl Chunk for Aba<'_> {
             rows.lanes(2, r, count, &mut tau);
             let (worst, _) = self.0.aba(&q, &dq, &tau, g, &f, &mut motions, &mut scratch, &mut ddq);
             if worst <= f64::EPSILON {
-                // Find the row, and the joint, one at a time.
-                return self.scalar(rows, r, o);
+                // Find the row, and the joint, one at a time (an error there, or all rows done).
+                self.scalar(rows, r, o)?;
+                continue;
             }
             scatter(&ddq, o, n);
         }
