@@ -54,21 +54,71 @@ pub(crate) fn times_const<S: Real>(x: &Pose<S>, c: &Pose<f64>) -> Pose<S> {
     Pose { r, p }
 }
 
-/// C · y for a constant C and a variable y.
+/// A rigid transform as the three rows of [R p], four numbers each: products of these are rows
+/// times rows, four lanes at a time, which the compiler vectorises without shuffles.
+pub(crate) type Affine<S> = [[S; 4]; 3];
+
+fn affine_of(t: &Pose<f64>) -> Affine<f64> {
+    build(|i| [t.r[3 * i], t.r[3 * i + 1], t.r[3 * i + 2], t.p[i]])
+}
+
 #[inline(always)]
-pub(crate) fn const_times<S: Real>(c: &Pose<f64>, y: &Pose<S>) -> Pose<S> {
-    let (a, b) = (&c.r, &y.r);
-    let r = build(|k| {
-        let (i, j) = (k / 3, k % 3);
-        b[6 + j].maddc(a[3 * i + 2], b[3 + j].maddc(a[3 * i + 1], b[j] * a[3 * i]))
-    });
-    let p = build(|i| {
-        y.p[2].maddc(
-            a[3 * i + 2],
-            y.p[1].maddc(a[3 * i + 1], y.p[0].maddc(a[3 * i], S::splat(c.p[i]))),
-        )
-    });
-    Pose { r, p }
+fn splat_affine<S: Real>(a: &Affine<f64>) -> Affine<S> {
+    build(|i| splat_all(&a[i]))
+}
+
+#[inline(always)]
+fn pose_of<S: Real>(a: &Affine<S>) -> Pose<S> {
+    Pose {
+        r: build(|k| a[k / 3][k % 3]),
+        p: build(|i| a[i][3]),
+    }
+}
+
+/// A rigid transform as four columns (R's three, then p), each padded to four numbers: a product
+/// x · C with a constant C is columns times constants, four lanes at a time, with no shuffles.
+type Columns<S> = [[S; 4]; 4];
+
+#[inline(always)]
+fn columns_of<S: Real>(a: &Affine<f64>) -> Columns<S> {
+    build(|j| build(|i| if i < 3 { S::splat(a[i][j]) } else { S::splat(0.0) }))
+}
+
+#[inline(always)]
+fn pose_of_columns<S: Real>(x: &Columns<S>) -> Pose<S> {
+    Pose {
+        r: build(|k| x[k % 3][k / 3]),
+        p: build(|i| x[3][i]),
+    }
+}
+
+/// x · C for variable columns x and a constant C (as rows of [R p]).
+#[inline(always)]
+fn columns_times_const<S: Real>(x: &Columns<S>, c: &Affine<f64>) -> Columns<S> {
+    build(|j| {
+        let mut acc = if j == 3 { x[3] } else { [S::splat(0.0); 4] };
+        for k in 0..3 {
+            for (a, xk) in acc.iter_mut().zip(&x[k]) {
+                *a = xk.maddc(c[k][j], *a);
+            }
+        }
+        acc
+    })
+}
+
+/// C · y for a constant C and a variable y: row i is Σ_k C_ik y_k plus C's p_i.
+#[inline(always)]
+fn const_times_rows<S: Real>(c: &Affine<f64>, y: &Affine<S>) -> Affine<S> {
+    build(|i| {
+        let z = S::splat(0.0);
+        let mut acc = [z, z, z, S::splat(c[i][3])];
+        for k in 0..3 {
+            for j in 0..4 {
+                acc[j] = y[k][j].maddc(c[i][k], acc[j]);
+            }
+        }
+        acc
+    })
 }
 
 /// How a joint moves in its aligned frame: Z = s(ẑ, hẑ) (turn) or s(0, ẑ) (slide).
@@ -93,9 +143,9 @@ impl Axis {
 /// The chain for forward kinematics and Jacobians: N_1, and per joint Z_i and C_i.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct KinematicChain {
-    base: Pose<f64>,
+    base: Affine<f64>,
     axes: Vec<Axis>,
-    c: Vec<Pose<f64>>,
+    c: Vec<Affine<f64>>,
     /// E_i(θ) = (R_z(a_iθ), d_iθ ẑ).
     motions: MotionScales,
 }
@@ -143,7 +193,7 @@ impl KinematicChain {
             .enumerate()
             .map(|(i, (n, _))| {
                 let next = aligned.get(i + 1).map_or(*home, |x| x.0);
-                Pose::of(&(n.inverse() * next))
+                affine_of(&Pose::of(&(n.inverse() * next)))
             })
             .collect();
         let axes: Vec<Axis> = aligned.iter().map(|x| x.1).collect();
@@ -155,76 +205,67 @@ impl KinematicChain {
             }
         }));
         Some(KinematicChain {
-            base: Pose::of(&first),
+            base: affine_of(&Pose::of(&first)),
             axes,
             c,
             motions,
         })
     }
 
-    /// x · E(θ): the first two columns of R turn by aθ, p moves by dθ along R's third column;
-    /// `m` = (cos aθ, sin aθ, dθ).
+    /// x · E(θ) on columns: R's first two turn by aθ, p moves by dθ along the third.
     #[inline(always)]
-    fn times_motion<S: Real>(axis: Axis, x: &mut Pose<S>, m: &[S; 3]) {
+    fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &[S; 3]) {
         let (c, s, t) = (m[0], m[1], m[2]);
-        let r = &mut x.r;
         if axis.turn {
-            for i in 0..3 {
-                let (a, b) = (r[3 * i], r[3 * i + 1]);
-                r[3 * i] = a.madd(c, b * s);
-                r[3 * i + 1] = b.madd(c, -(a * s));
+            let (a, b) = (x[0], x[1]);
+            for i in 0..4 {
+                x[0][i] = a[i].madd(c, b[i] * s);
+                x[1][i] = b[i].madd(c, -(a[i] * s));
             }
         }
         if !axis.turn || axis.pitch != 0.0 {
-            for i in 0..3 {
-                x.p[i] = r[3 * i + 2].madd(t, x.p[i]);
+            for i in 0..4 {
+                x[3][i] = x[2][i].madd(t, x[3][i]);
             }
         }
     }
 
-    /// E(θ) · y: the first two rows of R and of p turn by aθ, p_z shifts by dθ.
+    /// E(θ) · y: the first two rows (R and p alike) turn by aθ, p_z shifts by dθ.
     #[inline(always)]
-    fn motion_times<S: Real>(axis: Axis, y: &mut Pose<S>, m: &[S; 3]) {
+    fn motion_times<S: Real>(axis: Axis, y: &mut Affine<S>, m: &[S; 3]) {
         let (c, s, t) = (m[0], m[1], m[2]);
         if axis.turn {
-            for j in 0..3 {
-                let (a, b) = (y.r[j], y.r[3 + j]);
-                y.r[j] = a.madd(c, -(b * s));
-                y.r[3 + j] = b.madd(c, a * s);
+            for j in 0..4 {
+                let (a, b) = (y[0][j], y[1][j]);
+                y[0][j] = a.madd(c, -(b * s));
+                y[1][j] = b.madd(c, a * s);
             }
-            let (a, b) = (y.p[0], y.p[1]);
-            y.p[0] = a.madd(c, -(b * s));
-            y.p[1] = b.madd(c, a * s);
         }
         if !axis.turn || axis.pitch != 0.0 {
-            y.p[2] += t;
+            y[2][3] += t;
         }
     }
 
     /// T_sb(θ).
     #[inline(always)]
     pub(crate) fn fk<S: Real>(&self, q: &[S]) -> Pose<S> {
-        let b = &self.base;
-        let mut x = Pose {
-            r: splat_all(&b.r),
-            p: splat_all(&b.p),
-        };
+        let mut x: Columns<S> = columns_of(&self.base);
         self.motions.for_each_chunk(q, |start, ms| {
             for (k, m) in ms.iter().enumerate() {
-                Self::times_motion(self.axes[start + k], &mut x, m);
-                x = times_const(&x, &self.c[start + k]);
+                Self::columns_times_motion(self.axes[start + k], &mut x, m);
+                x = columns_times_const(&x, &self.c[start + k]);
             }
         });
-        x
+        pose_of_columns(&x)
     }
 
     /// Column i of a Jacobian from the transform T that moves Z_i into its frame: Ad_T Z_i.
     #[inline(always)]
-    fn moved_axis<S: Real>(axis: Axis, t: &Pose<S>, out: &mut [S]) {
+    fn moved_axis<S: Real>(axis: Axis, t: &Columns<S>, out: &mut [S]) {
         // Ad_T (ω, v) = (Rω, p × Rω + Rv), with ω = sẑ (or 0) and v = shẑ (or sẑ): Rẑ is R's
         // third column.
-        let (r, p) = (&t.r, &t.p);
-        let z = [r[2], r[5], r[8]];
+        let z = [t[2][0], t[2][1], t[2][2]];
+        let p = [t[3][0], t[3][1], t[3][2]];
         let sc = axis.scale;
         if axis.turn {
             let pz = [
@@ -247,20 +288,16 @@ impl KinematicChain {
     /// The space Jacobian (6×n, column-major into `j`), and T_sb.
     #[inline(always)]
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
-        let b = &self.base;
-        let mut x = Pose {
-            r: splat_all(&b.r),
-            p: splat_all(&b.p),
-        };
+        let mut x: Columns<S> = columns_of(&self.base);
         self.motions.for_each_chunk(q, |start, ms| {
             for (k, m) in ms.iter().enumerate() {
                 let i = start + k;
                 Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                Self::times_motion(self.axes[i], &mut x, m);
-                x = times_const(&x, &self.c[i]);
+                Self::columns_times_motion(self.axes[i], &mut x, m);
+                x = columns_times_const(&x, &self.c[i]);
             }
         });
-        x
+        pose_of_columns(&x)
     }
 
     /// The body Jacobian (6×n, column-major into `j`), and T_sb; `motions` holds n entries.
@@ -268,36 +305,29 @@ impl KinematicChain {
     pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
         let n = self.axes.len();
         self.motions.fill(q, motions);
-        let last = &self.c[n - 1];
-        let mut y: Pose<S> = Pose {
-            r: splat_all(&last.r),
-            p: splat_all(&last.p),
-        };
+        let mut y: Affine<S> = splat_affine(&self.c[n - 1]);
         for i in (0..n).rev() {
             // Column i is Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for Q_i = (R, p).
             let axis = self.axes[i];
-            let (r, p) = (&y.r, &y.p);
             let col = &mut j[6 * i..6 * i + 6];
             let sc = axis.scale;
             if axis.turn {
                 // Rᵀ ẑ is R's third row; v − p × ω = s(−p_y, p_x, h).
-                let u = [-p[1], p[0]];
+                let u = [-y[1][3], y[0][3]];
                 for k in 0..3 {
-                    col[k] = r[6 + k] * sc;
-                    col[3 + k] = r[6 + k].maddc(axis.pitch, u[1].madd(r[3 + k], u[0] * r[k])) * sc;
+                    col[k] = y[2][k] * sc;
+                    col[3 + k] = y[2][k].maddc(axis.pitch, u[1].madd(y[1][k], u[0] * y[0][k])) * sc;
                 }
             } else {
                 for k in 0..3 {
                     col[k] = S::splat(0.0);
-                    col[3 + k] = r[6 + k] * sc;
+                    col[3 + k] = y[2][k] * sc;
                 }
             }
             Self::motion_times(axis, &mut y, &motions[i]);
-            if i > 0 {
-                y = const_times(&self.c[i - 1], &y);
-            }
+            y = const_times_rows(if i > 0 { &self.c[i - 1] } else { &self.base }, &y);
         }
-        const_times(&self.base, &y)
+        pose_of(&y)
     }
 }
 

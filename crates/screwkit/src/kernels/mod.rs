@@ -254,8 +254,11 @@ impl MotionScales {
     pub(crate) fn for_each_chunk<S: Real>(&self, q: &[S], mut f: impl FnMut(usize, &[[S; 3]])) {
         for (c, qc) in q.chunks(CHUNK).enumerate() {
             let start = c * CHUNK;
+            // An element-wise copy: `copy_from_slice` of a variable length is a call to memcpy.
             let mut qs = [S::splat(0.0); CHUNK];
-            qs[..qc.len()].copy_from_slice(qc);
+            for (x, &v) in qs.iter_mut().zip(qc) {
+                *x = v;
+            }
             let mut theta = [S::splat(0.0); CHUNK];
             for k in 0..CHUNK {
                 theta[k] = qs[k] * self.angle[start + k];
