@@ -6,7 +6,7 @@
 //! rotation about z, and every congruence [Ad_T]ᵀ X [Ad_T] is a cheap one about z followed by one
 //! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
-use super::kinematics::{times_const, Axis, Pose};
+use super::kinematics::{affine_of, columns_of, columns_times_const, Affine, Axis, Pose};
 use super::{build, splat_all, MotionScales, Real};
 use crate::dynamics::aligned::Aligned;
 
@@ -16,8 +16,8 @@ type V3<S> = [S; 3];
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Joint {
     k: Pose<f64>,
-    /// K_i⁻¹.
-    k_inv: Pose<f64>,
+    /// K_i⁻¹, as rows of [R p].
+    k_inv: Affine<f64>,
     axis: Axis,
     m: f64,
     b: V3<f64>,
@@ -47,7 +47,7 @@ impl DynamicsChain {
                 let g = &j.g;
                 Joint {
                     k: Pose::of(&k),
-                    k_inv: Pose::of(&k.inverse()),
+                    k_inv: affine_of(&Pose::of(&k.inverse())),
                     axis,
                     m: g.m,
                     b: [g.b.x, g.b.y, g.b.z],
@@ -341,37 +341,27 @@ impl DynamicsChain {
         let n = self.joints.len();
         self.motions.fill(q, motions);
         let zero = S::splat(0.0);
-        let mut x = Pose {
-            r: [
-                S::splat(1.0),
-                zero,
-                zero,
-                zero,
-                S::splat(1.0),
-                zero,
-                zero,
-                zero,
-                S::splat(1.0),
-            ],
-            p: [zero; 3],
-        };
+        let identity: Affine<f64> = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+        let mut x = columns_of::<S>(&identity);
         for (i, j) in self.joints.iter().enumerate() {
-            x = times_const(&x, &j.k_inv);
+            // X_i = X_{i−1} K_i⁻¹ T_z⁻¹ with T_z⁻¹ = (R_z(θ), −dẑ), on columns (see kinematics).
+            x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = motions[i];
-            let r = &mut x.r;
             if j.axis.turn {
-                for row in 0..3 {
-                    let (a, b) = (r[3 * row], r[3 * row + 1]);
-                    r[3 * row] = a.madd(c, b * s);
-                    r[3 * row + 1] = b.madd(c, -(a * s));
+                let (a, b) = (x[0], x[1]);
+                for row in 0..4 {
+                    x[0][row] = a[row].madd(c, b[row] * s);
+                    x[1][row] = b[row].madd(c, -(a[row] * s));
                 }
             }
             if !j.axis.turn || j.axis.pitch != 0.0 {
-                for row in 0..3 {
-                    x.p[row] = r[3 * row + 2].madd(-d, x.p[row]);
+                for row in 0..4 {
+                    x[3][row] = x[2][row].madd(-d, x[3][row]);
                 }
             }
-            let (r, p) = (&x.r, &x.p);
+            let r: [S; 9] = build(|k| x[k % 3][k / 3]);
+            let p: [S; 3] = build(|row| x[3][row]);
+            let (r, p) = (&r, &p);
             // S_i = Ad_X Z_i, then G_i in the base frame.
             let out = &mut base[i];
             let z = [r[2], r[5], r[8]];

@@ -42,23 +42,11 @@ impl Pose<f64> {
     }
 }
 
-/// x · C for a variable x and a constant C.
-#[inline(always)]
-pub(crate) fn times_const<S: Real>(x: &Pose<S>, c: &Pose<f64>) -> Pose<S> {
-    let (a, b) = (&x.r, &c.r);
-    let r = build(|k| {
-        let (i, j) = (k / 3, k % 3);
-        a[3 * i + 2].maddc(b[6 + j], a[3 * i + 1].maddc(b[3 + j], a[3 * i] * b[j]))
-    });
-    let p = build(|i| a[3 * i + 2].maddc(c.p[2], a[3 * i + 1].maddc(c.p[1], a[3 * i].maddc(c.p[0], x.p[i]))));
-    Pose { r, p }
-}
-
 /// A rigid transform as the three rows of [R p], four numbers each: products of these are rows
 /// times rows, four lanes at a time, which the compiler vectorises without shuffles.
 pub(crate) type Affine<S> = [[S; 4]; 3];
 
-fn affine_of(t: &Pose<f64>) -> Affine<f64> {
+pub(crate) fn affine_of(t: &Pose<f64>) -> Affine<f64> {
     build(|i| [t.r[3 * i], t.r[3 * i + 1], t.r[3 * i + 2], t.p[i]])
 }
 
@@ -77,10 +65,10 @@ fn pose_of<S: Real>(a: &Affine<S>) -> Pose<S> {
 
 /// A rigid transform as four columns (R's three, then p), each padded to four numbers: a product
 /// x · C with a constant C is columns times constants, four lanes at a time, with no shuffles.
-type Columns<S> = [[S; 4]; 4];
+pub(crate) type Columns<S> = [[S; 4]; 4];
 
 #[inline(always)]
-fn columns_of<S: Real>(a: &Affine<f64>) -> Columns<S> {
+pub(crate) fn columns_of<S: Real>(a: &Affine<f64>) -> Columns<S> {
     build(|j| build(|i| if i < 3 { S::splat(a[i][j]) } else { S::splat(0.0) }))
 }
 
@@ -94,7 +82,7 @@ fn pose_of_columns<S: Real>(x: &Columns<S>) -> Pose<S> {
 
 /// x · C for variable columns x and a constant C (as rows of [R p]).
 #[inline(always)]
-fn columns_times_const<S: Real>(x: &Columns<S>, c: &Affine<f64>) -> Columns<S> {
+pub(crate) fn columns_times_const<S: Real>(x: &Columns<S>, c: &Affine<f64>) -> Columns<S> {
     build(|j| {
         let mut acc = if j == 3 { x[3] } else { [S::splat(0.0); 4] };
         for k in 0..3 {
