@@ -6,7 +6,7 @@
 //! rotation about z, and every congruence [Ad_T]ᵀ X [Ad_T] is a cheap one about z followed by one
 //! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
-use super::kinematics::{affine_of, columns_of, columns_times_const, Affine, Axis, Pose};
+use super::kinematics::{affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Pose};
 use super::{build, splat_all, MotionScales, Real};
 use crate::dynamics::aligned::Aligned;
 
@@ -347,18 +347,7 @@ impl DynamicsChain {
             // X_i = X_{i−1} K_i⁻¹ T_z⁻¹ with T_z⁻¹ = (R_z(θ), −dẑ), on columns (see kinematics).
             x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = motions[i];
-            if j.axis.turn {
-                let (a, b) = (x[0], x[1]);
-                for row in 0..4 {
-                    x[0][row] = a[row].madd(c, b[row] * s);
-                    x[1][row] = b[row].madd(c, -(a[row] * s));
-                }
-            }
-            if !j.axis.turn || j.axis.pitch != 0.0 {
-                for row in 0..4 {
-                    x[3][row] = x[2][row].madd(-d, x[3][row]);
-                }
-            }
+            columns_times_motion(j.axis, &mut x, &[c, s, -d]);
             let r: [S; 9] = build(|k| x[k % 3][k / 3]);
             let p: [S; 3] = build(|row| x[3][row]);
             let (r, p) = (&r, &p);

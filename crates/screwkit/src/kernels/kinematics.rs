@@ -94,6 +94,25 @@ pub(crate) fn columns_times_const<S: Real>(x: &Columns<S>, c: &Affine<f64>) -> C
     })
 }
 
+/// x · E(θ) on columns: R's first two turn by aθ, p moves by dθ along the third.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // columns 0, 1 (and 2, 3) together
+pub(crate) fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &[S; 3]) {
+    let (c, s, t) = (m[0], m[1], m[2]);
+    if axis.turn {
+        let (a, b) = (x[0], x[1]);
+        for i in 0..4 {
+            x[0][i] = a[i].madd(c, b[i] * s);
+            x[1][i] = b[i].madd(c, -(a[i] * s));
+        }
+    }
+    if !axis.turn || axis.pitch != 0.0 {
+        for i in 0..4 {
+            x[3][i] = x[2][i].madd(t, x[3][i]);
+        }
+    }
+}
+
 /// C · y for a constant C and a variable y: row i is Σ_k C_ik y_k plus C's p_i.
 #[inline(always)]
 fn const_times_rows<S: Real>(c: &Affine<f64>, y: &Affine<S>) -> Affine<S> {
@@ -200,26 +219,9 @@ impl KinematicChain {
         })
     }
 
-    /// x · E(θ) on columns: R's first two turn by aθ, p moves by dθ along the third.
-    #[inline(always)]
-    fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &[S; 3]) {
-        let (c, s, t) = (m[0], m[1], m[2]);
-        if axis.turn {
-            let (a, b) = (x[0], x[1]);
-            for i in 0..4 {
-                x[0][i] = a[i].madd(c, b[i] * s);
-                x[1][i] = b[i].madd(c, -(a[i] * s));
-            }
-        }
-        if !axis.turn || axis.pitch != 0.0 {
-            for i in 0..4 {
-                x[3][i] = x[2][i].madd(t, x[3][i]);
-            }
-        }
-    }
-
     /// E(θ) · y: the first two rows (R and p alike) turn by aθ, p_z shifts by dθ.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // rows 0 and 1 together
     fn motion_times<S: Real>(axis: Axis, y: &mut Affine<S>, m: &[S; 3]) {
         let (c, s, t) = (m[0], m[1], m[2]);
         if axis.turn {
@@ -240,7 +242,7 @@ impl KinematicChain {
         let mut x: Columns<S> = columns_of(&self.base);
         self.motions.for_each_chunk(q, |start, ms| {
             for (k, m) in ms.iter().enumerate() {
-                Self::columns_times_motion(self.axes[start + k], &mut x, m);
+                columns_times_motion(self.axes[start + k], &mut x, m);
                 x = columns_times_const(&x, &self.c[start + k]);
             }
         });
@@ -281,7 +283,7 @@ impl KinematicChain {
             for (k, m) in ms.iter().enumerate() {
                 let i = start + k;
                 Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                Self::columns_times_motion(self.axes[i], &mut x, m);
+                columns_times_motion(self.axes[i], &mut x, m);
                 x = columns_times_const(&x, &self.c[i]);
             }
         });
