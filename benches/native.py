@@ -139,7 +139,7 @@ def run(cmd: list[str]) -> dict[str, float]:
     res = {}
     for line in out.splitlines():
         parts = line.split()
-        if parts[0] in OPS or parts[0].startswith("batch_"):
+        if parts[0] in OPS or parts[0].startswith(("batch_", "count_")):
             res[parts[0]] = float(parts[1])
     return res
 
@@ -182,6 +182,16 @@ def main() -> None:
     for label, res in results.items():
         cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p, _, _ in (res[op] for op in OPS)]
         print(f"| {label} | " + " | ".join(cells) + " |")
+    # Operation counts: screwkit's kernels run on counting numbers (a fused multiply-add is two).
+    print("\n### screwkit's floating-point operations per call (counted), and per joint\n")
+    print("| robot | " + " | ".join(OPS) + " |")
+    print("|---|" + "---|" * len(OPS))
+    for label, urdf, tip in robots:
+        counts = run([str(ours_bin), urdf, tip, "1", "1", "none"])
+        nv = int(subprocess.run([str(ours_bin), urdf, tip, "1", "1", "none"], capture_output=True,
+                                text=True, check=True).stdout.split()[1])
+        print(f"| {label} | " + " | ".join(f"{counts[f'count_{op}']:.0f} ({counts[f'count_{op}'] / nv:.0f})"
+                                          for op in OPS) + " |")
     # Batches: per item, against Pinocchio's single call measured in the same rounds.
     batch_count = "2000" if args.quick else "10000"
     print(f"\n### Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "

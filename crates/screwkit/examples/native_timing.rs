@@ -62,6 +62,9 @@ fn main() {
     let mut ws = robot.workspace();
     let mut tau = vec![0.0; n];
     println!("nv {n}");
+    for (op, c) in screwkit::kernels::operation_counts(&robot).unwrap_or_default() {
+        println!("count_{op} {} {}", c.flops(), c.sin_cos);
+    }
     if args.get(5).is_some_and(|op| op == "batch") {
         batches(&robot, calls, repeats, &mut uniform);
         return;
