@@ -504,7 +504,13 @@ fn tally(f: impl FnOnce(&mut OperationCount)) {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Counted(pub(crate) f64);
 
-macro_rules! counted {
+// The operator impls below count (`+= 1`) as well as compute.
+#[allow(clippy::suspicious_arithmetic_impl)]
+mod counted_ops {
+    use super::{tally, Counted};
+    use std::ops::{Add, Div, Mul, Sub};
+
+    macro_rules! counted {
     ($tr:ident, $f:ident, $op:tt, $field:ident) => {
         impl $tr for Counted {
             type Output = Self;
@@ -515,16 +521,17 @@ macro_rules! counted {
         }
     };
 }
-counted!(Add, add, +, additions);
-counted!(Sub, sub, -, additions);
-counted!(Mul, mul, *, multiplications);
-counted!(Div, div, /, divisions);
+    counted!(Add, add, +, additions);
+    counted!(Sub, sub, -, additions);
+    counted!(Mul, mul, *, multiplications);
+    counted!(Div, div, /, divisions);
 
-impl Mul<f64> for Counted {
-    type Output = Self;
-    fn mul(self, c: f64) -> Self {
-        tally(|x| x.multiplications += 1);
-        Counted(self.0 * c)
+    impl Mul<f64> for Counted {
+        type Output = Self;
+        fn mul(self, c: f64) -> Self {
+            tally(|x| x.multiplications += 1);
+            Counted(self.0 * c)
+        }
     }
 }
 impl Neg for Counted {
