@@ -77,7 +77,7 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(BIN)/python benches/compare.py
 	$(BIN)/python benches/ik.py
 	$(BIN)/python benches/native.py
-	cargo bench -p screwkit -- --quiet --warm-up-time 0.3 --measurement-time 1
+	cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
 
 .PHONY: clean
 clean:  ## remove build products and the virtual environment

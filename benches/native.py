@@ -152,7 +152,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
     args = parser.parse_args()
-    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 3)
+    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 5)
     if shutil.which("g++") is None:
         sys.exit("g++ is needed for the Pinocchio harness")
     build_pinocchio()
