@@ -71,13 +71,25 @@ lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the type
 	$(BIN)/python -m mypy python/screwkit
 	$(BIN)/python -m mypy.stubtest screwkit._core
 
+# The benches' native builds share make build's tuned target directory, so nothing compiles twice.
+TUNED := RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=target/native/cargo
+
 .PHONY: bench
 bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion benches)
 	test -d /usr/include/eigen3/Eigen || (apt-get update -qq && apt-get install -y -qq libeigen3-dev)
+	$(MAKE) -j2 bench-harness bench-criterion-build
 	$(BIN)/python benches/compare.py
 	$(BIN)/python benches/ik.py
 	$(BIN)/python benches/native.py
-	cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
+	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
+
+# Compiled side by side before anything is timed: the C++ harness (one long g++ on one core) and
+# the criterion benches (cargo on the other).
+.PHONY: bench-harness bench-criterion-build
+bench-harness:
+	$(BIN)/python benches/native.py --build-only
+bench-criterion-build:
+	$(TUNED) cargo bench -p screwkit --no-run --quiet
 
 .PHONY: clean
 clean:  ## remove build products and the virtual environment

@@ -151,12 +151,15 @@ PLANS = [("scalar", "one lane, one thread"), ("simd", "4 SIMD lanes, one thread"
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
+    parser.add_argument("--build-only", action="store_true", help="compile both timing programs, time nothing")
     args = parser.parse_args()
     calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 5)
     if shutil.which("g++") is None:
         sys.exit("g++ is needed for the Pinocchio harness")
     build_pinocchio()
     ours_bin = build_screwkit()
+    if args.build_only:
+        return
     OUT.mkdir(parents=True, exist_ok=True)
     robots = [("UR5", urdf_path("ur_description/urdf/ur5_robot.urdf"), "tool0"),
               ("Panda", urdf_path("panda_description/urdf/panda.urdf"), "panda_link8")]
