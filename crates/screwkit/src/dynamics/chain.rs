@@ -494,6 +494,21 @@ impl Robot {
     ///
     /// # Errors
     /// As [`Robot::forward_dynamics`]; [`Error::Shape`] unless `ddq` has n entries.
+    ///
+    /// # Example
+    /// ```
+    /// use screwkit::rigid::Wrench;
+    /// use nalgebra::Vector3;
+    /// let r = screwkit::model::load("ur5").unwrap();
+    /// let (q, dq, ddq) = ([0.1, -0.4, 0.9, 0.2, -1.0, 0.5], [0.3; 6], [-0.2, 0.1, 0.4, 0.0, 0.3, -0.1]);
+    /// let g = Vector3::new(0.0, 0.0, -9.81);
+    /// let tau = r.inverse_dynamics(&q, &dq, &ddq, &g, &Wrench::default()).unwrap();
+    /// let (mut ws, mut back) = (r.workspace(), [0.0; 6]);
+    /// r.forward_dynamics_into(&mut ws, &q, &dq, tau.as_slice(), &g, &Wrench::default(), &mut back).unwrap();
+    /// for k in 0..6 {
+    ///     approx::assert_relative_eq!(back[k], ddq[k], epsilon = 1e-10);
+    /// }
+    /// ```
     #[allow(clippy::too_many_arguments)] // the state (θ, θ̇, τ), gravity, the tip wrench and the output
     pub fn forward_dynamics_into(
         &self,

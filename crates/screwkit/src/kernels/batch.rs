@@ -453,11 +453,26 @@ impl Robot {
         )
     }
 
-    /// N inverse dynamics τ (n each) into `out`, one gravity and tip wrench for all.
+    /// N inverse dynamics τ (n each) into `out`, one gravity and tip wrench for all (MR §8.3.2).
     ///
     /// # Errors
     /// As [`Robot::fk_batch`]; [`Error::Model`] for a robot without link frames and inertias.
     /// (Robots whose inertias lack the rigid-body form run row by row through the general path.)
+    ///
+    /// # Example
+    /// ```
+    /// use screwkit::kernels::BatchPlan;
+    /// use screwkit::rigid::Wrench;
+    /// use nalgebra::Vector3;
+    /// let r = screwkit::model::load("ur5").unwrap();
+    /// let q: Vec<f64> = (0..60).map(|k| (k as f64 * 0.37).sin()).collect(); // 10 states
+    /// let (dq, ddq) = (vec![0.1; 60], vec![-0.2; 60]);
+    /// let g = Vector3::new(0.0, 0.0, -9.81);
+    /// let mut tau = vec![0.0; 60];
+    /// r.inverse_dynamics_batch(&q, &dq, &ddq, &g, &Wrench::default(), &mut tau, BatchPlan::default()).unwrap();
+    /// let one = r.inverse_dynamics(&q[54..], &dq[54..], &ddq[54..], &g, &Wrench::default()).unwrap();
+    /// assert_eq!(&tau[54..], one.as_slice()); // item 9 is its single call, bit for bit
+    /// ```
     #[allow(clippy::too_many_arguments)]
     pub fn inverse_dynamics_batch(
         &self,
