@@ -160,6 +160,31 @@ impl Robot {
         self.check_joints(what, x)
     }
 
+    /// The checks of the state-taking dynamics calls: three joint vectors, gravity, the tip wrench
+    /// and an output of n entries; returns the dynamics model.
+    fn check_state(
+        &self,
+        inputs: [(&'static str, &[f64]); 3],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        output: (&'static str, &[f64]),
+    ) -> Result<&DynamicsModel> {
+        let d = self.dynamics_model()?;
+        for (what, x) in inputs {
+            self.check_vector(what, x)?;
+        }
+        ensure_finite("gravity", gravity.as_slice())?;
+        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
+        if output.1.len() != self.dof() {
+            return Err(Error::Shape {
+                what: output.0,
+                expected: format!("({},)", self.dof()),
+                got: format!("({},)", output.1.len()),
+            });
+        }
+        Ok(d)
+    }
+
     /// The forward pass of Newton-Euler (MR eq. 8.50-8.52), writing T_{i,i−1}, V_i and V̇_i into the
     /// workspace: T_{i,i−1} = e^{−[A_i]θ_i} M_{i−1,i}⁻¹, V_i = [Ad_{T_{i,i−1}}] V_{i−1} + A_i θ̇_i,
     /// V̇_i = [Ad_{T_{i,i−1}}] V̇_{i−1} + [ad_{V_i}] A_i θ̇_i + A_i θ̈_i, from V_0 = 0 and
@@ -219,23 +244,11 @@ impl Robot {
         f_tip: &Wrench,
         tau: &mut [f64],
     ) -> Result<()> {
-        let d = self.dynamics_model()?;
-        self.check_vector("q", q)?;
-        self.check_vector("dq", dq)?;
-        self.check_vector("ddq", ddq)?;
-        ensure_finite("gravity", gravity.as_slice())?;
-        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        if tau.len() != self.dof() {
-            return Err(Error::Shape {
-                what: "tau",
-                expected: format!("({},)", self.dof()),
-                got: format!("({},)", tau.len()),
-            });
-        }
+        let d = self.check_state([("q", q), ("dq", dq), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
         // In joint-aligned frames when the chain has them (crate::kernels::dynamics): τ does not
         // depend on the link frames, and there the joint transforms are cheap.
         if let Some(kernel) = &d.kernel {
-            let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
+            let f = crate::kernels::dynamics::six_of(f_tip);
             kernel.rnea(
                 q,
                 dq,
@@ -461,17 +474,19 @@ impl Robot {
         gravity: &Vector3<f64>,
         f_tip: &Wrench,
     ) -> Result<DVector<f64>> {
-        let d = self.dynamics_model()?;
-        self.check_vector("q", q)?;
-        self.check_vector("dq", dq)?;
-        self.check_vector("tau", tau)?;
-        ensure_finite("gravity", gravity.as_slice())?;
-        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
+        // Only the kernel's scratch, not a whole workspace: simulations call this every step.
+        let n = self.dof();
+        let mut ddq = DVector::zeros(n);
+        let d = self.check_state(
+            [("q", q), ("dq", dq), ("tau", tau)],
+            gravity,
+            f_tip,
+            ("ddq", ddq.as_slice()),
+        )?;
         match &d.kernel {
             Some(kernel) => {
-                let mut ddq = DVector::zeros(q.len());
-                let mut scratch = vec![crate::kernels::dynamics::AbaJoint::zero(); q.len()];
-                let mut motions = vec![[0.0; 3]; q.len()];
+                let mut scratch = vec![crate::kernels::dynamics::AbaJoint::zero(); n];
+                let mut motions = vec![[0.0; 3]; n];
                 Self::aba_kernel(
                     kernel,
                     q,
@@ -520,19 +535,7 @@ impl Robot {
         f_tip: &Wrench,
         ddq: &mut [f64],
     ) -> Result<()> {
-        let d = self.dynamics_model()?;
-        self.check_vector("q", q)?;
-        self.check_vector("dq", dq)?;
-        self.check_vector("tau", tau)?;
-        ensure_finite("gravity", gravity.as_slice())?;
-        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        if ddq.len() != self.dof() {
-            return Err(Error::Shape {
-                what: "ddq",
-                expected: format!("({},)", self.dof()),
-                got: format!("({},)", ddq.len()),
-            });
-        }
+        let d = self.check_state([("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
         if let Some(kernel) = &d.kernel {
             Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq)
         } else {
@@ -555,7 +558,7 @@ impl Robot {
         scratch: &mut [crate::kernels::dynamics::AbaJoint<f64>],
         ddq: &mut [f64],
     ) -> Result<()> {
-        let f = [[f_tip.m.x, f_tip.m.y, f_tip.m.z], [f_tip.f.x, f_tip.f.y, f_tip.f.z]];
+        let f = crate::kernels::dynamics::six_of(f_tip);
         let (worst, joint) = kernel.aba(q, dq, tau, [gravity.x, gravity.y, gravity.z], &f, motions, scratch, ddq);
         if worst <= f64::EPSILON {
             return Err(massless_joint(joint));
@@ -654,6 +657,7 @@ impl Robot {
         ensure_finite("f_tips", f_tips)?;
         let h = dt / substeps as f64;
         let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
+        let (mut ws, mut ddq) = (self.workspace(), vec![0.0; n]);
         let (mut qs, mut dqs) = (Vec::with_capacity(rows * n), Vec::with_capacity(rows * n));
         qs.extend_from_slice(&q);
         dqs.extend_from_slice(&dq);
@@ -661,7 +665,7 @@ impl Robot {
             let tau = &taus[i * n..(i + 1) * n];
             let f_tip = Wrench::from_vector(&Vector6::from_column_slice(&f_tips[i * 6..(i + 1) * 6]));
             for _ in 0..substeps {
-                let ddq = self.forward_dynamics(&q, &dq, tau, gravity, &f_tip)?;
+                self.forward_dynamics_into(&mut ws, &q, &dq, tau, gravity, &f_tip, &mut ddq)?;
                 for k in 0..n {
                     q[k] += h * dq[k];
                     dq[k] += h * ddq[k];

@@ -5,7 +5,7 @@
 //! bit for bit. On x86-64 CPUs with AVX2 the lanes run in 256-bit registers (chosen at run time);
 //! elsewhere the compiler splits them into the instructions the target has.
 
-use super::dynamics::{AbaJoint, DynamicsChain};
+use super::dynamics::{six_of, AbaJoint, DynamicsChain};
 use super::kinematics::{KinematicChain, Pose};
 use super::{build, splat_all, Lanes, Real};
 use crate::error::{ensure_finite, Error, Result};
@@ -405,10 +405,6 @@ fn check_rows(inputs: [(&'static str, &[f64]); 3], width: usize, out: &[f64], it
         }
     }
     Ok(())
-}
-
-fn six_of(f: &Wrench) -> Six {
-    [[f.m.x, f.m.y, f.m.z], [f.f.x, f.f.y, f.f.z]]
 }
 
 /// # Batches through the compiled kernels

@@ -121,6 +121,11 @@ fn rot_t<S: Real>(r: &[f64; 9], x: V3<S>) -> V3<S> {
 /// Twists and wrenches as (angular, linear).
 type Six<S> = [V3<S>; 2];
 
+/// A wrench as the kernels' numbers.
+pub(crate) fn six_of(f: &crate::rigid::Wrench) -> Six<f64> {
+    [[f.m.x, f.m.y, f.m.z], [f.f.x, f.f.y, f.f.z]]
+}
+
 /// [Ad_K] V = (R ω, p × Rω + R v).
 #[inline(always)]
 fn ad_k<S: Real>(k: &Pose<f64>, v: &Six<S>) -> Six<S> {
