@@ -53,7 +53,7 @@ impl Robot {
         // In joint-aligned frames when the robot has joints (crate::kernels::kinematics): the same
         // product, a rotation about z and a constant 3×3 product per joint.
         Ok(match &self.kinematic_chain {
-            Some(chain) => chain.fk(q).to_se3(),
+            Some(chain) => crate::kernels::kinematics::se3_of_columns(&chain.fk_one(q)),
             None => fk_space(&self.home, &self.screws_space, q),
         })
     }

@@ -11,7 +11,7 @@
 //! the body Jacobian's is Z_i moved by (E_i Q_i)⁻¹ with Q_i = C_i E_{i+1} ⋯ E_n C_n, and
 //! E_i commutes with Z_i, so only Q_i matters, built from the tip inward.
 
-use super::{build, splat_all, MotionScales, Real};
+use super::{build, splat_all, MotionScales, Real, CHUNK};
 use crate::rigid::{Se3, So3, Twist};
 use nalgebra::{Matrix3, Vector3};
 
@@ -32,6 +32,7 @@ impl Pose<f64> {
     }
 }
 
+#[cfg(test)]
 impl Pose<f64> {
     pub(crate) fn to_se3(self) -> Se3 {
         let r = self.r;
@@ -40,6 +41,16 @@ impl Pose<f64> {
             Vector3::new(self.p[0], self.p[1], self.p[2]),
         )
     }
+}
+
+/// T as an [`Se3`] from its columns.
+pub(crate) fn se3_of_columns(x: &Columns<f64>) -> Se3 {
+    Se3::from_parts(
+        So3::from_matrix_unchecked(Matrix3::new(
+            x[0][0], x[1][0], x[2][0], x[0][1], x[1][1], x[2][1], x[0][2], x[1][2], x[2][2],
+        )),
+        Vector3::new(x[3][0], x[3][1], x[3][2]),
+    )
 }
 
 /// A rigid transform as the three rows of [R p], four numbers each: products of these are rows
@@ -150,11 +161,11 @@ impl Axis {
 /// The chain for forward kinematics and Jacobians: N_1, and per joint Z_i and C_i.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct KinematicChain {
-    base: Affine<f64>,
-    axes: Vec<Axis>,
-    c: Vec<Affine<f64>>,
+    pub(super) base: Affine<f64>,
+    pub(super) axes: Vec<Axis>,
+    pub(super) c: Vec<Affine<f64>>,
     /// E_i(θ) = (R_z(a_iθ), d_iθ ẑ).
-    motions: MotionScales,
+    pub(super) motions: MotionScales,
 }
 
 /// A frame at `origin` whose z-axis is the unit vector `u`.
@@ -236,17 +247,26 @@ impl KinematicChain {
         }
     }
 
-    /// T_sb(θ).
+    /// T_sb(θ), as columns.
     #[inline(always)]
-    pub(crate) fn fk<S: Real>(&self, q: &[S]) -> Pose<S> {
+    pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
         let mut x: Columns<S> = columns_of(&self.base);
-        self.motions.for_each_chunk(q, |start, ms| {
-            for (k, m) in ms.iter().enumerate() {
+        let n = self.axes.len();
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = self.motions.chunk(q, chunk);
+            let start = chunk * CHUNK;
+            for (k, m) in ms.iter().enumerate().take(n - start) {
                 columns_times_motion(self.axes[start + k], &mut x, m);
                 x = columns_times_const(&x, &self.c[start + k]);
             }
-        });
-        pose_of_columns(&x)
+        }
+        x
+    }
+
+    /// T_sb(θ).
+    #[inline(always)]
+    pub(crate) fn fk<S: Real>(&self, q: &[S]) -> Pose<S> {
+        pose_of_columns(&self.fk_columns(q))
     }
 
     /// Column i of a Jacobian from the transform T that moves Z_i into its frame: Ad_T Z_i.
@@ -279,14 +299,17 @@ impl KinematicChain {
     #[inline(always)]
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
         let mut x: Columns<S> = columns_of(&self.base);
-        self.motions.for_each_chunk(q, |start, ms| {
-            for (k, m) in ms.iter().enumerate() {
+        let n = self.axes.len();
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = self.motions.chunk(q, chunk);
+            let start = chunk * CHUNK;
+            for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
                 Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
                 columns_times_motion(self.axes[i], &mut x, m);
                 x = columns_times_const(&x, &self.c[i]);
             }
-        });
+        }
         pose_of_columns(&x)
     }
 

@@ -17,6 +17,7 @@
 mod batch;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
+mod simd;
 
 pub use batch::BatchPlan;
 
@@ -249,46 +250,55 @@ impl MotionScales {
         MotionScales { angle, shift }
     }
 
-    /// Calls `f(first joint, motions)` for each chunk of joints, in order.
+    /// The number of chunks of [`CHUNK`] joints for `n` joints.
     #[inline(always)]
-    pub(crate) fn for_each_chunk<S: Real>(&self, q: &[S], mut f: impl FnMut(usize, &[[S; 3]])) {
-        for (c, qc) in q.chunks(CHUNK).enumerate() {
-            let start = c * CHUNK;
-            // An element-wise copy: `copy_from_slice` of a variable length is a call to memcpy.
-            let mut qs = [S::splat(0.0); CHUNK];
-            for (x, &v) in qs.iter_mut().zip(qc) {
-                *x = v;
-            }
-            let mut theta = [S::splat(0.0); CHUNK];
-            for k in 0..CHUNK {
-                theta[k] = qs[k] * self.angle[start + k];
-            }
-            let mut in_range = true;
-            for t in &theta {
-                in_range &= t.abs_max() <= SIN_COS_REDUCED_MAX;
-            }
-            let (mut sin, mut cos) = ([S::splat(0.0); CHUNK], [S::splat(0.0); CHUNK]);
-            if in_range {
-                for k in 0..CHUNK {
-                    (sin[k], cos[k]) = theta[k].sin_cos_in_range();
-                }
-            } else {
-                for k in 0..CHUNK {
-                    (sin[k], cos[k]) = theta[k].sin_cos();
-                }
-            }
-            let mut out = [[S::splat(0.0); 3]; CHUNK];
-            for k in 0..CHUNK {
-                out[k] = [cos[k], sin[k], qs[k] * self.shift[start + k]];
-            }
-            f(start, &out[..qc.len()]);
+    pub(crate) fn chunks(n: usize) -> usize {
+        n.div_ceil(CHUNK)
+    }
+
+    /// The motions (cos aθ, sin aθ, dθ) of chunk `c`'s joints, the first `len` of them used
+    /// (`len = min(CHUNK, n − c·CHUNK)`). A method per chunk rather than a closure per chunk: the
+    /// caller's running product stays in registers (a closure capturing it by reference kept it in
+    /// memory, a store and a reload on every joint's critical path).
+    #[inline(always)]
+    pub(crate) fn chunk<S: Real>(&self, q: &[S], c: usize) -> [[S; 3]; CHUNK] {
+        let start = c * CHUNK;
+        let qc = &q[start..q.len().min(start + CHUNK)];
+        // An element-wise copy: `copy_from_slice` of a variable length is a call to memcpy.
+        let mut qs = [S::splat(0.0); CHUNK];
+        for (x, &v) in qs.iter_mut().zip(qc) {
+            *x = v;
         }
+        let mut theta = [S::splat(0.0); CHUNK];
+        for k in 0..CHUNK {
+            theta[k] = qs[k] * self.angle[start + k];
+        }
+        let mut in_range = true;
+        for t in &theta {
+            in_range &= t.abs_max() <= SIN_COS_REDUCED_MAX;
+        }
+        let (mut sin, mut cos) = ([S::splat(0.0); CHUNK], [S::splat(0.0); CHUNK]);
+        if in_range {
+            for k in 0..CHUNK {
+                (sin[k], cos[k]) = theta[k].sin_cos_in_range();
+            }
+        } else {
+            for k in 0..CHUNK {
+                (sin[k], cos[k]) = theta[k].sin_cos();
+            }
+        }
+        build(|k| [cos[k], sin[k], qs[k] * self.shift[start + k]])
     }
 
     /// The motions of every joint into `out` (at least as long as `q`).
     #[inline(always)]
     pub(crate) fn fill<S: Real>(&self, q: &[S], out: &mut [[S; 3]]) {
-        self.for_each_chunk(q, |start, m| out[start..start + m.len()].copy_from_slice(m));
+        for c in 0..Self::chunks(q.len()) {
+            let ms = self.chunk(q, c);
+            let start = c * CHUNK;
+            let len = CHUNK.min(q.len() - start);
+            out[start..start + len].copy_from_slice(&ms[..len]);
+        }
     }
 }
 
@@ -327,61 +337,42 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let k = shifted - ROUND_MAGIC;
     let r = fused(-k, PIO2_2T, fused(-k, PIO2_2, fused(-k, PIO2_1, x)));
     let z = r * r;
-    // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …
+    // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …; the polynomials in z by
+    // Estrin's scheme (pairs, then pairs of pairs with z², then z⁴): 3-4 dependent multiply-adds
+    // instead of Horner's 7-8, which sit on the critical path of every kinematics kernel.
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let pair = |hi: f64, lo: f64| fused(hi, z, lo);
     let sp = fused(
+        z4,
         fused(
-            fused(
-                fused(
-                    fused(
-                        fused(
-                            fused(2.8114572543455206e-15, z, -7.647163731819816e-13),
-                            z,
-                            1.6059043836821613e-10,
-                        ),
-                        z,
-                        -2.505210838544172e-8,
-                    ),
-                    z,
-                    2.7557319223985893e-6,
-                ),
-                z,
-                -1.984126984126984e-4,
-            ),
-            z,
-            8.333333333333333e-3,
+            z2,
+            pair(2.8114572543455206e-15, -7.647163731819816e-13),
+            pair(1.6059043836821613e-10, -2.505210838544172e-8),
         ),
-        z,
-        -1.6666666666666666e-1,
+        fused(
+            z2,
+            pair(2.7557319223985893e-6, -1.984126984126984e-4),
+            pair(8.333333333333333e-3, -1.6666666666666666e-1),
+        ),
     );
     let s = fused(r * z, sp, r);
     let cp = fused(
+        z4,
         fused(
+            z4,
+            1.5619206968586225e-16,
             fused(
-                fused(
-                    fused(
-                        fused(
-                            fused(
-                                fused(1.5619206968586225e-16, z, -4.779477332387385e-14),
-                                z,
-                                1.1470745597729725e-11,
-                            ),
-                            z,
-                            -2.08767569878681e-9,
-                        ),
-                        z,
-                        2.755731922398589e-7,
-                    ),
-                    z,
-                    -2.48015873015873e-5,
-                ),
-                z,
-                1.388888888888889e-3,
+                z2,
+                pair(-4.779477332387385e-14, 1.1470745597729725e-11),
+                pair(-2.08767569878681e-9, 2.755731922398589e-7),
             ),
-            z,
-            -4.1666666666666664e-2,
         ),
-        z,
-        0.5,
+        fused(
+            z2,
+            pair(-2.48015873015873e-5, 1.388888888888889e-3),
+            pair(-4.1666666666666664e-2, 0.5),
+        ),
     );
     let c = fused(-z, cp, 1.0);
     // Quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) for q = 0, 1, 2, 3.

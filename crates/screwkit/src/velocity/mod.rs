@@ -47,7 +47,7 @@ impl Robot {
         self.check_joints("q", q)?;
         match &self.kinematic_chain {
             Some(chain) => {
-                chain.jacobian_space(q, ws.jacobian.as_mut_slice());
+                chain.jacobian_space_one(q, ws.jacobian.as_mut_slice());
             }
             None => jacobian_space_into(&self.screws_space, q, &mut ws.jacobian),
         }
@@ -63,7 +63,7 @@ impl Robot {
         self.check_joints("q", q)?;
         match &self.kinematic_chain {
             Some(chain) => {
-                chain.jacobian_body(q, &mut ws.motions, ws.jacobian.as_mut_slice());
+                chain.jacobian_body_one(q, &mut ws.motions, ws.jacobian.as_mut_slice());
             }
             None => jacobian_body_into(&self.screws_body, q, &mut ws.jacobian),
         }

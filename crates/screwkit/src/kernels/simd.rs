@@ -1,0 +1,318 @@
+//! One state's forward kinematics and Jacobians with each column (or row) of a transform as one
+//! 256-bit vector: a joint's step is a dozen vector multiply-adds.
+//!
+//! The generic kernels leave this to LLVM's straight-line vectoriser, which vectorises the
+//! product only while it lives in memory (a store and a reload on every joint's critical path)
+//! and falls back to scalar code once it stays in registers. Here the vectors are explicit, as
+//! `std::arch` types; their intrinsics need a function compiled for AVX2, so the entry points run
+//! where the CPU has it (checked at run time, as for the batches) and fall back to the generic
+//! kernels elsewhere. The arithmetic is the generic kernels', operation for operation (fused
+//! exactly where [`super::Real::madd`] fuses): results are equal bit for bit (tested).
+
+use super::kinematics::{Affine, Axis, Columns, KinematicChain};
+use super::CHUNK;
+
+impl KinematicChain {
+    /// T_sb(θ) as columns (see [`KinematicChain::fk_columns`]).
+    pub(crate) fn fk_one(&self, q: &[f64]) -> Columns<f64> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked on the line above, which is all `fk_avx2`
+                // requires of its caller.
+                #[allow(unsafe_code)]
+                return unsafe { avx2::fk(self, q) };
+            }
+        }
+        self.fk_columns(q)
+    }
+
+    /// The body Jacobian (6×n, column-major into `j`) (see [`KinematicChain::jacobian_body`]);
+    /// `motions` holds n entries.
+    pub(crate) fn jacobian_body_one(&self, q: &[f64], motions: &mut [[f64; 3]], j: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: as in `fk_one`.
+                #[allow(unsafe_code)]
+                return unsafe { avx2::jacobian_body(self, q, motions, j) };
+            }
+        }
+        self.jacobian_body(q, motions, j);
+    }
+
+    /// The space Jacobian (6×n, column-major into `j`) (see [`KinematicChain::jacobian_space`]).
+    pub(crate) fn jacobian_space_one(&self, q: &[f64], j: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: as in `fk_one`.
+                #[allow(unsafe_code)]
+                return unsafe { avx2::jacobian_space(self, q, j) };
+            }
+        }
+        self.jacobian_space(q, j);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Affine, Axis, Columns, KinematicChain, CHUNK};
+    use crate::kernels::{fused, MotionScales};
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_mul_pd, _mm256_permute4x64_pd,
+        _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
+    };
+
+    /// Four numbers in one register.
+    #[derive(Clone, Copy)]
+    struct V4(__m256d);
+
+    impl V4 {
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn new(a: [f64; 4]) -> Self {
+            V4(_mm256_setr_pd(a[0], a[1], a[2], a[3]))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn zero() -> Self {
+            V4(_mm256_setzero_pd())
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn splat(x: f64) -> Self {
+            V4(_mm256_set1_pd(x))
+        }
+        /// Lane 3 in every lane.
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn lane3(self) -> Self {
+            V4(_mm256_permute4x64_pd::<0xFF>(self.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn mul(self, o: Self) -> Self {
+            V4(_mm256_mul_pd(self.0, o.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn add(self, o: Self) -> Self {
+            V4(_mm256_add_pd(self.0, o.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn neg(self) -> Self {
+            // A sign flip, as `-x` on f64.
+            V4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
+        }
+        /// self · a + b, fused where [`crate::kernels::Real::madd`] fuses.
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        fn madd(self, a: Self, b: Self) -> Self {
+            #[cfg(target_feature = "fma")]
+            {
+                V4(std::arch::x86_64::_mm256_fmadd_pd(self.0, a.0, b.0))
+            }
+            #[cfg(not(target_feature = "fma"))]
+            {
+                self.mul(a).add(b)
+            }
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        fn maddc(self, c: f64, b: Self) -> Self {
+            self.madd(V4::splat(c), b)
+        }
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn to_array(self) -> [f64; 4] {
+            let lo = _mm256_castpd256_pd128(self.0);
+            let hi = _mm256_extractf128_pd::<1>(self.0);
+            [
+                _mm_cvtsd_f64(lo),
+                _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+                _mm_cvtsd_f64(hi),
+                _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+            ]
+        }
+    }
+
+    /// x · E(θ) on columns (as `columns_times_motion`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn columns_times_motion(axis: Axis, x: &mut [V4; 4], m: &[f64; 3]) {
+        let (c, s, t) = (V4::splat(m[0]), V4::splat(m[1]), V4::splat(m[2]));
+        if axis.turn {
+            let (a, b) = (x[0], x[1]);
+            x[0] = a.madd(c, b.mul(s));
+            x[1] = b.madd(c, a.mul(s).neg());
+        }
+        if !axis.turn || axis.pitch != 0.0 {
+            x[3] = x[2].madd(t, x[3]);
+        }
+    }
+
+    /// x · C for a constant C (as `columns_times_const`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn columns_times_const(x: &[V4; 4], c: &Affine<f64>) -> [V4; 4] {
+        let col = |j: usize, acc: V4| x[2].maddc(c[2][j], x[1].maddc(c[1][j], x[0].maddc(c[0][j], acc)));
+        [col(0, V4::zero()), col(1, V4::zero()), col(2, V4::zero()), col(3, x[3])]
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn columns_of(a: &Affine<f64>) -> [V4; 4] {
+        let col = |j: usize| V4::new([a[0][j], a[1][j], a[2][j], 0.0]);
+        [col(0), col(1), col(2), col(3)]
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn to_columns(x: &[V4; 4]) -> Columns<f64> {
+        [x[0].to_array(), x[1].to_array(), x[2].to_array(), x[3].to_array()]
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn fk(chain: &KinematicChain, q: &[f64]) -> Columns<f64> {
+        let mut x = columns_of(&chain.base);
+        let n = chain.axes.len();
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = chain.motions.chunk(q, chunk);
+            let start = chunk * CHUNK;
+            for (k, m) in ms.iter().enumerate().take(n - start) {
+                columns_times_motion(chain.axes[start + k], &mut x, m);
+                x = columns_times_const(&x, &chain.c[start + k]);
+            }
+        }
+        to_columns(&x)
+    }
+
+    /// Column i of the space Jacobian from T_{s,i'} (as `moved_axis`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn moved_axis(axis: Axis, x: &[V4; 4], out: &mut [f64]) {
+        let (z, p) = (x[2].to_array(), x[3].to_array());
+        let sc = axis.scale;
+        if axis.turn {
+            let pz = [
+                fused(p[1], z[2], -(p[2] * z[1])),
+                fused(p[2], z[0], -(p[0] * z[2])),
+                fused(p[0], z[1], -(p[1] * z[0])),
+            ];
+            for k in 0..3 {
+                out[k] = z[k] * sc;
+                out[3 + k] = fused(z[k], axis.pitch, pz[k]) * sc;
+            }
+        } else {
+            for k in 0..3 {
+                out[k] = 0.0;
+                out[3 + k] = z[k] * sc;
+            }
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn jacobian_space(chain: &KinematicChain, q: &[f64], j: &mut [f64]) {
+        let mut x = columns_of(&chain.base);
+        let n = chain.axes.len();
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = chain.motions.chunk(q, chunk);
+            let start = chunk * CHUNK;
+            for (k, m) in ms.iter().enumerate().take(n - start) {
+                let i = start + k;
+                moved_axis(chain.axes[i], &x, &mut j[6 * i..6 * i + 6]);
+                columns_times_motion(chain.axes[i], &mut x, m);
+                x = columns_times_const(&x, &chain.c[i]);
+            }
+        }
+    }
+
+    /// C · y for a constant C on rows (as `const_times_rows`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn const_times_rows(c: &Affine<f64>, y: &[V4; 3]) -> [V4; 3] {
+        let row = |i: usize| {
+            let acc = V4::new([0.0, 0.0, 0.0, c[i][3]]);
+            y[2].maddc(c[i][2], y[1].maddc(c[i][1], y[0].maddc(c[i][0], acc)))
+        };
+        [row(0), row(1), row(2)]
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn jacobian_body(chain: &KinematicChain, q: &[f64], motions: &mut [[f64; 3]], j: &mut [f64]) {
+        let n = chain.axes.len();
+        chain.motions.fill(q, motions);
+        let last = &chain.c[n - 1];
+        let mut y = [V4::new(last[0]), V4::new(last[1]), V4::new(last[2])];
+        for i in (0..n).rev() {
+            // Column i is Ad_{Q_i⁻¹} Z_i (as in `jacobian_body`): R's third row, and
+            // s(h Rᵀẑ + p_x R's second row − p_y R's first row).
+            let axis = chain.axes[i];
+            let col = &mut j[6 * i..6 * i + 6];
+            let sc = V4::splat(axis.scale);
+            if axis.turn {
+                let (u0, u1) = (y[1].lane3().neg(), y[0].lane3());
+                let w = y[2].mul(sc).to_array();
+                let v = y[2].maddc(axis.pitch, y[1].madd(u1, u0.mul(y[0]))).mul(sc).to_array();
+                col[..3].copy_from_slice(&w[..3]);
+                col[3..].copy_from_slice(&v[..3]);
+            } else {
+                let v = y[2].mul(sc).to_array();
+                col[..3].fill(0.0);
+                col[3..].copy_from_slice(&v[..3]);
+            }
+            let [c, s, t] = motions[i];
+            if axis.turn {
+                let (c, s) = (V4::splat(c), V4::splat(s));
+                let (a, b) = (y[0], y[1]);
+                y[0] = a.madd(c, b.mul(s).neg());
+                y[1] = b.madd(c, a.mul(s));
+            }
+            if !axis.turn || axis.pitch != 0.0 {
+                y[2] = y[2].add(V4::new([0.0, 0.0, 0.0, t]));
+            }
+            y = const_times_rows(if i > 0 { &chain.c[i - 1] } else { &chain.base }, &y);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
+    use crate::model::load;
+
+    /// The vector forms against the generic kernels they stand in for: bit for bit, on robots with
+    /// revolute, prismatic, helical and unnormalised joints, and on chains longer than one chunk
+    /// of sines.
+    #[test]
+    fn vector_kinematics_equal_the_generic_kernels_bit_for_bit() {
+        let robots = [
+            mixed_robot(),
+            random_chain(3),
+            random_chain(13),
+            random_chain(20),
+            load("ur5").unwrap(),
+            load("panda").unwrap(),
+        ];
+        for robot in &robots {
+            let chain = robot.kinematic_chain.as_ref().unwrap();
+            let n = robot.dof();
+            for trial in 0..20 {
+                let q: Vec<f64> = (0..n)
+                    .map(|i| ((i * 7 + trial * 13) % 17) as f64 * 0.37 - 3.0)
+                    .collect();
+                assert_eq!(chain.fk_one(&q), chain.fk_columns(&q), "{} fk", robot.name());
+                let (mut a, mut b) = (vec![0.0; 6 * n], vec![0.0; 6 * n]);
+                chain.jacobian_space_one(&q, &mut a);
+                chain.jacobian_space(&q, &mut b);
+                assert_eq!(a, b, "{} space Jacobian", robot.name());
+                let mut motions = vec![[0.0; 3]; n];
+                chain.jacobian_body_one(&q, &mut motions, &mut a);
+                chain.jacobian_body(&q, &mut motions, &mut b);
+                assert_eq!(a, b, "{} body Jacobian", robot.name());
+            }
+        }
+    }
+}
