@@ -6,7 +6,9 @@
 //! rotation about z, and every congruence [Ad_T]ᵀ X [Ad_T] is a cheap one about z followed by one
 //! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
-use super::kinematics::{affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Pose};
+use super::kinematics::{
+    affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Columns, Pose,
+};
 use super::{build, splat_all, MotionScales, Real};
 use crate::dynamics::aligned::Aligned;
 
@@ -14,24 +16,26 @@ type V3<S> = [S; 3];
 
 /// One joint: K_i, Z_i and G_i = (m, b = m·c, A) in {i'}.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Joint {
+pub(super) struct Joint {
     k: Pose<f64>,
     /// K_i⁻¹, as rows of [R p].
-    k_inv: Affine<f64>,
-    axis: Axis,
-    m: f64,
+    pub(super) k_inv: Affine<f64>,
+    pub(super) axis: Axis,
+    pub(super) m: f64,
     b: V3<f64>,
     a: [f64; 6],
+    /// The pseudo-inertia J = [[Σ, b], [bᵀ, m]] with Σ = ½ tr(A) 1 − A, by columns.
+    pub(super) pseudo: [[f64; 4]; 4],
 }
 
 /// The chain for the dynamics kernels.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct DynamicsChain {
-    joints: Vec<Joint>,
+    pub(super) joints: Vec<Joint>,
     /// T_{n+1,n'}.
     tip: Pose<f64>,
     /// T_z(θ) = (R_z(−a_iθ), d_iθ ẑ).
-    motions: MotionScales,
+    pub(super) motions: MotionScales,
 }
 
 impl DynamicsChain {
@@ -45,7 +49,19 @@ impl DynamicsChain {
             .map(|j| {
                 let (k, axis) = j.parts();
                 let g = &j.g;
+                let half_trace = 0.5 * (g.a[(0, 0)] + g.a[(1, 1)] + g.a[(2, 2)]);
+                let sigma = |r: usize, c: usize| if r == c { half_trace - g.a[(r, c)] } else { -g.a[(r, c)] };
+                let b = [g.b.x, g.b.y, g.b.z];
+                let pseudo = build(|c| {
+                    build(|r| match (r < 3, c < 3) {
+                        (true, true) => sigma(r, c),
+                        (true, false) => b[r],
+                        (false, true) => b[c],
+                        (false, false) => g.m,
+                    })
+                });
                 Joint {
+                    pseudo,
                     k: Pose::of(&k),
                     k_inv: affine_of(&Pose::of(&k.inverse())),
                     axis,
@@ -331,98 +347,75 @@ fn symc_col<S: Real>(a: &[S; 6], x: V3<f64>) -> V3<S> {
 
 impl DynamicsChain {}
 
+/// What the mass matrix keeps per joint: S_i, then the first three columns of the link's
+/// pseudo-inertia in the base frame (see [`DynamicsChain::crba`]).
+pub(crate) type CrbaScratch<S> = [S; 18];
+
+/// The length of the vector mass matrix's rows of S_i: six rows of n padded to a multiple of 4.
+pub(crate) fn crba_rows_len(n: usize) -> usize {
+    6 * n.div_ceil(4) * 4
+}
+
 impl DynamicsChain {
     /// The mass matrix (n², symmetric, into `m`) in the base frame, where each of its n(n+1)/2
     /// entries is one 6-vector dot product (in link frames it would be a wrench transform each:
-    /// slower from n = 6 up, measured). `motions` and `base` (S_i, then G_i) hold n entries.
+    /// slower from n = 6 up, measured). `motions` and `scratch` hold n entries.
     ///
-    /// X_i the pose of {i'} in the base, S_i = [Ad_{X_i}] Z_i,
-    /// G_i moved to the base (b' = R b + m p, A' = R A Rᵀ + m((p·p)1 − p pᵀ) + 2(p·Rb)1 − Rb pᵀ −
-    /// p (Rb)ᵀ), the composite inertias as sums from the tip, F_i = I^c_i S_i and M_ij = S_jᵀ F_i
-    /// for j ≤ i (Σ_k J_kᵀ G_k J_k with every Jacobian in the base frame).
+    /// X_i the pose of {i'} in the base (4×4), S_i = [Ad_{X_i}] Z_i, and each link's inertia as
+    /// its pseudo-inertia J_i = [[Σ, h], [hᵀ, m]] (Σ = ∫ r rᵀ dm = ½ tr(A) 1 − A, h = b = m c),
+    /// which moves to the base as one congruence with the homogeneous matrix, J'_i = X_i J_i X_iᵀ:
+    /// two 4×4 products, dense and regular, where the 6×6 form takes R A Rᵀ and a shift. The
+    /// composite inertias are sums from the tip, F_i = I^c_i S_i (with A = tr(Σ) 1 − Σ) and
+    /// M_ij = S_jᵀ F_i for j ≤ i (Σ_k J_kᵀ G_k J_k with every Jacobian in the base frame).
     #[inline(always)]
-    #[allow(clippy::many_single_char_names, clippy::too_many_lines)] // one pass over the chain, then one back
-    pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], base: &mut [[S; 16]], m: &mut [S]) {
+    #[allow(clippy::many_single_char_names)] // the textbook's symbols
+    pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], scratch: &mut [CrbaScratch<S>], m: &mut [S]) {
         let n = self.joints.len();
         self.motions.fill(q, motions);
-        let zero = S::splat(0.0);
-        let identity: Affine<f64> = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
-        let mut x = columns_of::<S>(&identity);
+        let mut x = columns_of::<S>(&IDENTITY);
         for (i, j) in self.joints.iter().enumerate() {
-            // X_i = X_{i−1} K_i⁻¹ T_z⁻¹ with T_z⁻¹ = (R_z(θ), −dẑ), on columns (see kinematics).
-            x = columns_times_const(&x, &j.k_inv);
-            let [c, s, d] = motions[i];
-            columns_times_motion(j.axis, &mut x, &[c, s, -d]);
-            let r: [S; 9] = build(|k| x[k % 3][k / 3]);
-            let p: [S; 3] = build(|row| x[3][row]);
-            let (r, p) = (&r, &p);
-            // S_i = Ad_X Z_i, then G_i in the base frame.
-            let out = &mut base[i];
-            let z = [r[2], r[5], r[8]];
-            let sc = j.axis.scale;
-            if j.axis.turn {
-                let pz = cross(*p, z);
-                for k in 0..3 {
-                    out[k] = z[k] * sc;
-                    out[3 + k] = z[k].maddc(j.axis.pitch, pz[k]) * sc;
-                }
-            } else {
-                for k in 0..3 {
-                    out[k] = zero;
-                    out[3 + k] = z[k] * sc;
+            x = crba_pose(j, x, &motions[i]);
+            let out = &mut scratch[i];
+            let s = moved_axis_of(j.axis, &x);
+            out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
+            // P = X J (its last entries are J's last column: X's last row is (0, 0, 0, 1)), then
+            // the first three columns of P Xᵀ.
+            let jc = &j.pseudo;
+            let p: [[S; 4]; 4] = build(|c| {
+                build(|r| {
+                    if r < 3 {
+                        x[2][r].maddc(
+                            jc[c][2],
+                            x[1][r].maddc(jc[c][1], x[0][r].maddc(jc[c][0], x[3][r] * jc[c][3])),
+                        )
+                    } else {
+                        S::splat(jc[c][3])
+                    }
+                })
+            });
+            for c in 0..3 {
+                for r in 0..4 {
+                    out[6 + 4 * c + r] =
+                        p[2][r].madd(x[2][c], p[1][r].madd(x[1][c], p[0][r].madd(x[0][c], p[3][r] * x[3][c])));
                 }
             }
-            // G_i in the base frame.
-            let rb = rot_var(r, &j.b);
-            let mass = j.m;
-            let bw: V3<S> = build(|k| p[k].maddc(mass, rb[k]));
-            let ra: [S; 9] = build(|e| {
-                let (row, col) = (e / 3, e % 3);
-                let a = &j.a;
-                let ac = [a[SYM[col]], a[SYM[3 + col]], a[SYM[6 + col]]];
-                r[3 * row + 2].maddc(ac[2], r[3 * row + 1].maddc(ac[1], r[3 * row] * ac[0]))
-            });
-            let pp = p[2].madd(p[2], p[1].madd(p[1], p[0] * p[0]));
-            let pb = p[2].madd(rb[2], p[1].madd(rb[1], p[0] * rb[0]));
-            let diag = pp.maddc(mass, pb * 2.0);
-            let entry = |a: usize, b: usize| {
-                let rar = ra[3 * a + 2].madd(r[3 * b + 2], ra[3 * a + 1].madd(r[3 * b + 1], ra[3 * a] * r[3 * b]));
-                rar - (p[a] * p[b]) * mass - rb[a] * p[b] - p[a] * rb[b]
-            };
-            out[6] = S::splat(mass);
-            out[7] = bw[0];
-            out[8] = bw[1];
-            out[9] = bw[2];
-            out[10] = entry(0, 0) + diag;
-            out[11] = entry(0, 1);
-            out[12] = entry(0, 2);
-            out[13] = entry(1, 1) + diag;
-            out[14] = entry(1, 2);
-            out[15] = entry(2, 2) + diag;
         }
-        let mut ic = [zero; 10];
+        let zero = S::splat(0.0);
+        let mut ic = [zero; 12];
+        let mut mass = zero;
         for i in (0..n).rev() {
-            for (c, g) in ic.iter_mut().zip(&base[i][6..]) {
+            for (c, g) in ic.iter_mut().zip(&scratch[i][6..]) {
                 *c += *g;
             }
-            // F = I^c S = (A ω + b × v, m v − b × ω)
-            let s = &base[i];
-            let (w, v) = ([s[0], s[1], s[2]], [s[3], s[4], s[5]]);
-            let (mass, b) = (ic[0], [ic[1], ic[2], ic[3]]);
-            let a = [ic[4], ic[5], ic[6], ic[7], ic[8], ic[9]];
-            let fm = add3(sym_times(&a, w), cross(b, v));
-            let bw = cross(b, w);
-            let ff = [
-                v[0].madd(mass, -bw[0]),
-                v[1].madd(mass, -bw[1]),
-                v[2].madd(mass, -bw[2]),
-            ];
-            for (jj, s) in base[..=i].iter().enumerate() {
+            mass += S::splat(self.joints[i].m);
+            let s = &scratch[i];
+            let f = composite_times(&ic, mass, &[[s[0], s[1], s[2]], [s[3], s[4], s[5]]]);
+            for (jj, s) in scratch[..=i].iter().enumerate() {
                 let x = s[5].madd(
-                    ff[2],
+                    f[1][2],
                     s[4].madd(
-                        ff[1],
-                        s[3].madd(ff[0], s[2].madd(fm[2], s[1].madd(fm[1], s[0] * fm[0]))),
+                        f[1][1],
+                        s[3].madd(f[1][0], s[2].madd(f[0][2], s[1].madd(f[0][1], s[0] * f[0][0]))),
                     ),
                 );
                 m[i * n + jj] = x;
@@ -432,13 +425,45 @@ impl DynamicsChain {
     }
 }
 
-/// Where entry (r, c) of a symmetric 3×3 sits in (xx, xy, xz, yy, yz, zz).
-const SYM: [usize; 9] = [0, 1, 2, 1, 3, 4, 2, 4, 5];
-
-/// R b for a variable R and a constant b.
+/// X_i = X_{i−1} K_i⁻¹ T_z⁻¹ with T_z⁻¹ = (R_z(θ), −dẑ), on columns (see kinematics).
 #[inline(always)]
-fn rot_var<S: Real>(r: &[S; 9], b: &V3<f64>) -> V3<S> {
-    build(|i| r[3 * i + 2].maddc(b[2], r[3 * i + 1].maddc(b[1], r[3 * i] * b[0])))
+fn crba_pose<S: Real>(j: &Joint, x: Columns<S>, motion: &[S; 3]) -> Columns<S> {
+    let mut x = columns_times_const(&x, &j.k_inv);
+    let [c, s, d] = *motion;
+    columns_times_motion(j.axis, &mut x, &[c, s, -d]);
+    x
+}
+
+/// The identity transform, as rows of [R p].
+pub(super) const IDENTITY: Affine<f64> = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+
+/// S = Ad_X Z for the transform X (as columns) that moves the joint's axis Z into the base.
+#[inline(always)]
+pub(super) fn moved_axis_of<S: Real>(axis: Axis, x: &Columns<S>) -> Six<S> {
+    let z = [x[2][0], x[2][1], x[2][2]];
+    let p = [x[3][0], x[3][1], x[3][2]];
+    let sc = axis.scale;
+    if axis.turn {
+        let pz = cross(p, z);
+        [build(|k| z[k] * sc), build(|k| z[k].maddc(axis.pitch, pz[k]) * sc)]
+    } else {
+        [[S::splat(0.0); 3], build(|k| z[k] * sc)]
+    }
+}
+
+/// F = I S for a composite inertia given by its pseudo-inertia's first three columns `ic`
+/// (Σ's columns, each with h's entry last) and its mass: (A ω + h × v, m v − h × ω) with
+/// A ω = tr(Σ) ω − Σ ω.
+#[inline(always)]
+pub(super) fn composite_times<S: Real>(ic: &[S; 12], mass: S, s: &Six<S>) -> Six<S> {
+    let (w, v) = (s[0], s[1]);
+    let h = [ic[3], ic[7], ic[11]];
+    let sw: V3<S> = build(|r| ic[8 + r].madd(w[2], ic[4 + r].madd(w[1], ic[r] * w[0])));
+    let tr = ic[0] + ic[5] + ic[10];
+    let hv = cross(h, v);
+    let fm: V3<S> = build(|r| w[r].madd(tr, hv[r] - sw[r]));
+    let hw = cross(h, w);
+    [fm, build(|r| v[r].madd(mass, -hw[r]))]
 }
 
 /// A symmetric 6×6 [[A, B], [Bᵀ, C]] (A, C symmetric, B row-major), acting on (ω, v).

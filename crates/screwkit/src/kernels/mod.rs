@@ -296,8 +296,10 @@ impl MotionScales {
         for c in 0..Self::chunks(q.len()) {
             let ms = self.chunk(q, c);
             let start = c * CHUNK;
-            let len = CHUNK.min(q.len() - start);
-            out[start..start + len].copy_from_slice(&ms[..len]);
+            // Element by element: `copy_from_slice` of a variable length is a call to memmove.
+            for (o, m) in out[start..q.len()].iter_mut().zip(&ms) {
+                *o = *m;
+            }
         }
     }
 }
@@ -616,7 +618,7 @@ pub fn operation_counts(robot: &crate::model::Robot) -> Option<Vec<(&'static str
     let mut tau = vec![zero; n];
     let rnea = measure(&mut || kernel.rnea(&q, &q, &q, g, &f_tip, &mut motions, &mut vec![[zero; 6]; n], &mut tau));
     let mut m = vec![zero; n * n];
-    let crba = measure(&mut || kernel.crba(&q, &mut motions, &mut vec![[zero; 16]; n], &mut m));
+    let crba = measure(&mut || kernel.crba(&q, &mut motions, &mut vec![[zero; 18]; n], &mut m));
     let aba = measure(&mut || {
         kernel.aba(
             &q,

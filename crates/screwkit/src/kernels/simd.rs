@@ -9,8 +9,34 @@
 //! kernels elsewhere. The arithmetic is the generic kernels', operation for operation (fused
 //! exactly where [`super::Real::madd`] fuses): results are equal bit for bit (tested).
 
+use super::dynamics::{CrbaScratch, DynamicsChain};
 use super::kinematics::{Affine, Axis, Columns, KinematicChain};
 use super::CHUNK;
+
+impl DynamicsChain {
+    /// The mass matrix (see [`DynamicsChain::crba`]), with the congruences and the n(n+1)/2 dot
+    /// products as vector operations: `rows` holds [`super::dynamics::crba_rows_len`] numbers
+    /// (the S_i as six rows, four joints per vector), `motions` and `scratch` n entries.
+    pub(crate) fn crba_one(
+        &self,
+        q: &[f64],
+        motions: &mut [[f64; 3]],
+        scratch: &mut [CrbaScratch<f64>],
+        rows: &mut [f64],
+        m: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: as in `KinematicChain::fk_one`.
+                #[allow(unsafe_code)]
+                return unsafe { avx2::crba(self, q, motions, scratch, rows, m) };
+            }
+        }
+        let _ = rows;
+        self.crba(q, motions, scratch, m);
+    }
+}
 
 impl KinematicChain {
     /// T_sb(θ) as columns (see [`KinematicChain::fk_columns`]).
@@ -57,7 +83,8 @@ impl KinematicChain {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Affine, Axis, Columns, KinematicChain, CHUNK};
+    use super::{Affine, Axis, Columns, CrbaScratch, DynamicsChain, KinematicChain, CHUNK};
+    use crate::kernels::dynamics::{composite_times, crba_rows_len, moved_axis_of, IDENTITY};
     use crate::kernels::{fused, MotionScales};
     use std::arch::x86_64::{
         __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_mul_pd, _mm256_permute4x64_pd,
@@ -189,6 +216,91 @@ mod avx2 {
         to_columns(&x)
     }
 
+    /// Four numbers from `a[at..at + 4]`.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn load(a: &[f64], at: usize) -> V4 {
+        let a = &a[at..at + 4];
+        V4::new([a[0], a[1], a[2], a[3]])
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::many_single_char_names)] // the textbook's symbols
+    pub(super) fn crba(
+        chain: &DynamicsChain,
+        q: &[f64],
+        motions: &mut [[f64; 3]],
+        scratch: &mut [CrbaScratch<f64>],
+        rows: &mut [f64],
+        m: &mut [f64],
+    ) {
+        let n = chain.joints.len();
+        let n4 = crba_rows_len(n) / 6;
+        chain.motions.fill(q, motions);
+        let mut x = columns_of(&IDENTITY);
+        for (i, j) in chain.joints.iter().enumerate() {
+            x = columns_times_const(&x, &j.k_inv);
+            let [c, s, d] = motions[i];
+            columns_times_motion(j.axis, &mut x, &[c, s, -d]);
+            let xa = to_columns(&x);
+            let sv = moved_axis_of(j.axis, &xa);
+            for k in 0..3 {
+                rows[k * n4 + i] = sv[0][k];
+                rows[(3 + k) * n4 + i] = sv[1][k];
+            }
+            // P = X J, then the first three columns of P Xᵀ (as `DynamicsChain::crba`).
+            let jc = &j.pseudo;
+            let p = |c: usize| {
+                let last = V4::new([0.0, 0.0, 0.0, jc[c][3]]);
+                x[2].maddc(
+                    jc[c][2],
+                    x[1].maddc(jc[c][1], x[0].maddc(jc[c][0], x[3].mul(V4::splat(jc[c][3])))),
+                )
+                .add(last)
+            };
+            let p = [p(0), p(1), p(2), p(3)];
+            let out = &mut scratch[i];
+            for c in 0..3 {
+                let g = p[2].maddc(
+                    xa[2][c],
+                    p[1].maddc(xa[1][c], p[0].maddc(xa[0][c], p[3].mul(V4::splat(xa[3][c])))),
+                );
+                out[6 + 4 * c..10 + 4 * c].copy_from_slice(&g.to_array());
+            }
+        }
+        let mut ic = [V4::zero(); 3];
+        let mut mass = 0.0;
+        for i in (0..n).rev() {
+            for (c, sum) in ic.iter_mut().enumerate() {
+                *sum = sum.add(load(&scratch[i], 6 + 4 * c));
+            }
+            mass += chain.joints[i].m;
+            let (a, b, c) = (ic[0].to_array(), ic[1].to_array(), ic[2].to_array());
+            let ica = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], c[0], c[1], c[2], c[3]];
+            let si = |k: usize| rows[k * n4 + i];
+            let f = composite_times(&ica, mass, &[[si(0), si(1), si(2)], [si(3), si(4), si(5)]]);
+            for block in 0..=i / 4 {
+                let at = |k: usize| load(rows, k * n4 + 4 * block);
+                let dot = at(5).maddc(
+                    f[1][2],
+                    at(4).maddc(
+                        f[1][1],
+                        at(3).maddc(
+                            f[1][0],
+                            at(2).maddc(f[0][2], at(1).maddc(f[0][1], at(0).mul(V4::splat(f[0][0])))),
+                        ),
+                    ),
+                );
+                let dot = dot.to_array();
+                for (t, &x) in dot.iter().enumerate().take(i + 1 - 4 * block) {
+                    let jj = 4 * block + t;
+                    m[i * n + jj] = x;
+                    m[jj * n + i] = x;
+                }
+            }
+        }
+    }
+
     /// Column i of the space Jacobian from T_{s,i'} (as `moved_axis`).
     #[inline]
     #[target_feature(enable = "avx2,fma")]
@@ -312,6 +424,42 @@ mod tests {
                 chain.jacobian_body_one(&q, &mut motions, &mut a);
                 chain.jacobian_body(&q, &mut motions, &mut b);
                 assert_eq!(a, b, "{} body Jacobian", robot.name());
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod dynamics_tests {
+    use crate::kernels::dynamics::crba_rows_len;
+    use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
+    use crate::model::load;
+
+    #[test]
+    fn the_vector_mass_matrix_equals_the_generic_kernel_bit_for_bit() {
+        let robots = [
+            mixed_robot(),
+            random_chain(3),
+            random_chain(13),
+            random_chain(20),
+            load("ur5").unwrap(),
+            load("three_link").unwrap(),
+            load("planar_3r").unwrap(),
+        ];
+        for robot in &robots {
+            let chain = robot.dynamics.as_ref().unwrap().kernel.as_ref().unwrap();
+            let n = robot.dof();
+            let mut motions = vec![[0.0; 3]; n];
+            let mut scratch = vec![[0.0; 18]; n];
+            let mut rows = vec![0.0; crba_rows_len(n)];
+            for trial in 0..20 {
+                let q: Vec<f64> = (0..n)
+                    .map(|i| ((i * 5 + trial * 11) % 19) as f64 * 0.33 - 3.0)
+                    .collect();
+                let (mut a, mut b) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);
+                chain.crba_one(&q, &mut motions, &mut scratch, &mut rows, &mut a);
+                chain.crba(&q, &mut motions, &mut scratch, &mut b);
+                assert_eq!(a, b, "{} mass matrix", robot.name());
             }
         }
     }

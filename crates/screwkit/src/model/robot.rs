@@ -470,7 +470,8 @@ impl Robot {
             vdot: vec![Twist::default(); n],
             motions: vec![[0.0; 3]; n],
             rnea: vec![[0.0; 6]; n],
-            crba: vec![[0.0; 16]; n],
+            crba: vec![[0.0; 18]; n],
+            crba_rows: vec![0.0; crate::kernels::dynamics::crba_rows_len(n)],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
         }
     }
@@ -504,6 +505,8 @@ pub struct Workspace {
     /// Scratch of the compiled kernels (`crate::kernels::dynamics`).
     pub(crate) motions: Vec<[f64; 3]>,
     pub(crate) rnea: Vec<[f64; 6]>,
-    pub(crate) crba: Vec<[f64; 16]>,
+    pub(crate) crba: Vec<crate::kernels::dynamics::CrbaScratch<f64>>,
+    /// The joints' S_i as six rows (see `crate::kernels::simd`).
+    pub(crate) crba_rows: Vec<f64>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
 }
