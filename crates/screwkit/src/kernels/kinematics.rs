@@ -124,18 +124,40 @@ pub(crate) fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &
     }
 }
 
-/// C · y for a constant C and a variable y: row i is Σ_k C_ik y_k plus C's p_i.
+/// x · E(θ) · C in one step, for the motion m = (cos aθ, sin aθ, dθ) and a constant C: column j
+/// is x_0 α_j + x_1 β_j + x_2 C_2j (+ x_3, and C_23 + dθ for C_23, in column 3), with
+/// α_j = C_0j cos − C_1j sin and β_j = C_0j sin + C_1j cos. The coefficients depend on θ alone, so
+/// they are off the chain of products, whose every step is then three dependent multiply-adds
+/// (a rotation, then the product, took five). A joint that does not turn has cos = 1, sin = 0; one
+/// that does not slide has dθ = 0: one form for every joint, without branches.
 #[inline(always)]
-fn const_times_rows<S: Real>(c: &Affine<f64>, y: &Affine<S>) -> Affine<S> {
+pub(crate) fn columns_times_joint<S: Real>(x: &Columns<S>, c: &Affine<f64>, m: &[S; 3]) -> Columns<S> {
+    let [cs, sn, t] = *m;
+    build(|j| {
+        let alpha = cs.maddc(c[0][j], -(sn * c[1][j]));
+        let beta = sn.maddc(c[0][j], cs * c[1][j]);
+        let acc: [S; 4] = if j == 3 {
+            let d = t + S::splat(c[2][3]);
+            build(|r| x[2][r].madd(d, x[3][r]))
+        } else {
+            build(|r| x[2][r] * c[2][j])
+        };
+        build(|r| x[0][r].madd(alpha, x[1][r].madd(beta, acc[r])))
+    })
+}
+
+/// C · E(θ) · y in one step on rows (the body Jacobian's form of [`columns_times_joint`]): row i
+/// is α_i y_0 + β_i y_1 + C_i2 y_2 + (0, 0, 0, p_i + C_i2 dθ), with α_i = C_i0 cos + C_i1 sin and
+/// β_i = C_i1 cos − C_i0 sin.
+#[inline(always)]
+fn const_times_joint_rows<S: Real>(c: &Affine<f64>, y: &Affine<S>, m: &[S; 3]) -> Affine<S> {
+    let [cs, sn, t] = *m;
     build(|i| {
+        let alpha = cs.maddc(c[i][0], sn * c[i][1]);
+        let beta = cs.maddc(c[i][1], -(sn * c[i][0]));
         let z = S::splat(0.0);
-        let mut acc = [z, z, z, S::splat(c[i][3])];
-        for k in 0..3 {
-            for j in 0..4 {
-                acc[j] = y[k][j].maddc(c[i][k], acc[j]);
-            }
-        }
-        acc
+        let last = [z, z, z, t.maddc(c[i][2], S::splat(c[i][3]))];
+        build(|k| y[0][k].madd(alpha, y[1][k].madd(beta, y[2][k].maddc(c[i][2], last[k]))))
     })
 }
 
@@ -230,23 +252,6 @@ impl KinematicChain {
         })
     }
 
-    /// E(θ) · y: the first two rows (R and p alike) turn by aθ, p_z shifts by dθ.
-    #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // rows 0 and 1 together
-    fn motion_times<S: Real>(axis: Axis, y: &mut Affine<S>, m: &[S; 3]) {
-        let (c, s, t) = (m[0], m[1], m[2]);
-        if axis.turn {
-            for j in 0..4 {
-                let (a, b) = (y[0][j], y[1][j]);
-                y[0][j] = a.madd(c, -(b * s));
-                y[1][j] = b.madd(c, a * s);
-            }
-        }
-        if !axis.turn || axis.pitch != 0.0 {
-            y[2][3] += t;
-        }
-    }
-
     /// T_sb(θ), as columns.
     #[inline(always)]
     pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
@@ -256,8 +261,7 @@ impl KinematicChain {
             let ms = self.motions.chunk(q, chunk);
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
-                columns_times_motion(self.axes[start + k], &mut x, m);
-                x = columns_times_const(&x, &self.c[start + k]);
+                x = columns_times_joint(&x, &self.c[start + k], m);
             }
         }
         x
@@ -306,8 +310,7 @@ impl KinematicChain {
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
                 Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                columns_times_motion(self.axes[i], &mut x, m);
-                x = columns_times_const(&x, &self.c[i]);
+                x = columns_times_joint(&x, &self.c[i], m);
             }
         }
         pose_of_columns(&x)
@@ -337,8 +340,7 @@ impl KinematicChain {
                     col[3 + k] = y[2][k] * sc;
                 }
             }
-            Self::motion_times(axis, &mut y, &motions[i]);
-            y = const_times_rows(if i > 0 { &self.c[i - 1] } else { &self.base }, &y);
+            y = const_times_joint_rows(if i > 0 { &self.c[i - 1] } else { &self.base }, &y, &motions[i]);
         }
         pose_of(&y)
     }

@@ -188,6 +188,38 @@ mod avx2 {
         [col(0, V4::zero()), col(1, V4::zero()), col(2, V4::zero()), col(3, x[3])]
     }
 
+    /// x · E(θ) · C in one step (as `columns_times_joint`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn columns_times_joint(x: &[V4; 4], c: &Affine<f64>, m: &[f64; 3]) -> [V4; 4] {
+        let [cs, sn, t] = *m;
+        let col = |j: usize| {
+            let alpha = fused(cs, c[0][j], -(sn * c[1][j]));
+            let beta = fused(sn, c[0][j], cs * c[1][j]);
+            let acc = if j == 3 {
+                x[2].madd(V4::splat(t + c[2][3]), x[3])
+            } else {
+                x[2].mul(V4::splat(c[2][j]))
+            };
+            x[0].madd(V4::splat(alpha), x[1].madd(V4::splat(beta), acc))
+        };
+        [col(0), col(1), col(2), col(3)]
+    }
+
+    /// C · E(θ) · y in one step on rows (as `const_times_joint_rows`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn const_times_joint_rows(c: &Affine<f64>, y: &[V4; 3], m: &[f64; 3]) -> [V4; 3] {
+        let [cs, sn, t] = *m;
+        let row = |i: usize| {
+            let alpha = fused(cs, c[i][0], sn * c[i][1]);
+            let beta = fused(cs, c[i][1], -(sn * c[i][0]));
+            let last = V4::new([0.0, 0.0, 0.0, fused(t, c[i][2], c[i][3])]);
+            y[0].madd(V4::splat(alpha), y[1].madd(V4::splat(beta), y[2].maddc(c[i][2], last)))
+        };
+        [row(0), row(1), row(2)]
+    }
+
     #[inline]
     #[target_feature(enable = "avx2")]
     fn columns_of(a: &Affine<f64>) -> [V4; 4] {
@@ -209,8 +241,7 @@ mod avx2 {
             let ms = chain.motions.chunk(q, chunk);
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
-                columns_times_motion(chain.axes[start + k], &mut x, m);
-                x = columns_times_const(&x, &chain.c[start + k]);
+                x = columns_times_joint(&x, &chain.c[start + k], m);
             }
         }
         to_columns(&x)
@@ -335,21 +366,9 @@ mod avx2 {
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
                 moved_axis(chain.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                columns_times_motion(chain.axes[i], &mut x, m);
-                x = columns_times_const(&x, &chain.c[i]);
+                x = columns_times_joint(&x, &chain.c[i], m);
             }
         }
-    }
-
-    /// C · y for a constant C on rows (as `const_times_rows`).
-    #[inline]
-    #[target_feature(enable = "avx2,fma")]
-    fn const_times_rows(c: &Affine<f64>, y: &[V4; 3]) -> [V4; 3] {
-        let row = |i: usize| {
-            let acc = V4::new([0.0, 0.0, 0.0, c[i][3]]);
-            y[2].maddc(c[i][2], y[1].maddc(c[i][1], y[0].maddc(c[i][0], acc)))
-        };
-        [row(0), row(1), row(2)]
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -375,17 +394,7 @@ mod avx2 {
                 col[..3].fill(0.0);
                 col[3..].copy_from_slice(&v[..3]);
             }
-            let [c, s, t] = motions[i];
-            if axis.turn {
-                let (c, s) = (V4::splat(c), V4::splat(s));
-                let (a, b) = (y[0], y[1]);
-                y[0] = a.madd(c, b.mul(s).neg());
-                y[1] = b.madd(c, a.mul(s));
-            }
-            if !axis.turn || axis.pitch != 0.0 {
-                y[2] = y[2].add(V4::new([0.0, 0.0, 0.0, t]));
-            }
-            y = const_times_rows(if i > 0 { &chain.c[i - 1] } else { &chain.base }, &y);
+            y = const_times_joint_rows(if i > 0 { &chain.c[i - 1] } else { &chain.base }, &y, &motions[i]);
         }
     }
 }
