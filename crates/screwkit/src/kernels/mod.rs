@@ -263,11 +263,15 @@ impl MotionScales {
     #[inline(always)]
     pub(crate) fn chunk<S: Real>(&self, q: &[S], c: usize) -> [[S; 3]; CHUNK] {
         let start = c * CHUNK;
-        let qc = &q[start..q.len().min(start + CHUNK)];
-        // An element-wise copy: `copy_from_slice` of a variable length is a call to memcpy.
+        // A full chunk as a fixed-length copy; the last, partial one lane by lane with a fixed trip
+        // count (a copy of a variable length, or a loop LLVM recognises as one, is a call to memcpy).
         let mut qs = [S::splat(0.0); CHUNK];
-        for (x, &v) in qs.iter_mut().zip(qc) {
-            *x = v;
+        if let Some(full) = q.get(start..start + CHUNK) {
+            qs.copy_from_slice(full);
+        } else {
+            for (k, x) in qs.iter_mut().enumerate() {
+                *x = q.get(start + k).copied().unwrap_or(S::splat(0.0));
+            }
         }
         let mut theta = [S::splat(0.0); CHUNK];
         for k in 0..CHUNK {
@@ -296,9 +300,15 @@ impl MotionScales {
         for c in 0..Self::chunks(q.len()) {
             let ms = self.chunk(q, c);
             let start = c * CHUNK;
-            // Element by element: `copy_from_slice` of a variable length is a call to memmove.
-            for (o, m) in out[start..q.len()].iter_mut().zip(&ms) {
-                *o = *m;
+            // As in `chunk`: no copy of a variable length (a call to memmove).
+            if start + CHUNK <= q.len() {
+                out[start..start + CHUNK].copy_from_slice(&ms);
+            } else {
+                for (k, m) in ms.iter().enumerate() {
+                    if start + k < q.len() {
+                        out[start + k] = *m;
+                    }
+                }
             }
         }
     }
