@@ -151,6 +151,12 @@ mod avx2 {
         fn maddc(self, c: f64, b: Self) -> Self {
             self.madd(V4::splat(c), b)
         }
+        /// Into `out[..4]`.
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn store(self, out: &mut [f64]) {
+            out[..4].copy_from_slice(&self.to_array());
+        }
         #[inline]
         #[target_feature(enable = "avx2")]
         fn to_array(self) -> [f64; 4] {
@@ -299,35 +305,61 @@ mod avx2 {
                 out[6 + 4 * c..10 + 4 * c].copy_from_slice(&g.to_array());
             }
         }
+        // The six rows, each cut into blocks of four joints: no bounds checks in the loops below.
+        let (r0, rest) = rows.split_at(n4);
+        let (r1, rest) = rest.split_at(n4);
+        let (r2, rest) = rest.split_at(n4);
+        let (r3, rest) = rest.split_at(n4);
+        let (r4, r5) = rest.split_at(n4);
+        let r = [r0, r1, r2, r3, r4, &r5[..n4]];
+        let blocks = |k: usize| r[k].chunks_exact(4).map(|a| V4::new([a[0], a[1], a[2], a[3]]));
         let mut ic = [V4::zero(); 3];
         let mut mass = 0.0;
-        for i in (0..n).rev() {
+        for (i, (g, joint)) in scratch.iter().zip(&chain.joints).enumerate().rev() {
             for (c, sum) in ic.iter_mut().enumerate() {
-                *sum = sum.add(load(&scratch[i], 6 + 4 * c));
+                *sum = sum.add(load(g, 6 + 4 * c));
             }
-            mass += chain.joints[i].m;
+            mass += joint.m;
             let (a, b, c) = (ic[0].to_array(), ic[1].to_array(), ic[2].to_array());
             let ica = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], c[0], c[1], c[2], c[3]];
-            let si = |k: usize| rows[k * n4 + i];
+            let si = |k: usize| r[k][i];
             let f = composite_times(&ica, mass, &[[si(0), si(1), si(2)], [si(3), si(4), si(5)]]);
-            for block in 0..=i / 4 {
-                let at = |k: usize| load(rows, k * n4 + 4 * block);
-                let dot = at(5).maddc(
+            let row = &mut m[i * n..(i + 1) * n];
+            let six = blocks(0)
+                .zip(blocks(1))
+                .zip(blocks(2))
+                .zip(blocks(3))
+                .zip(blocks(4))
+                .zip(blocks(5));
+            for (block, (((((s0, s1), s2), s3), s4), s5)) in six.take(i / 4 + 1).enumerate() {
+                let dot = s5.maddc(
                     f[1][2],
-                    at(4).maddc(
+                    s4.maddc(
                         f[1][1],
-                        at(3).maddc(
+                        s3.maddc(
                             f[1][0],
-                            at(2).maddc(f[0][2], at(1).maddc(f[0][1], at(0).mul(V4::splat(f[0][0])))),
+                            s2.maddc(f[0][2], s1.maddc(f[0][1], s0.mul(V4::splat(f[0][0])))),
                         ),
                     ),
                 );
-                let dot = dot.to_array();
-                for (t, &x) in dot.iter().enumerate().take(i + 1 - 4 * block) {
-                    let jj = 4 * block + t;
-                    m[i * n + jj] = x;
-                    m[jj * n + i] = x;
+                // Row i's entries j ≤ i; a whole block of four goes in at once, its entries right of
+                // the diagonal (S_jᵀ F_i for j > i, not M_ij) overwritten by the mirror below.
+                let at = 4 * block;
+                if at + 4 <= n {
+                    dot.store(&mut row[at..at + 4]);
+                } else {
+                    // Lane by lane (a copy of a variable length is a call to memcpy).
+                    for (t, &x) in dot.to_array().iter().enumerate() {
+                        if at + t <= i {
+                            row[at + t] = x;
+                        }
+                    }
                 }
+            }
+        }
+        for i in 1..n {
+            for jj in 0..i {
+                m[jj * n + i] = m[i * n + jj];
             }
         }
     }
