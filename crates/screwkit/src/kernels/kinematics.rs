@@ -257,8 +257,15 @@ impl KinematicChain {
     pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
-        for chunk in 0..MotionScales::chunks(n) {
-            let ms = self.motions.chunk(q, chunk);
+        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
+        // previous chunk's chain of products rather than after it.
+        let chunks = MotionScales::chunks(n);
+        let mut next = self.motions.chunk(q, 0);
+        for chunk in 0..chunks {
+            let ms = next;
+            if chunk + 1 < chunks {
+                next = self.motions.chunk(q, chunk + 1);
+            }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 x = columns_times_joint(&x, &self.c[start + k], m);
@@ -304,8 +311,15 @@ impl KinematicChain {
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
-        for chunk in 0..MotionScales::chunks(n) {
-            let ms = self.motions.chunk(q, chunk);
+        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
+        // previous chunk's chain of products rather than after it.
+        let chunks = MotionScales::chunks(n);
+        let mut next = self.motions.chunk(q, 0);
+        for chunk in 0..chunks {
+            let ms = next;
+            if chunk + 1 < chunks {
+                next = self.motions.chunk(q, chunk + 1);
+            }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;

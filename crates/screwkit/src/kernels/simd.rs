@@ -243,8 +243,15 @@ mod avx2 {
     pub(super) fn fk(chain: &KinematicChain, q: &[f64]) -> Columns<f64> {
         let mut x = columns_of(&chain.base);
         let n = chain.axes.len();
-        for chunk in 0..MotionScales::chunks(n) {
-            let ms = chain.motions.chunk(q, chunk);
+        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
+        // previous chunk's chain of products rather than after it.
+        let chunks = MotionScales::chunks(n);
+        let mut next = chain.motions.chunk(q, 0);
+        for chunk in 0..chunks {
+            let ms = next;
+            if chunk + 1 < chunks {
+                next = chain.motions.chunk(q, chunk + 1);
+            }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 x = columns_times_joint(&x, &chain.c[start + k], m);
@@ -392,8 +399,15 @@ mod avx2 {
     pub(super) fn jacobian_space(chain: &KinematicChain, q: &[f64], j: &mut [f64]) {
         let mut x = columns_of(&chain.base);
         let n = chain.axes.len();
-        for chunk in 0..MotionScales::chunks(n) {
-            let ms = chain.motions.chunk(q, chunk);
+        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
+        // previous chunk's chain of products rather than after it.
+        let chunks = MotionScales::chunks(n);
+        let mut next = chain.motions.chunk(q, 0);
+        for chunk in 0..chunks {
+            let ms = next;
+            if chunk + 1 < chunks {
+                next = chain.motions.chunk(q, chunk + 1);
+            }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
