@@ -257,15 +257,10 @@ impl KinematicChain {
     pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
-        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
-        // previous chunk's chain of products rather than after it.
-        let chunks = MotionScales::chunks(n);
-        let mut next = self.motions.chunk(q, 0);
-        for chunk in 0..chunks {
-            let ms = next;
-            if chunk + 1 < chunks {
-                next = self.motions.chunk(q, chunk + 1);
-            }
+        // (The vector form, `kernels::simd`, computes each chunk's sines one chunk ahead; here, on
+        // lanes of states, that copy of a chunk costs more than it saves.)
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = self.motions.chunk(q, chunk);
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 x = columns_times_joint(&x, &self.c[start + k], m);
@@ -311,15 +306,10 @@ impl KinematicChain {
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
-        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
-        // previous chunk's chain of products rather than after it.
-        let chunks = MotionScales::chunks(n);
-        let mut next = self.motions.chunk(q, 0);
-        for chunk in 0..chunks {
-            let ms = next;
-            if chunk + 1 < chunks {
-                next = self.motions.chunk(q, chunk + 1);
-            }
+        // (The vector form, `kernels::simd`, computes each chunk's sines one chunk ahead; here, on
+        // lanes of states, that copy of a chunk costs more than it saves.)
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = self.motions.chunk(q, chunk);
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
