@@ -281,7 +281,10 @@ mod avx2 {
         let n = chain.joints.len();
         let n4 = crba_rows_len(n) / 6;
         chain.motions.fill(q, motions);
+        // X homogeneous: its last column's fourth lane 1 (it stays 1 through the products below),
+        // so that P = X J comes out with J's last row in its fourth lanes.
         let mut x = columns_of(&IDENTITY);
+        x[3] = V4::new([0.0, 0.0, 0.0, 1.0]);
         for (i, j) in chain.joints.iter().enumerate() {
             x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = motions[i];
@@ -295,12 +298,10 @@ mod avx2 {
             // P = X J, then the first three columns of P Xᵀ (as `DynamicsChain::crba`).
             let jc = &j.pseudo;
             let p = |c: usize| {
-                let last = V4::new([0.0, 0.0, 0.0, jc[c][3]]);
                 x[2].maddc(
                     jc[c][2],
                     x[1].maddc(jc[c][1], x[0].maddc(jc[c][0], x[3].mul(V4::splat(jc[c][3])))),
                 )
-                .add(last)
             };
             let p = [p(0), p(1), p(2), p(3)];
             let out = &mut scratch[i];
