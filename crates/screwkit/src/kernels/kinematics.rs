@@ -255,6 +255,13 @@ impl KinematicChain {
     /// T_sb(θ), as columns.
     #[inline(always)]
     pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
+        self.walk::<false, S>(q, &mut [])
+    }
+
+    /// T_sb as columns, and with `SPACE` the space Jacobian into `j` (not touched otherwise): one
+    /// walk down the chain for both.
+    #[inline(always)]
+    fn walk<const SPACE: bool, S: Real>(&self, q: &[S], j: &mut [S]) -> Columns<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
         // (The vector form, `kernels::simd`, computes each chunk's sines one chunk ahead; here, on
@@ -263,7 +270,11 @@ impl KinematicChain {
             let ms = self.motions.chunk(q, chunk);
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
-                x = columns_times_joint(&x, &self.c[start + k], m);
+                let i = start + k;
+                if SPACE {
+                    Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
+                }
+                x = columns_times_joint(&x, &self.c[i], m);
             }
         }
         x
@@ -304,20 +315,7 @@ impl KinematicChain {
     /// The space Jacobian (6×n, column-major into `j`), and T_sb.
     #[inline(always)]
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
-        let mut x: Columns<S> = columns_of(&self.base);
-        let n = self.axes.len();
-        // (The vector form, `kernels::simd`, computes each chunk's sines one chunk ahead; here, on
-        // lanes of states, that copy of a chunk costs more than it saves.)
-        for chunk in 0..MotionScales::chunks(n) {
-            let ms = self.motions.chunk(q, chunk);
-            let start = chunk * CHUNK;
-            for (k, m) in ms.iter().enumerate().take(n - start) {
-                let i = start + k;
-                Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                x = columns_times_joint(&x, &self.c[i], m);
-            }
-        }
-        pose_of_columns(&x)
+        pose_of_columns(&self.walk::<true, S>(q, j))
     }
 
     /// The body Jacobian (6×n, column-major into `j`), and T_sb; `motions` holds n entries.

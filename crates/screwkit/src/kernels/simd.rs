@@ -239,8 +239,11 @@ mod avx2 {
         [x[0].to_array(), x[1].to_array(), x[2].to_array(), x[3].to_array()]
     }
 
+    /// T_sb as columns, and with `SPACE` the space Jacobian into `j` (which is not touched
+    /// otherwise): one walk down the chain for both.
+    #[inline]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn fk(chain: &KinematicChain, q: &[f64]) -> Columns<f64> {
+    fn walk<const SPACE: bool>(chain: &KinematicChain, q: &[f64], j: &mut [f64]) -> [V4; 4] {
         let mut x = columns_of(&chain.base);
         let n = chain.axes.len();
         // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
@@ -254,10 +257,19 @@ mod avx2 {
             }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
-                x = columns_times_joint(&x, &chain.c[start + k], m);
+                let i = start + k;
+                if SPACE {
+                    moved_axis(chain.axes[i], &x, &mut j[6 * i..6 * i + 6]);
+                }
+                x = columns_times_joint(&x, &chain.c[i], m);
             }
         }
-        to_columns(&x)
+        x
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn fk(chain: &KinematicChain, q: &[f64]) -> Columns<f64> {
+        to_columns(&walk::<false>(chain, q, &mut []))
     }
 
     /// Four numbers from `a[at..at + 4]`.
@@ -398,24 +410,7 @@ mod avx2 {
 
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn jacobian_space(chain: &KinematicChain, q: &[f64], j: &mut [f64]) {
-        let mut x = columns_of(&chain.base);
-        let n = chain.axes.len();
-        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
-        // previous chunk's chain of products rather than after it.
-        let chunks = MotionScales::chunks(n);
-        let mut next = chain.motions.chunk(q, 0);
-        for chunk in 0..chunks {
-            let ms = next;
-            if chunk + 1 < chunks {
-                next = chain.motions.chunk(q, chunk + 1);
-            }
-            let start = chunk * CHUNK;
-            for (k, m) in ms.iter().enumerate().take(n - start) {
-                let i = start + k;
-                moved_axis(chain.axes[i], &x, &mut j[6 * i..6 * i + 6]);
-                x = columns_times_joint(&x, &chain.c[i], m);
-            }
-        }
+        walk::<true>(chain, q, j);
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -448,29 +443,32 @@ mod avx2 {
 
 #[cfg(test)]
 mod tests {
+    use crate::kernels::dynamics::crba_rows_len;
     use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
-    use crate::model::load;
+    use crate::model::{load, Robot};
 
-    /// The vector forms against the generic kernels they stand in for: bit for bit, on robots with
-    /// revolute, prismatic, helical and unnormalised joints, and on chains longer than one chunk
-    /// of sines.
+    /// Robots with revolute, prismatic, helical and unnormalised joints, and chains longer than
+    /// one chunk of sines.
+    fn robots() -> Vec<Robot> {
+        let mut robots = vec![mixed_robot(), random_chain(3), random_chain(13), random_chain(20)];
+        robots.extend(["ur5", "panda", "three_link", "planar_3r"].map(|name| load(name).unwrap()));
+        robots
+    }
+
+    fn state(n: usize, trial: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| ((i * 7 + trial * 13) % 17) as f64 * 0.37 - 3.0)
+            .collect()
+    }
+
+    /// The vector forms against the generic kernels they stand in for.
     #[test]
     fn vector_kinematics_equal_the_generic_kernels_bit_for_bit() {
-        let robots = [
-            mixed_robot(),
-            random_chain(3),
-            random_chain(13),
-            random_chain(20),
-            load("ur5").unwrap(),
-            load("panda").unwrap(),
-        ];
-        for robot in &robots {
+        for robot in &robots() {
             let chain = robot.kinematic_chain.as_ref().unwrap();
             let n = robot.dof();
             for trial in 0..20 {
-                let q: Vec<f64> = (0..n)
-                    .map(|i| ((i * 7 + trial * 13) % 17) as f64 * 0.37 - 3.0)
-                    .collect();
+                let q = state(n, trial);
                 assert_eq!(chain.fk_one(&q), chain.fk_columns(&q), "{} fk", robot.name());
                 let (mut a, mut b) = (vec![0.0; 6 * n], vec![0.0; 6 * n]);
                 chain.jacobian_space_one(&q, &mut a);
@@ -483,40 +481,28 @@ mod tests {
             }
         }
     }
-}
-
-#[cfg(test)]
-mod dynamics_tests {
-    use crate::kernels::dynamics::crba_rows_len;
-    use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
-    use crate::model::load;
 
     #[test]
     fn the_vector_mass_matrix_equals_the_generic_kernel_bit_for_bit() {
-        let robots = [
-            mixed_robot(),
-            random_chain(3),
-            random_chain(13),
-            random_chain(20),
-            load("ur5").unwrap(),
-            load("three_link").unwrap(),
-            load("planar_3r").unwrap(),
-        ];
-        for robot in &robots {
-            let chain = robot.dynamics.as_ref().unwrap().kernel.as_ref().unwrap();
+        let mut checked = 0;
+        for robot in &robots() {
+            // The built-in Panda has no inertias, so no dynamics.
+            let Some(chain) = robot.dynamics.as_ref().and_then(|d| d.kernel.as_ref()) else {
+                continue;
+            };
+            checked += 1;
             let n = robot.dof();
             let mut motions = vec![[0.0; 3]; n];
             let mut scratch = vec![[0.0; 18]; n];
             let mut rows = vec![0.0; crba_rows_len(n)];
             for trial in 0..20 {
-                let q: Vec<f64> = (0..n)
-                    .map(|i| ((i * 5 + trial * 11) % 19) as f64 * 0.33 - 3.0)
-                    .collect();
+                let q = state(n, trial);
                 let (mut a, mut b) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);
                 chain.crba_one(&q, &mut motions, &mut scratch, &mut rows, &mut a);
                 chain.crba(&q, &mut motions, &mut scratch, &mut b);
                 assert_eq!(a, b, "{} mass matrix", robot.name());
             }
         }
+        assert_eq!(checked, 7);
     }
 }
