@@ -8,6 +8,7 @@ screwkit on one random state before it is timed, and a peer that is not installe
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 import os
 import statistics
@@ -44,6 +45,21 @@ def timed(f: Callable[[], object], budget: float, items: int = 1) -> Timing:
     number = max(1, round(budget / max(time.perf_counter() - start, 1e-9)))
     runs = [t / number / items for t in timeit.repeat(f, number=number, repeat=REPEATS)]
     return statistics.median(runs), min(runs), max(runs)
+
+
+def timed_together(fs: dict[str, Callable[[], object]], budget: float) -> dict[str, Timing]:
+    """`timed` for several calls at once, their timings interleaved (one of each per round), so
+    that the machine's drift within the hour shifts them alike and their ratios hold."""
+    numbers = {}
+    for name, f in fs.items():
+        start = time.perf_counter()
+        f()
+        numbers[name] = max(1, round(budget / max(time.perf_counter() - start, 1e-9)))
+    runs: dict[str, list[float]] = {name: [] for name in fs}
+    for _ in range(REPEATS):
+        for name, f in fs.items():
+            runs[name].append(timeit.timeit(f, number=numbers[name]) / numbers[name])
+    return {name: (statistics.median(r), min(r), max(r)) for name, r in runs.items()}
 
 
 def _swap(j: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -309,13 +325,14 @@ def robot_rows(label: str, urdf: str, tip: str, peers: list, folder: str, quick:
         ]
         check_rows.append((label, op, check))
         state = (q, dq, X[0])
-        single = {"screwkit": timed(lambda f=ours.calls[op], s=state: f(*s), single_budget)}
+        # Single calls: every peer's interleaved with screwkit's, round by round.
+        calls = {"screwkit": ours.calls[op]} | {name: built[name].calls[op] for name, _, _ in peers if name in built}
+        single = timed_together({name: functools.partial(f, *state) for name, f in calls.items()}, single_budget)
         batch = {"screwkit": (timed(lambda f=ours.batch[op], s=(Q, DQ, X): f(*s), batch_budget, BATCH), "")}
         for name, _, _ in peers:
             if name not in built:
                 continue
             peer = built[name]
-            single[name] = timed(lambda f=peer.calls[op], s=state: f(*s), single_budget)
             k = int(min(BATCH, max(LOOP_MIN, batch_budget / single[name][0])))
             states_k = (Q[:k], DQ[:k], X[:k])
             if op in peer.batch:
