@@ -72,7 +72,8 @@ lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the type
 	$(BIN)/python -m mypy.stubtest screwkit._core
 
 # The benches' native builds share make build's tuned target directory, so nothing compiles twice.
-TUNED := RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=target/native/cargo
+# Absolute: criterion resolves a relative CARGO_TARGET_DIR against the bench's own crate folder.
+TUNED := RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=$(CURDIR)/target/native/cargo
 
 .PHONY: bench
 bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion benches)
