@@ -4,7 +4,8 @@
 //! Joint i's transform is T_i = T_z(θ) K_i with K_i fixed and T_z = (R_z(−sθ), dẑ) (d = −shθ for a
 //! revolute or helical joint, −sθ for a prismatic one), so [Ad_{T_i}] is [Ad_{K_i}] after a
 //! rotation about z, and every congruence [Ad_T]ᵀ X [Ad_T] is a cheap one about z followed by one
-//! with constants. Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
+//! with constants (for the articulated inertias, three turns about coordinate axes and a shift:
+//! [`KTurns`]). Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
 use super::kinematics::{
     affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Columns, Pose,
@@ -26,6 +27,8 @@ pub(super) struct Joint {
     a: [f64; 6],
     /// The pseudo-inertia J = [[Σ, b], [bᵀ, m]] with Σ = ½ tr(A) 1 − A, by columns.
     pub(super) pseudo: [[f64; 4]; 4],
+    /// K_i as turns about coordinate axes, for the articulated inertias.
+    turns: KTurns,
 }
 
 /// The chain for the dynamics kernels.
@@ -62,6 +65,7 @@ impl DynamicsChain {
                 });
                 Joint {
                     pseudo,
+                    turns: KTurns::of(&Pose::of(&k)),
                     k: Pose::of(&k),
                     k_inv: affine_of(&Pose::of(&k.inverse())),
                     axis,
@@ -201,6 +205,14 @@ fn ad_joint_t<S: Real>(j: &Joint, cs: &[S; 3], f: &Six<S>) -> Six<S> {
     ad_k_t(&j.k, &x)
 }
 
+/// Fᵀ V as a sum of pairs (a shorter chain than one running sum).
+#[inline(always)]
+fn dot6<S: Real>(f: &Six<S>, v: &Six<S>) -> S {
+    let w = f[0][1].madd(v[0][1], f[0][0] * v[0][0]);
+    let l = f[1][1].madd(v[1][1], f[1][0] * v[1][0]);
+    f[0][2].madd(v[0][2], f[1][2].madd(v[1][2], w + l))
+}
+
 /// Fᵀ Z.
 #[inline(always)]
 fn dot_axis<S: Real>(axis: Axis, f: &Six<S>) -> S {
@@ -324,28 +336,6 @@ impl DynamicsChain {
         }
     }
 }
-
-/// Rᵀ A R for a symmetric A and a constant R, as (xx, xy, xz, yy, yz, zz).
-#[inline(always)]
-fn sym_rot_t<S: Real>(r: &[f64; 9], a: &[S; 6]) -> [S; 6] {
-    // Columns of A R: A r_j with r_j R's column j; then entry (i, j) = r_i · (A r_j).
-    let col = |j: usize| symc_col(a, [r[j], r[3 + j], r[6 + j]]);
-    let (c0, c1, c2) = (col(0), col(1), col(2));
-    let d = |i: usize, x: &V3<S>| x[2].maddc(r[6 + i], x[1].maddc(r[3 + i], x[0] * r[i]));
-    [d(0, &c0), d(0, &c1), d(0, &c2), d(1, &c1), d(1, &c2), d(2, &c2)]
-}
-
-/// A x for a variable symmetric A and a constant x.
-#[inline(always)]
-fn symc_col<S: Real>(a: &[S; 6], x: V3<f64>) -> V3<S> {
-    [
-        a[2].maddc(x[2], a[1].maddc(x[1], a[0] * x[0])),
-        a[4].maddc(x[2], a[3].maddc(x[1], a[1] * x[0])),
-        a[5].maddc(x[2], a[4].maddc(x[1], a[2] * x[0])),
-    ]
-}
-
-impl DynamicsChain {}
 
 /// What the mass matrix keeps per joint: S_i, then the first three columns of the link's
 /// pseudo-inertia in the base frame (see [`DynamicsChain::crba`]).
@@ -591,70 +581,140 @@ impl<S: Real> Sym6<S> {
         }
     }
 
-    /// [Ad_{T_z}]ᵀ X [Ad_{T_z}]: shift along z, then every block R_z(θ) · R_z(θ)ᵀ.
+    /// Q X Qᵀ on every block for Q a rotation by (cos, sin) = (c, s) in the (y, z) plane with
+    /// `X_PLANE` (about x), else in the (x, y) plane (about z).
     #[inline(always)]
-    fn congruence_z(&self, axis: Axis, cs: &[S; 3]) -> Self {
+    fn turned<const X_PLANE: bool>(&self, c: S, s: S) -> Self {
+        // The plane's axes, as B's rows and columns.
+        let (p, q) = if X_PLANE { (1, 2) } else { (0, 1) };
+        let (c2, s2) = (c.madd(c, -(s * s)), (c * s) * 2.0);
+        // Q B Qᵀ: rows p and q, then columns p and q.
+        let mut b = self.b;
+        for k in 0..3 {
+            let (bp, bq) = (b[3 * p + k], b[3 * q + k]);
+            b[3 * p + k] = c.madd(bp, -(s * bq));
+            b[3 * q + k] = s.madd(bp, c * bq);
+        }
+        for i in 0..3 {
+            let (bp, bq) = (b[3 * i + p], b[3 * i + q]);
+            b[3 * i + p] = c.madd(bp, -(s * bq));
+            b[3 * i + q] = s.madd(bp, c * bq);
+        }
+        Sym6 {
+            a: sym_turned::<X_PLANE, S>(&self.a, c, s, c2, s2),
+            b,
+            c: sym_turned::<X_PLANE, S>(&self.c, c, s, c2, s2),
+        }
+    }
+
+    /// [Ad_{T_i}]ᵀ X [Ad_{T_i}] for T_i = T_z(θ) K_i, with K_i's rotation as three turns about
+    /// coordinate axes (see [`KTurns`]): the first merges with the joint's own turn about z, so
+    /// the congruence is three cheap turns and one or two shifts where a general rotation would
+    /// take Rᵀ · R on every block (about 2.5x the operations).
+    #[inline(always)]
+    fn congruence_joint(&self, j: &Joint, cs: &[S; 3]) -> Self {
         let zero = S::splat(0.0);
+        let axis = j.axis;
+        let t = &j.turns;
         let x = if axis.pitch != 0.0 || !axis.turn {
             self.shifted(&[zero, zero, cs[2]])
         } else {
             *self
         };
-        if !axis.turn {
-            return x;
-        }
-        let (c, s) = (cs[0], cs[1]);
-        let (c2, s2) = (c.madd(c, -(s * s)), (c * s) * 2.0);
-        let sym = |a: &[S; 6]| {
-            let u = (a[0] + a[3]) * 0.5;
-            let w = (a[0] - a[3]) * 0.5;
-            [
-                c2.madd(w, u) - s2 * a[1],
-                s2.madd(w, c2 * a[1]),
-                c.madd(a[2], -(s * a[4])),
-                u - c2.madd(w, -(s2 * a[1])),
-                s.madd(a[2], c * a[4]),
-                a[5],
-            ]
+        // T_z's turn R_z(−φ) then R_z(a): (cos, sin) of φ − a for the turn Q = R_z(φ − a).
+        let (ca, sa) = t.z_first;
+        let mut x = if axis.turn {
+            x.turned::<false>(cs[0].maddc(ca, cs[1] * sa), cs[1].maddc(ca, -(cs[0] * sa)))
+        } else if t.z_first_turns {
+            x.turned::<false>(S::splat(ca), S::splat(-sa))
+        } else {
+            x
         };
-        // B' = R B Rᵀ with R = R_z(θ): rows, then columns.
-        let b = &x.b;
-        let mut r = [zero; 9];
-        for k in 0..3 {
-            r[k] = c.madd(b[k], -(s * b[3 + k]));
-            r[3 + k] = s.madd(b[k], c * b[3 + k]);
-            r[6 + k] = b[6 + k];
+        if let Some(p) = &t.shift {
+            x = x.shifted(&splat_all(p));
         }
-        let mut out = r;
-        for i in 0..3 {
-            out[3 * i] = c.madd(r[3 * i], -(s * r[3 * i + 1]));
-            out[3 * i + 1] = s.madd(r[3 * i], c * r[3 * i + 1]);
+        if let Some((c, s)) = t.x {
+            x = x.turned::<true>(S::splat(c), S::splat(s));
         }
-        Sym6 {
-            a: sym(&x.a),
-            b: out,
-            c: sym(&x.c),
+        if let Some((c, s)) = t.z_last {
+            x = x.turned::<false>(S::splat(c), S::splat(s));
         }
+        x
     }
+}
 
-    /// [Ad_K]ᵀ X [Ad_K] for a constant K = (R, p): the shift, then Rᵀ · R on every block.
-    #[inline(always)]
-    fn congruence_k(&self, k: &Pose<f64>) -> Self {
-        let x = self.shifted(&splat_all(&k.p));
+/// Q A Qᵀ for a symmetric A (xx, xy, xz, yy, yz, zz) and Q a turn by (cos, sin) = (c, s), as in
+/// [`Sym6::turned`]; (c2, s2) are the double angle's.
+#[inline(always)]
+fn sym_turned<const X_PLANE: bool, S: Real>(a: &[S; 6], c: S, s: S, c2: S, s2: S) -> [S; 6] {
+    // The plane's axes p, q and the fixed one f, as indices into (xx, xy, xz, yy, yz, zz).
+    let (pp, pq, qq, fp, fq) = if X_PLANE { (3, 4, 5, 1, 2) } else { (0, 1, 3, 2, 4) };
+    let u = (a[pp] + a[qq]) * 0.5;
+    let w = (a[pp] - a[qq]) * 0.5;
+    let mut out = *a;
+    out[pp] = c2.madd(w, u) - s2 * a[pq];
+    out[pq] = s2.madd(w, c2 * a[pq]);
+    out[qq] = u - c2.madd(w, -(s2 * a[pq]));
+    out[fp] = c.madd(a[fp], -(s * a[fq]));
+    out[fq] = s.madd(a[fp], c * a[fq]);
+    out
+}
+
+/// K = (R, p) as T(p) R_z(a) R_x(b) R_z(c) = R_z(a) T(R_z(a)ᵀ p) R_x(b) R_z(c) (Euler angles
+/// z-x-z), for [`Sym6::congruence_joint`]: each turn's congruence Q · Qᵀ with Q = R_z(−a),
+/// R_x(−b), R_z(−c) in turn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct KTurns {
+    /// (cos a, sin a), and whether a ≠ 0.
+    z_first: (f64, f64),
+    z_first_turns: bool,
+    /// R_z(a)ᵀ p, absent for p = 0.
+    shift: Option<V3<f64>>,
+    /// (cos b, −sin b), absent for b = 0.
+    x: Option<(f64, f64)>,
+    /// (cos c, −sin c), absent for c = 0.
+    z_last: Option<(f64, f64)>,
+}
+
+impl KTurns {
+    /// The factors of K, each turn taken from what is left of R after the ones before it, so
+    /// that their product is R to rounding however close b is to 0 or π.
+    #[allow(clippy::float_cmp)] // a turn or shift that is exactly the identity is skipped
+    fn of(k: &Pose<f64>) -> Self {
         let r = &k.r;
-        // Rᵀ B R: (B R) columns B r_j, then rows.
-        let br: [V3<S>; 3] = build(|j| {
-            let col = [r[j], r[3 + j], r[6 + j]];
-            build(|i| x.b[3 * i + 2].maddc(col[2], x.b[3 * i + 1].maddc(col[1], x.b[3 * i] * col[0])))
-        });
-        let b = build(|e| {
-            let (i, j) = (e / 3, e % 3);
-            br[j][2].maddc(r[6 + i], br[j][1].maddc(r[3 + i], br[j][0] * r[i]))
-        });
-        Sym6 {
-            a: sym_rot_t(r, &x.a),
-            b,
-            c: sym_rot_t(r, &x.c),
+        let unit = |c: f64, s: f64| {
+            let h = c.hypot(s);
+            if h > 0.0 {
+                (c / h, s / h)
+            } else {
+                (1.0, 0.0)
+            }
+        };
+        // R's third column is s_b (sin a, −cos a, ·).
+        let (ca, sa) = unit(-r[5], r[2]);
+        // M = R_z(a)ᵀ R = R_x(b) R_z(c): its third column is (0, −sin b, cos b).
+        let m = |i: usize, j: usize| match i {
+            0 => ca * r[j] + sa * r[3 + j],
+            1 => -sa * r[j] + ca * r[3 + j],
+            _ => r[6 + j],
+        };
+        let (cb, sb) = unit(m(2, 2), -m(1, 2));
+        // N = R_x(b)ᵀ M = R_z(c): its first column is (cos c, sin c, 0).
+        let n = |i: usize, j: usize| match i {
+            0 => m(0, j),
+            1 => cb * m(1, j) + sb * m(2, j),
+            _ => -sb * m(1, j) + cb * m(2, j),
+        };
+        let (cc, sc) = unit(n(0, 0), n(1, 0));
+        let turns = |c: f64, s: f64| s != 0.0 || c != 1.0;
+        let turn = |c: f64, s: f64| turns(c, s).then_some((c, -s));
+        let p = &k.p;
+        KTurns {
+            z_first: (ca, sa),
+            z_first_turns: turns(ca, sa),
+            shift: (*p != [0.0; 3]).then_some([ca * p[0] + sa * p[1], -sa * p[0] + ca * p[1], p[2]]),
+            x: turn(cb, sb),
+            z_last: turn(cc, sc),
         }
     }
 }
@@ -665,7 +725,8 @@ pub(crate) struct AbaJoint<S> {
     c: Six<S>,
     p: Six<S>,
     ia: Sym6<S>,
-    u: Six<S>,
+    /// [Ad_{T_i}]ᵀ U_i.
+    ut: Six<S>,
     inv_d: S,
     uu: S,
 }
@@ -681,7 +742,7 @@ impl<S: Real> AbaJoint<S> {
                 b: [z; 9],
                 c: [z; 6],
             },
-            u: [[z; 3]; 2],
+            ut: [[z; 3]; 2],
             inv_d: z,
             uu: z,
         }
@@ -736,41 +797,84 @@ impl DynamicsChain {
                 (worst, worst_joint) = (d.abs_min() / scale, i);
             }
             let inv_d = S::splat(1.0) / d;
-            s.u = u;
+            // U moved to the parent, for both passes: U's rank-one terms are taken off after the
+            // move (the move is linear), so that it need not wait for the division.
+            let ut = ad_joint_t(j, &motions[i], &u);
+            let uu = tau[i] - dot_axis(j.axis, &s.p);
+            // u − Uᵀc, so that the last pass has θ̈ = (u − Uᵀc − (Ad_Tᵀ U)ᵀ a_parent) / D.
+            s.uu = uu - dot6(&u, &s.c);
+            s.ut = ut;
             s.inv_d = inv_d;
-            s.uu = tau[i] - dot_axis(j.axis, &s.p);
             if i > 0 {
-                let mut ia = s.ia;
-                ia.minus_outer(&u, inv_d);
-                let icx = ia.times(&s.c);
+                // I^a = I^A − U Uᵀ/D and p^a = p + I^a c + U u/D = p + I^A c + U (u − Uᵀc)/D,
+                // moved to the parent.
+                let mut moved = s.ia.congruence_joint(j, &motions[i]);
+                moved.minus_outer(&ut, inv_d);
+                let iac = s.ia.times(&s.c);
+                let pm = ad_joint_t(j, &motions[i], &[add3(s.p[0], iac[0]), add3(s.p[1], iac[1])]);
                 let k = s.uu * inv_d;
-                let pa: Six<S> = build(|r| build(|e| u[r][e].madd(k, s.p[r][e] + icx[r][e])));
-                let moved = ia.congruence_z(j.axis, &motions[i]).congruence_k(&j.k);
                 let parent = &mut head[i - 1];
                 parent.ia.add(&moved);
-                let pm = ad_joint_t(j, &motions[i], &pa);
-                parent.p = [add3(parent.p[0], pm[0]), add3(parent.p[1], pm[1])];
+                parent.p = build(|r| build(|e| ut[r][e].madd(k, parent.p[r][e] + pm[r][e])));
             }
         }
         let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
         for (i, j) in self.joints.iter().enumerate() {
             let s = &scratch[i];
-            let x = ad_joint(j, &motions[i], &a);
-            a = [add3(x[0], s.c[0]), add3(x[1], s.c[1])];
-            let ua = s.u[0][2].madd(
-                a[0][2],
-                s.u[0][1].madd(
-                    a[0][1],
-                    s.u[0][0].madd(
-                        a[0][0],
-                        s.u[1][2].madd(a[1][2], s.u[1][1].madd(a[1][1], s.u[1][0] * a[1][0])),
-                    ),
-                ),
-            );
-            let x = (s.uu - ua) * s.inv_d;
+            let x = (s.uu - dot6(&s.ut, &a)) * s.inv_d;
+            let moved = ad_joint(j, &motions[i], &a);
+            a = [add3(moved[0], s.c[0]), add3(moved[1], s.c[1])];
             ddq[i] = x;
             add_axis(j.axis, &mut a, x);
         }
         (worst, worst_joint)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{KTurns, Pose};
+    use crate::rigid::{Se3, So3};
+    use nalgebra::{Matrix3, Vector3};
+
+    fn turn(axis: usize, c: f64, s: f64) -> Matrix3<f64> {
+        let mut m = Matrix3::identity();
+        let (p, q) = [(1, 2), (2, 0), (0, 1)][axis];
+        m[(p, p)] = c;
+        m[(q, q)] = c;
+        m[(p, q)] = -s;
+        m[(q, p)] = s;
+        m
+    }
+
+    /// R_z(a) R_x(b) R_z(c) and T(p) = R_z(a) T(shift) R_z(a)ᵀ rebuild K, also where b is 0, π
+    /// or within rounding of them (the UR5's frames are off a quarter turn by 5e-12).
+    #[test]
+    fn k_turns_rebuild_the_rotation_and_the_shift() {
+        let mut rotations = vec![Matrix3::identity(), turn(0, -1.0, 0.0), turn(2, 0.6, 0.8)];
+        let (c, s) = (
+            (std::f64::consts::FRAC_PI_2 - 4.9e-12).cos(),
+            (std::f64::consts::FRAC_PI_2 - 4.9e-12).sin(),
+        );
+        rotations.push(turn(1, c, s));
+        rotations.push(turn(0, (1e-13_f64).cos(), (1e-13_f64).sin()) * turn(2, 0.0, 1.0));
+        for k in 0..20 {
+            let x = f64::from(k);
+            rotations.push(
+                turn(2, (0.7 * x).cos(), (0.7 * x).sin())
+                    * turn(0, (1.3 * x).cos(), (1.3 * x).sin())
+                    * turn(1, (2.1 * x).cos(), (2.1 * x).sin()),
+            );
+        }
+        for r in rotations {
+            let p = Vector3::new(0.3, -0.2, 0.7);
+            let k = Pose::of(&Se3::from_parts(So3::from_matrix_unchecked(r), p));
+            let t = KTurns::of(&k);
+            let za = turn(2, t.z_first.0, t.z_first.1);
+            let xb = t.x.map_or(Matrix3::identity(), |(c, s)| turn(0, c, -s));
+            let zc = t.z_last.map_or(Matrix3::identity(), |(c, s)| turn(2, c, -s));
+            assert!((za * xb * zc - r).amax() < 1e-15, "{r}");
+            assert!((za * Vector3::from(t.shift.unwrap()) - p).amax() < 1e-15);
+        }
     }
 }
