@@ -306,7 +306,7 @@ impl DynamicsChain {
         scratch: &mut [[S; 6]],
         tau: &mut [S],
     ) {
-        self.motions.fill(q, motions);
+        S::fill_motions(&self.motions, q, motions);
         let zero = S::splat(0.0);
         let mut v: Six<S> = [[zero; 3]; 2];
         let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
@@ -361,7 +361,7 @@ impl DynamicsChain {
     #[allow(clippy::many_single_char_names)] // the textbook's symbols
     pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], scratch: &mut [CrbaScratch<S>], m: &mut [S]) {
         let n = self.joints.len();
-        self.motions.fill(q, motions);
+        S::fill_motions(&self.motions, q, motions);
         let mut x = columns_of::<S>(&IDENTITY);
         for (i, j) in self.joints.iter().enumerate() {
             x = crba_pose(j, x, &motions[i]);
@@ -767,7 +767,7 @@ impl DynamicsChain {
         ddq: &mut [S],
     ) -> (f64, usize) {
         let n = self.joints.len();
-        self.motions.fill(q, motions);
+        S::fill_motions(&self.motions, q, motions);
         let zero = S::splat(0.0);
         let mut v: Six<S> = [[zero; 3]; 2];
         for (i, j) in self.joints.iter().enumerate() {

@@ -322,7 +322,7 @@ impl KinematicChain {
     #[inline(always)]
     pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
         let n = self.axes.len();
-        self.motions.fill(q, motions);
+        S::fill_motions(&self.motions, q, motions);
         let mut y: Affine<S> = splat_affine(&self.c[n - 1]);
         for i in (0..n).rev() {
             // Column i is Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for Q_i = (R, p).

@@ -50,6 +50,12 @@ pub(crate) trait Real:
     fn abs_max(self) -> f64;
     /// The smallest |x| over the lanes.
     fn abs_min(self) -> f64;
+    /// The motions of every joint into `out` ([`MotionScales::fill`], equal bit for bit); for one
+    /// state, four joints per vector where the CPU has AVX2.
+    #[inline(always)]
+    fn fill_motions(scales: &MotionScales, q: &[Self], out: &mut [[Self; 3]]) {
+        scales.fill(q, out);
+    }
 }
 
 impl Real for f64 {
@@ -72,6 +78,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos_in_range(self) -> (Self, Self) {
         sin_cos_reduced(self)
+    }
+    #[inline(always)]
+    fn fill_motions(scales: &MotionScales, q: &[Self], out: &mut [[Self; 3]]) {
+        scales.fill_one(q, out);
     }
     #[inline(always)]
     fn abs_max(self) -> f64 {
@@ -236,8 +246,8 @@ pub(crate) const CHUNK: usize = 8;
 /// to whole chunks.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct MotionScales {
-    angle: Vec<f64>,
-    shift: Vec<f64>,
+    pub(super) angle: Vec<f64>,
+    pub(super) shift: Vec<f64>,
 }
 
 impl MotionScales {
@@ -321,12 +331,32 @@ pub(crate) const SIN_COS_REDUCED_MAX: f64 = 1.0e5;
 
 /// π/2 as PIO2_1 + PIO2_2 + PIO2_2T: the first two of 33 bits each, so k·part is exact for
 /// |k| < 2²⁰, and the rest rounded (fdlibm's `pio2_1`, `pio2_2`, `pio2_2t`).
-const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
-const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
-const PIO2_2T: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
+pub(super) const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+pub(super) const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+pub(super) const PIO2_2T: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
 /// 1.5·2⁵²: adding it rounds a float below 2⁵¹ in magnitude to an integer, whose low bits land
 /// in the mantissa.
-const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+pub(super) const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// sin r = r + r z P(z) with z = r²: P's Taylor coefficients (−1/3!, 1/5!, …) as the pairs
+/// (hi, lo) of Estrin's scheme, hi z + lo, highest first.
+#[allow(clippy::unreadable_literal)]
+pub(super) const SIN_PAIRS: [(f64, f64); 4] = [
+    (2.8114572543455206e-15, -7.647163731819816e-13),
+    (1.6059043836821613e-10, -2.505210838544172e-8),
+    (2.7557319223985893e-6, -1.984126984126984e-4),
+    (8.333333333333333e-3, -1.6666666666666666e-1),
+];
+/// cos r = 1 − z Q(z): Q's coefficients (1/2!, −1/4!, …), the highest alone, then pairs.
+#[allow(clippy::unreadable_literal)]
+pub(super) const COS_TOP: f64 = 1.5619206968586225e-16;
+#[allow(clippy::unreadable_literal)]
+pub(super) const COS_PAIRS: [(f64, f64); 4] = [
+    (-4.779477332387385e-14, 1.1470745597729725e-11),
+    (-2.08767569878681e-9, 2.755731922398589e-7),
+    (-2.48015873015873e-5, 1.388888888888889e-3),
+    (-4.1666666666666664e-2, 0.5),
+];
 
 /// (sin x, cos x), fast and branch-free for |x| ≤ [`SIN_COS_REDUCED_MAX`].
 #[inline(always)]
@@ -354,37 +384,17 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     // instead of Horner's 7-8, which sit on the critical path of every kinematics kernel.
     let z2 = z * z;
     let z4 = z2 * z2;
-    let pair = |hi: f64, lo: f64| fused(hi, z, lo);
+    let pair = |(hi, lo): (f64, f64)| fused(hi, z, lo);
     let sp = fused(
         z4,
-        fused(
-            z2,
-            pair(2.8114572543455206e-15, -7.647163731819816e-13),
-            pair(1.6059043836821613e-10, -2.505210838544172e-8),
-        ),
-        fused(
-            z2,
-            pair(2.7557319223985893e-6, -1.984126984126984e-4),
-            pair(8.333333333333333e-3, -1.6666666666666666e-1),
-        ),
+        fused(z2, pair(SIN_PAIRS[0]), pair(SIN_PAIRS[1])),
+        fused(z2, pair(SIN_PAIRS[2]), pair(SIN_PAIRS[3])),
     );
     let s = fused(r * z, sp, r);
     let cp = fused(
         z4,
-        fused(
-            z4,
-            1.5619206968586225e-16,
-            fused(
-                z2,
-                pair(-4.779477332387385e-14, 1.1470745597729725e-11),
-                pair(-2.08767569878681e-9, 2.755731922398589e-7),
-            ),
-        ),
-        fused(
-            z2,
-            pair(-2.48015873015873e-5, 1.388888888888889e-3),
-            pair(-4.1666666666666664e-2, 0.5),
-        ),
+        fused(z4, COS_TOP, fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1]))),
+        fused(z2, pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
     );
     let c = fused(-z, cp, 1.0);
     // Quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) for q = 0, 1, 2, 3.

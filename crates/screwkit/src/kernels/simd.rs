@@ -11,7 +11,7 @@
 
 use super::dynamics::{CrbaScratch, DynamicsChain};
 use super::kinematics::{Affine, Axis, Columns, KinematicChain};
-use super::CHUNK;
+use super::{MotionScales, CHUNK};
 
 impl DynamicsChain {
     /// The mass matrix (see [`DynamicsChain::crba`]), with the congruences and the n(n+1)/2 dot
@@ -35,6 +35,21 @@ impl DynamicsChain {
         }
         let _ = rows;
         self.crba(q, motions, scratch, m);
+    }
+}
+
+impl MotionScales {
+    /// The motions of every joint (as [`MotionScales::fill`], equal bit for bit).
+    pub(crate) fn fill_one(&self, q: &[f64], out: &mut [[f64; 3]]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: as in `KinematicChain::fk_one`.
+                #[allow(unsafe_code)]
+                return unsafe { avx2::fill_motions(self, q, out) };
+            }
+        }
+        self.fill(q, out);
     }
 }
 
@@ -83,12 +98,17 @@ impl KinematicChain {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Affine, Axis, Columns, CrbaScratch, DynamicsChain, KinematicChain, CHUNK};
+    use super::{Affine, Axis, Columns, CrbaScratch, DynamicsChain, KinematicChain, MotionScales, CHUNK};
     use crate::kernels::dynamics::{composite_times, crba_rows_len, moved_axis_of, IDENTITY};
-    use crate::kernels::{fused, MotionScales};
+    use crate::kernels::{
+        fused, sin_cos, COS_PAIRS, COS_TOP, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
+    };
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_mul_pd, _mm256_permute4x64_pd,
-        _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
+        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blendv_pd,
+        _mm256_castpd256_pd128, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
+        _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute4x64_pd, _mm256_set1_epi64x,
+        _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_sub_pd, _mm256_xor_pd,
+        _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
     };
 
     /// Four numbers in one register.
@@ -171,6 +191,104 @@ mod avx2 {
         }
     }
 
+    /// (sin x, cos x) lane by lane, as [`crate::kernels::sin_cos_reduced`] operation for operation
+    /// (equal bit for bit), for |x| ≤ [`SIN_COS_REDUCED_MAX`] in every lane.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn sin_cos_reduced(x: V4) -> (V4, V4) {
+        let shifted = x
+            .mul(V4::splat(std::f64::consts::FRAC_2_PI))
+            .add(V4::splat(ROUND_MAGIC));
+        let quadrant = _mm256_castpd_si256(shifted.0);
+        let k = V4(_mm256_sub_pd(shifted.0, _mm256_set1_pd(ROUND_MAGIC))).neg();
+        let r = k.maddc(PIO2_2T, k.maddc(PIO2_2, k.maddc(PIO2_1, x)));
+        let z = r.mul(r);
+        let z2 = z.mul(z);
+        let z4 = z2.mul(z2);
+        let pair = |(hi, lo): (f64, f64)| V4::splat(hi).madd(z, V4::splat(lo));
+        let sp = z4.madd(
+            z2.madd(pair(SIN_PAIRS[0]), pair(SIN_PAIRS[1])),
+            z2.madd(pair(SIN_PAIRS[2]), pair(SIN_PAIRS[3])),
+        );
+        let s = r.mul(z).madd(sp, r);
+        let cp = z4.madd(
+            z4.madd(V4::splat(COS_TOP), z2.madd(pair(COS_PAIRS[0]), pair(COS_PAIRS[1]))),
+            z2.madd(pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
+        );
+        let c = z.neg().madd(cp, V4::splat(1.0));
+        // As the scalar form: odd quadrants swap the two, and bit 1 of q (of q + 1) signs sin (cos).
+        let (one, two) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
+        let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(quadrant, one), one));
+        let (a, b) = (_mm256_blendv_pd(s.0, c.0, odd), _mm256_blendv_pd(c.0, s.0, odd));
+        let sin_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, two));
+        let cos_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(quadrant, one), two));
+        (
+            V4(_mm256_xor_pd(a, _mm256_castsi256_pd(sin_sign))),
+            V4(_mm256_xor_pd(b, _mm256_castsi256_pd(cos_sign))),
+        )
+    }
+
+    /// q[at..at + 4], zeros past its end.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn load_or_zero(q: &[f64], at: usize) -> V4 {
+        if let Some(a) = q.get(at..at + 4) {
+            V4::new([a[0], a[1], a[2], a[3]])
+        } else {
+            let x = |k: usize| q.get(at + k).copied().unwrap_or(0.0);
+            V4::new([x(0), x(1), x(2), x(3)])
+        }
+    }
+
+    /// The motions of chunk `c` (as [`MotionScales::chunk`], equal bit for bit), four joints per
+    /// vector.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn motions_chunk(scales: &MotionScales, q: &[f64], c: usize) -> [[f64; 3]; CHUNK] {
+        let mut out = [[0.0; 3]; CHUNK];
+        for half in 0..CHUNK / 4 {
+            let at = c * CHUNK + 4 * half;
+            let qs = load_or_zero(q, at);
+            let theta = qs.mul(load(&scales.angle, at));
+            let d = qs.mul(load(&scales.shift, at)).to_array();
+            let magnitude = _mm256_and_pd(theta.0, _mm256_set1_pd(f64::from_bits(!(1 << 63))));
+            let in_range = _mm256_cmp_pd::<_CMP_LE_OQ>(magnitude, _mm256_set1_pd(SIN_COS_REDUCED_MAX));
+            let (s, co) = if _mm256_movemask_pd(in_range) == 0b1111 {
+                let (s, co) = sin_cos_reduced(theta);
+                (s.to_array(), co.to_array())
+            } else {
+                // Lane by lane, as the scalar form (the standard library beyond the range).
+                let t = theta.to_array();
+                let sc = [sin_cos(t[0]), sin_cos(t[1]), sin_cos(t[2]), sin_cos(t[3])];
+                (sc.map(|x| x.0), sc.map(|x| x.1))
+            };
+            for k in 0..4 {
+                out[4 * half + k] = [co[k], s[k], d[k]];
+            }
+        }
+        out
+    }
+
+    /// The motions of every joint into `out` (as [`MotionScales::fill`]).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn fill_motions(scales: &MotionScales, q: &[f64], out: &mut [[f64; 3]]) {
+        let n = q.len();
+        for c in 0..MotionScales::chunks(n) {
+            let ms = motions_chunk(scales, q, c);
+            let start = c * CHUNK;
+            if start + CHUNK <= n {
+                out[start..start + CHUNK].copy_from_slice(&ms);
+            } else {
+                for (k, m) in ms.iter().enumerate() {
+                    if start + k < n {
+                        out[start + k] = *m;
+                    }
+                }
+            }
+        }
+    }
+
     /// x · E(θ) on columns (as `columns_times_motion`).
     #[inline]
     #[target_feature(enable = "avx2,fma")]
@@ -249,11 +367,11 @@ mod avx2 {
         // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
         // previous chunk's chain of products rather than after it.
         let chunks = MotionScales::chunks(n);
-        let mut next = chain.motions.chunk(q, 0);
+        let mut next = motions_chunk(&chain.motions, q, 0);
         for chunk in 0..chunks {
             let ms = next;
             if chunk + 1 < chunks {
-                next = chain.motions.chunk(q, chunk + 1);
+                next = motions_chunk(&chain.motions, q, chunk + 1);
             }
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
@@ -292,7 +410,7 @@ mod avx2 {
     ) {
         let n = chain.joints.len();
         let n4 = crba_rows_len(n) / 6;
-        chain.motions.fill(q, motions);
+        fill_motions(&chain.motions, q, motions);
         // X homogeneous: its last column's fourth lane 1 (it stays 1 through the products below),
         // so that P = X J comes out with J's last row in its fourth lanes.
         let mut x = columns_of(&IDENTITY);
@@ -416,7 +534,7 @@ mod avx2 {
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn jacobian_body(chain: &KinematicChain, q: &[f64], motions: &mut [[f64; 3]], j: &mut [f64]) {
         let n = chain.axes.len();
-        chain.motions.fill(q, motions);
+        fill_motions(&chain.motions, q, motions);
         let last = &chain.c[n - 1];
         let mut y = [V4::new(last[0]), V4::new(last[1]), V4::new(last[2])];
         for i in (0..n).rev() {
@@ -455,10 +573,15 @@ mod tests {
         robots
     }
 
+    /// Joint values in [−3, 3]; from trial 20 on, one beyond the polynomial sines' range.
     fn state(n: usize, trial: usize) -> Vec<f64> {
-        (0..n)
+        let mut q: Vec<f64> = (0..n)
             .map(|i| ((i * 7 + trial * 13) % 17) as f64 * 0.37 - 3.0)
-            .collect()
+            .collect();
+        if trial >= 20 {
+            q[trial % n] = 3.0e5;
+        }
+        q
     }
 
     /// The vector forms against the generic kernels they stand in for.
@@ -467,7 +590,7 @@ mod tests {
         for robot in &robots() {
             let chain = robot.kinematic_chain.as_ref().unwrap();
             let n = robot.dof();
-            for trial in 0..20 {
+            for trial in 0..24 {
                 let q = state(n, trial);
                 assert_eq!(chain.fk_one(&q), chain.fk_columns(&q), "{} fk", robot.name());
                 let (mut a, mut b) = (vec![0.0; 6 * n], vec![0.0; 6 * n]);
@@ -478,6 +601,25 @@ mod tests {
                 chain.jacobian_body_one(&q, &mut motions, &mut a);
                 chain.jacobian_body(&q, &mut motions, &mut b);
                 assert_eq!(a, b, "{} body Jacobian", robot.name());
+            }
+        }
+    }
+
+    #[test]
+    fn vector_motions_equal_the_generic_ones_bit_for_bit() {
+        for robot in &robots() {
+            let chain = robot.kinematic_chain.as_ref().unwrap();
+            let n = robot.dof();
+            for trial in 0..24 {
+                let mut q = state(n, trial);
+                if trial == 23 {
+                    q[0] = f64::NAN;
+                }
+                let (mut a, mut b) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+                chain.motions.fill_one(&q, &mut a);
+                chain.motions.fill(&q, &mut b);
+                let bits = |m: &[[f64; 3]]| m.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a), bits(&b), "{} motions", robot.name());
             }
         }
     }
@@ -495,7 +637,7 @@ mod tests {
             let mut motions = vec![[0.0; 3]; n];
             let mut scratch = vec![[0.0; 18]; n];
             let mut rows = vec![0.0; crba_rows_len(n)];
-            for trial in 0..20 {
+            for trial in 0..24 {
                 let q = state(n, trial);
                 let (mut a, mut b) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);
                 chain.crba_one(&q, &mut motions, &mut scratch, &mut rows, &mut a);
