@@ -334,7 +334,7 @@ impl Robot {
         };
         if let Some(kernel) = &d.kernel {
             // In joint-aligned frames (crate::kernels::dynamics).
-            kernel.crba_one(q, &mut ws.motions, &mut ws.crba, &mut ws.crba_rows, m);
+            kernel.crba_one(q, &mut ws.motions, &mut ws.crba, &mut ws.crba_vector, m);
             return Ok(());
         }
         for ((t, (a, m_inv)), &qi) in ws.t.iter_mut().zip(d.a.iter().zip(&d.m_inv)).zip(q) {

@@ -341,11 +341,6 @@ impl DynamicsChain {
 /// pseudo-inertia in the base frame (see [`DynamicsChain::crba`]).
 pub(crate) type CrbaScratch<S> = [S; 18];
 
-/// The length of the vector mass matrix's rows of S_i: six rows of n padded to a multiple of 4.
-pub(crate) fn crba_rows_len(n: usize) -> usize {
-    6 * n.div_ceil(4) * 4
-}
-
 impl DynamicsChain {
     /// The mass matrix (n², symmetric, into `m`) in the base frame, where each of its n(n+1)/2
     /// entries is one 6-vector dot product (in link frames it would be a wrench transform each:

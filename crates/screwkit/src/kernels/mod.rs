@@ -17,7 +17,7 @@
 mod batch;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
-mod simd;
+pub(crate) mod simd;
 
 pub use batch::BatchPlan;
 

@@ -13,16 +13,22 @@ use super::dynamics::{CrbaScratch, DynamicsChain};
 use super::kinematics::{Affine, Axis, Columns, KinematicChain};
 use super::{MotionScales, CHUNK};
 
+/// The length of the vector mass matrix's scratch for n joints: the S_i as six rows of n padded to
+/// a multiple of 4, then 24 numbers per joint (X_i's columns and S_i).
+pub(crate) fn crba_vector_len(n: usize) -> usize {
+    6 * n.div_ceil(4) * 4 + 24 * n
+}
+
 impl DynamicsChain {
     /// The mass matrix (see [`DynamicsChain::crba`]), with the congruences and the n(n+1)/2 dot
-    /// products as vector operations: `rows` holds [`super::dynamics::crba_rows_len`] numbers
-    /// (the S_i as six rows, four joints per vector), `motions` and `scratch` n entries.
+    /// products as vector operations: `vector` holds [`crba_vector_len`] numbers, `motions` and
+    /// `scratch` (for CPUs without AVX2) n entries.
     pub(crate) fn crba_one(
         &self,
         q: &[f64],
         motions: &mut [[f64; 3]],
         scratch: &mut [CrbaScratch<f64>],
-        rows: &mut [f64],
+        vector: &mut [f64],
         m: &mut [f64],
     ) {
         #[cfg(target_arch = "x86_64")]
@@ -30,10 +36,10 @@ impl DynamicsChain {
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: as in `KinematicChain::fk_one`.
                 #[allow(unsafe_code)]
-                return unsafe { avx2::crba(self, q, motions, scratch, rows, m) };
+                return unsafe { avx2::crba(self, q, motions, vector, m) };
             }
         }
-        let _ = rows;
+        let _ = vector;
         self.crba(q, motions, scratch, m);
     }
 }
@@ -98,17 +104,17 @@ impl KinematicChain {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Affine, Axis, Columns, CrbaScratch, DynamicsChain, KinematicChain, MotionScales, CHUNK};
-    use crate::kernels::dynamics::{composite_times, crba_rows_len, moved_axis_of, IDENTITY};
+    use super::{Affine, Axis, Columns, DynamicsChain, KinematicChain, MotionScales, CHUNK};
+    use crate::kernels::dynamics::IDENTITY;
     use crate::kernels::{
         fused, sin_cos, COS_PAIRS, COS_TOP, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
     };
     use std::arch::x86_64::{
         __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blendv_pd,
         _mm256_castpd256_pd128, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
-        _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute4x64_pd, _mm256_set1_epi64x,
+        _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_epi64x,
         _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_sub_pd, _mm256_xor_pd,
-        _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
+        _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
     };
 
     /// Four numbers in one register.
@@ -398,34 +404,78 @@ mod avx2 {
         V4::new([a[0], a[1], a[2], a[3]])
     }
 
+    /// Lane k of `x` in every lane.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn lane<const K: i32>(x: V4) -> V4 {
+        V4(_mm256_permute4x64_pd::<K>(x.0))
+    }
+
+    /// The lanes (y, z, x, w) and (z, x, y, w) of (x, y, z, w), for cross products.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn turned(x: V4) -> (V4, V4) {
+        (
+            V4(_mm256_permute4x64_pd::<0b11_00_10_01>(x.0)),
+            V4(_mm256_permute4x64_pd::<0b11_01_00_10>(x.0)),
+        )
+    }
+
+    /// a × b in lanes 0-2 (as the scalar `cross`: a_y b_z − a_z b_y, …).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn cross(a: V4, b: V4) -> V4 {
+        let ((a1, a2), (b1, b2)) = (turned(a), turned(b));
+        a1.madd(b2, a2.mul(b1).neg())
+    }
+
+    /// S = Ad_X Z as (ω, v), each in lanes 0-2 (as `moved_axis_of`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn moved_axis_of(axis: Axis, x: &[V4; 4]) -> (V4, V4) {
+        let (z, p) = (x[2], x[3]);
+        let sc = V4::splat(axis.scale);
+        if axis.turn {
+            (z.mul(sc), z.maddc(axis.pitch, cross(p, z)).mul(sc))
+        } else {
+            (V4::zero(), z.mul(sc))
+        }
+    }
+
+    /// Rows 0-2 of the 4×4 transpose: lane k of the four vectors, for k = 0, 1, 2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn transpose3(a: V4, b: V4, c: V4, d: V4) -> [V4; 3] {
+        let (ab_lo, ab_hi) = (_mm256_unpacklo_pd(a.0, b.0), _mm256_unpackhi_pd(a.0, b.0));
+        let (cd_lo, cd_hi) = (_mm256_unpacklo_pd(c.0, d.0), _mm256_unpackhi_pd(c.0, d.0));
+        [
+            V4(_mm256_permute2f128_pd::<0x20>(ab_lo, cd_lo)),
+            V4(_mm256_permute2f128_pd::<0x20>(ab_hi, cd_hi)),
+            V4(_mm256_permute2f128_pd::<0x31>(ab_lo, cd_lo)),
+        ]
+    }
+
+    /// What the vector mass matrix keeps per joint: the first three columns of X_i J_i X_iᵀ, the
+    /// last of X_i J_i (h and m in the base), then S_i's two halves.
+    const CRBA_SLOT: usize = 24;
+
     #[target_feature(enable = "avx2,fma")]
     #[allow(clippy::many_single_char_names)] // the textbook's symbols
-    pub(super) fn crba(
-        chain: &DynamicsChain,
-        q: &[f64],
-        motions: &mut [[f64; 3]],
-        scratch: &mut [CrbaScratch<f64>],
-        rows: &mut [f64],
-        m: &mut [f64],
-    ) {
+    pub(super) fn crba(chain: &DynamicsChain, q: &[f64], motions: &mut [[f64; 3]], buf: &mut [f64], m: &mut [f64]) {
         let n = chain.joints.len();
-        let n4 = crba_rows_len(n) / 6;
+        let n4 = n.div_ceil(4) * 4;
         fill_motions(&chain.motions, q, motions);
+        let (rows, slots) = buf.split_at_mut(6 * n4);
         // X homogeneous: its last column's fourth lane 1 (it stays 1 through the products below),
         // so that P = X J comes out with J's last row in its fourth lanes.
         let mut x = columns_of(&IDENTITY);
         x[3] = V4::new([0.0, 0.0, 0.0, 1.0]);
-        for (i, j) in chain.joints.iter().enumerate() {
+        for ((j, slot), m) in chain.joints.iter().zip(slots.chunks_exact_mut(CRBA_SLOT)).zip(&*motions) {
             x = columns_times_const(&x, &j.k_inv);
-            let [c, s, d] = motions[i];
+            let [c, s, d] = *m;
             columns_times_motion(j.axis, &mut x, &[c, s, -d]);
-            let xa = to_columns(&x);
-            let sv = moved_axis_of(j.axis, &xa);
-            for k in 0..3 {
-                rows[k * n4 + i] = sv[0][k];
-                rows[(3 + k) * n4 + i] = sv[1][k];
-            }
             // P = X J, then the first three columns of P Xᵀ (as `DynamicsChain::crba`).
+            let xa = to_columns(&x);
             let jc = &j.pseudo;
             let p = |c: usize| {
                 x[2].maddc(
@@ -434,13 +484,33 @@ mod avx2 {
                 )
             };
             let p = [p(0), p(1), p(2), p(3)];
-            let out = &mut scratch[i];
             for c in 0..3 {
                 let g = p[2].maddc(
                     xa[2][c],
                     p[1].maddc(xa[1][c], p[0].maddc(xa[0][c], p[3].mul(V4::splat(xa[3][c])))),
                 );
-                out[6 + 4 * c..10 + 4 * c].copy_from_slice(&g.to_array());
+                g.store(&mut slot[4 * c..4 * c + 4]);
+            }
+            p[3].store(&mut slot[12..16]);
+            let (w, v) = moved_axis_of(j.axis, &x);
+            w.store(&mut slot[16..20]);
+            v.store(&mut slot[20..24]);
+        }
+        // S_i as six rows, four joints at a time (zeros past n).
+        let axis_of = |i: usize, half: usize| {
+            if i < n {
+                load(slots, CRBA_SLOT * i + 16 + 4 * half)
+            } else {
+                V4::zero()
+            }
+        };
+        for block in 0..n4 / 4 {
+            for half in 0..2 {
+                let i = 4 * block;
+                let t = transpose3(axis_of(i, half), axis_of(i + 1, half), axis_of(i + 2, half), axis_of(i + 3, half));
+                for (k, r) in t.iter().enumerate() {
+                    r.store(&mut rows[(3 * half + k) * n4 + i..]);
+                }
             }
         }
         // The six rows, each cut into blocks of four joints: no bounds checks in the loops below.
@@ -452,16 +522,19 @@ mod avx2 {
         let r = [r0, r1, r2, r3, r4, &r5[..n4]];
         let blocks = |k: usize| r[k].chunks_exact(4).map(|a| V4::new([a[0], a[1], a[2], a[3]]));
         let mut ic = [V4::zero(); 3];
-        let mut mass = 0.0;
-        for (i, (g, joint)) in scratch.iter().zip(&chain.joints).enumerate().rev() {
+        // h and the mass of the composite: P's last column summed.
+        let mut hm = V4::zero();
+        for (i, slot) in slots.chunks_exact(CRBA_SLOT).enumerate().rev() {
             for (c, sum) in ic.iter_mut().enumerate() {
-                *sum = sum.add(load(g, 6 + 4 * c));
+                *sum = sum.add(load(slot, 4 * c));
             }
-            mass += joint.m;
-            let (a, b, c) = (ic[0].to_array(), ic[1].to_array(), ic[2].to_array());
-            let ica = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], c[0], c[1], c[2], c[3]];
-            let si = |k: usize| r[k][i];
-            let f = composite_times(&ica, mass, &[[si(0), si(1), si(2)], [si(3), si(4), si(5)]]);
+            hm = hm.add(load(slot, 12));
+            // F = I S (as `composite_times`): (tr(Σ) ω − Σ ω + h × v, m v − h × ω).
+            let (w, v) = (load(slot, 16), load(slot, 20));
+            let sw = ic[2].madd(lane::<0xAA>(w), ic[1].madd(lane::<0x55>(w), ic[0].mul(lane::<0x00>(w))));
+            let tr = lane::<0x00>(ic[0]).add(lane::<0x55>(ic[1])).add(lane::<0xAA>(ic[2]));
+            let fm = w.madd(tr, cross(hm, v).add(sw.neg())).to_array();
+            let fl = v.madd(lane::<0xFF>(hm), cross(hm, w).neg()).to_array();
             let row = &mut m[i * n..(i + 1) * n];
             let six = blocks(0)
                 .zip(blocks(1))
@@ -471,13 +544,10 @@ mod avx2 {
                 .zip(blocks(5));
             for (block, (((((s0, s1), s2), s3), s4), s5)) in six.take(i / 4 + 1).enumerate() {
                 let dot = s5.maddc(
-                    f[1][2],
+                    fl[2],
                     s4.maddc(
-                        f[1][1],
-                        s3.maddc(
-                            f[1][0],
-                            s2.maddc(f[0][2], s1.maddc(f[0][1], s0.mul(V4::splat(f[0][0])))),
-                        ),
+                        fl[1],
+                        s3.maddc(fl[0], s2.maddc(fm[2], s1.maddc(fm[1], s0.mul(V4::splat(fm[0]))))),
                     ),
                 );
                 // Row i's entries j ≤ i; a whole block of four goes in at once, its entries right of
@@ -561,7 +631,7 @@ mod avx2 {
 
 #[cfg(test)]
 mod tests {
-    use crate::kernels::dynamics::crba_rows_len;
+    use super::crba_vector_len;
     use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
     use crate::model::{load, Robot};
 
@@ -636,7 +706,7 @@ mod tests {
             let n = robot.dof();
             let mut motions = vec![[0.0; 3]; n];
             let mut scratch = vec![[0.0; 18]; n];
-            let mut rows = vec![0.0; crba_rows_len(n)];
+            let mut rows = vec![0.0; crba_vector_len(n)];
             for trial in 0..24 {
                 let q = state(n, trial);
                 let (mut a, mut b) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);

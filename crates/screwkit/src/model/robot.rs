@@ -471,7 +471,7 @@ impl Robot {
             motions: vec![[0.0; 3]; n],
             rnea: vec![[0.0; 6]; n],
             crba: vec![[0.0; 18]; n],
-            crba_rows: vec![0.0; crate::kernels::dynamics::crba_rows_len(n)],
+            crba_vector: vec![0.0; crate::kernels::simd::crba_vector_len(n)],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
         }
     }
@@ -506,7 +506,7 @@ pub struct Workspace {
     pub(crate) motions: Vec<[f64; 3]>,
     pub(crate) rnea: Vec<[f64; 6]>,
     pub(crate) crba: Vec<crate::kernels::dynamics::CrbaScratch<f64>>,
-    /// The joints' S_i as six rows (see `crate::kernels::simd`).
-    pub(crate) crba_rows: Vec<f64>,
+    /// The vector mass matrix's poses and axes (see `crate::kernels::simd`).
+    pub(crate) crba_vector: Vec<f64>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
 }
