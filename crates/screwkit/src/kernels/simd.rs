@@ -14,9 +14,9 @@ use super::kinematics::{Affine, Axis, Columns, KinematicChain};
 use super::{MotionScales, CHUNK};
 
 /// The length of the vector mass matrix's scratch for n joints: the S_i as six rows of n padded to
-/// a multiple of 4, then 24 numbers per joint (X_i's columns and S_i).
+/// a multiple of 4, then 24 numbers per joint (see `avx2::CRBA_SLOT`), padded likewise.
 pub(crate) fn crba_vector_len(n: usize) -> usize {
-    6 * n.div_ceil(4) * 4 + 24 * n
+    30 * n.div_ceil(4) * 4
 }
 
 impl DynamicsChain {
@@ -496,20 +496,22 @@ mod avx2 {
             w.store(&mut slot[16..20]);
             v.store(&mut slot[20..24]);
         }
-        // S_i as six rows, four joints at a time (zeros past n).
-        let axis_of = |i: usize, half: usize| {
-            if i < n {
-                load(slots, CRBA_SLOT * i + 16 + 4 * half)
-            } else {
-                V4::zero()
-            }
-        };
-        for block in 0..n4 / 4 {
-            for half in 0..2 {
-                let i = 4 * block;
-                let t = transpose3(axis_of(i, half), axis_of(i + 1, half), axis_of(i + 2, half), axis_of(i + 3, half));
-                for (k, r) in t.iter().enumerate() {
-                    r.store(&mut rows[(3 * half + k) * n4 + i..]);
+        // S_i as six rows, four joints at a time (past n, whatever the padding slots hold: those
+        // lanes are never stored).
+        {
+            let (r0, rest) = rows.split_at_mut(n4);
+            let (r1, rest) = rest.split_at_mut(n4);
+            let (r2, rest) = rest.split_at_mut(n4);
+            let (r3, rest) = rest.split_at_mut(n4);
+            let (r4, r5) = rest.split_at_mut(n4);
+            let r = [r0, r1, r2, r3, r4, r5];
+            for (b, block) in slots.chunks_exact(4 * CRBA_SLOT).enumerate() {
+                let s = |t: usize, half: usize| load(block, t * CRBA_SLOT + 16 + 4 * half);
+                for half in 0..2 {
+                    let t = transpose3(s(0, half), s(1, half), s(2, half), s(3, half));
+                    for (k, v) in t.iter().enumerate() {
+                        v.store(&mut r[3 * half + k][4 * b..]);
+                    }
                 }
             }
         }
@@ -524,7 +526,7 @@ mod avx2 {
         let mut ic = [V4::zero(); 3];
         // h and the mass of the composite: P's last column summed.
         let mut hm = V4::zero();
-        for (i, slot) in slots.chunks_exact(CRBA_SLOT).enumerate().rev() {
+        for (i, slot) in slots[..CRBA_SLOT * n].chunks_exact(CRBA_SLOT).enumerate().rev() {
             for (c, sum) in ic.iter_mut().enumerate() {
                 *sum = sum.add(load(slot, 4 * c));
             }
