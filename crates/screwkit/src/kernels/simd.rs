@@ -112,9 +112,9 @@ mod avx2 {
     use std::arch::x86_64::{
         __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blendv_pd,
         _mm256_castpd256_pd128, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
-        _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_epi64x,
-        _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_sub_pd, _mm256_xor_pd,
-        _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
+        _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd,
+        _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_sub_pd,
+        _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
     };
 
     /// Four numbers in one register.
@@ -455,6 +455,28 @@ mod avx2 {
         ]
     }
 
+    /// S_i (in each slot from 16 on) as six rows of `n4` numbers, four joints at a time (past n,
+    /// whatever the padding slots hold: those lanes are never stored).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn axes_as_rows(slots: &[f64], rows: &mut [f64], n4: usize) {
+        let (r0, rest) = rows.split_at_mut(n4);
+        let (r1, rest) = rest.split_at_mut(n4);
+        let (r2, rest) = rest.split_at_mut(n4);
+        let (r3, rest) = rest.split_at_mut(n4);
+        let (r4, r5) = rest.split_at_mut(n4);
+        let r = [r0, r1, r2, r3, r4, r5];
+        for (b, block) in slots.chunks_exact(4 * CRBA_SLOT).enumerate() {
+            let s = |t: usize, half: usize| load(block, t * CRBA_SLOT + 16 + 4 * half);
+            for half in 0..2 {
+                let t = transpose3(s(0, half), s(1, half), s(2, half), s(3, half));
+                for (k, v) in t.iter().enumerate() {
+                    v.store(&mut r[3 * half + k][4 * b..]);
+                }
+            }
+        }
+    }
+
     /// What the vector mass matrix keeps per joint: the first three columns of X_i J_i X_iᵀ, the
     /// last of X_i J_i (h and m in the base), then S_i's two halves.
     const CRBA_SLOT: usize = 24;
@@ -470,7 +492,12 @@ mod avx2 {
         // so that P = X J comes out with J's last row in its fourth lanes.
         let mut x = columns_of(&IDENTITY);
         x[3] = V4::new([0.0, 0.0, 0.0, 1.0]);
-        for ((j, slot), m) in chain.joints.iter().zip(slots.chunks_exact_mut(CRBA_SLOT)).zip(&*motions) {
+        for ((j, slot), m) in chain
+            .joints
+            .iter()
+            .zip(slots.chunks_exact_mut(CRBA_SLOT))
+            .zip(&*motions)
+        {
             x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = *m;
             columns_times_motion(j.axis, &mut x, &[c, s, -d]);
@@ -496,25 +523,7 @@ mod avx2 {
             w.store(&mut slot[16..20]);
             v.store(&mut slot[20..24]);
         }
-        // S_i as six rows, four joints at a time (past n, whatever the padding slots hold: those
-        // lanes are never stored).
-        {
-            let (r0, rest) = rows.split_at_mut(n4);
-            let (r1, rest) = rest.split_at_mut(n4);
-            let (r2, rest) = rest.split_at_mut(n4);
-            let (r3, rest) = rest.split_at_mut(n4);
-            let (r4, r5) = rest.split_at_mut(n4);
-            let r = [r0, r1, r2, r3, r4, r5];
-            for (b, block) in slots.chunks_exact(4 * CRBA_SLOT).enumerate() {
-                let s = |t: usize, half: usize| load(block, t * CRBA_SLOT + 16 + 4 * half);
-                for half in 0..2 {
-                    let t = transpose3(s(0, half), s(1, half), s(2, half), s(3, half));
-                    for (k, v) in t.iter().enumerate() {
-                        v.store(&mut r[3 * half + k][4 * b..]);
-                    }
-                }
-            }
-        }
+        axes_as_rows(slots, rows, n4);
         // The six rows, each cut into blocks of four joints: no bounds checks in the loops below.
         let (r0, rest) = rows.split_at(n4);
         let (r1, rest) = rest.split_at(n4);
