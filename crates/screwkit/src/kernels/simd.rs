@@ -1,5 +1,6 @@
-//! One state's forward kinematics and Jacobians with each column (or row) of a transform as one
-//! 256-bit vector: a joint's step is a dozen vector multiply-adds.
+//! One state's forward kinematics, Jacobians and mass matrix with each column (or row) of a
+//! transform as one 256-bit vector: a joint's step is a dozen vector multiply-adds. The joints'
+//! sines and cosines, for these and for the single-state RNEA and ABA, go four joints per vector.
 //!
 //! The generic kernels leave this to LLVM's straight-line vectoriser, which vectorises the
 //! product only while it lives in memory (a store and a reload on every joint's critical path)
