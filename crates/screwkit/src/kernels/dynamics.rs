@@ -337,6 +337,11 @@ impl DynamicsChain {
     }
 }
 
+/// Up to this many joints the mass matrix's entries are summed as the vector form's 6-vector
+/// products with a sum across lanes (no transpose of the S_i into rows, which costs more than it
+/// saves on short chains); from n = 9 on, as dot products four joints at a time.
+pub(crate) const CRBA_PAIRS_MAX: usize = 8;
+
 /// What the mass matrix keeps per joint: S_i, then the first three columns of the link's
 /// pseudo-inertia in the base frame (see [`DynamicsChain::crba`]).
 pub(crate) type CrbaScratch<S> = [S; 18];
@@ -396,13 +401,19 @@ impl DynamicsChain {
             let s = &scratch[i];
             let f = composite_times(&ic, mass, &[[s[0], s[1], s[2]], [s[3], s[4], s[5]]]);
             for (jj, s) in scratch[..=i].iter().enumerate() {
-                let x = s[5].madd(
-                    f[1][2],
-                    s[4].madd(
-                        f[1][1],
-                        s[3].madd(f[1][0], s[2].madd(f[0][2], s[1].madd(f[0][1], s[0] * f[0][0]))),
-                    ),
-                );
+                let x = if n <= CRBA_PAIRS_MAX {
+                    // As the vector form's 6-vector products: the three (ω, v) pairs, then summed.
+                    let t: V3<S> = build(|k| s[3 + k].madd(f[1][k], s[k] * f[0][k]));
+                    (t[0] + t[1]) + (t[2] + S::splat(0.0))
+                } else {
+                    s[5].madd(
+                        f[1][2],
+                        s[4].madd(
+                            f[1][1],
+                            s[3].madd(f[1][0], s[2].madd(f[0][2], s[1].madd(f[0][1], s[0] * f[0][0]))),
+                        ),
+                    )
+                };
                 m[i * n + jj] = x;
                 m[jj * n + i] = x;
             }

@@ -106,12 +106,12 @@ impl KinematicChain {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{Affine, Axis, Columns, DynamicsChain, KinematicChain, MotionScales, CHUNK};
-    use crate::kernels::dynamics::IDENTITY;
+    use crate::kernels::dynamics::{CRBA_PAIRS_MAX, IDENTITY};
     use crate::kernels::{
         fused, sin_cos, COS_PAIRS, COS_TOP, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
     };
     use std::arch::x86_64::{
-        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blendv_pd,
+        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blend_pd, _mm256_blendv_pd,
         _mm256_castpd256_pd128, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_cmpeq_epi64,
         _mm256_extractf128_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_permute2f128_pd, _mm256_permute4x64_pd,
         _mm256_set1_epi64x, _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_slli_epi64, _mm256_sub_pd,
@@ -183,6 +183,12 @@ mod avx2 {
         #[target_feature(enable = "avx2")]
         fn store(self, out: &mut [f64]) {
             out[..4].copy_from_slice(&self.to_array());
+        }
+        /// Lane 0.
+        #[inline]
+        #[target_feature(enable = "avx2")]
+        fn first(self) -> f64 {
+            _mm_cvtsd_f64(_mm256_castpd256_pd128(self.0))
         }
         #[inline]
         #[target_feature(enable = "avx2")]
@@ -456,6 +462,47 @@ mod avx2 {
         ]
     }
 
+    /// Joint i's link added to the composite inertia (the first three columns of Σ_k X_k J_k X_kᵀ,
+    /// then X J's last column summed: h and the mass), from its slot, and F_i = I^c_i S_i (as
+    /// `composite_times`: (tr(Σ) ω − Σ ω + h × v, m v − h × ω)) as (moment, force), lanes 0-2.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn composite_times_axis(composite: &mut [V4; 4], slot: &[f64]) -> (V4, V4) {
+        for (c, sum) in composite.iter_mut().enumerate() {
+            *sum = sum.add(load(slot, 4 * c));
+        }
+        let [c0, c1, c2, hm] = *composite;
+        let (w, v) = (load(slot, 16), load(slot, 20));
+        let sw = c2.madd(lane::<0xAA>(w), c1.madd(lane::<0x55>(w), c0.mul(lane::<0x00>(w))));
+        let tr = lane::<0x00>(c0).add(lane::<0x55>(c1)).add(lane::<0xAA>(c2));
+        (
+            w.madd(tr, cross(hm, v).add(sw.neg())),
+            v.madd(lane::<0xFF>(hm), cross(hm, w).neg()),
+        )
+    }
+
+    /// F_i = I^c_i S_i from the tip (as `composite_times`) and M_ij = S_jᵀ F_i for j ≤ i, each as a
+    /// 6-vector product summed across lanes, into both triangles (as the generic kernel does for
+    /// n ≤ [`CRBA_PAIRS_MAX`]).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn composites_and_pairs(slots: &[f64], n: usize, m: &mut [f64]) {
+        let mut composite = [V4::zero(); 4];
+        let no_lane3 = |x: V4| V4(_mm256_blend_pd::<0b1000>(x.0, _mm256_setzero_pd()));
+        for (i, slot) in slots[..CRBA_SLOT * n].chunks_exact(CRBA_SLOT).enumerate().rev() {
+            let (fm, fl) = composite_times_axis(&mut composite, slot);
+            for (j, sj) in slots[..CRBA_SLOT * (i + 1)].chunks_exact(CRBA_SLOT).enumerate() {
+                // Lane 3 +0, as the generic form's last term.
+                let t = no_lane3(load(sj, 20).madd(fl, load(sj, 16).mul(fm)));
+                // (t0 + t1) + (t2 + t3) in lane 0.
+                let t = t.add(V4(_mm256_permute4x64_pd::<0b10_11_00_01>(t.0)));
+                let x = t.add(V4(_mm256_permute4x64_pd::<0b01_00_11_10>(t.0))).first();
+                m[i * n + j] = x;
+                m[j * n + i] = x;
+            }
+        }
+    }
+
     /// S_i (in each slot from 16 on) as six rows of `n4` numbers, four joints at a time (past n,
     /// whatever the padding slots hold: those lanes are never stored).
     #[inline]
@@ -524,6 +571,10 @@ mod avx2 {
             w.store(&mut slot[16..20]);
             v.store(&mut slot[20..24]);
         }
+        if n <= CRBA_PAIRS_MAX {
+            composites_and_pairs(slots, n, m);
+            return;
+        }
         axes_as_rows(slots, rows, n4);
         // The six rows, each cut into blocks of four joints: no bounds checks in the loops below.
         let (r0, rest) = rows.split_at(n4);
@@ -533,20 +584,10 @@ mod avx2 {
         let (r4, r5) = rest.split_at(n4);
         let r = [r0, r1, r2, r3, r4, &r5[..n4]];
         let blocks = |k: usize| r[k].chunks_exact(4).map(|a| V4::new([a[0], a[1], a[2], a[3]]));
-        let mut ic = [V4::zero(); 3];
-        // h and the mass of the composite: P's last column summed.
-        let mut hm = V4::zero();
+        let mut composite = [V4::zero(); 4];
         for (i, slot) in slots[..CRBA_SLOT * n].chunks_exact(CRBA_SLOT).enumerate().rev() {
-            for (c, sum) in ic.iter_mut().enumerate() {
-                *sum = sum.add(load(slot, 4 * c));
-            }
-            hm = hm.add(load(slot, 12));
-            // F = I S (as `composite_times`): (tr(Σ) ω − Σ ω + h × v, m v − h × ω).
-            let (w, v) = (load(slot, 16), load(slot, 20));
-            let sw = ic[2].madd(lane::<0xAA>(w), ic[1].madd(lane::<0x55>(w), ic[0].mul(lane::<0x00>(w))));
-            let tr = lane::<0x00>(ic[0]).add(lane::<0x55>(ic[1])).add(lane::<0xAA>(ic[2]));
-            let fm = w.madd(tr, cross(hm, v).add(sw.neg())).to_array();
-            let fl = v.madd(lane::<0xFF>(hm), cross(hm, w).neg()).to_array();
+            let (fm, fl) = composite_times_axis(&mut composite, slot);
+            let (fm, fl) = (fm.to_array(), fl.to_array());
             let row = &mut m[i * n..(i + 1) * n];
             let six = blocks(0)
                 .zip(blocks(1))
