@@ -12,7 +12,8 @@ Operations: forward kinematics to the tip frame, the tip frame's Jacobian (LOCAL
 the body Jacobian in screwkit: the same matrix, rows permuted), RNEA, CRBA (full symmetric
 matrix) and ABA. Robots: the UR5 and Panda of example-robot-data and seeded random serial chains
 of n = 6, 12, 24, 48, 96 revolute joints. Each figure is the median over ROUNDS alternating runs
-of each program's own median of REPEATS timings.
+of each program's own median of REPEATS timings; a second table gives the ratio taken within each
+round (the two programs back to back), its median and range over the rounds.
 
 Run with `make bench` or `python benches/native.py [--quick]`.
 """
@@ -153,7 +154,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
     parser.add_argument("--build-only", action="store_true", help="compile both timing programs, time nothing")
     args = parser.parse_args()
-    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 5)
+    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 9)
     if shutil.which("g++") is None:
         sys.exit("g++ is needed for the Pinocchio harness")
     build_pinocchio()
@@ -167,7 +168,7 @@ def main() -> None:
         path = OUT / f"chain{n}.urdf"
         path.write_text(random_chain_urdf(n, seed=n))
         robots.append((f"random chain n={n}", str(path), "tip"))
-    results = {}
+    results, round_ratios = {}, {}
     for label, urdf, tip in robots:
         model_path = OUT / (label.replace(" ", "_").replace("=", "") + ".pin.txt")
         nv = export_pinocchio(urdf, tip, model_path)
@@ -179,11 +180,21 @@ def main() -> None:
             our_runs.append(run([str(ours_bin), urdf, tip, k, str(repeats)]))
         results[label] = {op: (statistics.median(r[op] for r in our_runs), statistics.median(r[op] for r in pin_runs),
                                min(r[op] for r in our_runs), max(r[op] for r in our_runs)) for op in OPS}
+        # Each round's two programs ran back to back: their ratio cancels the machine's drift
+        # between rounds.
+        round_ratios[label] = {op: sorted(o[op] / p[op] for o, p in zip(our_runs, pin_runs, strict=True))
+                               for op in OPS}
     print(f"\n### Native: screwkit (Rust) / Pinocchio (C++), {rounds} interleaved rounds, median ns per call\n")
     print("| robot | " + " | ".join(OPS) + " |")
     print("|---|" + "---|" * len(OPS))
     for label, res in results.items():
         cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p, _, _ in (res[op] for op in OPS)]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print(f"\n### The same runs as the ratio within each round: median (min-max) of {rounds}\n")
+    print("| robot | " + " | ".join(OPS) + " |")
+    print("|---|" + "---|" * len(OPS))
+    for label, res in round_ratios.items():
+        cells = [f"**{statistics.median(r):.2f}x** ({r[0]:.2f}-{r[-1]:.2f})" for r in (res[op] for op in OPS)]
         print(f"| {label} | " + " | ".join(cells) + " |")
     # Operation counts: screwkit's kernels run on counting numbers (a fused multiply-add is two).
     print("\n### screwkit's floating-point operations per call (counted), and per joint\n")
