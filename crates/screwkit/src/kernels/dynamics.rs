@@ -11,7 +11,9 @@ use super::kinematics::{
     affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Columns, Pose,
 };
 use super::{build, splat_all, MotionScales, Real};
-use crate::dynamics::aligned::Aligned;
+use crate::dynamics::aligned::{Aligned, AlignedJoint};
+use crate::rigid::{Se3, So3};
+use nalgebra::Matrix3;
 
 type V3<S> = [S; 3];
 
@@ -46,39 +48,59 @@ impl DynamicsChain {
         if aligned.joints.is_empty() {
             return None;
         }
+        let parts: Vec<(Se3, Axis)> = aligned.joints.iter().map(AlignedJoint::parts).collect();
+        let angles: Vec<[(f64, f64); 3]> = parts.iter().map(|(k, _)| z_x_z(&Pose::of(k).r)).collect();
+        // Link i's frame turned about its z-axis (joint i's axis, so the joint moves as before)
+        // by e_i = c_{i+1}, the last turn of K_{i+1} = R_z(a) T R_x(b) R_z(c), which then has
+        // none: K''_i = R_z(e_i) K_i R_z(e_{i−1})ᵀ = R_z(a_i + e_i) T R_x(b_i) from the second
+        // joint on. That saves the articulated inertias one turn in three. The base frame and
+        // the last link's stay, so gravity and the tip are as given.
+        let frame_turn = |i: usize| angles.get(i + 1).map_or((1.0, 0.0), |t| t[2]);
+        let rot_z = |(c, s): (f64, f64)| Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
         let joints: Vec<Joint> = aligned
             .joints
             .iter()
-            .map(|j| {
-                let (k, axis) = j.parts();
+            .zip(&parts)
+            .enumerate()
+            .map(|(i, (j, &(k, axis)))| {
+                let e = rot_z(frame_turn(i));
+                let before = if i > 0 {
+                    rot_z(frame_turn(i - 1))
+                } else {
+                    Matrix3::identity()
+                };
+                let k = Se3::from_parts(
+                    So3::from_matrix_unchecked(e * k.rotation().matrix() * before.transpose()),
+                    e * k.translation(),
+                );
                 let g = &j.g;
-                let half_trace = 0.5 * (g.a[(0, 0)] + g.a[(1, 1)] + g.a[(2, 2)]);
-                let sigma = |r: usize, c: usize| if r == c { half_trace - g.a[(r, c)] } else { -g.a[(r, c)] };
-                let b = [g.b.x, g.b.y, g.b.z];
+                let (m, b, a) = (g.m, e * g.b, e * g.a * e.transpose());
+                let half_trace = 0.5 * (a[(0, 0)] + a[(1, 1)] + a[(2, 2)]);
+                let sigma = |r: usize, c: usize| if r == c { half_trace - a[(r, c)] } else { -a[(r, c)] };
+                let b = [b.x, b.y, b.z];
                 let pseudo = build(|c| {
                     build(|r| match (r < 3, c < 3) {
                         (true, true) => sigma(r, c),
                         (true, false) => b[r],
                         (false, true) => b[c],
-                        (false, false) => g.m,
+                        (false, false) => m,
                     })
                 });
+                let [(ca, sa), x, z_last] = angles[i];
+                let (ce, se) = frame_turn(i);
+                let z_first = (ce * ca - se * sa, se * ca + ce * sa);
+                let pose = Pose::of(&k);
                 Joint {
                     pseudo,
-                    turns: KTurns::of(&Pose::of(&k)),
-                    k: Pose::of(&k),
+                    // K_i's shift follows its first turn, R_z(a)ᵀ p = R_z(a + e)ᵀ R_z(e) p.
+                    turns: KTurns::of_angles(&Pose::of(&parts[i].0).p, [(ca, sa), x, z_last], i == 0)
+                        .with_first(z_first),
+                    k: pose,
                     k_inv: affine_of(&Pose::of(&k.inverse())),
                     axis,
-                    m: g.m,
-                    b: [g.b.x, g.b.y, g.b.z],
-                    a: [
-                        g.a[(0, 0)],
-                        g.a[(0, 1)],
-                        g.a[(0, 2)],
-                        g.a[(1, 1)],
-                        g.a[(1, 2)],
-                        g.a[(2, 2)],
-                    ],
+                    m,
+                    b,
+                    a: [a[(0, 0)], a[(0, 1)], a[(0, 2)], a[(1, 1)], a[(1, 2)], a[(2, 2)]],
                 }
             })
             .collect();
@@ -682,46 +704,65 @@ pub(super) struct KTurns {
     z_last: Option<(f64, f64)>,
 }
 
+/// R = R_z(a) R_x(b) R_z(c) as the (cos, sin) of a, b and c, each turn taken from what is left of
+/// R after the ones before it, so that their product is R to rounding however close b is to 0 or
+/// π (where a is taken as 0).
+pub(super) fn z_x_z(r: &[f64; 9]) -> [(f64, f64); 3] {
+    let unit = |c: f64, s: f64| {
+        let h = c.hypot(s);
+        if h > 0.0 {
+            (c / h, s / h)
+        } else {
+            (1.0, 0.0)
+        }
+    };
+    // R's third column is s_b (sin a, −cos a, ·).
+    let (ca, sa) = unit(-r[5], r[2]);
+    // M = R_z(a)ᵀ R = R_x(b) R_z(c): its third column is (0, −sin b, cos b).
+    let m = |i: usize, j: usize| match i {
+        0 => ca * r[j] + sa * r[3 + j],
+        1 => -sa * r[j] + ca * r[3 + j],
+        _ => r[6 + j],
+    };
+    let (cb, sb) = unit(m(2, 2), -m(1, 2));
+    // N = R_x(b)ᵀ M = R_z(c): its first column is (cos c, sin c, 0).
+    let n = |i: usize, j: usize| match i {
+        0 => m(0, j),
+        1 => cb * m(1, j) + sb * m(2, j),
+        _ => -sb * m(1, j) + cb * m(2, j),
+    };
+    [(ca, sa), (cb, sb), unit(n(0, 0), n(1, 0))]
+}
+
 impl KTurns {
-    /// The factors of K, each turn taken from what is left of R after the ones before it, so
-    /// that their product is R to rounding however close b is to 0 or π.
+    /// K's factors, from its translation and its rotation's [`z_x_z`] angles; `last` is false
+    /// where the link frame before K was turned to take R_z(c) (see [`DynamicsChain::of`]).
     #[allow(clippy::float_cmp)] // a turn or shift that is exactly the identity is skipped
-    fn of(k: &Pose<f64>) -> Self {
-        let r = &k.r;
-        let unit = |c: f64, s: f64| {
-            let h = c.hypot(s);
-            if h > 0.0 {
-                (c / h, s / h)
-            } else {
-                (1.0, 0.0)
-            }
-        };
-        // R's third column is s_b (sin a, −cos a, ·).
-        let (ca, sa) = unit(-r[5], r[2]);
-        // M = R_z(a)ᵀ R = R_x(b) R_z(c): its third column is (0, −sin b, cos b).
-        let m = |i: usize, j: usize| match i {
-            0 => ca * r[j] + sa * r[3 + j],
-            1 => -sa * r[j] + ca * r[3 + j],
-            _ => r[6 + j],
-        };
-        let (cb, sb) = unit(m(2, 2), -m(1, 2));
-        // N = R_x(b)ᵀ M = R_z(c): its first column is (cos c, sin c, 0).
-        let n = |i: usize, j: usize| match i {
-            0 => m(0, j),
-            1 => cb * m(1, j) + sb * m(2, j),
-            _ => -sb * m(1, j) + cb * m(2, j),
-        };
-        let (cc, sc) = unit(n(0, 0), n(1, 0));
+    fn of_angles(p: &V3<f64>, [(ca, sa), (cb, sb), (cc, sc)]: [(f64, f64); 3], last: bool) -> Self {
         let turns = |c: f64, s: f64| s != 0.0 || c != 1.0;
         let turn = |c: f64, s: f64| turns(c, s).then_some((c, -s));
-        let p = &k.p;
         KTurns {
             z_first: (ca, sa),
             z_first_turns: turns(ca, sa),
             shift: (*p != [0.0; 3]).then_some([ca * p[0] + sa * p[1], -sa * p[0] + ca * p[1], p[2]]),
             x: turn(cb, sb),
-            z_last: turn(cc, sc),
+            z_last: if last { turn(cc, sc) } else { None },
         }
+    }
+
+    /// The same factors with the first turn's (cos, sin) replaced.
+    #[allow(clippy::float_cmp)]
+    fn with_first(self, (c, s): (f64, f64)) -> Self {
+        KTurns {
+            z_first: (c, s),
+            z_first_turns: s != 0.0 || c != 1.0,
+            ..self
+        }
+    }
+
+    #[cfg(test)]
+    fn of(k: &Pose<f64>) -> Self {
+        Self::of_angles(&k.p, z_x_z(&k.r), true)
     }
 }
 
@@ -788,7 +829,7 @@ impl DynamicsChain {
         let tip = ad_k_t(&self.tip, f_tip);
         let last = &mut scratch[n - 1].p;
         *last = [add3(last[0], tip[0]), add3(last[1], tip[1])];
-        let (mut worst, mut worst_joint) = (f64::INFINITY, 0);
+        let (mut worst, mut worst_joint) = ((f64::INFINITY, 1.0), 0);
         for i in (0..n).rev() {
             let j = &self.joints[i];
             let (head, tail) = scratch.split_at_mut(i);
@@ -799,8 +840,9 @@ impl DynamicsChain {
             let ia = &s.ia;
             let diagonal = [ia.a[0], ia.a[3], ia.a[5], ia.c[0], ia.c[3], ia.c[5]];
             let scale = diagonal.iter().fold(1.0_f64, |m, x| m.max(x.abs_max()));
-            if d.abs_min() / scale < worst {
-                (worst, worst_joint) = (d.abs_min() / scale, i);
+            // |D_i| / scale_i < |D_w| / scale_w, without a division on each joint.
+            if d.abs_min() * worst.1 < worst.0 * scale {
+                (worst, worst_joint) = ((d.abs_min(), scale), i);
             }
             let inv_d = S::splat(1.0) / d;
             // U moved to the parent, for both passes: U's rank-one terms are taken off after the
@@ -833,7 +875,7 @@ impl DynamicsChain {
             ddq[i] = x;
             add_axis(j.axis, &mut a, x);
         }
-        (worst, worst_joint)
+        (worst.0 / worst.1, worst_joint)
     }
 }
 
@@ -881,6 +923,37 @@ mod tests {
             let zc = t.z_last.map_or(Matrix3::identity(), |(c, s)| turn(2, c, -s));
             assert!((za * xb * zc - r).amax() < 1e-15, "{r}");
             assert!((za * Vector3::from(t.shift.unwrap()) - p).amax() < 1e-15);
+        }
+    }
+
+    /// Each link frame turned to take the next K's last turn: the chain's K_i still equal their
+    /// factors, and only the first has a last turn left.
+    #[test]
+    fn the_turned_link_frames_leave_k_its_first_two_turns_and_its_shift() {
+        use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
+        let mut robots = vec![mixed_robot(), random_chain(3), random_chain(13)];
+        robots.extend(["ur5", "three_link", "planar_3r"].map(|name| crate::model::load(name).unwrap()));
+        for robot in &robots {
+            let chain = robot.dynamics.as_ref().and_then(|d| d.kernel.as_ref()).unwrap();
+            for (i, j) in chain.joints.iter().enumerate() {
+                let t = &j.turns;
+                let za = turn(2, t.z_first.0, t.z_first.1);
+                let xb = t.x.map_or(Matrix3::identity(), |(c, s)| turn(0, c, -s));
+                let zc = t.z_last.map_or(Matrix3::identity(), |(c, s)| turn(2, c, -s));
+                let k = j.k.to_se3();
+                assert!(
+                    (za * xb * zc - k.rotation().matrix()).amax() < 1e-14,
+                    "{} joint {i}",
+                    robot.name()
+                );
+                let shift = Vector3::from(t.shift.unwrap_or_default());
+                assert!(
+                    (za * shift - k.translation()).amax() < 1e-14,
+                    "{} joint {i}",
+                    robot.name()
+                );
+                assert!(i == 0 || t.z_last.is_none(), "{} joint {i}", robot.name());
+            }
         }
     }
 }
