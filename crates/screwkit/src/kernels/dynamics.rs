@@ -235,6 +235,12 @@ fn dot6<S: Real>(f: &Six<S>, v: &Six<S>) -> S {
     f[0][2].madd(v[0][2], f[1][2].madd(v[1][2], w + l))
 }
 
+/// Fᵀ c for a c whose z components are 0 (see [`Sym6::times_planar`]).
+#[inline(always)]
+fn dot6_planar<S: Real>(f: &Six<S>, c: &Six<S>) -> S {
+    f[0][1].madd(c[0][1], f[0][0] * c[0][0]) + f[1][1].madd(c[1][1], f[1][0] * c[1][0])
+}
+
 /// Fᵀ Z.
 #[inline(always)]
 fn dot_axis<S: Real>(axis: Axis, f: &Six<S>) -> S {
@@ -277,16 +283,7 @@ fn ad_v_axis<S: Real>(axis: Axis, v: &Six<S>, x: S) -> Six<S> {
     }
 }
 
-/// A symmetric 3×3 (xx, xy, xz, yy, yz, zz) times x.
-#[inline(always)]
-fn sym_times<S: Real>(a: &[S; 6], x: V3<S>) -> V3<S> {
-    [
-        a[2].madd(x[2], a[1].madd(x[1], a[0] * x[0])),
-        a[4].madd(x[2], a[3].madd(x[1], a[1] * x[0])),
-        a[5].madd(x[2], a[4].madd(x[1], a[2] * x[0])),
-    ]
-}
-
+/// A constant symmetric 3×3 (xx, xy, xz, yy, yz, zz) times x.
 #[inline(always)]
 fn symc_times<S: Real>(a: &[f64; 6], x: V3<S>) -> V3<S> {
     [
@@ -505,12 +502,21 @@ impl<S: Real> Sym6<S> {
         }
     }
 
+    /// X c for a c whose z components are 0, as [ad_V] Z θ̇ (ω × ẑ and v × ẑ lie in the xy-plane
+    /// of the joint's frame): two columns fewer than [`Sym6::times`].
     #[inline(always)]
-    fn times(&self, x: &Six<S>) -> Six<S> {
-        let b = &self.b;
-        let bv: V3<S> = build(|i| b[3 * i + 2].madd(x[1][2], b[3 * i + 1].madd(x[1][1], b[3 * i] * x[1][0])));
-        let btw: V3<S> = build(|j| b[6 + j].madd(x[0][2], b[3 + j].madd(x[0][1], b[j] * x[0][0])));
-        [add3(sym_times(&self.a, x[0]), bv), add3(btw, sym_times(&self.c, x[1]))]
+    fn times_planar(&self, x: &Six<S>) -> Six<S> {
+        let (a, b, c) = (&self.a, &self.b, &self.c);
+        let sym = |m: &[S; 6], y: &V3<S>| {
+            [
+                m[1].madd(y[1], m[0] * y[0]),
+                m[3].madd(y[1], m[1] * y[0]),
+                m[4].madd(y[1], m[2] * y[0]),
+            ]
+        };
+        let bv: V3<S> = build(|i| b[3 * i + 1].madd(x[1][1], b[3 * i] * x[1][0]));
+        let btw: V3<S> = build(|j| b[3 + j].madd(x[0][1], b[j] * x[0][0]));
+        [add3(sym(a, &x[0]), bv), add3(btw, sym(c, &x[1]))]
     }
 
     /// X Z for a joint axis.
@@ -822,6 +828,7 @@ impl DynamicsChain {
             add_axis(j.axis, &mut v, dq[i]);
             let h = inertia_times(j, &v);
             let s = &mut scratch[i];
+            // z components 0: see `Sym6::times_planar`.
             s.c = ad_v_axis(j.axis, &v, dq[i]);
             s.p = [add3(cross(v[0], h[0]), cross(v[1], h[1])), cross(v[0], h[1])];
             s.ia = Sym6::of(j);
@@ -850,7 +857,7 @@ impl DynamicsChain {
             let ut = ad_joint_t(j, &motions[i], &u);
             let uu = tau[i] - dot_axis(j.axis, &s.p);
             // u − Uᵀc, so that the last pass has θ̈ = (u − Uᵀc − (Ad_Tᵀ U)ᵀ a_parent) / D.
-            s.uu = uu - dot6(&u, &s.c);
+            s.uu = uu - dot6_planar(&u, &s.c);
             s.ut = ut;
             s.inv_d = inv_d;
             if i > 0 {
@@ -858,7 +865,7 @@ impl DynamicsChain {
                 // moved to the parent.
                 let mut moved = s.ia.congruence_joint(j, &motions[i]);
                 moved.minus_outer(&ut, inv_d);
-                let iac = s.ia.times(&s.c);
+                let iac = s.ia.times_planar(&s.c);
                 let pm = ad_joint_t(j, &motions[i], &[add3(s.p[0], iac[0]), add3(s.p[1], iac[1])]);
                 let k = s.uu * inv_d;
                 let parent = &mut head[i - 1];
@@ -954,6 +961,23 @@ mod tests {
                 );
                 assert!(i == 0 || t.z_last.is_none(), "{} joint {i}", robot.name());
             }
+        }
+    }
+
+    /// `Sym6::times_planar` and `dot6_planar` drop c's z components: [ad_V] Z θ̇ has none, for
+    /// every kind of joint.
+    #[test]
+    fn the_velocity_product_acceleration_has_no_z_components() {
+        use super::{ad_v_axis, Axis};
+        let v = [[0.3, -1.2, 0.7], [2.0, 0.4, -0.9]];
+        for (turn, pitch) in [(true, 0.0), (true, 0.25), (false, 0.0)] {
+            let axis = Axis {
+                turn,
+                scale: 1.5,
+                pitch,
+            };
+            let c = ad_v_axis(axis, &v, 0.8);
+            assert_eq!((c[0][2], c[1][2]), (0.0, 0.0), "{axis:?}");
         }
     }
 }
