@@ -11,9 +11,12 @@ interleaved, with the ratio screwkit / Pinocchio per operation and robot.
 Operations: forward kinematics to the tip frame, the tip frame's Jacobian (LOCAL in Pinocchio,
 the body Jacobian in screwkit: the same matrix, rows permuted), RNEA, CRBA (full symmetric
 matrix) and ABA. Robots: the UR5 and Panda of example-robot-data and seeded random serial chains
-of n = 6, 12, 24, 48, 96 revolute joints. Each figure is the median over ROUNDS alternating runs
-of each program's own median of REPEATS timings; a second table gives the ratio taken within each
-round (the two programs back to back), its median and range over the rounds.
+of n = 6, 12, 24, 48, 96 revolute joints. The two programs alternate operation by operation: in
+each round, each operation is timed by one program and right after by the other (which goes
+first alternates between rounds), so both see the machine within a few milliseconds of each
+other. Each figure is the median over ROUNDS rounds of each program's own median of REPEATS
+timings; a second table gives the ratio taken within each round, its median and range over the
+rounds, and a third the ratio of the fastest timings over all rounds.
 
 Run with `make bench` or `python benches/native.py [--quick]`.
 """
@@ -142,6 +145,8 @@ def run(cmd: list[str]) -> dict[str, float]:
         parts = line.split()
         if parts[0] in OPS or parts[0].startswith(("batch_", "count_")):
             res[parts[0]] = float(parts[1])
+        if parts[0] in OPS:
+            res[f"{parts[0]}_min"] = float(parts[2])
     return res
 
 
@@ -168,18 +173,28 @@ def main() -> None:
         path = OUT / f"chain{n}.urdf"
         path.write_text(random_chain_urdf(n, seed=n))
         robots.append((f"random chain n={n}", str(path), "tip"))
-    results, round_ratios = {}, {}
+    results, round_ratios, fastest = {}, {}, {}
     for label, urdf, tip in robots:
         model_path = OUT / (label.replace(" ", "_").replace("=", "") + ".pin.txt")
         nv = export_pinocchio(urdf, tip, model_path)
         # Fewer calls for long chains (the mass matrix grows as n²), at least 200 per timing.
         k = str(max(200, int(calls / max(1.0, nv / 6) ** 2)))
         pin_runs, our_runs = [], []
-        for _ in range(rounds):  # interleaved: the two programs see the same machine state
-            pin_runs.append(run([str(PIN_BIN), str(model_path), k, str(repeats)]))
-            our_runs.append(run([str(ours_bin), urdf, tip, k, str(repeats)]))
+        for r in range(rounds):
+            # Operation by operation, back to back, the order alternating between rounds: the two
+            # programs see the machine within milliseconds of each other.
+            pin_round, our_round = {}, {}
+            for op in OPS:
+                pair = [(pin_round, [str(PIN_BIN), str(model_path), k, str(repeats), op]),
+                        (our_round, [str(ours_bin), urdf, tip, k, str(repeats), op])]
+                for into, cmd in pair if r % 2 == 0 else pair[::-1]:
+                    into.update(run(cmd))
+            pin_runs.append(pin_round)
+            our_runs.append(our_round)
         results[label] = {op: (statistics.median(r[op] for r in our_runs), statistics.median(r[op] for r in pin_runs),
                                min(r[op] for r in our_runs), max(r[op] for r in our_runs)) for op in OPS}
+        fastest[label] = {op: (min(r[f"{op}_min"] for r in our_runs), min(r[f"{op}_min"] for r in pin_runs))
+                          for op in OPS}
         # Each round's two programs ran back to back: their ratio cancels the machine's drift
         # between rounds.
         round_ratios[label] = {op: sorted(o[op] / p[op] for o, p in zip(our_runs, pin_runs, strict=True))
@@ -195,6 +210,12 @@ def main() -> None:
     print("|---|" + "---|" * len(OPS))
     for label, res in round_ratios.items():
         cells = [f"**{statistics.median(r):.2f}x** ({r[0]:.2f}-{r[-1]:.2f})" for r in (res[op] for op in OPS)]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print(f"\n### The fastest timing of each program over the {rounds} rounds, ns per call, and their ratio\n")
+    print("| robot | " + " | ".join(OPS) + " |")
+    print("|---|" + "---|" * len(OPS))
+    for label, res in fastest.items():
+        cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p in (res[op] for op in OPS)]
         print(f"| {label} | " + " | ".join(cells) + " |")
     # Operation counts: screwkit's kernels run on counting numbers (a fused multiply-add is two).
     print("\n### screwkit's floating-point operations per call (counted), and per joint\n")

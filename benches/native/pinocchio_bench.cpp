@@ -2,13 +2,14 @@
 // -march=native against the headers the `pin` wheel ships (header-only use: every algorithm is
 // instantiated here, for this CPU).
 //
-//   pinocchio_bench MODEL CALLS REPEATS
+//   pinocchio_bench MODEL CALLS REPEATS [OP]
 //
 // MODEL is the chain as benches/native.py exports it from Pinocchio's own URDF parser (in Python,
 // reduced to the joints that support the tip): one line "joint PARENT TYPE ax ay az R(9) p(3)
 // mass cx cy cz Ixx Ixy Ixz Iyy Iyz Izz" per joint, then "tip PARENT R(9) p(3)". Prints one line
 // per operation, "op median_ns min_ns max_ns": time per call over REPEATS timings of CALLS calls.
 // Inputs are seeded and uniform in [-1, 1]; results are kept alive so no call is optimised away.
+// With OP (fk, jacobian, rnea, crba or aba), only that operation is timed.
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -31,8 +32,11 @@
 
 namespace pin = pinocchio;
 
+static const char* only = nullptr;
+
 template <class F>
 static void time_op(const char* name, F&& f, int calls, int repeats) {
+  if (only != nullptr && std::string(only) != name) return;
   std::vector<double> per_call;
   for (int w = 0; w < calls; ++w) f();  // warm up
   for (int r = 0; r < repeats; ++r) {
@@ -100,9 +104,10 @@ static pin::Model read_model(const std::string& path, pin::FrameIndex& tip) {
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: %s MODEL CALLS REPEATS\n", argv[0]);
+    std::fprintf(stderr, "usage: %s MODEL CALLS REPEATS [OP]\n", argv[0]);
     return 2;
   }
+  if (argc > 4) only = argv[4];
   const int calls = std::atoi(argv[2]), repeats = std::atoi(argv[3]);
   pin::FrameIndex frame = 0;
   pin::Model model = read_model(argv[1], frame);
