@@ -892,6 +892,7 @@ mod tests {
     fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
         let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"].map(|n| load(n).unwrap()).into();
         robots.push(crate::kernels::kinematics::tests::mixed_robot());
+        robots.push(crate::kernels::kinematics::tests::sliding_first_robot());
         robots.push(crate::kernels::kinematics::tests::random_chain(3));
         robots.push(crate::kernels::kinematics::tests::random_chain(20));
         for fast in robots {

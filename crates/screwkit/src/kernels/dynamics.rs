@@ -366,16 +366,18 @@ pub(crate) const CRBA_PAIRS_MAX: usize = 8;
 pub(crate) type CrbaScratch<S> = [S; 18];
 
 impl DynamicsChain {
-    /// The mass matrix (n², symmetric, into `m`) in the base frame, where each of its n(n+1)/2
-    /// entries is one 6-vector dot product (in link frames it would be a wrench transform each:
-    /// slower from n = 6 up, measured). `motions` and `scratch` hold n entries.
+    /// The mass matrix (n², symmetric, into `m`) in one frame for all links, where each of its
+    /// n(n+1)/2 entries is one 6-vector dot product (in link frames it would be a wrench
+    /// transform each: slower from n = 6 up, measured). `motions` and `scratch` hold n entries.
     ///
-    /// X_i the pose of {i'} in the base (4×4), S_i = [Ad_{X_i}] Z_i, and each link's inertia as
-    /// its pseudo-inertia J_i = [[Σ, h], [hᵀ, m]] (Σ = ∫ r rᵀ dm = ½ tr(A) 1 − A, h = b = m c),
-    /// which moves to the base as one congruence with the homogeneous matrix, J'_i = X_i J_i X_iᵀ:
-    /// two 4×4 products, dense and regular, where the 6×6 form takes R A Rᵀ and a shift. The
-    /// composite inertias are sums from the tip, F_i = I^c_i S_i (with A = tr(Σ) 1 − Σ) and
-    /// M_ij = S_jᵀ F_i for j ≤ i (Σ_k J_kᵀ G_k J_k with every Jacobian in the base frame).
+    /// The frame is joint 0's, {0'}: M = Σ_k J_kᵀ G_k J_k is the same with every Jacobian in any
+    /// one frame, and so does not depend on θ_0 either; in {0'} the first joint costs nothing.
+    /// X_i the pose of {i'} in {0'} (4×4, X_0 = 1), S_i = [Ad_{X_i}] Z_i, and each link's
+    /// inertia as its pseudo-inertia J_i = [[Σ, h], [hᵀ, m]] (Σ = ∫ r rᵀ dm = ½ tr(A) 1 − A,
+    /// h = b = m c), which moves to {0'} as one congruence with the homogeneous matrix,
+    /// J'_i = X_i J_i X_iᵀ: two 4×4 products, dense and regular, where the 6×6 form takes R A Rᵀ
+    /// and a shift. The composite inertias are sums from the tip, F_i = I^c_i S_i (with
+    /// A = tr(Σ) 1 − Σ) and M_ij = S_jᵀ F_i for j ≤ i.
     #[inline(always)]
     #[allow(clippy::many_single_char_names)] // the textbook's symbols
     pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], scratch: &mut [CrbaScratch<S>], m: &mut [S]) {
@@ -383,8 +385,20 @@ impl DynamicsChain {
         S::fill_motions(&self.motions, q, motions);
         let mut x = columns_of::<S>(&IDENTITY);
         for (i, j) in self.joints.iter().enumerate() {
-            x = crba_pose(j, x, &motions[i]);
             let out = &mut scratch[i];
+            if i == 0 {
+                // The sums in joint 0's frame {0'}, not the base: M does not depend on the frame
+                // (nor so on θ_0), and there X_0 = 1, so S_0 = Z_0 and J'_0 = J_0.
+                let s = moved_axis_of(j.axis, &x);
+                out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
+                for c in 0..3 {
+                    for r in 0..4 {
+                        out[6 + 4 * c + r] = S::splat(j.pseudo[c][r]);
+                    }
+                }
+                continue;
+            }
+            x = crba_pose(j, x, &motions[i]);
             let s = moved_axis_of(j.axis, &x);
             out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
             // P = X J (its last entries are J's last column: X's last row is (0, 0, 0, 1)), then

@@ -367,6 +367,19 @@ pub(crate) mod tests {
         chain_of(screws)
     }
 
+    /// The mixed robot's joints with the prismatic one first, then the unnormalised one: the
+    /// mass matrix's sums sit in joint 0's frame, where a first joint that slides or screws
+    /// needs its link's first moment and mass.
+    pub(crate) fn sliding_first_robot() -> crate::model::Robot {
+        let screws = vec![
+            Twist::new(Vector3::zeros(), Vector3::new(0.6, 0.0, 0.8)),
+            Twist::new(Vector3::new(0.0, 2.0, 0.0), Vector3::new(0.0, 0.0, 1.0)),
+            Twist::new(Vector3::new(0.0, 0.6, 0.8), Vector3::new(0.3, -0.4, 0.35)),
+            Twist::new(Vector3::new(0.0, 0.0, 1.0), Vector3::zeros()),
+        ];
+        chain_of(screws)
+    }
+
     /// A chain of `n` joints, mostly revolute, about seeded random axes.
     pub(crate) fn random_chain(n: usize) -> crate::model::Robot {
         let screws = (0..n)

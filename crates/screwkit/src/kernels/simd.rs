@@ -540,12 +540,24 @@ mod avx2 {
         // so that P = X J comes out with J's last row in its fourth lanes.
         let mut x = columns_of(&IDENTITY);
         x[3] = V4::new([0.0, 0.0, 0.0, 1.0]);
-        for ((j, slot), m) in chain
+        for (i, ((j, slot), m)) in chain
             .joints
             .iter()
             .zip(slots.chunks_exact_mut(CRBA_SLOT))
             .zip(&*motions)
+            .enumerate()
         {
+            if i == 0 {
+                // In joint 0's frame (as `DynamicsChain::crba`): X_0 = 1.
+                let (w, v) = moved_axis_of(j.axis, &x);
+                // J'_0's first three columns, then its last (h and m).
+                for (c, column) in j.pseudo.iter().enumerate() {
+                    V4::new(*column).store(&mut slot[4 * c..4 * c + 4]);
+                }
+                w.store(&mut slot[16..20]);
+                v.store(&mut slot[20..24]);
+                continue;
+            }
             x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = *m;
             columns_times_motion(j.axis, &mut x, &[c, s, -d]);
@@ -685,13 +697,19 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::crba_vector_len;
-    use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
+    use crate::kernels::kinematics::tests::{mixed_robot, random_chain, sliding_first_robot};
     use crate::model::{load, Robot};
 
     /// Robots with revolute, prismatic, helical and unnormalised joints, and chains longer than
     /// one chunk of sines.
     fn robots() -> Vec<Robot> {
-        let mut robots = vec![mixed_robot(), random_chain(3), random_chain(13), random_chain(20)];
+        let mut robots = vec![
+            mixed_robot(),
+            sliding_first_robot(),
+            random_chain(3),
+            random_chain(13),
+            random_chain(20),
+        ];
         robots.extend(["ur5", "panda", "three_link", "planar_3r"].map(|name| load(name).unwrap()));
         robots
     }
@@ -768,6 +786,6 @@ mod tests {
                 assert_eq!(a, b, "{} mass matrix", robot.name());
             }
         }
-        assert_eq!(checked, 7);
+        assert_eq!(checked, 8);
     }
 }
