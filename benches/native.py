@@ -159,7 +159,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
     parser.add_argument("--build-only", action="store_true", help="compile both timing programs, time nothing")
     args = parser.parse_args()
-    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 9)
+    calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 15)
     if shutil.which("g++") is None:
         sys.exit("g++ is needed for the Pinocchio harness")
     build_pinocchio()
