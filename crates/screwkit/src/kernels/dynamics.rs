@@ -517,7 +517,7 @@ impl<S: Real> Sym6<S> {
     }
 
     /// X c for a c whose z components are 0, as [ad_V] Z θ̇ (ω × ẑ and v × ẑ lie in the xy-plane
-    /// of the joint's frame): two columns fewer than [`Sym6::times`].
+    /// of the joint's frame): the products with its two z components, which are 0, left out.
     #[inline(always)]
     fn times_planar(&self, x: &Six<S>) -> Six<S> {
         let (a, b, c) = (&self.a, &self.b, &self.c);
