@@ -5,7 +5,7 @@
 //! bit for bit. On x86-64 CPUs with AVX2 the lanes run in 256-bit registers (chosen at run time);
 //! elsewhere the compiler splits them into the instructions the target has.
 
-use super::dynamics::{six_of, AbaJoint, DynamicsChain};
+use super::dynamics::{six_of, AbaJoint, DynamicsChain, CRBA_SCRATCH};
 use super::kinematics::{KinematicChain, Pose};
 use super::{build, splat_all, Lanes, Real};
 use crate::error::{ensure_finite, Error, Result};
@@ -287,7 +287,7 @@ impl Chunk for Crba<'_> {
         let n = self.1;
         let (mut motions, mut base, mut m) = (
             vec![[L::splat(0.0); 3]; n],
-            vec![[L::splat(0.0); 18]; n],
+            vec![[L::splat(0.0); CRBA_SCRATCH]; n],
             vec![L::splat(0.0); n * n],
         );
         let mut q = vec![L::splat(0.0); n];
@@ -301,7 +301,7 @@ impl Chunk for Crba<'_> {
     }
     fn scalar(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let n = self.1;
-        let (mut motions, mut base) = (vec![[0.0; 3]; n], vec![[0.0; 18]; n]);
+        let (mut motions, mut base) = (vec![[0.0; 3]; n], vec![[0.0; CRBA_SCRATCH]; n]);
         for (k, o) in out.chunks_mut(n * n).enumerate() {
             self.0.crba(rows.row(0, first + k), &mut motions, &mut base, o);
         }

@@ -361,9 +361,13 @@ impl DynamicsChain {
 /// saves on short chains); from n = 9 on, as dot products four joints at a time.
 pub(crate) const CRBA_PAIRS_MAX: usize = 8;
 
-/// What the mass matrix keeps per joint: S_i, then the first three columns of the link's
-/// pseudo-inertia in the base frame (see [`DynamicsChain::crba`]).
-pub(crate) type CrbaScratch<S> = [S; 18];
+/// What the mass matrix keeps per joint: S_i, then the link's pseudo-inertia in {0'} packed by
+/// its symmetry: Σ's diagonal (Σ_00, Σ_11, Σ_22), the entries beside it (Σ_01, Σ_12, Σ_20), and h
+/// (see [`DynamicsChain::crba`]).
+pub(crate) type CrbaScratch<S> = [S; CRBA_SCRATCH];
+
+/// The length of [`CrbaScratch`].
+pub(crate) const CRBA_SCRATCH: usize = 15;
 
 impl DynamicsChain {
     /// The mass matrix (n², symmetric, into `m`) in one frame for all links, where each of its
@@ -376,8 +380,11 @@ impl DynamicsChain {
     /// inertia as its pseudo-inertia J_i = [[Σ, h], [hᵀ, m]] (Σ = ∫ r rᵀ dm = ½ tr(A) 1 − A,
     /// h = b = m c), which moves to {0'} as one congruence with the homogeneous matrix,
     /// J'_i = X_i J_i X_iᵀ: two 4×4 products, dense and regular, where the 6×6 form takes R A Rᵀ
-    /// and a shift. The composite inertias are sums from the tip, F_i = I^c_i S_i (with
-    /// A = tr(Σ) 1 − Σ) and M_ij = S_jᵀ F_i for j ≤ i.
+    /// and a shift. Of the second, P Xᵀ with P = X J, only Σ''s six distinct entries are formed
+    /// (h' is P's last column): Σ'_rc = Σ_l P_rl X_cl for c = r (the diagonal) and c = r + 1
+    /// (mod 3), P's columns times X's columns lane by lane, as they stand and turned by one lane,
+    /// which a vector machine forms without broadcasting X's entries. The composite inertias are
+    /// sums from the tip, F_i = I^c_i S_i (with A = tr(Σ) 1 − Σ) and M_ij = S_jᵀ F_i for j ≤ i.
     #[inline(always)]
     #[allow(clippy::many_single_char_names)] // the textbook's symbols
     pub(crate) fn crba<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], scratch: &mut [CrbaScratch<S>], m: &mut [S]) {
@@ -391,18 +398,18 @@ impl DynamicsChain {
                 // (nor so on θ_0), and there X_0 = 1, so S_0 = Z_0 and J'_0 = J_0.
                 let s = moved_axis_of(j.axis, &x);
                 out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
-                for c in 0..3 {
-                    for r in 0..4 {
-                        out[6 + 4 * c + r] = S::splat(j.pseudo[c][r]);
-                    }
+                let jc = &j.pseudo;
+                for r in 0..3 {
+                    out[6 + r] = S::splat(jc[r][r]);
+                    out[9 + r] = S::splat(jc[(r + 1) % 3][r]);
+                    out[12 + r] = S::splat(jc[3][r]);
                 }
                 continue;
             }
             x = crba_pose(j, x, &motions[i]);
             let s = moved_axis_of(j.axis, &x);
             out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
-            // P = X J (its last entries are J's last column: X's last row is (0, 0, 0, 1)), then
-            // the first three columns of P Xᵀ.
+            // P = X J (its last entries are J's last column: X's last row is (0, 0, 0, 1)).
             let jc = &j.pseudo;
             let p: [[S; 4]; 4] = build(|c| {
                 build(|r| {
@@ -416,15 +423,18 @@ impl DynamicsChain {
                     }
                 })
             });
-            for c in 0..3 {
-                for r in 0..4 {
-                    out[6 + 4 * c + r] =
-                        p[2][r].madd(x[2][c], p[1][r].madd(x[1][c], p[0][r].madd(x[0][c], p[3][r] * x[3][c])));
-                }
+            // Σ'_rc = Σ_l P_rl X_cl for c = r and c = r + 1 (mod 3); h' is P's last column.
+            let entry = |r: usize, c: usize| {
+                p[2][r].madd(x[2][c], p[1][r].madd(x[1][c], p[0][r].madd(x[0][c], p[3][r] * x[3][c])))
+            };
+            for r in 0..3 {
+                out[6 + r] = entry(r, r);
+                out[9 + r] = entry(r, (r + 1) % 3);
+                out[12 + r] = p[3][r];
             }
         }
         let zero = S::splat(0.0);
-        let mut ic = [zero; 12];
+        let mut ic = [zero; 9];
         let mut mass = zero;
         for i in (0..n).rev() {
             for (c, g) in ic.iter_mut().zip(&scratch[i][6..]) {
@@ -480,15 +490,17 @@ pub(super) fn moved_axis_of<S: Real>(axis: Axis, x: &Columns<S>) -> Six<S> {
     }
 }
 
-/// F = I S for a composite inertia given by its pseudo-inertia's first three columns `ic`
-/// (Σ's columns, each with h's entry last) and its mass: (A ω + h × v, m v − h × ω) with
+/// F = I S for a composite inertia given by its pseudo-inertia packed as in [`CrbaScratch`] (`ic`:
+/// Σ's diagonal, the entries beside it, h) and its mass: (A ω + h × v, m v − h × ω) with
 /// A ω = tr(Σ) ω − Σ ω.
 #[inline(always)]
-pub(super) fn composite_times<S: Real>(ic: &[S; 12], mass: S, s: &Six<S>) -> Six<S> {
+pub(super) fn composite_times<S: Real>(ic: &[S; 9], mass: S, s: &Six<S>) -> Six<S> {
     let (w, v) = (s[0], s[1]);
-    let h = [ic[3], ic[7], ic[11]];
-    let sw: V3<S> = build(|r| ic[8 + r].madd(w[2], ic[4 + r].madd(w[1], ic[r] * w[0])));
-    let tr = ic[0] + ic[5] + ic[10];
+    let (d, o) = ([ic[0], ic[1], ic[2]], [ic[3], ic[4], ic[5]]);
+    let h = [ic[6], ic[7], ic[8]];
+    // (Σ ω)_r = Σ_rr ω_r + Σ_r,r+1 ω_r+1 + Σ_r−1,r ω_r−1 (indices mod 3).
+    let sw: V3<S> = build(|r| o[(r + 2) % 3].madd(w[(r + 2) % 3], o[r].madd(w[(r + 1) % 3], d[r] * w[r])));
+    let tr = d[0] + d[1] + d[2];
     let hv = cross(h, v);
     let fm: V3<S> = build(|r| w[r].madd(tr, hv[r] - sw[r]));
     let hw = cross(h, w);

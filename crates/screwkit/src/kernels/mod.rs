@@ -638,7 +638,7 @@ pub fn operation_counts(robot: &crate::model::Robot) -> Option<Vec<(&'static str
     let mut tau = vec![zero; n];
     let rnea = measure(&mut || kernel.rnea(&q, &q, &q, g, &f_tip, &mut motions, &mut vec![[zero; 6]; n], &mut tau));
     let mut m = vec![zero; n * n];
-    let crba = measure(&mut || kernel.crba(&q, &mut motions, &mut vec![[zero; 18]; n], &mut m));
+    let crba = measure(&mut || kernel.crba(&q, &mut motions, &mut vec![[zero; dynamics::CRBA_SCRATCH]; n], &mut m));
     let aba = measure(&mut || {
         kernel.aba(
             &q,

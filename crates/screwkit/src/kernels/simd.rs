@@ -15,9 +15,9 @@ use super::kinematics::{Affine, Axis, Columns, KinematicChain};
 use super::{MotionScales, CHUNK};
 
 /// The length of the vector mass matrix's scratch for n joints: the S_i as six rows of n padded to
-/// a multiple of 4, then 24 numbers per joint (see `avx2::CRBA_SLOT`), padded likewise.
+/// a multiple of 4, then 20 numbers per joint (see `avx2::CRBA_SLOT`), padded likewise.
 pub(crate) fn crba_vector_len(n: usize) -> usize {
-    30 * n.div_ceil(4) * 4
+    26 * n.div_ceil(4) * 4
 }
 
 impl DynamicsChain {
@@ -462,19 +462,21 @@ mod avx2 {
         ]
     }
 
-    /// Joint i's link added to the composite inertia (the first three columns of Σ_k X_k J_k X_kᵀ,
-    /// then X J's last column summed: h and the mass), from its slot, and F_i = I^c_i S_i (as
+    /// Joint i's link added to the composite inertia (Σ_k X_k J_k X_kᵀ packed as its slot: Σ's
+    /// diagonal, the entries beside it, then h and the mass), from its slot, and F_i = I^c_i S_i (as
     /// `composite_times`: (tr(Σ) ω − Σ ω + h × v, m v − h × ω)) as (moment, force), lanes 0-2.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn composite_times_axis(composite: &mut [V4; 4], slot: &[f64]) -> (V4, V4) {
+    fn composite_times_axis(composite: &mut [V4; 3], slot: &[f64]) -> (V4, V4) {
         for (c, sum) in composite.iter_mut().enumerate() {
             *sum = sum.add(load(slot, 4 * c));
         }
-        let [c0, c1, c2, hm] = *composite;
-        let (w, v) = (load(slot, 16), load(slot, 20));
-        let sw = c2.madd(lane::<0xAA>(w), c1.madd(lane::<0x55>(w), c0.mul(lane::<0x00>(w))));
-        let tr = lane::<0x00>(c0).add(lane::<0x55>(c1)).add(lane::<0xAA>(c2));
+        let [d, o, hm] = *composite;
+        let (w, v) = (load(slot, 12), load(slot, 16));
+        // (Σ ω)_r = Σ_rr ω_r + Σ_r,r+1 ω_r+1 + Σ_r−1,r ω_r−1, as the generic form.
+        let ((w_next, w_prev), (_, o_prev)) = (turned(w), turned(o));
+        let sw = o_prev.madd(w_prev, o.madd(w_next, d.mul(w)));
+        let tr = lane::<0x00>(d).add(lane::<0x55>(d)).add(lane::<0xAA>(d));
         (
             w.madd(tr, cross(hm, v).add(sw.neg())),
             v.madd(lane::<0xFF>(hm), cross(hm, w).neg()),
@@ -487,13 +489,13 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2,fma")]
     fn composites_and_pairs(slots: &[f64], n: usize, m: &mut [f64]) {
-        let mut composite = [V4::zero(); 4];
+        let mut composite = [V4::zero(); 3];
         let no_lane3 = |x: V4| V4(_mm256_blend_pd::<0b1000>(x.0, _mm256_setzero_pd()));
         for (i, slot) in slots[..CRBA_SLOT * n].chunks_exact(CRBA_SLOT).enumerate().rev() {
             let (fm, fl) = composite_times_axis(&mut composite, slot);
             for (j, sj) in slots[..CRBA_SLOT * (i + 1)].chunks_exact(CRBA_SLOT).enumerate() {
                 // Lane 3 +0, as the generic form's last term.
-                let t = no_lane3(load(sj, 20).madd(fl, load(sj, 16).mul(fm)));
+                let t = no_lane3(load(sj, 16).madd(fl, load(sj, 12).mul(fm)));
                 // (t0 + t1) + (t2 + t3) in lane 0.
                 let t = t.add(V4(_mm256_permute4x64_pd::<0b10_11_00_01>(t.0)));
                 let x = t.add(V4(_mm256_permute4x64_pd::<0b01_00_11_10>(t.0))).first();
@@ -503,7 +505,7 @@ mod avx2 {
         }
     }
 
-    /// S_i (in each slot from 16 on) as six rows of `n4` numbers, four joints at a time (past n,
+    /// S_i (in each slot from 12 on) as six rows of `n4` numbers, four joints at a time (past n,
     /// whatever the padding slots hold: those lanes are never stored).
     #[inline]
     #[target_feature(enable = "avx2")]
@@ -515,7 +517,7 @@ mod avx2 {
         let (r4, r5) = rest.split_at_mut(n4);
         let r = [r0, r1, r2, r3, r4, r5];
         for (b, block) in slots.chunks_exact(4 * CRBA_SLOT).enumerate() {
-            let s = |t: usize, half: usize| load(block, t * CRBA_SLOT + 16 + 4 * half);
+            let s = |t: usize, half: usize| load(block, t * CRBA_SLOT + 12 + 4 * half);
             for half in 0..2 {
                 let t = transpose3(s(0, half), s(1, half), s(2, half), s(3, half));
                 for (k, v) in t.iter().enumerate() {
@@ -525,9 +527,10 @@ mod avx2 {
         }
     }
 
-    /// What the vector mass matrix keeps per joint: the first three columns of X_i J_i X_iᵀ, the
-    /// last of X_i J_i (h and m in the base), then S_i's two halves.
-    const CRBA_SLOT: usize = 24;
+    /// What the vector mass matrix keeps per joint: X_i J_i X_iᵀ as Σ's diagonal, the entries
+    /// beside it (Σ_01, Σ_12, Σ_20) and h with the mass (X_i J_i's last column), then S_i's two
+    /// halves.
+    const CRBA_SLOT: usize = 20;
 
     #[target_feature(enable = "avx2,fma")]
     #[allow(clippy::many_single_char_names)] // the textbook's symbols
@@ -550,19 +553,20 @@ mod avx2 {
             if i == 0 {
                 // In joint 0's frame (as `DynamicsChain::crba`): X_0 = 1.
                 let (w, v) = moved_axis_of(j.axis, &x);
-                // J'_0's first three columns, then its last (h and m).
-                for (c, column) in j.pseudo.iter().enumerate() {
-                    V4::new(*column).store(&mut slot[4 * c..4 * c + 4]);
-                }
-                w.store(&mut slot[16..20]);
-                v.store(&mut slot[20..24]);
+                // J'_0 = J_0, packed.
+                let jc = &j.pseudo;
+                V4::new([jc[0][0], jc[1][1], jc[2][2], 0.0]).store(&mut slot[0..4]);
+                V4::new([jc[1][0], jc[2][1], jc[0][2], 0.0]).store(&mut slot[4..8]);
+                V4::new(jc[3]).store(&mut slot[8..12]);
+                w.store(&mut slot[12..16]);
+                v.store(&mut slot[16..20]);
                 continue;
             }
             x = columns_times_const(&x, &j.k_inv);
             let [c, s, d] = *m;
             columns_times_motion(j.axis, &mut x, &[c, s, -d]);
-            // P = X J, then the first three columns of P Xᵀ (as `DynamicsChain::crba`).
-            let xa = to_columns(&x);
+            // P = X J, then Σ''s diagonal and the entries beside it (as `DynamicsChain::crba`):
+            // P's columns times X's, lane by lane, as they stand and turned by one lane.
             let jc = &j.pseudo;
             let p = |c: usize| {
                 x[2].maddc(
@@ -571,17 +575,18 @@ mod avx2 {
                 )
             };
             let p = [p(0), p(1), p(2), p(3)];
-            for c in 0..3 {
-                let g = p[2].maddc(
-                    xa[2][c],
-                    p[1].maddc(xa[1][c], p[0].maddc(xa[0][c], p[3].mul(V4::splat(xa[3][c])))),
-                );
-                g.store(&mut slot[4 * c..4 * c + 4]);
-            }
-            p[3].store(&mut slot[12..16]);
+            let diag = p[2].madd(x[2], p[1].madd(x[1], p[0].madd(x[0], p[3].mul(x[3]))));
+            let next = |x: V4| turned(x).0;
+            let beside = p[2].madd(
+                next(x[2]),
+                p[1].madd(next(x[1]), p[0].madd(next(x[0]), p[3].mul(next(x[3])))),
+            );
+            diag.store(&mut slot[0..4]);
+            beside.store(&mut slot[4..8]);
+            p[3].store(&mut slot[8..12]);
             let (w, v) = moved_axis_of(j.axis, &x);
-            w.store(&mut slot[16..20]);
-            v.store(&mut slot[20..24]);
+            w.store(&mut slot[12..16]);
+            v.store(&mut slot[16..20]);
         }
         if n <= CRBA_PAIRS_MAX {
             composites_and_pairs(slots, n, m);
@@ -596,7 +601,7 @@ mod avx2 {
         let (r4, r5) = rest.split_at(n4);
         let r = [r0, r1, r2, r3, r4, &r5[..n4]];
         let blocks = |k: usize| r[k].chunks_exact(4).map(|a| V4::new([a[0], a[1], a[2], a[3]]));
-        let mut composite = [V4::zero(); 4];
+        let mut composite = [V4::zero(); 3];
         for (i, slot) in slots[..CRBA_SLOT * n].chunks_exact(CRBA_SLOT).enumerate().rev() {
             let (fm, fl) = composite_times_axis(&mut composite, slot);
             let (fm, fl) = (fm.to_array(), fl.to_array());
@@ -776,7 +781,7 @@ mod tests {
             checked += 1;
             let n = robot.dof();
             let mut motions = vec![[0.0; 3]; n];
-            let mut scratch = vec![[0.0; 18]; n];
+            let mut scratch = vec![[0.0; crate::kernels::dynamics::CRBA_SCRATCH]; n];
             let mut rows = vec![0.0; crba_vector_len(n)];
             for trial in 0..24 {
                 let q = state(n, trial);

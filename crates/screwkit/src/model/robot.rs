@@ -470,7 +470,7 @@ impl Robot {
             vdot: vec![Twist::default(); n],
             motions: vec![[0.0; 3]; n],
             rnea: vec![[0.0; 6]; n],
-            crba: vec![[0.0; 18]; n],
+            crba: vec![[0.0; crate::kernels::dynamics::CRBA_SCRATCH]; n],
             crba_vector: vec![0.0; crate::kernels::simd::crba_vector_len(n)],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
         }
