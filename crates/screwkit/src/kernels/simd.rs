@@ -253,6 +253,15 @@ mod avx2 {
         }
     }
 
+    /// (sin, cos) lane by lane, as the scalar form (the standard library beyond the range): out of
+    /// line, so that the rare case does not keep `motions_chunk` from being inlined.
+    #[cold]
+    #[inline(never)]
+    fn sin_cos_lanes(t: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        let sc = [sin_cos(t[0]), sin_cos(t[1]), sin_cos(t[2]), sin_cos(t[3])];
+        (sc.map(|x| x.0), sc.map(|x| x.1))
+    }
+
     /// The motions of chunk `c` (as [`MotionScales::chunk`], equal bit for bit), four joints per
     /// vector.
     #[inline]
@@ -270,10 +279,7 @@ mod avx2 {
                 let (s, co) = sin_cos_reduced(theta);
                 (s.to_array(), co.to_array())
             } else {
-                // Lane by lane, as the scalar form (the standard library beyond the range).
-                let t = theta.to_array();
-                let sc = [sin_cos(t[0]), sin_cos(t[1]), sin_cos(t[2]), sin_cos(t[3])];
-                (sc.map(|x| x.0), sc.map(|x| x.1))
+                sin_cos_lanes(theta.to_array())
             };
             for k in 0..4 {
                 out[4 * half + k] = [co[k], s[k], d[k]];
@@ -377,12 +383,16 @@ mod avx2 {
     fn walk<const SPACE: bool>(chain: &KinematicChain, q: &[f64], j: &mut [f64]) -> [V4; 4] {
         let mut x = columns_of(&chain.base);
         let n = chain.axes.len();
-        // Each chunk's sines come one chunk ahead of its products, so that they run alongside the
-        // previous chunk's chain of products rather than after it.
+        // From the second chunk on, each chunk's sines come one chunk ahead of its products, so
+        // that they run alongside the previous chunk's chain of products rather than after it.
         let chunks = MotionScales::chunks(n);
-        let mut next = motions_chunk(&chain.motions, q, 0);
+        let mut next = [[0.0; 3]; CHUNK];
         for chunk in 0..chunks {
-            let ms = next;
+            let ms = if chunk == 0 {
+                motions_chunk(&chain.motions, q, 0)
+            } else {
+                next
+            };
             if chunk + 1 < chunks {
                 next = motions_chunk(&chain.motions, q, chunk + 1);
             }
