@@ -123,7 +123,11 @@ fn run(
     let item = op.item();
     let rows_n = out.len() / item.max(1);
     check_rows(inputs, width, out, item)?;
-    for (what, x) in inputs {
+    for (k, (what, x)) in inputs.into_iter().enumerate() {
+        // An operation of q alone passes it as all three inputs: check it once.
+        if inputs[..k].iter().any(|(_, y)| std::ptr::eq(*y, x)) {
+            continue;
+        }
         for (i, row) in x.chunks_exact(width.max(1)).enumerate() {
             ensure_finite(what, row).map_err(|e| Error::InBatch {
                 index: i,
