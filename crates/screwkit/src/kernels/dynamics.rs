@@ -409,28 +409,32 @@ impl DynamicsChain {
             x = crba_pose(j, x, &motions[i]);
             let s = moved_axis_of(j.axis, &x);
             out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
-            // P = X J (its last entries are J's last column: X's last row is (0, 0, 0, 1)).
-            let jc = &j.pseudo;
-            let p: [[S; 4]; 4] = build(|c| {
-                build(|r| {
-                    if r < 3 {
-                        x[2][r].maddc(
-                            jc[c][2],
-                            x[1][r].maddc(jc[c][1], x[0][r].maddc(jc[c][0], x[3][r] * jc[c][3])),
-                        )
-                    } else {
-                        S::splat(jc[c][3])
-                    }
-                })
-            });
+            // P = X J's rows (X's last row is (0, 0, 0, 1), so P's is J's), then
             // Σ'_rc = Σ_l P_rl X_cl for c = r and c = r + 1 (mod 3); h' is P's last column.
-            let entry = |r: usize, c: usize| {
-                p[2][r].madd(x[2][c], p[1][r].madd(x[1][c], p[0][r].madd(x[0][c], p[3][r] * x[3][c])))
+            let jc = &j.pseudo;
+            let p_entry = |r: usize, c: usize| {
+                x[2][r].maddc(
+                    jc[c][2],
+                    x[1][r].maddc(jc[c][1], x[0][r].maddc(jc[c][0], x[3][r] * jc[c][3])),
+                )
+            };
+            let entry =
+                |p: &[S; 4], c: usize| p[2].madd(x[2][c], p[1].madd(x[1][c], p[0].madd(x[0][c], p[3] * x[3][c])));
+            // Where S holds lanes of states, a row of P is used up as it is formed (fewer values
+            // live at once: with P whole, 107 of the 455 instructions a joint of four lanes were
+            // spills and reloads); for one state, P whole first, which LLVM's straight-line
+            // vectoriser forms column by column. The same operations either way.
+            let lanes = std::mem::size_of::<S>() > std::mem::size_of::<f64>();
+            let whole: [[S; 4]; 3] = if lanes {
+                [[S::splat(0.0); 4]; 3]
+            } else {
+                build(|r| build(|c| p_entry(r, c)))
             };
             for r in 0..3 {
-                out[6 + r] = entry(r, r);
-                out[9 + r] = entry(r, (r + 1) % 3);
-                out[12 + r] = p[3][r];
+                let p = if lanes { build(|c| p_entry(r, c)) } else { whole[r] };
+                out[6 + r] = entry(&p, r);
+                out[9 + r] = entry(&p, (r + 1) % 3);
+                out[12 + r] = p[3];
             }
         }
         let zero = S::splat(0.0);
