@@ -206,11 +206,12 @@ impl Chunk for Jacobian<'_> {
                 Frame::Space => self.0.jacobian_space(&q, &mut j),
                 Frame::Body => self.0.jacobian_body(&q, &mut motions, &mut j),
             };
-            // Row-major 6×n out of column-major j.
+            // Row-major 6×n out of column-major j (by iterators: the index checks leave the
+            // inner loop).
             for (l, row) in o.chunks_mut(6 * n).enumerate() {
-                for (k, out_k) in row.chunks_mut(n).enumerate() {
-                    for (i, x) in out_k.iter_mut().enumerate() {
-                        *x = j[6 * i + k].0[l];
+                for (k, out_k) in row.chunks_exact_mut(n).enumerate() {
+                    for (x, column) in out_k.iter_mut().zip(j.chunks_exact(6)) {
+                        *x = column[k].0[l];
                     }
                 }
             }
