@@ -374,11 +374,17 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 #[inline(always)]
 #[allow(clippy::cast_possible_truncation, clippy::unreadable_literal)]
 pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
-    let shifted = x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC;
+    // Every step here is on the critical path of each kinematics kernel: one multiply-add for
+    // the quadrant, π/2's parts as negated constants (no negation of k), and z from r before its
+    // last part, one multiply-add sooner. That part, k PIO2_2T, is at most 1.1e-16 for
+    // |x| ≤ 1e5 (1.2e-20 for |x| ≤ 10); it moves z by 2r times itself, so sin's r z P(z) by at
+    // most 0.26 and cos's z Q(z) by 0.8 times itself: under an ulp over the whole range.
+    let shifted = fused(x, std::f64::consts::FRAC_2_PI, ROUND_MAGIC);
     let quadrant = shifted.to_bits();
     let k = shifted - ROUND_MAGIC;
-    let r = fused(-k, PIO2_2T, fused(-k, PIO2_2, fused(-k, PIO2_1, x)));
-    let z = r * r;
+    let r2 = fused(k, -PIO2_2, fused(k, -PIO2_1, x));
+    let r = fused(k, -PIO2_2T, r2);
+    let z = r2 * r2;
     // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …; the polynomials in z by
     // Estrin's scheme (pairs, then pairs of pairs with z², then z⁴): 3-4 dependent multiply-adds
     // instead of Horner's 7-8, which sit on the critical path of every kinematics kernel.

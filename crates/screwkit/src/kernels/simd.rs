@@ -209,13 +209,12 @@ mod avx2 {
     #[inline]
     #[target_feature(enable = "avx2,fma")]
     fn sin_cos_reduced(x: V4) -> (V4, V4) {
-        let shifted = x
-            .mul(V4::splat(std::f64::consts::FRAC_2_PI))
-            .add(V4::splat(ROUND_MAGIC));
+        let shifted = x.maddc(std::f64::consts::FRAC_2_PI, V4::splat(ROUND_MAGIC));
         let quadrant = _mm256_castpd_si256(shifted.0);
-        let k = V4(_mm256_sub_pd(shifted.0, _mm256_set1_pd(ROUND_MAGIC))).neg();
-        let r = k.maddc(PIO2_2T, k.maddc(PIO2_2, k.maddc(PIO2_1, x)));
-        let z = r.mul(r);
+        let k = V4(_mm256_sub_pd(shifted.0, _mm256_set1_pd(ROUND_MAGIC)));
+        let r2 = k.maddc(-PIO2_2, k.maddc(-PIO2_1, x));
+        let r = k.maddc(-PIO2_2T, r2);
+        let z = r2.mul(r2);
         let z2 = z.mul(z);
         let z4 = z2.mul(z2);
         let pair = |(hi, lo): (f64, f64)| V4::splat(hi).madd(z, V4::splat(lo));
