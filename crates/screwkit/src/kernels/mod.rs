@@ -347,9 +347,8 @@ pub(super) const SIN_PAIRS: [(f64, f64); 4] = [
     (2.7557319223985893e-6, -1.984126984126984e-4),
     (8.333333333333333e-3, -1.6666666666666666e-1),
 ];
-/// cos r = 1 − z Q(z): Q's coefficients (1/2!, −1/4!, …), the highest alone, then pairs.
-#[allow(clippy::unreadable_literal)]
-pub(super) const COS_TOP: f64 = 1.5619206968586225e-16;
+/// cos r = 1 − z Q(z): Q's Taylor coefficients (1/2!, −1/4!, …, −1/16!) as pairs, highest first
+/// (the next term, r^18/18!, is below 2.1e-18 for |r| ≤ π/4: 0.02 ulp of cos r).
 #[allow(clippy::unreadable_literal)]
 pub(super) const COS_PAIRS: [(f64, f64); 4] = [
     (-4.779477332387385e-14, 1.1470745597729725e-11),
@@ -369,8 +368,8 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// (sin x, cos x) for |x| ≤ [`SIN_COS_REDUCED_MAX`]: x = kπ/2 + r with |r| ≤ π/4 (to rounding),
-/// Taylor polynomials in r to degree 17 and 18 (remainders below 1e-19), and the quadrant k mod 4
-/// choosing and signing them.
+/// Taylor polynomials in r to degree 17 and 16 (remainders below 1e-19 and 2.1e-18), and the
+/// quadrant k mod 4 choosing and signing them.
 #[inline(always)]
 #[allow(clippy::cast_possible_truncation, clippy::unreadable_literal)]
 pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
@@ -386,8 +385,8 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let r = fused(k, -PIO2_2T, r2);
     let z = r2 * r2;
     // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …; the polynomials in z by
-    // Estrin's scheme (pairs, then pairs of pairs with z², then z⁴): 3-4 dependent multiply-adds
-    // instead of Horner's 7-8, which sit on the critical path of every kinematics kernel.
+    // Estrin's scheme (pairs, then pairs of pairs with z², then z⁴): 3 dependent multiply-adds
+    // instead of Horner's 7, which sit on the critical path of every kinematics kernel.
     let z2 = z * z;
     let z4 = z2 * z2;
     let pair = |(hi, lo): (f64, f64)| fused(hi, z, lo);
@@ -399,7 +398,7 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let s = fused(r * z, sp, r);
     let cp = fused(
         z4,
-        fused(z4, COS_TOP, fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1]))),
+        fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1])),
         fused(z2, pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
     );
     let c = fused(-z, cp, 1.0);

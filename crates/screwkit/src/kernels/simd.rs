@@ -108,7 +108,7 @@ mod avx2 {
     use super::{Affine, Axis, Columns, DynamicsChain, KinematicChain, MotionScales, CHUNK};
     use crate::kernels::dynamics::{CRBA_PAIRS_MAX, IDENTITY};
     use crate::kernels::{
-        fused, sin_cos, COS_PAIRS, COS_TOP, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
+        fused, sin_cos, COS_PAIRS, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
     };
     use std::arch::x86_64::{
         __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blend_pd, _mm256_blendv_pd,
@@ -224,7 +224,7 @@ mod avx2 {
         );
         let s = r.mul(z).madd(sp, r);
         let cp = z4.madd(
-            z4.madd(V4::splat(COS_TOP), z2.madd(pair(COS_PAIRS[0]), pair(COS_PAIRS[1]))),
+            z2.madd(pair(COS_PAIRS[0]), pair(COS_PAIRS[1])),
             z2.madd(pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
         );
         let c = z.neg().madd(cp, V4::splat(1.0));
