@@ -253,7 +253,7 @@ mod avx2 {
     }
 
     /// (sin, cos) lane by lane, as the scalar form (the standard library beyond the range): out of
-    /// line, so that the rare case does not keep `motions_chunk` from being inlined.
+    /// line, the rare case's calls kept out of the hot function.
     #[cold]
     #[inline(never)]
     fn sin_cos_lanes(t: [f64; 4]) -> ([f64; 4], [f64; 4]) {
