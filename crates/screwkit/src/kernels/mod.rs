@@ -375,8 +375,8 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     // Every step here is on the critical path of each kinematics kernel: one multiply-add for
     // the quadrant, π/2's parts as negated constants (no negation of k), and z from r before its
-    // last part, one multiply-add sooner. That part, k PIO2_2T, is at most 1.1e-16 for
-    // |x| ≤ 1e5 (1.2e-20 for |x| ≤ 10); it moves z by 2r times itself, so sin's r z P(z) by at
+    // last part, one multiply-add sooner. That part, k PIO2_2T, is at most 1.3e-16 for
+    // |x| ≤ 1e5 (1.3e-20 for |x| ≤ 10); it moves z by 2r times itself, so sin's r z P(z) by at
     // most 0.26 and cos's z Q(z) by 0.8 times itself: under an ulp over the whole range.
     let shifted = fused(x, std::f64::consts::FRAC_2_PI, ROUND_MAGIC);
     let quadrant = shifted.to_bits();
