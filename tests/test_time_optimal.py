@@ -7,6 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import screwkit
+import toppra as ta  # a declared test dependency (pyproject `test` extra): missing, this file errors
+import toppra.algorithm as algo
+import toppra.constraint as constraint
 from pinocchio_helpers import urdf_path
 from screwkit import robots, trajectory
 
@@ -86,10 +89,6 @@ class _Path:
 
 
 def toppra_duration(robot, path, effort, grid):
-    ta = pytest.importorskip("toppra", reason="toppra is a test-only dependency")
-    import toppra.algorithm as algo
-    import toppra.constraint as constraint
-
     ta.setup_logging("WARNING")
     geometric = type("P", (_Path, ta.interpolator.AbstractGeometricPath), {})(path)
     torque = constraint.JointTorqueConstraint(
