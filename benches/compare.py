@@ -13,13 +13,18 @@ import datetime
 import platform
 import statistics
 import subprocess
+import sys
 import timeit
 from collections.abc import Callable
+from pathlib import Path
 
 import modern_robotics as mr_book
 import numpy as np
 import screwkit
 from screwkit import mr, se3, so3
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from helpers import example_robot_data_dir  # noqa: E402  (the one locator, shared with the tests)
 
 REPEATS = 7
 BATCH = 100_000
@@ -63,7 +68,7 @@ def main() -> None:
 
     if args.only_peers:
         print_header()
-        print_peers_section(example_robot_data(), args.quick)
+        print_peers_section(str(example_robot_data_dir()), args.quick)
         return
 
     rng = np.random.default_rng(0)
@@ -134,10 +139,10 @@ def main() -> None:
         print(f"| `{name}` | {fmt(b[0])} | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) | {ratio:.0f}x "
               f"| {f'≥ {goal}x' if goal else ''} |")
     print_robot_rows(robot_rows)
-    print_peers_section(example_robot_data(), args.quick)
+    print_peers_section(str(example_robot_data_dir()), args.quick)
     from trajectory_bench import print_trajectory_section  # Chapters 9 and 11 (benches/trajectory_bench.py)
 
-    print_trajectory_section(example_robot_data(), args.quick)
+    print_trajectory_section(str(example_robot_data_dir()), args.quick)
 
 
 def print_header() -> None:
@@ -149,15 +154,6 @@ def print_header() -> None:
           f"{datetime.date.today().isoformat()}; median of {REPEATS} repeats, spread min-max\n")
 
 
-def example_robot_data() -> str:
-    """The folder of example-robot-data's URDFs (shipped by its wheel under cmeel.prefix)."""
-    import importlib.metadata
-    import os
-
-    dist = importlib.metadata.distribution("example-robot-data")
-    return os.path.join(str(dist.locate_file("")), "cmeel.prefix", "share", "example-robot-data", "robots")
-
-
 def robot_benchmarks(scale: float) -> list[tuple[str, str, tuple, tuple, float, str]]:
     """Chapters 4-5 on the UR5 and the Panda, loaded from the same URDFs by both libraries."""
     import os
@@ -165,7 +161,7 @@ def robot_benchmarks(scale: float) -> list[tuple[str, str, tuple, tuple, float, 
     import pinocchio as pin
     from screwkit import Robot
 
-    root = example_robot_data()
+    root = str(example_robot_data_dir())
     rows = []
     n_single, n_batch = int(20_000 * scale) or 1, 10_000
     for label, path, tip in [

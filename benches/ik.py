@@ -26,7 +26,7 @@ import screwkit
 from screwkit import se3
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from pinocchio_helpers import example_robot_data_dir, urdf_path  # noqa: E402
+from helpers import example_robot_data_dir, urdf_path  # noqa: E402
 
 TOL = 1e-6
 SEED = 20261213

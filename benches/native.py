@@ -36,7 +36,7 @@ import pinocchio as pin
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
-from pinocchio_helpers import example_robot_data_dir, urdf_path  # noqa: E402
+from helpers import example_robot_data_dir, urdf_path  # noqa: E402
 
 OUT = ROOT / "target" / "native"
 CPP = ROOT / "benches" / "native" / "pinocchio_bench.cpp"

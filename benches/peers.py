@@ -12,17 +12,22 @@ import functools
 import importlib.metadata
 import os
 import statistics
+import sys
 import tempfile
 import time
 import timeit
 import warnings
 from collections.abc import Callable
+from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
 from compare import REPEATS
 from compare import fmt as fmt_us
 from screwkit import Robot
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from helpers import vw_to_wv  # noqa: E402  (the one (v, ω) -> (ω, v) swap, shared with the tests)
 
 BATCH = 10_000
 OPS = ("fk", "jacobian", "inverse_dynamics", "mass_matrix", "forward_dynamics")
@@ -60,11 +65,6 @@ def timed_together(fs: dict[str, Callable[[], object]], budget: float) -> dict[s
         for name, f in fs.items():
             runs[name].append(timeit.timeit(f, number=numbers[name]) / numbers[name])
     return {name: (statistics.median(r), min(r), max(r)) for name, r in runs.items()}
-
-
-def _swap(j: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """(v, ω) rows to screwkit's (ω, v)."""
-    return np.concatenate([j[3:], j[:3]])
 
 
 def _num(x: float) -> str:
@@ -161,7 +161,7 @@ class Pinocchio(Peer):
             "mass_matrix": lambda q, dq, x: pin.crba(m, d, q),
             "forward_dynamics": lambda q, dq, x: pin.aba(m, d, q, dq, x),
         }
-        self.to_ours = {"jacobian": _swap}
+        self.to_ours = {"jacobian": lambda j, q: vw_to_wv(j)}
 
 
 class Dynibo(Peer):
@@ -227,7 +227,7 @@ class Rtb(Peer):
             "mass_matrix": lambda Q, DQ, X: r.inertia(Q),
             "forward_dynamics": lambda Q, DQ, X: r.accel(Q, DQ, X),
         }
-        self.to_ours = {"fk": lambda T, q: T.A, "jacobian": _swap}
+        self.to_ours = {"fk": lambda T, q: T.A, "jacobian": lambda j, q: vw_to_wv(j)}
 
 
 class BookLibrary(Peer):

@@ -25,7 +25,8 @@ So, for a chain base → tip with chain joints j_1..j_n (in chain order):
     J_s        = Ad_{(oM_base)⁻¹} · P · J_world[:, idx_v(j_1..j_n)]
     J_b        =                    P · J_local[:, idx_v(j_1..j_n)]     (J_local of the tip frame)
 
-where P swaps the two 3-row blocks, (v, ω) → (ω, v).
+where P swaps the two 3-row blocks, (v, ω) → (ω, v): `helpers.vw_to_wv`, the one swap that the
+tests and the benches share.
 
 Dynamics (the functions after `chain`)
     Pinocchio's model is REDUCED to the chain: every joint not on it is locked at
@@ -46,52 +47,11 @@ Dynamics (the functions after `chain`)
 
 from __future__ import annotations
 
-import importlib.metadata
-import site
-import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-
-_ROBOTS_SUBDIR = Path("cmeel.prefix") / "share" / "example-robot-data" / "robots"
-
-
-def example_robot_data_dir() -> Path:
-    """The `robots/` folder of the installed `example-robot-data` distribution.
-
-    Tries the distribution's own file locator first, then every site-packages folder on the path.
-    Raises FileNotFoundError (so a test errors, rather than skips) if it is not installed.
-    """
-    candidates: list[Path] = []
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-        candidates.append(Path(str(dist.locate_file(_ROBOTS_SUBDIR))))
-    except importlib.metadata.PackageNotFoundError:
-        pass
-    roots = list(site.getsitepackages()) + [site.getusersitepackages()] + list(sys.path)
-    candidates.extend(Path(r) / _ROBOTS_SUBDIR for r in roots if r)
-    for c in candidates:
-        if c.is_dir():
-            return c
-    raise FileNotFoundError(f"example-robot-data robots not found; looked in {candidates}")
-
-
-def urdf_path(relative: str) -> str:
-    """The absolute path of a URDF given relative to example-robot-data's `robots/` folder."""
-    path = example_robot_data_dir() / relative
-    if not path.is_file():
-        raise FileNotFoundError(path)
-    return str(path)
-
-
-def vw_to_wv(x: np.ndarray) -> np.ndarray:
-    """Permute a 6-vector, or the rows of a 6×n matrix, from Pinocchio's (v, ω) to the book's (ω, v)."""
-    x = np.asarray(x)
-    if x.shape[0] != 6:
-        raise ValueError(f"expected 6 rows, got shape {x.shape}")
-    return np.concatenate([x[3:6], x[0:3]], axis=0)
+from helpers import vw_to_wv
 
 
 def adjoint(t: np.ndarray) -> np.ndarray:

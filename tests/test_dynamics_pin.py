@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import screwkit
+from helpers import urdf_path
 from pinocchio_helpers import (
     ARM_CHAINS,
     PinChain,
@@ -27,7 +28,6 @@ from pinocchio_helpers import (
     reduced_model,
     tip_external_forces,
     to_tangent,
-    urdf_path,
 )
 
 N_STATES = 200

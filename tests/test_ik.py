@@ -13,7 +13,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import screwkit
-from pinocchio_helpers import chain, urdf_path
+from helpers import urdf_path
+from pinocchio_helpers import chain
 from screwkit import mr, robots, se3
 
 # The benchmark protocol: 10,000 seeded targets per robot, tolerance 1e-6 on ‖ω_b‖ and ‖v_b‖.

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import screwkit
 import screwkit.inertia as inertia
-from conftest import random_rotation, random_transform, rodrigues, rot_z
+from helpers import random_rotation, random_transform, rodrigues, rot_z
 
 
 def skew(w):

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import screwkit
+from helpers import urdf_path
 from pinocchio_helpers import (
     ARM_CHAINS,
     PinChain,
@@ -22,7 +23,6 @@ from pinocchio_helpers import (
     body_frame_id,
     chain,
     inverse_transform,
-    urdf_path,
 )
 
 N_CONFIGS = 200

@@ -15,6 +15,7 @@ import modern_robotics as mr
 import numpy as np
 import pytest
 import screwkit
+from helpers import random_rotation, random_unit, skew
 from screwkit import mr as smr
 
 NAMES = [
@@ -31,7 +32,7 @@ ANGLE_MARGIN = 1e-3
 
 
 # ---------------------------------------------------------------------------------------------
-# helpers
+# helpers (Rodrigues, random rotations and [ω] are shared: tests/helpers.py)
 # ---------------------------------------------------------------------------------------------
 
 def _flat(out):
@@ -61,32 +62,13 @@ def assert_close(got, expected, atol, rtol=0.0, what=""):
     np.testing.assert_allclose(g, e, rtol=rtol, atol=atol, err_msg=what)
 
 
-def skew(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
-def rodrigues(axis, theta):
-    """exp([axis] theta) for a unit axis, closed form (book eq. 3.51), with 1 - cos = 2 sin^2(theta/2)."""
-    k = skew(axis)
-    return np.eye(3) + math.sin(theta) * k + 2.0 * math.sin(theta / 2.0) ** 2 * (k @ k)
-
-
-def unit(rng, n=3):
-    v = rng.normal(size=n)
-    return v / np.linalg.norm(v)
-
-
 def random_angle(rng):
     return rng.uniform(ANGLE_MARGIN, math.pi - ANGLE_MARGIN)
 
 
-def random_rotation(rng):
-    return rodrigues(unit(rng), random_angle(rng))
-
-
 def random_transform(rng):
     t = np.eye(4)
-    t[:3, :3] = random_rotation(rng)
+    t[:3, :3] = random_rotation(rng, ANGLE_MARGIN)
     t[:3, 3] = rng.uniform(-2.0, 2.0, 3)
     return t
 
@@ -97,7 +79,7 @@ def se3_matrix(omega, v):
 
 def random_twist(rng):
     """Exponential coordinates (omega theta, v theta) with |omega theta| in (1e-3, pi - 1e-3)."""
-    return np.r_[unit(rng) * random_angle(rng), rng.uniform(-2.0, 2.0, 3)]
+    return np.r_[random_unit(rng) * random_angle(rng), rng.uniform(-2.0, 2.0, 3)]
 
 
 def noise_scale(rng):
@@ -107,7 +89,7 @@ def noise_scale(rng):
 
 
 def near_rotation(rng):
-    return random_rotation(rng) + noise_scale(rng) * rng.normal(size=(3, 3))
+    return random_rotation(rng, ANGLE_MARGIN) + noise_scale(rng) * rng.normal(size=(3, 3))
 
 
 def near_transform(rng):
@@ -252,19 +234,19 @@ def test_documented_example_parity_with_package(name, args, expected, atol):
 RANDOM_ARGS = {
     "NearZero": lambda rng: (rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-9.0, -3.0),),
     "Normalize": lambda rng: (rng.normal(size=3) * 10.0 ** rng.uniform(-3.0, 3.0),),
-    "RotInv": lambda rng: (random_rotation(rng),),
+    "RotInv": lambda rng: (random_rotation(rng, ANGLE_MARGIN),),
     "VecToso3": lambda rng: (rng.uniform(-5.0, 5.0, 3),),
     "so3ToVec": lambda rng: (skew(rng.uniform(-5.0, 5.0, 3)),),
-    "AxisAng3": lambda rng: (unit(rng) * rng.uniform(1e-3, 10.0),),
-    "MatrixExp3": lambda rng: (skew(unit(rng) * random_angle(rng)),),
-    "MatrixLog3": lambda rng: (random_rotation(rng),),
-    "RpToTrans": lambda rng: (random_rotation(rng), rng.uniform(-2.0, 2.0, 3)),
+    "AxisAng3": lambda rng: (random_unit(rng) * rng.uniform(1e-3, 10.0),),
+    "MatrixExp3": lambda rng: (skew(random_unit(rng) * random_angle(rng)),),
+    "MatrixLog3": lambda rng: (random_rotation(rng, ANGLE_MARGIN),),
+    "RpToTrans": lambda rng: (random_rotation(rng, ANGLE_MARGIN), rng.uniform(-2.0, 2.0, 3)),
     "TransToRp": lambda rng: (random_transform(rng),),
     "TransInv": lambda rng: (random_transform(rng),),
     "VecTose3": lambda rng: (rng.uniform(-5.0, 5.0, 6),),
     "se3ToVec": lambda rng: (se3_matrix(rng.uniform(-5, 5, 3), rng.uniform(-5, 5, 3)),),
     "Adjoint": lambda rng: (random_transform(rng),),
-    "ScrewToAxis": lambda rng: (rng.uniform(-2.0, 2.0, 3), unit(rng), rng.uniform(-2.0, 2.0)),
+    "ScrewToAxis": lambda rng: (rng.uniform(-2.0, 2.0, 3), random_unit(rng), rng.uniform(-2.0, 2.0)),
     "AxisAng6": lambda rng: (random_twist(rng),),
     "MatrixExp6": lambda rng: (se3_matrix(random_twist(rng)[:3], rng.uniform(-2, 2, 3)),),
     "MatrixLog6": lambda rng: (random_transform(rng),),

@@ -13,6 +13,7 @@ import modern_robotics as mr
 import numpy as np
 import pytest
 import screwkit
+from helpers import rodrigues, skew
 from screwkit import mr as smr
 
 # Generic (non-coordinate) unit axes.
@@ -26,19 +27,9 @@ P = np.array([0.3, -0.2, 0.5])  # a generic position / linear part
 # independent closed forms
 # ---------------------------------------------------------------------------------------------
 
-def skew(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
 def vee(m):
     """The vector of the antisymmetric part, (M - M^T)/2."""
     return 0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
-
-
-def rodrigues(axis, theta):
-    """exp([axis] theta), unit axis (book eq. 3.51); 1 - cos written 2 sin^2(theta/2) (no cancellation)."""
-    k = skew(axis)
-    return np.eye(3) + math.sin(theta) * k + 2.0 * math.sin(theta / 2.0) ** 2 * (k @ k)
 
 
 def exp3(v):

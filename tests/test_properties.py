@@ -4,7 +4,7 @@ The identities are checked with numpy's own matrix products and inverses as the 
 """
 
 import numpy as np
-from conftest import hat
+from helpers import hat
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays

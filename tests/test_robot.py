@@ -6,7 +6,7 @@ import pickle
 import numpy as np
 import pytest
 import screwkit
-from conftest import rot_x, rot_z
+from helpers import rot_x, rot_z, urdf_path
 from screwkit import robots, se3
 
 
@@ -256,8 +256,6 @@ def test_the_book_three_link_robot_keeps_its_unnormalised_axis():
 def test_urdf_velocity_and_effort_limits_are_kept():
     import xml.etree.ElementTree as ET
     from pathlib import Path
-
-    from pinocchio_helpers import urdf_path
 
     ur5 = screwkit.Robot.from_urdf(urdf_path("ur_description/urdf/ur5_robot.urdf"), tip="tool0")
     text = Path(urdf_path("ur_description/urdf/ur5_robot.urdf")).read_text()

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import screwkit
-from conftest import hat, random_rotation, random_transform, rodrigues
+from helpers import hat, random_rotation, random_transform, rodrigues
 from screwkit import se3, so3
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import screwkit
-from conftest import random_rotation, random_unit, rodrigues, rot_x, rot_y, rot_z
+from helpers import random_rotation, random_unit, rodrigues, rot_x, rot_y, rot_z
 from screwkit import so3
 
 NAMED_ANGLES = [0.0, 1e-12, 1e-8, 1e-6, 1e-3, 0.5, 2.0, np.pi - 1e-3, np.pi - 1e-6, np.pi - 1e-9, np.pi]

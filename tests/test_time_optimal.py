@@ -10,7 +10,7 @@ import screwkit
 import toppra as ta  # a declared test dependency (pyproject `test` extra): missing, this file errors
 import toppra.algorithm as algo
 import toppra.constraint as constraint
-from pinocchio_helpers import urdf_path
+from helpers import urdf_path
 from screwkit import robots, trajectory
 
 # URDF robots from example-robot-data: (file, tip). Their <limit effort> are the torque limits.

@@ -9,7 +9,6 @@ frame {i} has joint i's orientation and its origin at the centre of mass of what
 from __future__ import annotations
 
 import errno
-import importlib.metadata
 import math
 import re
 from pathlib import Path
@@ -17,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import screwkit
-from conftest import rot_x, rot_y, rot_z
+from helpers import rot_x, rot_y, rot_z, urdf_path
 
 Robot = screwkit.Robot
 
@@ -640,19 +639,13 @@ def test_off_chain_floating_and_mimic_joints_are_held_at_zero():
 # 3. A published URDF: the UR5 of example-robot-data
 # ---------------------------------------------------------------------------------------------------------------
 
-UR5_SUFFIX = "cmeel.prefix/share/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
+UR5 = "ur_description/urdf/ur5_robot.urdf"
 
 
 @pytest.fixture(scope="module")
 def ur5_path() -> Path:
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-    except importlib.metadata.PackageNotFoundError:
-        pytest.skip("example-robot-data is not installed")
-    for f in dist.files or []:
-        if str(f).endswith(UR5_SUFFIX):
-            return Path(str(dist.locate_file(f)))
-    pytest.skip(f"example-robot-data has no {UR5_SUFFIX}")
+    # example-robot-data is a declared test dependency: missing, the tests error (FileNotFoundError), not skip.
+    return Path(urdf_path(UR5))
 
 
 def test_ur5_without_tip_lists_its_leaves(ur5_path):
