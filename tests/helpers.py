@@ -71,7 +71,7 @@ def random_unit(rng: np.random.Generator, n: int | None = None) -> np.ndarray:
 def random_rotation(rng: np.random.Generator, margin: float = 0.0) -> np.ndarray:
     """A rotation about a random axis by an angle uniform in [margin, π − margin), built without screwkit.
 
-    A margin keeps the angle away from 0 and π (test_mr's random inputs avoid the zones where
+    A margin keeps the angle away from 0 and π (test_mr_rigid's random inputs avoid the zones where
     `modern_robotics` is wrong)."""
     return rodrigues(random_unit(rng), rng.uniform(margin, math.pi - margin))
 
