@@ -14,7 +14,7 @@ export PATH := $(CURDIR)/$(BIN):$(PATH)
 
 .PHONY: help
 help:  ## list the targets
-	@grep -hE '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/^([a-z-]+):.*## (.*)/  make \1\t\2/' | expand -t 20
+	@grep -hE '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/^([a-z-]+):.*## (.*)/  make \1\t\2/' | expand -t 24
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -44,15 +44,24 @@ demo: build  ## build, then run the tour (python -m screwkit demo)
 	$(BIN)/python -m screwkit demo
 
 .PHONY: test-rs
-test-rs:  ## Rust unit, property and doc tests
+test-rs:  ## Rust unit, property and doc tests, then the core's unit tests on the portable path
 	cargo test --workspace --quiet
+	$(MAKE) --no-print-directory test-rs-portable
+
+# The kernels' parity tests again with the SIMD path switched off at run time, so the portable
+# (non-AVX2) kernels are tested on this machine too.
+.PHONY: test-rs-portable
+test-rs-portable:  ## the core's unit tests with SCREWKIT_PORTABLE=1 (kernels without SIMD)
+	SCREWKIT_PORTABLE=1 cargo test -p screwkit --lib --quiet
 
 .PHONY: test-py
 test-py: build  ## Python tests (and the docstring examples)
 	$(BIN)/python -m pytest -q
 
+# A cold release build in a fresh environment (several minutes): CI runs it (.ci/run), `make test`
+# does not.
 .PHONY: test-install
-test-install:  ## `pip install .` into a fresh virtual environment, as a user would, and use it
+test-install:  ## `pip install .` into a fresh virtual environment, as a user would, and use it (CI)
 	rm -rf target/venv-install
 	$(PYTHON) -m venv target/venv-install
 	target/venv-install/bin/python -m pip install --quiet .
@@ -61,7 +70,7 @@ test-install:  ## `pip install .` into a fresh virtual environment, as a user wo
 	   assert numpy.allclose(mr.MatrixExp6(mr.VecTose3([0, 0, 0, 0, 0, 1]))[2, 3], 1.0); print('pip install . works:', screwkit.__version__)"
 
 .PHONY: test
-test: test-rs test-py test-install  ## every Rust and Python test, and the install from source
+test: test-rs test-py  ## every Rust and Python test (CI also runs lint and test-install)
 
 .PHONY: lint
 lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the typed stubs against the binary
