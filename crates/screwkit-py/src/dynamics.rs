@@ -8,7 +8,6 @@ use crate::model::PyRobot;
 use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 use pyo3::prelude::*;
 use screwkit::dynamics::DEFAULT_GRAVITY;
-use screwkit::kernels::BatchPlan;
 use screwkit::model::{Frame, Robot, RobotDescription};
 use screwkit::rigid::{Se3, Wrench};
 use screwkit::Error;
@@ -108,7 +107,7 @@ impl PyRobot {
         if g.shape() == [3] && f.shape() == [6] {
             let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
             if let Some(done) = self.batched(py, &[&q, &dq, &ddq], &[n], |r, x, out| {
-                r.inverse_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out, BatchPlan::default())
+                r.inverse_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out)
             }) {
                 return done;
             }
@@ -131,7 +130,7 @@ impl PyRobot {
         }
         let q = Input::new(q, "q")?;
         if let Some(done) = self.batched(py, &[&q], &[n, n], |r, x, out| {
-            r.mass_matrix_batch(x[0], out, BatchPlan::default())
+            r.mass_matrix_batch(x[0], out)
         }) {
             return done;
         }
@@ -243,7 +242,7 @@ impl PyRobot {
         if g.shape() == [3] && f.shape() == [6] {
             let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
             if let Some(done) = self.batched(py, &[&q, &dq, &tau], &[n], |r, x, out| {
-                r.forward_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out, BatchPlan::default())
+                r.forward_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out)
             }) {
                 return done;
             }

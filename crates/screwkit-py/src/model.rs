@@ -11,7 +11,6 @@ use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use screwkit::batch;
-use screwkit::kernels::BatchPlan;
 use screwkit::model::{self, DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription, Workspace};
 use screwkit::rigid::{Se3, Twist, DEFAULT_TOLERANCE};
 use screwkit::velocity::{EllipsoidPart, SINGULARITY_TOLERANCE};
@@ -679,7 +678,7 @@ impl PyRobot {
         let x = Input::new(q, "q")?;
         if frame == Frame::Space {
             if let Some(done) = self.batched(py, &[&x], &[4, 4], |r, p, out| {
-                r.fk_batch(p[0], out, BatchPlan::default())
+                r.fk_batch(p[0], out)
             }) {
                 return done;
             }
@@ -713,7 +712,7 @@ impl PyRobot {
         }
         let x = Input::new(q, "q")?;
         if let Some(done) = self.batched(py, &[&x], &[6, n], |r, p, out| {
-            r.jacobian_batch(p[0], frame, out, BatchPlan::default())
+            r.jacobian_batch(p[0], frame, out)
         }) {
             return done;
         }

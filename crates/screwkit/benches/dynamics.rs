@@ -6,7 +6,6 @@ mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
-use screwkit::kernels::BatchPlan;
 use screwkit::rigid::Wrench;
 use std::hint::black_box;
 use std::time::Duration;
@@ -69,25 +68,24 @@ fn bench_dynamics(c: &mut Criterion) {
         };
         let (qs, dqs, xs) = (rows(0.1), rows(0.7), rows(1.3));
         let (mut taus, mut ms) = (vec![0.0; BATCH * n], vec![0.0; BATCH * n * n]);
-        let plan = BatchPlan::default();
         c.bench_function(&format!("rnea_batch{BATCH}_{name}"), |b| {
             b.iter(|| {
                 robot
-                    .inverse_dynamics_batch(black_box(&qs), &dqs, &xs, &g, &f_tip, &mut taus, plan)
+                    .inverse_dynamics_batch(black_box(&qs), &dqs, &xs, &g, &f_tip, &mut taus)
                     .unwrap();
                 black_box(&taus);
             });
         });
         c.bench_function(&format!("crba_batch{BATCH}_{name}"), |b| {
             b.iter(|| {
-                robot.mass_matrix_batch(black_box(&qs), &mut ms, plan).unwrap();
+                robot.mass_matrix_batch(black_box(&qs), &mut ms).unwrap();
                 black_box(&ms);
             });
         });
         c.bench_function(&format!("aba_batch{BATCH}_{name}"), |b| {
             b.iter(|| {
                 robot
-                    .forward_dynamics_batch(black_box(&qs), &dqs, &xs, &g, &f_tip, &mut taus, plan)
+                    .forward_dynamics_batch(black_box(&qs), &dqs, &xs, &g, &f_tip, &mut taus)
                     .unwrap();
                 black_box(&taus);
             });

@@ -5,7 +5,6 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use screwkit::kernels::BatchPlan;
 use screwkit::model::Frame;
 use std::hint::black_box;
 use std::time::Duration;
@@ -33,18 +32,15 @@ fn bench_kinematics(c: &mut Criterion) {
         }
         let qs: Vec<f64> = (0..BATCH).flat_map(|k| common::state(n, k as f64)).collect();
         let (mut poses, mut jac) = (vec![0.0; BATCH * 16], vec![0.0; BATCH * 6 * n]);
-        let plan = BatchPlan::default();
         c.bench_function(&format!("fk_batch{BATCH}_{name}"), |b| {
             b.iter(|| {
-                robot.fk_batch(black_box(&qs), &mut poses, plan).unwrap();
+                robot.fk_batch(black_box(&qs), &mut poses).unwrap();
                 black_box(&poses);
             });
         });
         c.bench_function(&format!("jacobian_body_batch{BATCH}_{name}"), |b| {
             b.iter(|| {
-                robot
-                    .jacobian_batch(black_box(&qs), Frame::Body, &mut jac, plan)
-                    .unwrap();
+                robot.jacobian_batch(black_box(&qs), Frame::Body, &mut jac).unwrap();
                 black_box(&jac);
             });
         });

@@ -195,3 +195,11 @@ impl fmt::Display for ShapeDisplay<'_> {
         write!(f, ")")
     }
 }
+
+/// A joint whose articulated inertia along its axis vanishes (index from 0).
+pub(crate) fn massless_joint(i: usize) -> Error {
+    Error::Model {
+        what: format!("joint {}", i + 1),
+        reason: "its articulated inertia along its axis is zero: the joint moves no mass".into(),
+    }
+}

@@ -14,7 +14,7 @@
 //! - [`control`]: Chapter 11, controllers, integrators and simulation.
 //! - [`mechanisms`]: Chapter 2, Grübler's formula and Pfaffian constraints.
 //! - [`mobile`]: Chapter 13, wheeled mobile robots and mobile manipulation.
-//! - [`batch`]: applying one function to many items, in parallel.
+//! - [`batch`]: applying one function to many items, and batches of robot states, in parallel.
 //! - [`Error`]: the one error type.
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
@@ -37,10 +37,13 @@ pub mod dynamics;
 mod error;
 pub mod fk;
 pub mod ik;
-pub mod kernels;
+mod kernels;
+mod linalg;
 pub mod mechanisms;
 pub mod mobile;
 pub mod model;
+#[doc(hidden)]
+pub mod profiling;
 pub mod rigid;
 pub mod trajectory;
 pub mod velocity;

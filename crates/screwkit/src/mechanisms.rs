@@ -3,7 +3,7 @@
 //! (MR §2.4).
 
 use crate::error::{Error, Result};
-use crate::mobile::lie::numerical_rank;
+use crate::linalg::numerical_rank;
 use crate::mobile::{lie_algebra_rank, LieRank, VectorField};
 use nalgebra::{DMatrix, DVector};
 
@@ -236,7 +236,7 @@ fn row_space(a: &DMatrix<f64>, r: usize) -> Result<DMatrix<f64>> {
     // Zero rows make the thin SVD return all n right singular vectors.
     let mut padded = DMatrix::zeros(a.nrows().max(n), n);
     padded.rows_mut(0, a.nrows()).copy_from(a);
-    let svd = crate::mobile::lie::svd("A", &padded, false, true)?;
+    let svd = crate::linalg::svd("A", &padded, false, true)?;
     let Some(v_t) = svd.v_t else {
         return Ok(DMatrix::zeros(n, r)); // not reached: v_t was asked for
     };

@@ -1,6 +1,6 @@
 //! The algorithms on a robot (MR §8.3-8.7).
 
-use crate::error::{ensure_finite, Error, Result};
+use crate::error::{ensure_finite, massless_joint, Error, Result};
 use crate::model::robot::DynamicsModel;
 use crate::model::{Frame, Robot, Workspace};
 use crate::rigid::{Se3, Twist, Wrench};
@@ -837,14 +837,6 @@ impl Robot {
     }
 }
 
-/// A joint whose articulated inertia along its axis vanishes (index from 0).
-pub(crate) fn massless_joint(i: usize) -> Error {
-    Error::Model {
-        what: format!("joint {}", i + 1),
-        reason: "its articulated inertia along its axis is zero: the joint moves no mass".into(),
-    }
-}
-
 fn dependent() -> Error {
     Error::InvalidArgument {
         what: "A",
@@ -887,63 +879,6 @@ mod tests {
     use super::*;
     use crate::model::load;
     use approx::assert_relative_eq;
-
-    #[test]
-    fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
-        let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"].map(|n| load(n).unwrap()).into();
-        robots.push(crate::kernels::kinematics::tests::mixed_robot());
-        robots.push(crate::kernels::kinematics::tests::sliding_first_robot());
-        robots.push(crate::kernels::kinematics::tests::random_chain(3));
-        robots.push(crate::kernels::kinematics::tests::random_chain(20));
-        for fast in robots {
-            let name = fast.name.clone();
-            assert!(fast.dynamics.as_ref().unwrap().kernel.is_some());
-            let mut general = fast.clone();
-            general.dynamics.as_mut().unwrap().aligned = None;
-            general.dynamics.as_mut().unwrap().kernel = None;
-            for k in 0..20 {
-                let q: Vec<f64> = (0..fast.dof())
-                    .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)
-                    .collect();
-                let (a, b) = (fast.mass_matrix(&q).unwrap(), general.mass_matrix(&q).unwrap());
-                assert!((&a - &b).amax() <= 1e-12 * b.amax(), "{name}: {}", (&a - &b).amax());
-                let dq: Vec<f64> = q.iter().map(|x| (2.0 * x).cos()).collect();
-                let ddq: Vec<f64> = q.iter().map(|x| (3.0 * x).sin() * 2.0).collect();
-                let g = Vector3::new(0.3, -0.2, -9.81);
-                let f_tip = Wrench::new(Vector3::new(0.5, -1.0, 0.2), Vector3::new(3.0, 1.0, -2.0));
-                let ta = fast.inverse_dynamics(&q, &dq, &ddq, &g, &f_tip).unwrap();
-                let tb = general.inverse_dynamics(&q, &dq, &ddq, &g, &f_tip).unwrap();
-                assert!(
-                    (&ta - &tb).amax() <= 1e-12 * tb.amax(),
-                    "{name}: τ {}",
-                    (&ta - &tb).amax()
-                );
-                let fa = fast.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
-                let fb = general.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
-                // θ̈ is as exact as M's conditioning allows: on the short chains the two paths agree
-                // to 1e-12 relative, and on every chain the fast θ̈ reproduces τ to 1e-12 relative
-                // (its backward error, the measure that does not depend on cond(M)).
-                if fast.dof() <= 6 {
-                    assert!(
-                        (&fa - &fb).amax() <= 1e-12 * fb.amax(),
-                        "{name}: θ̈ {}",
-                        (&fa - &fb).amax()
-                    );
-                }
-                let back = general.inverse_dynamics(&q, &dq, fa.as_slice(), &g, &f_tip).unwrap();
-                assert!(
-                    (&back - &ta).amax() <= 1e-12 * ta.amax(),
-                    "{name}: τ(θ̈) {}",
-                    (&back - &ta).amax()
-                );
-                let mut ws = fast.workspace();
-                let mut into = vec![0.0; fast.dof()];
-                fast.forward_dynamics_into(&mut ws, &q, &dq, ta.as_slice(), &g, &f_tip, &mut into)
-                    .unwrap();
-                assert_eq!(into.as_slice(), fa.as_slice());
-            }
-        }
-    }
 
     fn state(n: usize, seed: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let f = |k: f64| {

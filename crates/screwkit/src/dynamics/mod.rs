@@ -6,10 +6,7 @@
 //! URDF robots), A_i the screw axis of joint i in {i}, twists (ω, v), wrenches (m, f), and the tip
 //! wrench F_tip is the wrench the end-effector applies to the environment, in frame {n+1}.
 
-pub(crate) mod aligned;
 mod chain;
 pub mod inertia;
-pub(crate) mod rigid_inertia;
 
-pub(crate) use chain::massless_joint;
 pub use chain::{euler_step, ConstrainedDynamics, TaskSpaceDynamics, DEFAULT_GRAVITY};

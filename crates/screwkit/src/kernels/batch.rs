@@ -5,13 +5,11 @@
 //! bit for bit. On x86-64 CPUs with AVX2 the lanes run in 256-bit registers (chosen at run time);
 //! elsewhere the compiler splits them into the instructions the target has.
 
-use super::dynamics::{six_of, AbaJoint, DynamicsChain, CRBA_SCRATCH};
+use super::dynamics::{AbaJoint, DynamicsChain, CRBA_SCRATCH};
 use super::kinematics::{KinematicChain, Pose};
 use super::{build, splat_all, Lanes, Real};
-use crate::error::{ensure_finite, Error, Result};
-use crate::model::{Frame, Robot};
-use crate::rigid::Wrench;
-use nalgebra::Vector3;
+use crate::error::{ensure_finite, massless_joint, Error, Result};
+use crate::rigid::Frame;
 use rayon::prelude::*;
 
 /// States per SIMD group.
@@ -19,13 +17,14 @@ const LANES: usize = 4;
 type L = Lanes<LANES>;
 
 /// Rows per task when a batch runs across threads.
-const TASK_ROWS: usize = 128;
+pub(crate) const TASK_ROWS: usize = 128;
 
-/// Batches with fewer rows run on the calling thread.
-const PARALLEL_MIN_ROWS: usize = 512;
+/// Batches of robot states with fewer rows run on the calling thread (see `crate::batch` for the
+/// whole policy).
+pub const PARALLEL_MIN_ROWS: usize = 512;
 
-/// How a batch runs: SIMD lanes across items, threads across chunks. Both on by default; the
-/// switches exist to measure what each contributes (`benches/native.py`).
+/// How a batch of robot states runs: SIMD lanes across items, threads across chunks. Both on by
+/// default; the switches exist to measure what each contributes (`benches/native.py`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BatchPlan {
     /// Four items at a time in SIMD lanes.
@@ -94,9 +93,9 @@ trait Chunk: Sync {
 fn lanes_dispatch(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked on the line above, which is all `with_avx2`
-            // requires of its caller.
+        if super::cpu::vector_path() {
+            // SAFETY: `vector_path` is true only where the CPU has AVX2 (and FMA), which is all
+            // `with_avx2` requires of its caller.
             #[allow(unsafe_code)]
             return unsafe { with_avx2(op, rows, first, out) };
         }
@@ -237,7 +236,8 @@ impl Chunk for Jacobian<'_> {
     }
 }
 
-type Six = [[f64; 3]; 2];
+/// A wrench (m, f) as two 3-vectors.
+pub(crate) type Six = [[f64; 3]; 2];
 
 fn splat_six(f: &Six) -> [[L; 3]; 2] {
     f.map(|v| splat_all(&v))
@@ -320,7 +320,7 @@ struct Aba<'a>(&'a DynamicsChain, [f64; 3], Six, usize);
 fn massless(index: usize, joint: usize) -> Error {
     Error::InBatch {
         index,
-        source: Box::new(crate::dynamics::massless_joint(joint)),
+        source: Box::new(massless_joint(joint)),
     }
 }
 
@@ -368,37 +368,8 @@ impl Chunk for Aba<'_> {
     }
 }
 
-/// Rows one at a time through `f` (a Robot method with its workspace), across threads as `plan`
-/// says: for robots the kernels do not cover (inertias without the rigid-body form).
-fn per_row(
-    robot: &Robot,
-    inputs: [&[f64]; 3],
-    out: &mut [f64],
-    item: usize,
-    plan: BatchPlan,
-    f: impl Fn(&mut crate::model::Workspace, [&[f64]; 3], &mut [f64]) -> Result<()> + Sync,
-) -> Result<()> {
-    let n = robot.dof();
-    let chunk = |(c, o): (usize, &mut [f64])| {
-        let mut ws = robot.workspace();
-        for (k, row) in o.chunks_mut(item).enumerate() {
-            let r = c * TASK_ROWS + k;
-            f(&mut ws, inputs.map(|x| &x[r * n..(r + 1) * n]), row).map_err(|e| Error::InBatch {
-                index: r,
-                source: Box::new(e),
-            })?;
-        }
-        Ok(())
-    };
-    if plan.threads && out.len() / item >= PARALLEL_MIN_ROWS {
-        out.par_chunks_mut(TASK_ROWS * item).enumerate().try_for_each(chunk)
-    } else {
-        out.chunks_mut(TASK_ROWS * item).enumerate().try_for_each(chunk)
-    }
-}
-
 /// Checks that three row inputs and the output agree in rows.
-fn check_rows(inputs: [(&'static str, &[f64]); 3], width: usize, out: &[f64], item: usize) -> Result<()> {
+pub(crate) fn check_rows(inputs: [(&'static str, &[f64]); 3], width: usize, out: &[f64], item: usize) -> Result<()> {
     let rows_n = out.len() / item.max(1);
     for (what, x) in inputs {
         if x.len() != rows_n * width || out.len() != rows_n * item {
@@ -412,265 +383,53 @@ fn check_rows(inputs: [(&'static str, &[f64]); 3], width: usize, out: &[f64], it
     Ok(())
 }
 
-/// # Batches through the compiled kernels
-///
-/// N states side by side (row-major, N rows of n), results row-major per item, computed four at
-/// a time in SIMD lanes and across threads as `plan` says. Item k equals the single call on row k
-/// bit for bit.
-impl Robot {
-    /// N forward kinematics T_sb (4×4 row-major each, 16 values) into `out`.
-    ///
-    /// # Errors
-    /// [`Error::Shape`] for buffers of other lengths; [`Error::InBatch`] around
-    /// [`Error::NonFinite`] for a row with NaN or infinities.
-    ///
-    /// # Example
-    /// ```
-    /// use screwkit::kernels::BatchPlan;
-    /// let r = screwkit::model::load("ur5").unwrap();
-    /// let q = [0.1, -0.5, 0.9, 0.0, 1.2, -0.3, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0];
-    /// let mut out = vec![0.0; 32];
-    /// r.fk_batch(&q, &mut out, BatchPlan::default()).unwrap();
-    /// let one = r.fk(&q[..6]).unwrap().to_matrix();
-    /// assert_eq!(out[3], one[(0, 3)]);
-    /// ```
-    pub fn fk_batch(&self, q: &[f64], out: &mut [f64], plan: BatchPlan) -> Result<()> {
-        let chain = self.kinematic_chain.as_ref().ok_or_else(no_joints)?;
-        run(&Fk(chain), [("q", q); 3], self.dof(), out, plan)
-    }
-
-    /// N Jacobians (6×n row-major each) in the given frame into `out`.
-    ///
-    /// # Errors
-    /// As [`Robot::fk_batch`].
-    pub fn jacobian_batch(&self, q: &[f64], frame: Frame, out: &mut [f64], plan: BatchPlan) -> Result<()> {
-        let chain = self.kinematic_chain.as_ref().ok_or_else(no_joints)?;
-        run(
-            &Jacobian(chain, frame, self.dof()),
-            [("q", q); 3],
-            self.dof(),
-            out,
-            plan,
-        )
-    }
-
-    /// N inverse dynamics τ (n each) into `out`, one gravity and tip wrench for all (MR §8.3.2).
-    ///
-    /// # Errors
-    /// As [`Robot::fk_batch`]; [`Error::Model`] for a robot without link frames and inertias.
-    /// (Robots whose inertias lack the rigid-body form run row by row through the general path.)
-    ///
-    /// # Example
-    /// ```
-    /// use screwkit::kernels::BatchPlan;
-    /// use screwkit::rigid::Wrench;
-    /// use nalgebra::Vector3;
-    /// let r = screwkit::model::load("ur5").unwrap();
-    /// let q: Vec<f64> = (0..60).map(|k| (k as f64 * 0.37).sin()).collect(); // 10 states
-    /// let (dq, ddq) = (vec![0.1; 60], vec![-0.2; 60]);
-    /// let g = Vector3::new(0.0, 0.0, -9.81);
-    /// let mut tau = vec![0.0; 60];
-    /// r.inverse_dynamics_batch(&q, &dq, &ddq, &g, &Wrench::default(), &mut tau, BatchPlan::default()).unwrap();
-    /// let one = r.inverse_dynamics(&q[54..], &dq[54..], &ddq[54..], &g, &Wrench::default()).unwrap();
-    /// assert_eq!(&tau[54..], one.as_slice()); // item 9 is its single call, bit for bit
-    /// ```
-    #[allow(clippy::too_many_arguments)]
-    pub fn inverse_dynamics_batch(
-        &self,
-        q: &[f64],
-        dq: &[f64],
-        ddq: &[f64],
-        gravity: &Vector3<f64>,
-        f_tip: &Wrench,
-        out: &mut [f64],
-        plan: BatchPlan,
-    ) -> Result<()> {
-        let n = self.dof();
-        let Some((kernel, g, f)) = self.batch_dynamics(gravity, f_tip)? else {
-            check_rows([("q", q), ("dq", dq), ("ddq", ddq)], n, out, n)?;
-            return per_row(self, [q, dq, ddq], out, n, plan, |ws, x, o| {
-                self.inverse_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
-            });
-        };
-        run(
-            &Rnea(kernel, g, f, n),
-            [("q", q), ("dq", dq), ("ddq", ddq)],
-            n,
-            out,
-            plan,
-        )
-    }
-
-    /// N mass matrices (n×n each) into `out`.
-    ///
-    /// # Errors
-    /// As [`Robot::inverse_dynamics_batch`].
-    pub fn mass_matrix_batch(&self, q: &[f64], out: &mut [f64], plan: BatchPlan) -> Result<()> {
-        let n = self.dof();
-        let Some((kernel, _, _)) = self.batch_dynamics(&Vector3::zeros(), &Wrench::default())? else {
-            check_rows([("q", q); 3], n, out, n * n)?;
-            return per_row(self, [q; 3], out, n * n, plan, |ws, x, o| {
-                self.mass_matrix_into(ws, x[0], o)
-            });
-        };
-        run(&Crba(kernel, n), [("q", q); 3], n, out, plan)
-    }
-
-    /// N forward dynamics θ̈ (n each) into `out`, one gravity and tip wrench for all.
-    ///
-    /// # Errors
-    /// As [`Robot::inverse_dynamics_batch`], and [`Error::InBatch`] around [`Error::Model`] for a
-    /// row where a joint moves no mass.
-    #[allow(clippy::too_many_arguments)]
-    pub fn forward_dynamics_batch(
-        &self,
-        q: &[f64],
-        dq: &[f64],
-        tau: &[f64],
-        gravity: &Vector3<f64>,
-        f_tip: &Wrench,
-        out: &mut [f64],
-        plan: BatchPlan,
-    ) -> Result<()> {
-        let n = self.dof();
-        let Some((kernel, g, f)) = self.batch_dynamics(gravity, f_tip)? else {
-            check_rows([("q", q), ("dq", dq), ("tau", tau)], n, out, n)?;
-            return per_row(self, [q, dq, tau], out, n, plan, |ws, x, o| {
-                self.forward_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
-            });
-        };
-        run(
-            &Aba(kernel, g, f, n),
-            [("q", q), ("dq", dq), ("tau", tau)],
-            n,
-            out,
-            plan,
-        )
-    }
-
-    /// The dynamics kernel with gravity and the tip wrench as numbers; `None` for a robot the
-    /// kernels do not cover (its rows then go one at a time through the general path).
-    #[allow(clippy::type_complexity)]
-    fn batch_dynamics(
-        &self,
-        gravity: &Vector3<f64>,
-        f_tip: &Wrench,
-    ) -> Result<Option<(&DynamicsChain, [f64; 3], Six)>> {
-        ensure_finite("gravity", gravity.as_slice())?;
-        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        let d = self.dynamics_model()?;
-        Ok(d.kernel
-            .as_ref()
-            .map(|k| (k, [gravity.x, gravity.y, gravity.z], six_of(f_tip))))
-    }
+/// N forward kinematics T_sb (4×4 row-major each) of the rows of `q` (n each) into `out`.
+pub(crate) fn fk(chain: &KinematicChain, n: usize, q: &[f64], out: &mut [f64], plan: BatchPlan) -> Result<()> {
+    run(&Fk(chain), [("q", q); 3], n, out, plan)
 }
 
-fn no_joints() -> Error {
-    Error::Model {
-        what: "joints".into(),
-        reason: "a robot without joints has nothing to batch".into(),
-    }
+/// N Jacobians (6×n row-major each) in `frame` into `out`.
+pub(crate) fn jacobian(
+    chain: &KinematicChain,
+    n: usize,
+    q: &[f64],
+    frame: Frame,
+    out: &mut [f64],
+    plan: BatchPlan,
+) -> Result<()> {
+    run(&Jacobian(chain, frame, n), [("q", q); 3], n, out, plan)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
-    use crate::model::load;
+/// The rows (θ, θ̇, θ̈) of one batch, n values each, with their names for errors.
+pub(crate) type States<'a> = [(&'static str, &'a [f64]); 3];
 
-    fn rows(n: usize, count: usize, seed: f64) -> Vec<f64> {
-        (0..n * count)
-            .map(|k| ((k as f64) * 0.731 + seed).sin() * 2.0)
-            .collect()
-    }
+/// N inverse dynamics τ into `out`, with gravity `g` and tip wrench `f` (m, f) for all.
+pub(crate) fn rnea(
+    kernel: &DynamicsChain,
+    n: usize,
+    states: States<'_>,
+    g: [f64; 3],
+    f: Six,
+    out: &mut [f64],
+    plan: BatchPlan,
+) -> Result<()> {
+    run(&Rnea(kernel, g, f, n), states, n, out, plan)
+}
 
-    #[test]
-    fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
-        let robots = [load("ur5").unwrap(), mixed_robot(), random_chain(11)];
-        let g = Vector3::new(0.2, -0.1, -9.81);
-        let f = Wrench::new(Vector3::new(0.3, 0.1, -0.2), Vector3::new(1.0, -2.0, 0.5));
-        for r in &robots {
-            let n = r.dof();
-            // Not a multiple of the lanes, more than one task, and over the threshold for threads.
-            let count = 4 * TASK_ROWS + 7;
-            let (q, dq, x) = (rows(n, count, 0.1), rows(n, count, 0.7), rows(n, count, 1.3));
-            let mut ws = r.workspace();
-            for plan in [
-                BatchPlan::default(),
-                BatchPlan {
-                    simd: false,
-                    threads: true,
-                },
-                BatchPlan {
-                    simd: true,
-                    threads: false,
-                },
-            ] {
-                let mut out = vec![0.0; count * 16];
-                r.fk_batch(&q, &mut out, plan).unwrap();
-                let mut jac = vec![0.0; count * 6 * n];
-                r.jacobian_batch(&q, Frame::Body, &mut jac, plan).unwrap();
-                let mut tau = vec![0.0; count * n];
-                r.inverse_dynamics_batch(&q, &dq, &x, &g, &f, &mut tau, plan).unwrap();
-                let mut mm = vec![0.0; count * n * n];
-                r.mass_matrix_batch(&q, &mut mm, plan).unwrap();
-                let mut ddq = vec![0.0; count * n];
-                r.forward_dynamics_batch(&q, &dq, &x, &g, &f, &mut ddq, plan).unwrap();
-                for k in [0, 1, 5, count - 1] {
-                    let row = |v: &[f64]| v[k * n..(k + 1) * n].to_vec();
-                    let t = r.fk(&row(&q)).unwrap().to_matrix();
-                    assert_eq!(out[k * 16 + 7], t[(1, 3)], "{} {plan:?}", r.name);
-                    let j = r.jacobian(&row(&q), Frame::Body).unwrap();
-                    assert_eq!(jac[k * 6 * n + n + 1], j[(1, 1)]);
-                    let mut one = vec![0.0; n];
-                    r.inverse_dynamics_into(&mut ws, &row(&q), &row(&dq), &row(&x), &g, &f, &mut one)
-                        .unwrap();
-                    assert_eq!(&tau[k * n..(k + 1) * n], one.as_slice());
-                    let m = r.mass_matrix(&row(&q)).unwrap();
-                    assert_eq!(&mm[k * n * n..(k + 1) * n * n], m.as_slice());
-                    r.forward_dynamics_into(&mut ws, &row(&q), &row(&dq), &row(&x), &g, &f, &mut one)
-                        .unwrap();
-                    assert_eq!(&ddq[k * n..(k + 1) * n], one.as_slice());
-                }
-            }
-        }
-    }
+/// N mass matrices (n×n each) into `out`.
+pub(crate) fn crba(kernel: &DynamicsChain, n: usize, q: &[f64], out: &mut [f64], plan: BatchPlan) -> Result<()> {
+    run(&Crba(kernel, n), [("q", q); 3], n, out, plan)
+}
 
-    #[test]
-    fn robots_outside_the_kernels_run_row_by_row() {
-        let mut r = load("ur5").unwrap();
-        r.dynamics.as_mut().unwrap().kernel = None;
-        let q = rows(6, 600, 0.3);
-        let (mut a, mut b) = (vec![0.0; 600 * 36], vec![0.0; 600 * 36]);
-        r.mass_matrix_batch(&q, &mut a, BatchPlan::default()).unwrap();
-        load("ur5")
-            .unwrap()
-            .mass_matrix_batch(&q, &mut b, BatchPlan::default())
-            .unwrap();
-        let worst = a.iter().zip(&b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-        assert!(worst < 1e-12, "{worst}");
-        let mut tau = vec![0.0; 600 * 6];
-        let g = Vector3::new(0.0, 0.0, -9.81);
-        let mut bad = q.clone();
-        bad[599 * 6] = f64::INFINITY;
-        let e = r.inverse_dynamics_batch(&bad, &q, &q, &g, &Wrench::default(), &mut tau, BatchPlan::default());
-        assert!(matches!(e, Err(Error::InBatch { index: 599, .. })), "{e:?}");
-    }
-
-    #[test]
-    fn bad_rows_are_reported_with_their_index() {
-        let r = load("ur5").unwrap();
-        let mut q = rows(6, 20, 0.0);
-        q[13 * 6 + 2] = f64::NAN;
-        let mut out = vec![0.0; 20 * 16];
-        let e = r.fk_batch(&q, &mut out, BatchPlan::default()).unwrap_err();
-        assert!(matches!(e, Error::InBatch { index: 13, .. }), "{e}");
-        let e = r.fk_batch(&q[..10], &mut out, BatchPlan::default()).unwrap_err();
-        assert!(matches!(e, Error::Shape { .. }), "{e}");
-        let panda = load("panda").unwrap(); // no inertias
-        let e = panda
-            .mass_matrix_batch(&[0.0; 7], &mut [0.0; 49], BatchPlan::default())
-            .unwrap_err();
-        assert!(matches!(e, Error::Model { .. }), "{e}");
-    }
+/// N forward dynamics θ̈ of the rows (θ, θ̇, τ) into `out`.
+pub(crate) fn aba(
+    kernel: &DynamicsChain,
+    n: usize,
+    states: States<'_>,
+    g: [f64; 3],
+    f: Six,
+    out: &mut [f64],
+    plan: BatchPlan,
+) -> Result<()> {
+    run(&Aba(kernel, g, f, n), states, n, out, plan)
 }

@@ -1,5 +1,5 @@
 //! Newton-Euler inverse dynamics, the composite-rigid-body mass matrix and the articulated-body
-//! forward dynamics (MR §8.3-8.5) on the chain in joint-aligned frames ([`crate::dynamics::aligned`]).
+//! forward dynamics (MR §8.3-8.5) on the chain in joint-aligned frames ([`super::aligned`]).
 //!
 //! Joint i's transform is T_i = T_z(θ) K_i with K_i fixed and T_z = (R_z(−sθ), dẑ) (d = −shθ for a
 //! revolute or helical joint, −sθ for a prismatic one), so [Ad_{T_i}] is [Ad_{K_i}] after a
@@ -7,11 +7,12 @@
 //! with constants (for the articulated inertias, three turns about coordinate axes and a shift:
 //! [`KTurns`]). Symmetric 3×3 blocks are stored as (xx, xy, xz, yy, yz, zz).
 
+use super::aligned::{align, Aligned, AlignedJoint};
 use super::kinematics::{
     affine_of, columns_of, columns_times_const, columns_times_motion, Affine, Axis, Columns, Pose,
 };
+use super::rigid_inertia::RigidInertia;
 use super::{build, splat_all, MotionScales, Real};
-use crate::dynamics::aligned::{Aligned, AlignedJoint};
 use crate::rigid::{Se3, So3};
 use nalgebra::Matrix3;
 
@@ -44,7 +45,15 @@ pub(crate) struct DynamicsChain {
 }
 
 impl DynamicsChain {
-    pub(crate) fn of(aligned: &Aligned) -> Option<Self> {
+    /// The chain of the screws A_i in their link frames {i}, the n + 1 M_{i−1,i}⁻¹ and the
+    /// inertias G_i, compiled; `None` without joints, for a zero screw, or when a G_i does not
+    /// have the rigid-body form.
+    pub(crate) fn compile(a: &[crate::rigid::Twist], m_inv: &[Se3], g: &[nalgebra::Matrix6<f64>]) -> Option<Self> {
+        let rigid: Vec<RigidInertia> = g.iter().map(RigidInertia::from_matrix).collect::<Option<_>>()?;
+        Self::of(&align(a, m_inv, &rigid)?)
+    }
+
+    fn of(aligned: &Aligned) -> Option<Self> {
         if aligned.joints.is_empty() {
             return None;
         }
@@ -967,7 +976,7 @@ mod tests {
     /// factors, and only the first has a last turn left.
     #[test]
     fn the_turned_link_frames_leave_k_its_first_two_turns_and_its_shift() {
-        use crate::kernels::kinematics::tests::{mixed_robot, random_chain};
+        use crate::model::samples::{mixed_robot, random_chain};
         let mut robots = vec![mixed_robot(), random_chain(3), random_chain(13)];
         robots.extend(["ur5", "three_link", "planar_3r"].map(|name| crate::model::load(name).unwrap()));
         for robot in &robots {

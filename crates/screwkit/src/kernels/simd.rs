@@ -5,10 +5,11 @@
 //! The generic kernels leave this to LLVM's straight-line vectoriser, which vectorises the
 //! product only while it lives in memory (a store and a reload on every joint's critical path)
 //! and falls back to scalar code once it stays in registers. Here the vectors are explicit, as
-//! `std::arch` types; their intrinsics need a function compiled for AVX2, so the entry points run
-//! where the CPU has it (checked at run time, as for the batches) and fall back to the generic
-//! kernels elsewhere. The arithmetic is the generic kernels', operation for operation (fused
-//! exactly where [`super::Real::madd`] fuses): results are equal bit for bit (tested).
+//! `std::arch` types; their intrinsics need a function compiled for AVX2 and FMA, so the entry
+//! points run where the CPU has both (checked at run time by [`super::cpu::vector_path`], as for
+//! the batches) and fall back to the generic kernels elsewhere. The arithmetic is the generic
+//! kernels', operation for operation (fused exactly where [`super::Real::madd`] fuses): results
+//! are equal bit for bit (`kernels::tests`).
 
 use super::dynamics::{CrbaScratch, DynamicsChain};
 use super::kinematics::{Affine, Axis, Columns, KinematicChain};
@@ -34,7 +35,7 @@ impl DynamicsChain {
     ) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if super::cpu::vector_path() {
                 // SAFETY: as in `KinematicChain::fk_one`.
                 #[allow(unsafe_code)]
                 return unsafe { avx2::crba(self, q, motions, vector, m) };
@@ -50,7 +51,7 @@ impl MotionScales {
     pub(crate) fn fill_one(&self, q: &[f64], out: &mut [[f64; 3]]) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if super::cpu::vector_path() {
                 // SAFETY: as in `KinematicChain::fk_one`.
                 #[allow(unsafe_code)]
                 return unsafe { avx2::fill_motions(self, q, out) };
@@ -65,9 +66,9 @@ impl KinematicChain {
     pub(crate) fn fk_one(&self, q: &[f64]) -> Columns<f64> {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2, checked on the line above, which is all `fk_avx2`
-                // requires of its caller.
+            if super::cpu::vector_path() {
+                // SAFETY: `vector_path` is true only where the CPU has AVX2 and FMA, the features
+                // `avx2::fk` is compiled with, which is all it requires of its caller.
                 #[allow(unsafe_code)]
                 return unsafe { avx2::fk(self, q) };
             }
@@ -80,7 +81,7 @@ impl KinematicChain {
     pub(crate) fn jacobian_body_one(&self, q: &[f64], motions: &mut [[f64; 3]], j: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if super::cpu::vector_path() {
                 // SAFETY: as in `fk_one`.
                 #[allow(unsafe_code)]
                 return unsafe { avx2::jacobian_body(self, q, motions, j) };
@@ -93,7 +94,7 @@ impl KinematicChain {
     pub(crate) fn jacobian_space_one(&self, q: &[f64], j: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if super::cpu::vector_path() {
                 // SAFETY: as in `fk_one`.
                 #[allow(unsafe_code)]
                 return unsafe { avx2::jacobian_space(self, q, j) };
@@ -705,101 +706,5 @@ mod avx2 {
             }
             y = const_times_joint_rows(if i > 0 { &chain.c[i - 1] } else { &chain.base }, &y, &motions[i]);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::crba_vector_len;
-    use crate::kernels::kinematics::tests::{mixed_robot, random_chain, sliding_first_robot};
-    use crate::model::{load, Robot};
-
-    /// Robots with revolute, prismatic, helical and unnormalised joints, and chains longer than
-    /// one chunk of sines.
-    fn robots() -> Vec<Robot> {
-        let mut robots = vec![
-            mixed_robot(),
-            sliding_first_robot(),
-            random_chain(3),
-            random_chain(13),
-            random_chain(20),
-        ];
-        robots.extend(["ur5", "panda", "three_link", "planar_3r"].map(|name| load(name).unwrap()));
-        robots
-    }
-
-    /// Joint values in [−3, 3]; from trial 20 on, one beyond the polynomial sines' range.
-    fn state(n: usize, trial: usize) -> Vec<f64> {
-        let mut q: Vec<f64> = (0..n)
-            .map(|i| ((i * 7 + trial * 13) % 17) as f64 * 0.37 - 3.0)
-            .collect();
-        if trial >= 20 {
-            q[trial % n] = 3.0e5;
-        }
-        q
-    }
-
-    /// The vector forms against the generic kernels they stand in for.
-    #[test]
-    fn vector_kinematics_equal_the_generic_kernels_bit_for_bit() {
-        for robot in &robots() {
-            let chain = robot.kinematic_chain.as_ref().unwrap();
-            let n = robot.dof();
-            for trial in 0..24 {
-                let q = state(n, trial);
-                assert_eq!(chain.fk_one(&q), chain.fk_columns(&q), "{} fk", robot.name());
-                let (mut a, mut b) = (vec![0.0; 6 * n], vec![0.0; 6 * n]);
-                chain.jacobian_space_one(&q, &mut a);
-                chain.jacobian_space(&q, &mut b);
-                assert_eq!(a, b, "{} space Jacobian", robot.name());
-                let mut motions = vec![[0.0; 3]; n];
-                chain.jacobian_body_one(&q, &mut motions, &mut a);
-                chain.jacobian_body(&q, &mut motions, &mut b);
-                assert_eq!(a, b, "{} body Jacobian", robot.name());
-            }
-        }
-    }
-
-    #[test]
-    fn vector_motions_equal_the_generic_ones_bit_for_bit() {
-        for robot in &robots() {
-            let chain = robot.kinematic_chain.as_ref().unwrap();
-            let n = robot.dof();
-            for trial in 0..24 {
-                let mut q = state(n, trial);
-                if trial == 23 {
-                    q[0] = f64::NAN;
-                }
-                let (mut a, mut b) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
-                chain.motions.fill_one(&q, &mut a);
-                chain.motions.fill(&q, &mut b);
-                let bits = |m: &[[f64; 3]]| m.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&a), bits(&b), "{} motions", robot.name());
-            }
-        }
-    }
-
-    #[test]
-    fn the_vector_mass_matrix_equals_the_generic_kernel_bit_for_bit() {
-        let mut checked = 0;
-        for robot in &robots() {
-            // The built-in Panda has no inertias, so no dynamics.
-            let Some(chain) = robot.dynamics.as_ref().and_then(|d| d.kernel.as_ref()) else {
-                continue;
-            };
-            checked += 1;
-            let n = robot.dof();
-            let mut motions = vec![[0.0; 3]; n];
-            let mut scratch = vec![[0.0; crate::kernels::dynamics::CRBA_SCRATCH]; n];
-            let mut rows = vec![0.0; crba_vector_len(n)];
-            for trial in 0..24 {
-                let q = state(n, trial);
-                let (mut a, mut b) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);
-                chain.crba_one(&q, &mut motions, &mut scratch, &mut rows, &mut a);
-                chain.crba(&q, &mut motions, &mut scratch, &mut b);
-                assert_eq!(a, b, "{} mass matrix", robot.name());
-            }
-        }
-        assert_eq!(checked, 8);
     }
 }

@@ -139,7 +139,7 @@ impl WheeledBase {
                 reason: "H(0) overflows: positions or radii out of any physical range".to_string(),
             });
         }
-        let f = crate::mobile::lie::svd("H(0)", &h0, true, true)?
+        let f = crate::linalg::svd("H(0)", &h0, true, true)?
             .pseudo_inverse(f64::EPSILON)
             .map_err(|e| Error::InvalidArgument {
                 what: "wheels",
@@ -171,7 +171,7 @@ impl WheeledBase {
     /// ```
     pub fn omnidirectional(wheels: Vec<Wheel>) -> Result<Self> {
         let base = Self::build(BaseKind::Omnidirectional, wheels)?;
-        let rank = crate::mobile::lie::numerical_rank("H(0)", &base.h0, BASE_RANK_TOLERANCE)?;
+        let rank = crate::linalg::numerical_rank("H(0)", &base.h0, BASE_RANK_TOLERANCE)?;
         if rank < 3 {
             return Err(Error::InvalidArgument {
                 what: "wheels",

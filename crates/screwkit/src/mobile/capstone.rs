@@ -408,7 +408,7 @@ pub fn feedback_control(
     let v = x_inv_xd.adjoint() * vd + kp * x_err + ki * integral;
     let j = robot.jacobian(theta)?;
     crate::ensure_finite("V", v.as_slice())?;
-    let pinv = crate::mobile::lie::svd("J_e", &j, true, true)?
+    let pinv = crate::linalg::svd("J_e", &j, true, true)?
         .pseudo_inverse(pinv_tol)
         .map_err(|e| Error::InvalidArgument {
             what: "pinv_tol",

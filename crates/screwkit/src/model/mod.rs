@@ -6,6 +6,7 @@ mod builtin;
 mod dh;
 mod from_urdf;
 pub(crate) mod robot;
+pub mod samples;
 pub mod urdf;
 
 pub use builtin::{load, names};

@@ -2,30 +2,10 @@
 
 use super::JointKind;
 use crate::error::{ensure_finite, Error, Result};
+pub use crate::rigid::Frame;
 use crate::rigid::{Se3, Twist};
 use nalgebra::{Matrix6, Matrix6xX};
 use std::cmp::Ordering;
-
-/// Which frame a screw list, a Jacobian or a wrench is expressed in: the fixed space frame {s}
-/// or the end-effector (body) frame {b}.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Frame {
-    /// The fixed frame {s} (the base link).
-    Space,
-    /// The end-effector frame {b}.
-    Body,
-}
-
-impl Frame {
-    /// `"space"` or `"body"`.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Frame::Space => "space",
-            Frame::Body => "body",
-        }
-    }
-}
 
 /// Tolerance on ‖ω‖ = 1 (revolute) or ‖v‖ = 1 with ω = 0 (prismatic) for a joint's screw axis,
 /// and on the product of the link frames reproducing M.
@@ -68,10 +48,9 @@ pub(crate) struct DynamicsModel {
     pub(crate) m_inv: Vec<Se3>,
     /// G_i.
     pub(crate) g: Vec<Matrix6<f64>>,
-    /// The chain in joint-aligned frames, when every G_i has the rigid-body form (they do unless
-    /// built from arbitrary matrices): the mass matrix then takes its fast path.
-    pub(crate) aligned: Option<crate::dynamics::aligned::Aligned>,
-    /// The aligned chain compiled for the dynamics kernels.
+    /// The chain compiled for the dynamics kernels (in joint-aligned frames), when every G_i has
+    /// the rigid-body form: they do unless built from arbitrary 6×6 matrices, which then take the
+    /// book-form recursions of `crate::dynamics`.
     pub(crate) kernel: Option<crate::kernels::dynamics::DynamicsChain>,
 }
 
@@ -88,17 +67,11 @@ impl DynamicsModel {
             })
             .collect();
         let m_inv: Vec<Se3> = frames.iter().map(Se3::inverse).collect();
-        let rigid: Option<Vec<_>> = g
-            .iter()
-            .map(crate::dynamics::rigid_inertia::RigidInertia::from_matrix)
-            .collect();
-        let aligned = rigid.and_then(|r| crate::dynamics::aligned::align(&a, &m_inv, &r));
-        let kernel = aligned.as_ref().and_then(crate::kernels::dynamics::DynamicsChain::of);
+        let kernel = crate::kernels::dynamics::DynamicsChain::compile(&a, &m_inv, g);
         DynamicsModel {
             a,
             m_inv,
             g: g.to_vec(),
-            aligned,
             kernel,
         }
     }

@@ -17,6 +17,27 @@ pub use twist::{ScrewAxis, Twist, Wrench};
 
 use crate::error::{Error, Result};
 
+/// Which frame a screw list, a Jacobian or a wrench is expressed in: the fixed space frame {s}
+/// or the end-effector (body) frame {b}.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Frame {
+    /// The fixed frame {s} (the base link).
+    Space,
+    /// The end-effector frame {b}.
+    Body,
+}
+
+impl Frame {
+    /// `"space"` or `"body"`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Frame::Space => "space",
+            Frame::Body => "body",
+        }
+    }
+}
+
 /// A vector divided by its Euclidean norm (the book's `Normalize`), of any length.
 ///
 /// # Errors

@@ -1,4 +1,4 @@
-//! Joint-aligned link frames for the mass matrix: the same chain with each link frame {i} moved to
+//! Joint-aligned link frames for the dynamics kernels: the same chain with each link frame {i} moved to
 //! {i'} = {i}·N_i, whose z-axis is joint i's axis (through the origin for a revolute joint).
 //!
 //! The mass matrix does not depend on where the link frames sit (M = Σ J_iᵀ G_i J_i is the same in
@@ -8,22 +8,9 @@
 //! with K_i = N_i⁻¹ M_{i−1,i}⁻¹ N_{i−1} fixed, is a rotation about z (a sine and a cosine) applied
 //! to K_i instead of a general screw exponential; G Z and Fᵀ Z pick out a column and an entry.
 
+use super::kinematics::{align_screw, Axis};
 use super::rigid_inertia::RigidInertia;
-use crate::kernels::kinematics::{align_screw, Axis};
 use crate::rigid::{Se3, Twist};
-#[cfg(test)]
-use crate::rigid::{So3, Wrench};
-#[cfg(test)]
-use nalgebra::{Matrix3, Vector3};
-
-/// How joint i moves in its aligned frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Motion {
-    /// Z = s(ẑ, h ẑ).
-    Turn { scale: f64, pitch: f64 },
-    /// Z = s(0, ẑ).
-    Slide { scale: f64 },
-}
 
 /// The chain in aligned frames: its joints, and T_{n+1,n'} for the tip wrench.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,7 +27,8 @@ pub(crate) struct AlignedJoint {
     k: Se3,
     /// G_i in {i'}: [Ad_{N_i}]ᵀ G_i [Ad_{N_i}].
     pub(crate) g: RigidInertia,
-    motion: Motion,
+    /// How the joint moves: Z = s(ẑ, h ẑ) or s(0, ẑ).
+    axis: Axis,
     /// Z as a twist.
     pub(crate) z: Twist,
 }
@@ -54,18 +42,10 @@ pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Optio
         .zip(rigid)
         .map(|((s, m_inv), g)| {
             let (n, axis) = align_screw(s)?;
-            let motion = if axis.turn {
-                Motion::Turn {
-                    scale: axis.scale,
-                    pitch: axis.pitch,
-                }
-            } else {
-                Motion::Slide { scale: axis.scale }
-            };
             let joint = AlignedJoint {
                 k: n.inverse() * *m_inv * previous,
                 g: g.congruence(&n),
-                motion,
+                axis,
                 z: axis.twist(),
             };
             previous = n;
@@ -79,77 +59,68 @@ pub(crate) fn align(a: &[Twist], m_inv: &[Se3], rigid: &[RigidInertia]) -> Optio
 impl AlignedJoint {
     /// K_i and Z_i, for the compiled kernels.
     pub(crate) fn parts(&self) -> (Se3, Axis) {
-        let axis = match self.motion {
-            Motion::Turn { scale, pitch } => Axis {
-                turn: true,
-                scale,
-                pitch,
-            },
-            Motion::Slide { scale } => Axis {
-                turn: false,
-                scale,
-                pitch: 0.0,
-            },
-        };
-        (self.k, axis)
-    }
-
-    #[cfg(test)]
-    /// T_{i',(i−1)'}(θ) = e^{−[Z]θ} K_i.
-    pub(crate) fn transform(&self, q: f64) -> Se3 {
-        let r = self.k.rotation().matrix();
-        let p = self.k.translation();
-        match self.motion {
-            Motion::Turn { scale, pitch } => {
-                let theta = scale * q;
-                let (sn, c) = theta.sin_cos();
-                // R_z(−θ) = [[c, s, 0], [−s, c, 0], [0, 0, 1]] times K_i.
-                let rot = Matrix3::new(
-                    c * r[(0, 0)] + sn * r[(1, 0)],
-                    c * r[(0, 1)] + sn * r[(1, 1)],
-                    c * r[(0, 2)] + sn * r[(1, 2)],
-                    c * r[(1, 0)] - sn * r[(0, 0)],
-                    c * r[(1, 1)] - sn * r[(0, 1)],
-                    c * r[(1, 2)] - sn * r[(0, 2)],
-                    r[(2, 0)],
-                    r[(2, 1)],
-                    r[(2, 2)],
-                );
-                let t = Vector3::new(c * p.x + sn * p.y, c * p.y - sn * p.x, p.z - pitch * theta);
-                Se3::from_parts(So3::from_matrix_unchecked(rot), t)
-            }
-            Motion::Slide { scale } => Se3::from_parts(*self.k.rotation(), Vector3::new(p.x, p.y, p.z - scale * q)),
-        }
-    }
-
-    /// The wrench G Z of an inertia G = (m, b, A) in this joint's frame:
-    /// (A ω + b × v, ω × b + m v) with (ω, v) = Z.
-    #[cfg(test)]
-    pub(crate) fn times(&self, g: &RigidInertia) -> Wrench {
-        let (a, b, m) = (&g.a, &g.b, g.m);
-        let b_cross_z = Vector3::new(b.y, -b.x, 0.0);
-        match self.motion {
-            Motion::Turn { scale, pitch } => Wrench::new(
-                (a.column(2).into_owned() + b_cross_z * pitch) * scale,
-                Vector3::new(-b.y, b.x, m * pitch) * scale,
-            ),
-            Motion::Slide { scale } => Wrench::new(b_cross_z * scale, Vector3::new(0.0, 0.0, m * scale)),
-        }
-    }
-
-    #[cfg(test)]
-    /// Fᵀ Z.
-    pub(crate) fn dot(&self, f: &Wrench) -> f64 {
-        match self.motion {
-            Motion::Turn { scale, pitch } => scale * (f.m.z + pitch * f.f.z),
-            Motion::Slide { scale } => scale * f.f.z,
-        }
+        (self.k, self.axis)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rigid::{So3, Wrench};
+    use nalgebra::{Matrix3, Vector3};
+
+    /// T_{i',(i−1)'}(θ) = e^{−[Z]θ} K_i, written out: the oracle for the kernels' joint steps.
+    fn transform(j: &AlignedJoint, q: f64) -> Se3 {
+        let r = j.k.rotation().matrix();
+        let p = j.k.translation();
+        let Axis { turn, scale, pitch } = j.axis;
+        if turn {
+            let theta = scale * q;
+            let (sn, c) = theta.sin_cos();
+            // R_z(−θ) = [[c, s, 0], [−s, c, 0], [0, 0, 1]] times K_i.
+            let rot = Matrix3::new(
+                c * r[(0, 0)] + sn * r[(1, 0)],
+                c * r[(0, 1)] + sn * r[(1, 1)],
+                c * r[(0, 2)] + sn * r[(1, 2)],
+                c * r[(1, 0)] - sn * r[(0, 0)],
+                c * r[(1, 1)] - sn * r[(0, 1)],
+                c * r[(1, 2)] - sn * r[(0, 2)],
+                r[(2, 0)],
+                r[(2, 1)],
+                r[(2, 2)],
+            );
+            let t = Vector3::new(c * p.x + sn * p.y, c * p.y - sn * p.x, p.z - pitch * theta);
+            Se3::from_parts(So3::from_matrix_unchecked(rot), t)
+        } else {
+            Se3::from_parts(*j.k.rotation(), Vector3::new(p.x, p.y, p.z - scale * q))
+        }
+    }
+
+    /// The wrench G Z of an inertia G = (m, b, A) in joint `j`'s frame:
+    /// (A ω + b × v, ω × b + m v) with (ω, v) = Z.
+    fn times(j: &AlignedJoint, g: &RigidInertia) -> Wrench {
+        let (a, b, m) = (&g.a, &g.b, g.m);
+        let b_cross_z = Vector3::new(b.y, -b.x, 0.0);
+        let Axis { turn, scale, pitch } = j.axis;
+        if turn {
+            Wrench::new(
+                (a.column(2).into_owned() + b_cross_z * pitch) * scale,
+                Vector3::new(-b.y, b.x, m * pitch) * scale,
+            )
+        } else {
+            Wrench::new(b_cross_z * scale, Vector3::new(0.0, 0.0, m * scale))
+        }
+    }
+
+    /// Fᵀ Z.
+    fn dot(j: &AlignedJoint, f: &Wrench) -> f64 {
+        let Axis { turn, scale, pitch } = j.axis;
+        if turn {
+            scale * (f.m.z + pitch * f.f.z)
+        } else {
+            scale * f.f.z
+        }
+    }
 
     #[test]
     fn aligned_transforms_and_products_match_the_screw_forms() {
@@ -177,7 +148,7 @@ mod tests {
             for q in [0.0, 0.7, -2.1] {
                 let direct = n.inverse() * Se3::exp_screw(&screws[i], -q) * m_inv[i] * previous;
                 assert!(
-                    (j.transform(q).to_matrix() - direct.to_matrix()).amax() < 1e-12,
+                    (transform(j, q).to_matrix() - direct.to_matrix()).amax() < 1e-12,
                     "joint {i} at {q}"
                 );
             }
@@ -185,9 +156,9 @@ mod tests {
             let z = n.inverse().transform_twist(&screws[i]);
             assert!((z.to_vector() - j.z.to_vector()).amax() < 1e-12);
             let gz = j.g.to_matrix() * z.to_vector();
-            assert!((j.times(&j.g).to_vector() - gz).amax() < 1e-12);
+            assert!((times(j, &j.g).to_vector() - gz).amax() < 1e-12);
             let f = Wrench::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(1.0, 0.4, -0.7));
-            assert!((j.dot(&f) - f.power(&z)).abs() < 1e-12);
+            assert!((dot(j, &f) - f.power(&z)).abs() < 1e-12);
             previous = n;
         }
     }

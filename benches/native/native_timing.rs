@@ -5,7 +5,7 @@
 //! batches of CALLS states instead, per item, for each [`BatchPlan`]: one lane and one thread,
 //! SIMD lanes on one thread, and SIMD lanes across all threads.
 use nalgebra::Vector3;
-use screwkit::kernels::BatchPlan;
+use screwkit::batch::BatchPlan;
 use screwkit::model::{Frame, Robot};
 use screwkit::rigid::Wrench;
 use std::hint::black_box;
@@ -62,7 +62,7 @@ fn main() {
     let mut ws = robot.workspace();
     let mut tau = vec![0.0; n];
     println!("nv {n}");
-    for (op, c) in screwkit::kernels::operation_counts(&robot).unwrap_or_default() {
+    for (op, c) in screwkit::profiling::operation_counts(&robot).unwrap_or_default() {
         println!("count_{op} {} {}", c.flops(), c.sin_cos);
     }
     if args.get(5).is_some_and(|op| op == "batch") {
@@ -145,19 +145,21 @@ fn batches(robot: &Robot, count: usize, repeats: usize, uniform: &mut impl FnMut
                 t[t.len() - 1]
             );
         };
-        per_item("fk", &mut || robot.fk_batch(&q, &mut pose, plan).unwrap());
+        per_item("fk", &mut || robot.fk_batch_with_plan(&q, &mut pose, plan).unwrap());
         per_item("jacobian", &mut || {
-            robot.jacobian_batch(&q, Frame::Body, &mut jac, plan).unwrap()
+            robot.jacobian_batch_with_plan(&q, Frame::Body, &mut jac, plan).unwrap()
         });
         per_item("rnea", &mut || {
             robot
-                .inverse_dynamics_batch(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
+                .inverse_dynamics_batch_with_plan(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
                 .unwrap();
         });
-        per_item("crba", &mut || robot.mass_matrix_batch(&q, &mut mm, plan).unwrap());
+        per_item("crba", &mut || {
+            robot.mass_matrix_batch_with_plan(&q, &mut mm, plan).unwrap()
+        });
         per_item("aba", &mut || {
             robot
-                .forward_dynamics_batch(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
+                .forward_dynamics_batch_with_plan(&q, &dq, &x, &g, &f_tip, &mut tau, plan)
                 .unwrap();
         });
         black_box((&pose, &jac, &tau, &mm));

@@ -5,6 +5,20 @@
 //! every entry is finite, and apply a per-item function, across threads with rayon once a batch is
 //! large enough to pay for it. The first failing item (in row-major order) is reported with its
 //! index.
+//!
+//! # When batches use threads
+//! One policy, in three numbers, each the size below which handing work to rayon costs more than
+//! it saves on a 2-core machine:
+//! - [`PARALLEL_MIN_ITEMS`] (2048) items for the per-item maps here ([`map`], [`map2`]), whose
+//!   items are cheap (an `se3::exp` is about 60 ns);
+//! - [`PARALLEL_MIN_ROWS`] (512) robot states for the `Robot::*_batch` methods, whose rows cost
+//!   100 ns to a few µs each and run four at a time in SIMD lanes, in tasks of 128 rows;
+//! - the Python bindings release the GIL for batches of 64 items or more (their own constant),
+//!   which is about when the conversion in and out, not the math, stops dominating.
+
+mod robot;
+
+pub use crate::kernels::batch::{BatchPlan, PARALLEL_MIN_ROWS};
 
 use crate::error::{Error, Result, ShapeDisplay};
 use rayon::prelude::*;

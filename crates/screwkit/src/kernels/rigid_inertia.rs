@@ -7,8 +7,6 @@
 //! [Ad_T]ᵀ G [Ad_T] costs a 3×3 rotation and two rank-one updates instead of 6×6 products.
 
 use crate::rigid::Se3;
-#[cfg(test)]
-use crate::rigid::{Twist, Wrench};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// How far (relative to the largest entry, at least 1) a 6×6 inertia may be from the rigid-body
@@ -70,18 +68,17 @@ impl RigidInertia {
             a: ra * r,
         }
     }
-
-    /// The wrench G V = (A ω + b × v, ω × b + m v).
-    #[cfg(test)]
-    pub(crate) fn times(&self, v: &Twist) -> Wrench {
-        Wrench::new(self.a * v.w + self.b.cross(&v.v), v.w.cross(&self.b) + v.v * self.m)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rigid::So3;
+    use crate::rigid::{So3, Twist, Wrench};
+
+    /// The wrench G V = (A ω + b × v, ω × b + m v), from the 10 numbers.
+    fn times(g: &RigidInertia, v: &Twist) -> Wrench {
+        Wrench::new(g.a * v.w + g.b.cross(&v.v), v.w.cross(&g.b) + v.v * g.m)
+    }
 
     fn sample() -> Matrix6<f64> {
         // A box's inertia at its centre of mass, moved to a frame away from it.
@@ -110,7 +107,7 @@ mod tests {
         let ad = t.adjoint();
         assert!((r.congruence(&t).to_matrix() - ad.transpose() * g * ad).amax() < 1e-14);
         let v = Twist::new(Vector3::new(0.1, -0.4, 0.7), Vector3::new(1.0, 0.3, -0.2));
-        let f = r.times(&v).to_vector();
+        let f = times(&r, &v).to_vector();
         assert!((f - g * v.to_vector()).amax() < 1e-15);
     }
 }

@@ -1,0 +1,51 @@
+//! Which form of the kernels runs: the explicit vector forms (`simd`, and the batches compiled for
+//! AVX2) where the CPU has AVX2 and FMA, the portable generic forms elsewhere, or everywhere when
+//! the environment variable `SCREWKIT_PORTABLE` is set (to anything but `0` or the empty string).
+//!
+//! Every `#[target_feature]` function of the kernels is compiled with `avx2,fma`, so calling one is
+//! sound only where the CPU has both: [`vector_path`] checks both. The answer is read once and
+//! cached; the two forms give equal results bit for bit (`kernels::tests`), so switching is only
+//! a matter of speed, and of which code the tests exercise.
+
+use std::sync::atomic::{AtomicU8, Ordering};
+
+/// The variable that forces the portable path.
+pub(crate) const PORTABLE_VAR: &str = "SCREWKIT_PORTABLE";
+
+/// 0: not yet known; 1: vector path; 2: portable path.
+static PATH: AtomicU8 = AtomicU8::new(0);
+
+/// Whether `SCREWKIT_PORTABLE` asks for the portable path.
+pub(crate) fn portable_requested() -> bool {
+    std::env::var_os(PORTABLE_VAR).is_some_and(|v| !v.is_empty() && v != "0")
+}
+
+/// Whether this CPU has what the vector kernels are compiled for: AVX2 and FMA.
+pub(crate) fn cpu_has_vector_features() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the vector kernels run: the CPU has AVX2 and FMA and `SCREWKIT_PORTABLE` is not set.
+/// A `true` here is what makes calling the `#[target_feature(enable = "avx2,fma")]` functions sound.
+#[inline]
+pub(crate) fn vector_path() -> bool {
+    match PATH.load(Ordering::Relaxed) {
+        1 => true,
+        2 => false,
+        _ => detect(),
+    }
+}
+
+#[cold]
+fn detect() -> bool {
+    let vector = cpu_has_vector_features() && !portable_requested();
+    PATH.store(if vector { 1 } else { 2 }, Ordering::Relaxed);
+    vector
+}

@@ -1,0 +1,27 @@
+//! Instruments for the native benchmark (`benches/native/`), not part of the library's API:
+//! operation counts of the compiled kernels.
+
+use crate::model::Robot;
+
+pub use crate::kernels::count::OperationCount;
+
+/// The operations each kernel does for one call on `robot`, by name (`fk`, `jacobian`, `rnea`,
+/// `crba`, `aba`), counted by running it on counting numbers; the kernels' control flow does
+/// not depend on the values, so the counts hold for every state. `None` for a robot the kernels
+/// do not cover.
+///
+/// # Example
+/// ```
+/// let r = screwkit::model::load("ur5").unwrap();
+/// let counts = screwkit::profiling::operation_counts(&r).unwrap();
+/// let rnea = counts.iter().find(|(name, _)| *name == "rnea").unwrap().1;
+/// // Sines and cosines go in chunks of 8 joints (one vectorised pass): 8 for 6 joints.
+/// assert_eq!(rnea.sin_cos, 8);
+/// assert!(rnea.flops() > 6 * 100);
+/// ```
+#[must_use]
+pub fn operation_counts(robot: &Robot) -> Option<Vec<(&'static str, OperationCount)>> {
+    let chain = robot.kinematic_chain.as_ref()?;
+    let kernel = robot.dynamics.as_ref()?.kernel.as_ref()?;
+    Some(crate::kernels::count::operation_counts(chain, kernel))
+}
