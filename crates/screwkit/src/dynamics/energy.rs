@@ -1,0 +1,94 @@
+//! Kinetic and potential energy of an open chain (MR §8.1.1: K = ½ θ̇ᵀ M θ̇, P = −Σ m_i gᵀ p_i).
+
+use crate::error::{ensure_finite, Result};
+use crate::model::Robot;
+use nalgebra::Vector3;
+
+/// # Energies (Chapter 8)
+impl Robot {
+    /// The kinetic energy ½ θ̇ᵀ M(θ) θ̇ = Σ_i ½ V_iᵀ G_i V_i (MR eq. 8.59).
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn kinetic_energy(&self, q: &[f64], dq: &[f64]) -> Result<f64> {
+        let d = self.dynamics_model()?;
+        self.check_vector("q", q)?;
+        self.check_vector("dq", dq)?;
+        let mut ws = self.workspace();
+        let zeros = vec![0.0; self.dof()];
+        Self::forward_twists_accels(d, &mut ws, q, dq, &zeros, &Vector3::zeros());
+        Ok(ws
+            .v
+            .iter()
+            .zip(&d.g)
+            .map(|(v, g)| 0.5 * v.to_vector().dot(&(g * v.to_vector())))
+            .sum())
+    }
+
+    /// The potential energy in a uniform gravity field: P(θ) = −Σ_i m_i gᵀ r_i, with r_i the
+    /// centre of mass of link i in {s} (read from G_i, MR eq. 8.42's off-diagonal block), so that
+    /// g(θ) = ∂P/∂θ.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn potential_energy(&self, q: &[f64], gravity: &Vector3<f64>) -> Result<f64> {
+        let d = self.dynamics_model()?;
+        ensure_finite("gravity", gravity.as_slice())?;
+        let poses = self.link_poses(q)?;
+        Ok(d.g
+            .iter()
+            .zip(&poses)
+            .map(|(g, t)| {
+                let m = g[(3, 3)];
+                if m == 0.0 {
+                    return 0.0;
+                }
+                // In a frame whose origin is not at the centre of mass, G = [[I_c − m[r]², m[r]],
+                // [m[r]ᵀ, m·1]] (MR eq. 8.42 with T = (I, −r)), r the CoM in that frame.
+                let b = g.fixed_view::<3, 3>(0, 3);
+                let r = Vector3::new(b[(2, 1)], b[(0, 2)], b[(1, 0)]) / m;
+                -m * gravity.dot(&t.transform_point(&r))
+            })
+            .sum())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dynamics::common::test_state::{state, G};
+    use crate::model::load;
+    use crate::rigid::Wrench;
+    use approx::assert_relative_eq;
+    use nalgebra::DVector;
+
+    #[test]
+    fn gravity_is_the_gradient_of_the_potential_energy() {
+        let r = load("ur5").unwrap();
+        let (q, _, _) = state(6, 0.3);
+        let g = r.gravity_forces(&q, &G).unwrap();
+        let h = 1e-6;
+        for k in 0..6 {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[k] += h;
+            qm[k] -= h;
+            let dp = (r.potential_energy(&qp, &G).unwrap() - r.potential_energy(&qm, &G).unwrap()) / (2.0 * h);
+            assert_relative_eq!(dp, g[k], epsilon = 1e-7);
+        }
+    }
+
+    #[test]
+    fn power_is_the_rate_of_energy() {
+        // d/dt (K + P) = τᵀ θ̇ along any motion (no tip wrench).
+        let r = load("ur5").unwrap();
+        let (q, dq, ddq) = state(6, 1.7);
+        let tau = r.inverse_dynamics(&q, &dq, &ddq, &G, &Wrench::default()).unwrap();
+        let h = 1e-6;
+        let e = |s: f64| {
+            let qs: Vec<f64> = (0..6).map(|i| q[i] + s * dq[i] + 0.5 * s * s * ddq[i]).collect();
+            let dqs: Vec<f64> = (0..6).map(|i| dq[i] + s * ddq[i]).collect();
+            r.kinetic_energy(&qs, &dqs).unwrap() + r.potential_energy(&qs, &G).unwrap()
+        };
+        let de = (e(h) - e(-h)) / (2.0 * h);
+        assert_relative_eq!(de, tau.dot(&DVector::from_column_slice(&dq)), epsilon = 1e-6);
+    }
+}

@@ -1,0 +1,94 @@
+//! Dynamics in the task space: F = Λ(θ) V̇ + η(θ, V) (MR §8.6, eq. 8.90).
+
+use crate::error::{Error, Result};
+use crate::model::{Frame, Robot};
+use crate::rigid::{Twist, Wrench};
+use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
+
+/// The result of [`Robot::task_space_dynamics`]: F = Λ V̇ + η (MR eq. 8.90).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskSpaceDynamics {
+    /// Λ(θ) = J⁻ᵀ M J⁻¹, 6×6.
+    pub lambda: Matrix6<f64>,
+    /// η(θ, V) = J⁻ᵀ h − Λ J̇ θ̇, 6.
+    pub eta: Vector6<f64>,
+}
+
+/// # Task-space dynamics (Chapter 8)
+impl Robot {
+    /// Task-space dynamics in the end-effector frame (MR §8.6, eq. 8.90-8.91):
+    /// F = Λ(θ) V̇ + η(θ, V) with Λ = J_b⁻ᵀ M J_b⁻¹ and η = J_b⁻ᵀ h − Λ J̇_b θ̇, for a robot with
+    /// six joints and a nonsingular body Jacobian.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`]; [`Error::Model`] unless n = 6; and
+    /// [`Error::InvalidArgument`] when J_b is singular at θ.
+    pub fn task_space_dynamics(&self, q: &[f64], dq: &[f64], gravity: &Vector3<f64>) -> Result<TaskSpaceDynamics> {
+        if self.dof() != 6 {
+            return Err(Error::Model {
+                what: "task-space dynamics".into(),
+                reason: format!("needs a square (6×6) Jacobian; this robot has {} joints", self.dof()),
+            });
+        }
+        let j = self.jacobian(q, Frame::Body)?;
+        let j6 = Matrix6::from_fn(|r, c| j[(r, c)]);
+        let smallest = j6.singular_values().min();
+        let Some(j_inv) = j6
+            .try_inverse()
+            .filter(|_| smallest > crate::velocity::SINGULARITY_TOLERANCE)
+        else {
+            return Err(Error::InvalidArgument {
+                what: "q",
+                reason: format!(
+                    "the body Jacobian is singular here (smallest singular value {smallest:.3e}), so Λ = J⁻ᵀMJ⁻¹ does not exist"
+                ),
+            });
+        };
+        let m = self.mass_matrix(q)?;
+        let m6 = Matrix6::from_fn(|r, c| m[(r, c)]);
+        let zeros = vec![0.0; 6];
+        let h = self.inverse_dynamics(q, dq, &zeros, gravity, &Wrench::default())?;
+        let h6 = Vector6::from_column_slice(h.as_slice());
+        let lambda = j_inv.transpose() * m6 * j_inv;
+        let jdot_dq = jacobian_dot_dq(&j, dq);
+        let eta = j_inv.transpose() * h6 - lambda * jdot_dq;
+        Ok(TaskSpaceDynamics { lambda, eta })
+    }
+}
+
+/// J̇_b θ̇ for the body Jacobian: with ∂J_j/∂θ_k = [ad_{J_j}] J_k for k > j (zero otherwise),
+/// J̇_b θ̇ = Σ_j Σ_{k>j} [ad_{J_j}] J_k θ̇_k θ̇_j.
+pub(super) fn jacobian_dot_dq(j: &Matrix6xX<f64>, dq: &[f64]) -> Vector6<f64> {
+    let n = j.ncols();
+    let cols: Vec<Twist> = (0..n).map(|c| Twist::from_vector(&j.column(c).into_owned())).collect();
+    let mut out = Twist::default();
+    for jj in 0..n {
+        for k in (jj + 1)..n {
+            out = out + cols[jj].bracket(&cols[k]) * (dq[k] * dq[jj]);
+        }
+    }
+    out.to_vector()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::common::test_state::{state, G};
+    use crate::model::load;
+    use approx::assert_relative_eq;
+    use nalgebra::DVector;
+
+    #[test]
+    fn task_space_dynamics_reproduce_the_joint_torques() {
+        // With F = Λ V̇ + η and V̇ = J θ̈ + J̇ θ̇: Jᵀ F = M θ̈ + h.
+        let r = load("ur5").unwrap();
+        let (q, dq, ddq) = state(6, 0.6);
+        let ts = r.task_space_dynamics(&q, &dq, &G).unwrap();
+        let j = r.jacobian(&q, Frame::Body).unwrap();
+        let vdot =
+            &j * DVector::from_column_slice(&ddq) + DVector::from_column_slice(jacobian_dot_dq(&j, &dq).as_slice());
+        let f = ts.lambda * Vector6::from_column_slice(vdot.as_slice()) + ts.eta;
+        let tau = r.inverse_dynamics(&q, &dq, &ddq, &G, &Wrench::default()).unwrap();
+        assert_relative_eq!(j.transpose() * f, tau, epsilon = 1e-8);
+    }
+}
