@@ -84,14 +84,18 @@ lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the type
 # Absolute: criterion resolves a relative CARGO_TARGET_DIR against the bench's own crate folder.
 TUNED := RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=$(CURDIR)/target/native/cargo
 
+# Each bench script prints its tables and writes its sections to target/bench/<script>.json;
+# benches/report.py then assembles docs/benchmarks.md from them, so the page is never edited by hand.
 .PHONY: bench
-bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion benches)
+bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and criterion); writes docs/benchmarks.md
 	test -d /usr/include/eigen3/Eigen || (apt-get update -qq && apt-get install -y -qq libeigen3-dev)
 	$(MAKE) -j2 bench-harness bench-criterion-build
-	$(BIN)/python benches/compare.py
-	$(BIN)/python benches/ik.py
-	$(BIN)/python benches/native.py
+	rm -rf target/bench
+	$(BIN)/python benches/compare.py --fragment target/bench/compare.json
+	$(BIN)/python benches/ik.py --fragment target/bench/ik.json
+	$(BIN)/python benches/native.py --fragment target/bench/native.json
 	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
+	$(BIN)/python benches/report.py target/bench --out docs/benchmarks.md
 
 # Compiled side by side before anything is timed: the C++ harness (one long g++ on one core) and
 # the criterion benches (cargo on the other).

@@ -1,7 +1,10 @@
 """Side-by-side timings: screwkit against the book's own library (`modern-robotics`), in one run.
 
-Run with `make bench` (or `python benches/compare.py`). Prints a markdown table with the machine,
-versions and commit, ready for docs/benchmarks.md. Each figure is the median of REPEATS timings
+Run with `make bench` (or `python benches/compare.py`). Prints markdown tables with the machine,
+versions and commit; with `--fragment PATH` it also writes its sections (the book's library, every
+Python peer, Chapters 9 and 11) as JSON for benches/report.py, which assembles docs/benchmarks.md
+from them. The Pinocchio-only table (`robot_benchmarks`) is printed, not published: the section
+against every peer supersedes it. Each figure is the median of REPEATS timings
 (each of `number` calls), with the spread (min-max over the repeats) beside it. The section against every
 Python peer (Pinocchio, dynibo, the Robotics Toolbox, `modern_robotics`) is in peers.py; `--only-peers` runs it alone.
 """
@@ -12,7 +15,6 @@ import argparse
 import datetime
 import platform
 import statistics
-import subprocess
 import sys
 import timeit
 from collections.abc import Callable
@@ -41,34 +43,20 @@ def fmt(t: float) -> str:
     return f"{t * 1e9:.0f} ns" if t < 1e-6 else f"{t * 1e6:.2f} µs"
 
 
-def cpu_name() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def commit() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    except OSError:
-        return "unknown"
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer calls per timing (a smoke run)")
     parser.add_argument("--only-peers", action="store_true", help="only the section against all peers (peers.py)")
+    parser.add_argument("--fragment", metavar="PATH", help="also write the sections as JSON for benches/report.py")
     args = parser.parse_args()
     scale = 0.1 if args.quick else 1.0
-    from peers import print_peers_section  # Chapters 4-5 and 8 against every peer (benches/peers.py)
+    from peers import peers_section  # Chapters 4-5 and 8 against every peer (benches/peers.py)
+    from trajectory_bench import trajectory_section  # Chapters 9 and 11 (benches/trajectory_bench.py)
 
+    root = str(example_robot_data_dir())
     if args.only_peers:
         print_header()
-        print_peers_section(str(example_robot_data_dir()), args.quick)
+        print("\n" + "\n".join(peers_section(root, args.quick)[0]["body_lines"]))
         return
 
     rng = np.random.default_rng(0)
@@ -126,27 +114,63 @@ def main() -> None:
     robot_rows = robot_benchmarks(scale)
 
     print_header()
-    print("Single calls, `screwkit.mr` against `modern_robotics` (same function, same input):\n")
-    print("| function | modern_robotics | screwkit.mr | speed-up | goal |")
-    print("|---|---|---|---|---|")
-    for name, b, o, ratio, goal in rows:
-        print(f"| `{name}` | {fmt(b[0])} ({fmt(b[1])}-{fmt(b[2])}) | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) "
-              f"| {ratio:.0f}x | {f'≥ {goal}x' if goal else ''} |")
-    print(f"\nBatches of {BATCH:,} items, per item, against one `modern_robotics` call:\n")
-    print("| operation | modern_robotics per call | screwkit per item | speed-up | goal |")
-    print("|---|---|---|---|---|")
-    for name, b, o, ratio, goal in batch_rows:
-        print(f"| `{name}` | {fmt(b[0])} | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) | {ratio:.0f}x "
-              f"| {f'≥ {goal}x' if goal else ''} |")
+    book, book_goals = book_section(rows, batch_rows)
+    print("\n" + "\n".join(book["body_lines"]))
     print_robot_rows(robot_rows)
-    print_peers_section(str(example_robot_data_dir()), args.quick)
-    from trajectory_bench import print_trajectory_section  # Chapters 9 and 11 (benches/trajectory_bench.py)
+    peers, peers_goals = peers_section(root, args.quick)
+    print("\n" + "\n".join(peers["body_lines"]))
+    trajectory, trajectory_goals = trajectory_section(root, args.quick)
+    print("\n" + "\n".join(trajectory["body_lines"]))
+    if args.fragment:
+        from report import section, version, write_fragment
 
-    print_trajectory_section(str(example_robot_data_dir()), args.quick)
+        sections = [section(s["key"], s["title"], s["body_lines"]) for s in (book, peers, trajectory)]
+        dists = ("modern-robotics", "dynibo", "roboticstoolbox-python", "toppra", "example-robot-data")
+        versions = {dist: version(dist) for dist in dists}
+        write_fragment(args.fragment, "benches/compare.py", sections, book_goals + peers_goals + trajectory_goals,
+                       versions, quick=args.quick)
+
+
+def book_section(rows: list, batch_rows: list) -> tuple[dict, list[dict]]:
+    """The section against the book's library, as markdown lines, and its goals."""
+    from report import goal
+
+    lines = [
+        "Single calls, `screwkit.mr` against `modern_robotics` (same function, same input). Each figure is the "
+        f"median of {REPEATS} timings, the spread (min-max) in brackets:",
+        "",
+        "| function | modern_robotics | screwkit.mr | speed-up | goal |",
+        "|---|---|---|---|---|",
+    ]
+    for name, b, o, ratio, g in rows:
+        lines.append(f"| `{name}` | {fmt(b[0])} ({fmt(b[1])}-{fmt(b[2])}) | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) "
+                     f"| {ratio:.0f}x | {f'≥ {g}x' if g else ''} |")
+    lines += [
+        "",
+        f"Batches of {BATCH:,} items, per item, against one `modern_robotics` call:",
+        "",
+        "| operation | modern_robotics per call | screwkit per item | speed-up | goal |",
+        "|---|---|---|---|---|",
+    ]
+    for name, b, o, ratio, g in batch_rows:
+        lines.append(f"| `{name}` | {fmt(b[0])} | {fmt(o[0])} ({fmt(o[1])}-{fmt(o[2])}) | {ratio:.0f}x "
+                     f"| {f'≥ {g}x' if g else ''} |")
+    goals = []
+    for what, table in [("`screwkit.mr` single calls", rows),
+                        (f"`se3`/`so3` batches of {BATCH:,}, per item,", batch_rows)]:
+        with_goal = [(name, ratio, g) for name, _, _, ratio, g in table if g]
+        missed = [f"`{name}` {ratio:.0f}x (goal {g}x)" for name, ratio, g in with_goal if ratio < g]
+        measured = (f"{len(with_goal) - len(missed)} of {len(with_goal)} met"
+                    + (f"; missed: {', '.join(missed)}" if missed else ""))
+        goals.append(goal("book", f"{what} against `modern_robotics`: each one's speed-up goal", measured,
+                          not missed))
+    return {"key": "book", "title": "From Python: the book's library (`modern_robotics`)", "body_lines": lines}, goals
 
 
 def print_header() -> None:
     from importlib.metadata import version
+
+    from report import commit, cpu_name
 
     print(f"screwkit {screwkit.__version__} (commit {commit()}), modern-robotics {version('modern-robotics')}, "
           f"numpy {np.__version__}, Python {platform.python_version()}")

@@ -18,7 +18,8 @@ other. Each figure is the median over ROUNDS rounds of each program's own median
 timings; a second table gives the ratio taken within each round, its median and range over the
 rounds, and a third the ratio of the fastest timings over all rounds.
 
-Run with `make bench` or `python benches/native.py [--quick]`.
+Run with `make bench` or `python benches/native.py [--quick] [--fragment PATH]`; `--fragment` also
+writes the user page's sections (the per-call tables and the batches) as JSON for benches/report.py.
 """
 
 from __future__ import annotations
@@ -158,6 +159,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer calls and rounds (a smoke run)")
     parser.add_argument("--build-only", action="store_true", help="compile both timing programs, time nothing")
+    parser.add_argument("--fragment", metavar="PATH", help="also write the user page's sections as JSON for report.py")
     args = parser.parse_args()
     calls, repeats, rounds = (2000, 5, 3) if args.quick else (10000, 7, 15)
     if shutil.which("g++") is None:
@@ -199,48 +201,114 @@ def main() -> None:
         # between rounds.
         round_ratios[label] = {op: sorted(o[op] / p[op] for o, p in zip(our_runs, pin_runs, strict=True))
                                for op in OPS}
-    print(f"\n### Native: screwkit (Rust) / Pinocchio (C++), {rounds} interleaved rounds, median ns per call\n")
-    print("| robot | " + " | ".join(OPS) + " |")
-    print("|---|" + "---|" * len(OPS))
-    for label, res in results.items():
-        cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p, _, _ in (res[op] for op in OPS)]
-        print(f"| {label} | " + " | ".join(cells) + " |")
-    print(f"\n### The same runs as the ratio within each round: median (min-max) of {rounds}\n")
-    print("| robot | " + " | ".join(OPS) + " |")
-    print("|---|" + "---|" * len(OPS))
-    for label, res in round_ratios.items():
-        cells = [f"**{statistics.median(r):.2f}x** ({r[0]:.2f}-{r[-1]:.2f})" for r in (res[op] for op in OPS)]
-        print(f"| {label} | " + " | ".join(cells) + " |")
-    print(f"\n### The fastest timing of each program over the {rounds} rounds, ns per call, and their ratio\n")
-    print("| robot | " + " | ".join(OPS) + " |")
-    print("|---|" + "---|" * len(OPS))
-    for label, res in fastest.items():
-        cells = [f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**" for o, p in (res[op] for op in OPS)]
-        print(f"| {label} | " + " | ".join(cells) + " |")
     # Operation counts: screwkit's kernels run on counting numbers (a fused multiply-add is two).
-    print("\n### screwkit's floating-point operations per call (counted), and per joint\n")
-    print("| robot | " + " | ".join(OPS) + " |")
-    print("|---|" + "---|" * len(OPS))
+    counts = {}
     for label, urdf, tip in robots:
-        counts = run([str(ours_bin), urdf, tip, "1", "1", "none"])
+        out = run([str(ours_bin), urdf, tip, "1", "1", "none"])
         nv = int(subprocess.run([str(ours_bin), urdf, tip, "1", "1", "none"], capture_output=True,
                                 text=True, check=True).stdout.split()[1])
-        print(f"| {label} | " + " | ".join(f"{counts[f'count_{op}']:.0f} ({counts[f'count_{op}'] / nv:.0f})"
-                                          for op in OPS) + " |")
+        counts[label] = {op: (out[f"count_{op}"], nv) for op in OPS}
     # Batches: per item, against Pinocchio's single call measured in the same rounds.
-    batch_count = "2000" if args.quick else "10000"
-    print(f"\n### Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "
-          "in brackets, Pinocchio's single call / this\n")
-    print("| robot | plan | " + " | ".join(OPS) + " |")
-    print("|---|---|" + "---|" * len(OPS))
+    batch_count = 2000 if args.quick else 10000
+    batches = {}
     for label, urdf, tip in robots[:2]:
-        runs = [run([str(ours_bin), urdf, tip, batch_count, str(repeats), "batch"]) for _ in range(rounds)]
+        runs = [run([str(ours_bin), urdf, tip, str(batch_count), str(repeats), "batch"]) for _ in range(rounds)]
+        batches[label] = {(plan, op): statistics.median(r[f"batch_{op}_{plan}"] for r in runs)
+                          for plan, _ in PLANS for op in OPS}
+    tables = render(results, round_ratios, fastest, counts, batches, rounds, batch_count)
+    for title, lines in tables.values():
+        print(f"\n### {title}\n")
+        print("\n".join(lines))
+    if args.fragment:
+        from report import write_fragment
+
+        sections, goals = publish(tables, results, round_ratios)
+        write_fragment(args.fragment, "benches/native.py", sections, goals,
+                       {"g++": gxx_version(), "rustc": rustc_version()}, quick=args.quick)
+
+
+def render(results: dict, round_ratios: dict, fastest: dict, counts: dict, batches: dict, rounds: int,
+           batch_count: int) -> dict[str, tuple[str, list[str]]]:
+    """Every table the harness prints, {key: (title, markdown lines)}."""
+    head = ["| robot | " + " | ".join(OPS) + " |", "|---|" + "---|" * len(OPS)]
+    tables = {}
+    lines = head + [f"| {label} | " + " | ".join(f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**"
+                                                  for o, p, _, _ in (res[op] for op in OPS)) + " |"
+                    for label, res in results.items()]
+    tables["medians"] = (f"Native: screwkit (Rust) / Pinocchio (C++), {rounds} interleaved rounds, median ns per call",
+                         lines)
+    lines = head + [f"| {label} | " + " | ".join(f"**{statistics.median(r):.2f}x** ({r[0]:.2f}-{r[-1]:.2f})"
+                                                  for r in (res[op] for op in OPS)) + " |"
+                    for label, res in round_ratios.items()]
+    tables["rounds"] = (f"The same runs as the ratio within each round: median (min-max) of {rounds}", lines)
+    lines = head + [f"| {label} | " + " | ".join(f"{o:.0f} / {p:.0f} = **{o / p:.2f}x**"
+                                                  for o, p in (res[op] for op in OPS)) + " |"
+                    for label, res in fastest.items()]
+    tables["fastest"] = (f"The fastest timing of each program over the {rounds} rounds, ns per call, and their ratio",
+                         lines)
+    lines = head + [f"| {label} | " + " | ".join(f"{c:.0f} ({c / nv:.0f})" for c, nv in (res[op] for op in OPS)) + " |"
+                    for label, res in counts.items()]
+    tables["counts"] = ("screwkit's floating-point operations per call (counted), and per joint", lines)
+    lines = ["| robot | plan | " + " | ".join(OPS) + " |", "|---|---|" + "---|" * len(OPS)]
+    for label, res in batches.items():
         for plan, what in PLANS:
-            cells = []
-            for op in OPS:
-                t = statistics.median(r[f"batch_{op}_{plan}"] for r in runs)
-                cells.append(f"{t:.0f} ({results[label][op][1] / t:.1f}x)")
-            print(f"| {label} | {what} | " + " | ".join(cells) + " |")
+            cells = [f"{res[plan, op]:.0f} ({results[label][op][1] / res[plan, op]:.1f}x)" for op in OPS]
+            lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
+    tables["batches"] = (f"Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "
+                         "in brackets, Pinocchio's single call / this", lines)
+    return tables
+
+
+def publish(tables: dict, results: dict, round_ratios: dict) -> tuple[list[dict], list[dict]]:
+    """The user page's native sections (the per-call tables and the batches) and the goal."""
+    from report import goal, section
+
+    rounds_title, rounds_lines = tables["rounds"]
+    intro = [
+        "screwkit's Rust core (`cargo run --release --example native_timing`, `-C target-cpu=native`) against "
+        "Pinocchio's C++ (`benches/native/pinocchio_bench.cpp`, `g++ -O3 -march=native`), on the same chains: "
+        "the UR5 and the Panda of example-robot-data and seeded random chains of 6 to 96 revolute joints. "
+        "Operations: FK to the tip frame, the tip frame's Jacobian (Pinocchio's LOCAL, screwkit's body "
+        "Jacobian: the same matrix, rows permuted), RNEA, CRBA (the full matrix) and ABA. The two programs "
+        "alternate operation by operation, round by round. Each cell: screwkit's ns / Pinocchio's ns per call "
+        "(each the median over the rounds of its own median within the round) = their ratio; below 1, screwkit "
+        "is faster.",
+        "",
+        *tables["medians"][1],
+        "",
+        rounds_title[0].upper() + rounds_title[1:] + ". The two programs ran back to back in each round, so "
+        "this ratio cancels the machine's drift between rounds; the goal is judged on it:",
+        "",
+        *rounds_lines,
+    ]
+    batch_title, batch_lines = tables["batches"]
+    batch_intro = [
+        f"{batch_title}. One lane and one thread is the single-state code in a loop; the SIMD plans run four "
+        "states at a time in vector lanes; every batch item equals its single call bit for bit.",
+        "",
+        *batch_lines,
+    ]
+    worst_paired = max(statistics.median(r) for res in round_ratios.values() for r in res.values())
+    worst_medians = max(o / p for res in results.values() for o, p, _, _ in res.values())
+    goals = [goal("native", "native, every operation and robot: at most 0.4x Pinocchio's time",
+                  f"at most {worst_paired:.2f}x by the median of per-round ratios ({worst_medians:.2f}x by the "
+                  "ratio of medians)", worst_paired <= 0.4)]
+    sections = [section("native", "Native: the Rust core against Pinocchio's C++", intro),
+                section("native-batches", "Native batches", batch_intro)]
+    return sections, goals
+
+
+def gxx_version() -> str:
+    out = subprocess.run(["g++", "-dumpfullversion"], capture_output=True, text=True)
+    return out.stdout.strip() or "unknown"
+
+
+def rustc_version() -> str:
+    try:
+        out = subprocess.run(["rustc", "--version"], capture_output=True, text=True)
+    except OSError:
+        return "unknown"
+    return out.stdout.split()[1] if out.stdout else "unknown"
 
 
 if __name__ == "__main__":

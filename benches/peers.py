@@ -1,4 +1,4 @@
-"""Chapters 4-5 and 8 in `make bench` (called from compare.py): screwkit against every Python peer.
+"""Chapters 4-5 and 8 in `make bench` (compare.py calls `peers_section`): screwkit against every Python peer.
 
 fk (tip pose), tip-frame Jacobian, inverse dynamics (RNEA), mass matrix (CRBA) and forward dynamics (ABA)
 on the UR5 (to `tool0`) and the Panda (the 7-joint arm to `panda_link8`), single calls and batches, against
@@ -349,7 +349,10 @@ def versions(peers: list) -> str:
     return ", ".join(f"{name} {importlib.metadata.version(dist)}" for name, dist, _ in peers)
 
 
-def print_peers_section(root: str, quick: bool) -> None:
+def peers_section(root: str, quick: bool) -> tuple[dict, list[dict]]:
+    """The section against every peer, as markdown lines, and its goals (against Pinocchio)."""
+    from report import goal
+
     start = time.perf_counter()
     peers, missing = installed()
     timing_rows, check_rows, notes = [], [], []
@@ -360,14 +363,15 @@ def print_peers_section(root: str, quick: bool) -> None:
             check_rows += c
             notes += n
     names = [name for name, _, _ in peers]
-    print(
-        f"\nChapters 4-5 and 8 from Python, all peers ({versions(peers)}): the UR5 to `tool0`, the Panda's 7-joint "
+    lines = [
+        f"Chapters 4-5 and 8 from Python, all peers ({versions(peers)}): the UR5 to `tool0`, the Panda's 7-joint "
         "arm to `panda_link8`. Each peer cell is its time, then screwkit's time divided by it (below 1: screwkit "
         f"is faster). A batch is screwkit's one call on {BATCH:,} states; a peer is timed on its own batch call "
-        "or on a Python loop, over as many of the states as fit a timing (shown when fewer than all):\n"
-    )
-    print("| robot | operation | screwkit | " + " | ".join(f"{n} | screwkit/{n}" for n in names) + " |")
-    print("|---|---|---|" + "---|---|" * len(names))
+        "or on a Python loop, over as many of the states as fit a timing (shown when fewer than all):",
+        "",
+        "| robot | operation | screwkit | " + " | ".join(f"{n} | screwkit/{n}" for n in names) + " |",
+        "|---|---|---|" + "---|---|" * len(names),
+    ]
     for label, op, cells in timing_rows:
         line = f"| {label} | {op} | {cell(*cells['screwkit'])} |"
         for name in names:
@@ -375,33 +379,51 @@ def print_peers_section(root: str, quick: bool) -> None:
                 line += f" {cell(*cells[name])} | {ratio(cells['screwkit'][0][0] / cells[name][0][0])} |"
             else:
                 line += " n/a | |"
-        print(line)
-    print(
-        "\nLargest difference from screwkit on one random state (q, q̇, q̈ and τ = RNEA(q, q̇, q̈)), after "
-        "converting conventions:\n"
-    )
-    print("| robot | operation | " + " | ".join(names) + " |")
-    print("|---|---|" + "---|" * len(names))
+        lines.append(line)
+    lines += [
+        "",
+        "Largest difference from screwkit on one random state (q, q̇, q̈ and τ = RNEA(q, q̇, q̈)), after "
+        "converting conventions:",
+        "",
+        "| robot | operation | " + " | ".join(names) + " |",
+        "|---|---|" + "---|" * len(names),
+    ]
     for label, op, diffs in check_rows:
-        print(f"| {label} | `{op}` | " + " | ".join("n/a" if d is None else f"{d:.1e}" for d in diffs) + " |")
-    print(
-        "\nWhat each computes, and what the check converts. fk: the tip pose, a 4×4 array (screwkit, Pinocchio, "
+        lines.append(f"| {label} | `{op}` | " + " | ".join("n/a" if d is None else f"{d:.1e}" for d in diffs) + " |")
+    lines += [
+        "",
+        "What each computes, and what the check converts. fk: the tip pose, a 4×4 array (screwkit, Pinocchio, "
         "`modern_robotics`), an SE3 (RTB) or a Pose object holding a translation and a quaternion (dynibo, which "
         "so skips building a matrix). Jacobian: screwkit's body Jacobian J_b in (ω, v); Pinocchio's LOCAL frame "
         "Jacobian and RTB's `jacobe` are the same in (v, ω); dynibo has only its world-aligned Jacobian at the "
         "tip origin, (ω, v), rotated into the tip frame for the check. dynibo's gravity is 9.80665 m/s² and "
         "fixed, so its RNEA and ABA are checked against screwkit with that gravity. The peers load a copy of "
         "the URDF without geometry and with the Panda's fingers welded at 0 (screwkit lumps them into its tip "
-        "link; in the Pinocchio-only section above they are free joints at 0, which gives the same RNEA and "
-        "CRBA on the arm but not the same ABA). RTB's copy also has the inertia of the links welded after a "
+        "link). RTB's copy also has the inertia of the links welded after a "
         "joint lumped into that joint's link, because RTB 1.5's `rne` composes the offsets of sibling fixed "
         "links (the Panda's hand, TCP and two fingers) as if they were in series (see below). dynibo is given "
         "`out=` buffers (its fast path). `modern_robotics` runs on screwkit's own lists (M, B, M_i, G_i, S), "
-        "so it checks the recursions, not the URDF import."
-    )
+        "so it checks the recursions, not the URDF import.",
+    ]
     for line in missing + notes:
-        print(f"\n{line}")
-    print(f"\n(This section took {time.perf_counter() - start:.0f} s.)")
+        lines += ["", line]
+    print(f"\n(The section against every peer took {time.perf_counter() - start:.0f} s.)")
+    goals = []
+    if "Pinocchio" in names:
+        single = [r for r in timing_rows if "single call" in r[1] and "Pinocchio" in r[2]]
+        batch = [r for r in timing_rows if "batch" in r[1] and "Pinocchio" in r[2]]
+        s_ratios = [cells["screwkit"][0][0] / cells["Pinocchio"][0][0] for _, _, cells in single]
+        b_speedups = [cells["Pinocchio"][0][0] / cells["screwkit"][0][0] for _, _, cells in batch]
+        goals.append(goal("peers", "single calls from Python: at most 0.7x Pinocchio's time",
+                          f"{min(s_ratios):.2f}-{max(s_ratios):.2f}x", max(s_ratios) <= 0.7))
+        goals.append(goal("peers", f"batches of {BATCH:,} from Python: at least 10x faster per item than a "
+                          "Python loop over Pinocchio", f"{min(b_speedups):.2f}-{max(b_speedups):.1f}x",
+                          min(b_speedups) >= 10))
+    else:
+        goals.append(goal("peers", "single calls and batches against Pinocchio from Python", "Pinocchio not installed",
+                          False))
+    title = "From Python: Chapters 4-5 and 8 against every peer"
+    return {"key": "peers", "title": title, "body_lines": lines}, goals
 
 
 def fmt(t: float) -> str:

@@ -1,4 +1,4 @@
-"""Chapters 9 and 11 in `make bench` (called from compare.py): time-optimal scaling against toppra,
+"""Chapters 9 and 11 in `make bench` (compare.py calls `trajectory_section`): time-optimal scaling against toppra,
 and a course-style `mr.ForwardDynamicsTrajectory` against the book's library."""
 
 from __future__ import annotations
@@ -113,21 +113,41 @@ def forward_dynamics_trajectory(repeats: int) -> tuple[float, float]:
     return t_ours, t_book
 
 
-def print_trajectory_section(root: str, quick: bool) -> None:
+def trajectory_section(root: str, quick: bool) -> tuple[dict, list[dict]]:
+    """Chapters 9 and 11 as markdown lines, and their goals."""
+    from report import goal, version
+
     repeats = 2 if quick else 5
-    print(f"\nChapter 9: time-optimal time scaling of a seeded random path through 4 waypoints ({GRID} samples "
-          "of s, torque limits from the URDF), against toppra 0.6 on the same path, grid and limits (toppra's "
-          "collocation scheme, with screwkit's inverse dynamics as its `inv_dyn`); best of "
-          f"{repeats}:\n")
-    print("| robot | screwkit | toppra | speed-up | goal | total time screwkit / toppra |")
-    print("|---|---|---|---|---|---|")
+    lines = [
+        f"Chapter 9: time-optimal time scaling of a seeded random path through 4 waypoints ({GRID} samples "
+        f"of s, torque limits from the URDF), against toppra {version('toppra')} on the same path, grid and limits "
+        "(toppra's collocation scheme, with screwkit's inverse dynamics as its `inv_dyn`); best of "
+        f"{repeats}:",
+        "",
+        "| robot | screwkit | toppra | speed-up | goal | total time screwkit / toppra |",
+        "|---|---|---|---|---|---|",
+    ]
+    speedups = []
     for label, o, p, t_o, t_p in time_optimal_rows(root, repeats):
-        print(f"| {label} | {_fmt(o)} | {_fmt(p)} | {p / o:.0f}x | ≥ 10x | {t_o:.6f} s / {t_p:.6f} s "
-              f"({(t_o - t_p) / t_p:+.1e}) |")
+        speedups.append((label, p / o))
+        lines.append(f"| {label} | {_fmt(o)} | {_fmt(p)} | {p / o:.0f}x | ≥ 10x | {t_o:.6f} s / {t_p:.6f} s "
+                     f"({(t_o - t_p) / t_p:+.1e}) |")
     t_ours, t_book = forward_dynamics_trajectory(1 if quick else 3)
-    print(f"\nChapter 11: a course-style `mr.ForwardDynamicsTrajectory` (UR5, {FDT_ROWS} rows × {FDT_STEPS} Euler "
-          f"steps each); the book's library timed on {BOOK_ROWS} rows and extrapolated:\n")
-    print("| run | modern_robotics | screwkit.mr | speed-up | goal |")
-    print("|---|---|---|---|---|")
-    print(f"| {FDT_ROWS} × {FDT_STEPS} | {_fmt(t_book)} (extrapolated) | {_fmt(t_ours)} | {t_book / t_ours:.0f}x "
-          f"| under 1 s |")
+    lines += [
+        "",
+        f"Chapter 11: a course-style `mr.ForwardDynamicsTrajectory` (UR5, {FDT_ROWS} rows × {FDT_STEPS} Euler "
+        f"steps each); the book's library timed on {BOOK_ROWS} rows and extrapolated:",
+        "",
+        "| run | modern_robotics | screwkit.mr | speed-up | goal |",
+        "|---|---|---|---|---|",
+        f"| {FDT_ROWS} × {FDT_STEPS} | {_fmt(t_book)} (extrapolated) | {_fmt(t_ours)} | {t_book / t_ours:.0f}x "
+        "| under 1 s |",
+    ]
+    goals = [
+        goal("trajectory", "time-optimal scaling: at least 10x faster than toppra",
+             ", ".join(f"{label} {x:.0f}x" for label, x in speedups), min(x for _, x in speedups) >= 10),
+        goal("trajectory", f"`mr.ForwardDynamicsTrajectory`, {FDT_ROWS} × {FDT_STEPS} steps: under 1 s",
+             _fmt(t_ours), t_ours < 1.0),
+    ]
+    title = "Chapters 9 and 11: time-optimal scaling and simulation"
+    return {"key": "trajectory", "title": title, "body_lines": lines}, goals

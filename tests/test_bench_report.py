@@ -1,0 +1,140 @@
+"""benches/report.py assembles docs/benchmarks.md from the bench scripts' fragments: the page's structure.
+
+No timing runs here: the native and book-library sections are rendered by the scripts' own functions
+from made-up figures, the IK one is written by hand, and the assembler runs on them in a tmp dir.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCHES = Path(__file__).resolve().parent.parent / "benches"
+sys.path.insert(0, str(BENCHES))
+
+import compare  # noqa: E402
+import native  # noqa: E402
+import report  # noqa: E402
+
+ROBOTS = ["UR5", "Panda", "random chain n=6"]
+
+
+def native_fragment(ratio: float) -> tuple[list[dict], list[dict]]:
+    """The native sections for made-up timings where screwkit takes `ratio` times Pinocchio's time."""
+    pin_ns = {"fk": 400.0, "jacobian": 500.0, "rnea": 1400.0, "crba": 800.0, "aba": 3000.0}
+    results = {label: {op: (ratio * t, t, ratio * t * 0.9, ratio * t * 1.1) for op, t in pin_ns.items()}
+               for label in ROBOTS}
+    round_ratios = {label: {op: [ratio * 0.9, ratio, ratio * 1.1] for op in native.OPS} for label in ROBOTS}
+    fastest = {label: {op: (ratio * t * 0.9, t * 0.95) for op, t in pin_ns.items()} for label in ROBOTS}
+    counts = {label: {op: (700.0, 6) for op in native.OPS} for label in ROBOTS}
+    batches = {label: {(plan, op): 100.0 for plan, _ in native.PLANS for op in native.OPS} for label in ROBOTS[:2]}
+    tables = native.render(results, round_ratios, fastest, counts, batches, rounds=3, batch_count=10000)
+    assert set(tables) == {"medians", "rounds", "fastest", "counts", "batches"}
+    return native.publish(tables, results, round_ratios)
+
+
+def book_fragment() -> tuple[dict, list[dict]]:
+    t = (1e-5, 9e-6, 2e-5)
+    rows = [("MatrixExp6", t, (1e-7, 9e-8, 2e-7), 100.0, 20), ("InverseDynamics (UR5)", t, (1e-7,) * 3, 300.0, 1000),
+            ("Adjoint", t, (1e-6,) * 3, 10.0, 0)]
+    batch_rows = [("se3.exp", t, (1e-8,) * 3, 1000.0, 200)]
+    return compare.book_section(rows, batch_rows)
+
+
+def ik_fragment() -> tuple[list[dict], list[dict]]:
+    lines = ["The protocol.", "", "| robot / solver | median per solve | success |", "|---|---|---|",
+             "| UR5: screwkit `Robot.ik` | 14.7 µs | 100.00% |"]
+    return [report.section("ik", "Inverse kinematics (Chapter 6)", lines)], [
+        report.goal("ik", "IK on the UR5: at most half the Toolbox's median time", "14.7 µs against 118 µs", True)]
+
+
+@pytest.fixture
+def fragments(tmp_path: Path) -> Path:
+    folder = tmp_path / "bench"
+    native_sections, native_goals = native_fragment(0.3)
+    report.write_fragment(folder / "native.json", "benches/native.py", native_sections, native_goals, {"g++": "12"})
+    book, book_goals = book_fragment()
+    report.write_fragment(folder / "compare.json", "benches/compare.py",
+                          [report.section(book["key"], book["title"], book["body_lines"])], book_goals,
+                          {"modern-robotics": "1.1.1"})
+    ik_sections, ik_goals = ik_fragment()
+    report.write_fragment(folder / "ik.json", "benches/ik.py", ik_sections, ik_goals)
+    return folder
+
+
+def tables(page: str) -> list[list[str]]:
+    """Every markdown table of the page, as its lines."""
+    out, current = [], []
+    for line in page.splitlines() + [""]:
+        if line.startswith("|"):
+            current.append(line)
+        elif current:
+            out.append(current)
+            current = []
+    return out
+
+
+def assemble(folder: Path, tmp_path: Path) -> str:
+    out = tmp_path / "benchmarks.md"
+    report.main([str(folder), "--out", str(out)])
+    return out.read_text()
+
+
+def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp_path):
+    page = assemble(fragments, tmp_path)
+    lines = page.splitlines()
+    assert lines[0] == "# Benchmarks"
+    assert len(lines) <= 200
+    headings = [line[3:] for line in lines if line.startswith("## ")]
+    assert headings == ["The run", "Goals", "Native: the Rust core against Pinocchio's C++", "Native batches",
+                        "From Python: the book's library (`modern_robotics`)", "Inverse kinematics (Chapter 6)"]
+    run = dict(re.findall(r"^\| (command|date|commit|machine|versions) \| (.*) \|$", page, flags=re.M))
+    assert run["command"] == "`make bench`"
+    assert run["commit"] == f"`{report.commit()}`"
+    assert run["machine"] == report.machine()
+    assert report.cpu_name() in run["machine"]
+    for name in ("Python", "numpy", "pin", "screwkit", "modern-robotics", "g++"):
+        assert re.search(rf"(^|, ){re.escape(name)} \S", run["versions"]), (name, run["versions"])
+    # The goals: native (met at 0.3x), the book's single calls (InverseDynamics missed) and batches, IK.
+    goals = next(t for t in tables(page) if t[0] == "| goal | measured | status |")[2:]
+    assert len(goals) == 4
+    assert sum(row.endswith("| met |") for row in goals) == 3
+    assert sum(row.endswith("| **missed** |") for row in goals) == 1
+    assert "3 of 4 met." in page
+    assert "at most 0.30x by the median of per-round ratios" in page
+    assert "`InverseDynamics (UR5)` 300x (goal 1000x)" in page
+    # Every table is well formed: a header, a separator, and rows of the header's width.
+    for table in tables(page):
+        width = table[0].count("|")
+        assert re.fullmatch(r"\|(---\|)+", table[1]), table[1]
+        assert all(row.count("|") == width for row in table), table
+    # Sections measured at the run's commit carry no note.
+    assert "measured at commit" not in page.lower()
+
+
+def test_native_goal_is_missed_above_0_4x(tmp_path):
+    sections, goals = native_fragment(0.45)
+    assert [s["key"] for s in sections] == ["native", "native-batches"]
+    assert goals == [report.goal("native", goals[0]["goal"], goals[0]["measured"], False)]
+    assert "0.45x" in goals[0]["measured"]
+
+
+def test_a_section_from_another_commit_or_a_quick_run_says_so(fragments, tmp_path):
+    path = fragments / "ik.json"
+    fragment = json.loads(path.read_text())
+    fragment["commit"], fragment["date"], fragment["quick"] = "0000000", "2026-12-13", True
+    path.write_text(json.dumps(fragment))
+    page = assemble(fragments, tmp_path)
+    section = page.split("## Inverse kinematics (Chapter 6)\n\n", 1)[1]
+    assert section.startswith("*Measured at commit `0000000` (2026-12-13), not at the commit above; "
+                              "a quick smoke run (`--quick`), not a full one.*")
+
+
+def test_a_missing_fragment_is_an_error(fragments, tmp_path):
+    (fragments / "native.json").unlink()
+    with pytest.raises(SystemExit, match="no fragment for native"):
+        assemble(fragments, tmp_path)
