@@ -1,0 +1,54 @@
+//! Newton-Euler inverse dynamics (MR §8.3.2) on the compiled chain.
+
+use super::spatial6::{
+    ad_joint, ad_joint_t, ad_k_t, ad_v_axis, add3, add_axis, cross, dot_axis, inertia_times, Six, V3,
+};
+use super::DynamicsChain;
+use crate::kernels::Real;
+
+impl DynamicsChain {
+    /// Newton-Euler: τ into `tau` for (θ, θ̇, θ̈), gravity g and the tip wrench; `scratch` holds n
+    /// entries.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn rnea<S: Real>(
+        &self,
+        q: &[S],
+        dq: &[S],
+        ddq: &[S],
+        gravity: V3<S>,
+        f_tip: &Six<S>,
+        motions: &mut [[S; 3]],
+        scratch: &mut [[S; 6]],
+        tau: &mut [S],
+    ) {
+        S::fill_motions(&self.motions, q, motions);
+        let zero = S::splat(0.0);
+        let mut v: Six<S> = [[zero; 3]; 2];
+        let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
+        for (i, j) in self.joints.iter().enumerate() {
+            let cs = &motions[i];
+            v = ad_joint(j, cs, &v);
+            add_axis(j.axis, &mut v, dq[i]);
+            a = ad_joint(j, cs, &a);
+            let c = ad_v_axis(j.axis, &v, dq[i]);
+            a = [add3(a[0], c[0]), add3(a[1], c[1])];
+            add_axis(j.axis, &mut a, ddq[i]);
+            // G V̇ − [ad_V]ᵀ G V, with −[ad_V]ᵀ H = (ω × h_m + v × h_f, ω × h_f).
+            let h = inertia_times(j, &v);
+            let ga = inertia_times(j, &a);
+            let m = add3(add3(ga[0], cross(v[0], h[0])), cross(v[1], h[1]));
+            let f = add3(ga[1], cross(v[0], h[1]));
+            scratch[i] = [m[0], m[1], m[2], f[0], f[1], f[2]];
+        }
+        let mut f = ad_k_t(&self.tip, f_tip);
+        for (i, j) in self.joints.iter().enumerate().rev() {
+            let s = &scratch[i];
+            f = [add3(f[0], [s[0], s[1], s[2]]), add3(f[1], [s[3], s[4], s[5]])];
+            tau[i] = dot_axis(j.axis, &f);
+            if i > 0 {
+                f = ad_joint_t(j, &motions[i], &f);
+            }
+        }
+    }
+}
