@@ -4,7 +4,6 @@
 
 mod builtin;
 mod dh;
-mod from_urdf;
 pub(crate) mod robot;
 pub mod samples;
 pub mod urdf;

@@ -1,9 +1,9 @@
 //! URDF chains in the book's terms: screw axes, link frames at the centres of mass, spatial
 //! inertias.
 
-use super::urdf::{parse_chain, UrdfChain};
-use super::{BodyInertia, Frame, JointKind, Robot, RobotDescription};
+use super::{parse_chain, UrdfChain};
 use crate::error::Result;
+use crate::model::{BodyInertia, Frame, JointKind, Robot, RobotDescription};
 use crate::rigid::{Se3, So3, Twist};
 use nalgebra::Matrix6;
 

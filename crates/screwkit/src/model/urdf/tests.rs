@@ -1,0 +1,576 @@
+//! The parser as a whole, through [`parse_chain`]: a small arm computed by hand, a tree, and one
+//! bad document of each kind.
+
+use super::*;
+use crate::error::Error;
+use approx::assert_relative_eq;
+use nalgebra::Matrix3;
+
+/// The `(element, reason)` of the [`Error::Urdf`] that parsing `xml` must give.
+fn urdf_err(xml: &str, base: Option<&str>, tip: Option<&str>) -> (String, String) {
+    match parse_chain(xml, base, tip) {
+        Err(Error::Urdf { element, reason }) => (element, reason),
+        other => panic!("expected Error::Urdf, got {other:?}"),
+    }
+}
+
+/// Asserts the error names `element` (a substring) and its reason contains `word`.
+fn assert_urdf_err(xml: &str, base: Option<&str>, tip: Option<&str>, element: &str, word: &str) {
+    let (e, r) = urdf_err(xml, base, tip);
+    assert!(
+        e.contains(element),
+        "element {e:?} should contain {element:?} (reason: {r})"
+    );
+    assert!(r.contains(word), "reason {r:?} should contain {word:?} (element: {e})");
+}
+
+fn robot(body: &str) -> String {
+    format!(r#"<robot name="r">{body}</robot>"#)
+}
+
+fn link(name: &str) -> String {
+    format!(r#"<link name="{name}"/>"#)
+}
+
+/// A link with a point-ish mass `m` at `xyz` and inertia diag(i, i, i).
+fn massive_link(name: &str, m: f64, xyz: &str, i: f64) -> String {
+    format!(
+        r#"<link name="{name}"><inertial><origin xyz="{xyz}"/><mass value="{m}"/>
+               <inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial></link>"#
+    )
+}
+
+/// A joint of type `kind` from `parent` to `child` with a limit and `extra` children.
+fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+               <limit lower="-1" upper="1" effort="1" velocity="1"/>{extra}</joint>"#
+    )
+}
+
+fn rev(name: &str, parent: &str, child: &str) -> String {
+    joint(name, "revolute", parent, child, "")
+}
+
+/// a → b → c through revolute joints j1, j2, with `j2` replaced by `j2_xml` when given.
+fn three(j2_xml: Option<&str>) -> String {
+    let j2 = j2_xml.map_or_else(|| rev("j2", "b", "c"), str::to_owned);
+    robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        rev("j1", "a", "b"),
+        j2
+    ))
+}
+
+// -----------------------------------------------------------------------------------------
+// A small arm computed by hand
+// -----------------------------------------------------------------------------------------
+
+const ARM: &str = r#"
+      <robot name="two_link">
+        <link name="base">
+          <inertial><origin xyz="0 0 0.1"/><mass value="2"/>
+            <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+          <visual><geometry><box size="1 1 1"/></geometry></visual>
+        </link>
+        <link name="upper">
+          <inertial><origin xyz="0.5 0 0" rpy="0 0 1.5707963267948966"/><mass value="1"/>
+            <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial>
+        </link>
+        <link name="fore">
+          <inertial><origin xyz="0.25 0 0"/><mass value="0.5"/>
+            <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial>
+        </link>
+        <link name="tool">
+          <inertial><mass value="0.5"/>
+            <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+        </link>
+        <joint name="shoulder" type="revolute">
+          <parent link="base"/><child link="upper"/>
+          <origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/>
+          <axis xyz="0 0 2"/>
+          <limit lower="-1" upper="1" effort="10" velocity="2"/>
+        </joint>
+        <joint name="elbow" type="revolute">
+          <parent link="upper"/><child link="fore"/>
+          <origin xyz="1 0 0" rpy="1.5707963267948966 0 0"/>
+          <axis xyz="0 0 1"/>
+          <limit lower="-2" upper="2.5"/>
+        </joint>
+        <joint name="tool_joint" type="fixed">
+          <parent link="fore"/><child link="tool"/>
+          <origin xyz="0.5 0 0"/>
+        </joint>
+        <transmission name="t1"><joint name="shoulder"/></transmission>
+        <gazebo reference="upper"><material>Gazebo/Red</material></gazebo>
+      </robot>"#;
+
+#[test]
+fn hand_computed_arm() {
+    let chain = parse_chain(ARM, None, None).unwrap();
+    assert_eq!(chain.robot_name, "two_link");
+    assert_eq!((chain.base.as_str(), chain.tip.as_str()), ("base", "tool"));
+    assert_eq!(chain.joints.len(), 2, "the fixed tool joint is merged");
+    let (sh, el) = (&chain.joints[0], &chain.joints[1]);
+    assert_eq!((sh.name.as_str(), sh.child_link.as_str()), ("shoulder", "upper"));
+    assert_eq!((el.name.as_str(), el.child_link.as_str()), ("elbow", "fore"));
+    assert_eq!((sh.kind, el.kind), (JointKind::Revolute, JointKind::Revolute));
+
+    // Shoulder: Trans(0, 0, 1)·Rz(π/2), which maps x̂ → ŷ, ŷ → −x̂.
+    let rz = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    assert_relative_eq!(*sh.pose_home.translation(), Vector3::new(0.0, 0.0, 1.0));
+    assert_relative_eq!(*sh.pose_home.rotation().matrix(), rz, epsilon = 1e-15);
+    // Elbow: shoulder·Trans(1, 0, 0)·Rx(π/2). Position (0, 0, 1) + Rz(π/2)(1, 0, 0) =
+    // (0, 1, 1). Rotation Rz·Rx has columns Rz·x̂ = ŷ, Rz·(Rx ŷ = ẑ) = ẑ, Rz·(Rx ẑ = −ŷ) = x̂.
+    let r_el = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+    assert_relative_eq!(
+        *el.pose_home.translation(),
+        Vector3::new(0.0, 1.0, 1.0),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(*el.pose_home.rotation().matrix(), r_el, epsilon = 1e-15);
+    // Tip: elbow·Trans(0.5, 0, 0): (0, 1, 1) + R_el(0.5, 0, 0) = (0, 1.5, 1), rotation R_el.
+    assert_relative_eq!(
+        *chain.tip_pose_home.translation(),
+        Vector3::new(0.0, 1.5, 1.0),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(*chain.tip_pose_home.rotation().matrix(), r_el, epsilon = 1e-15);
+
+    // Axes in the joint frame: (0, 0, 2) normalised; the elbow's ẑ is x̂ in the base frame.
+    assert_eq!(sh.axis, Vector3::z());
+    assert_eq!(el.axis, Vector3::z());
+    assert_relative_eq!(
+        el.pose_home.rotation().matrix() * el.axis,
+        Vector3::x(),
+        epsilon = 1e-15
+    );
+
+    // Limits: given, and +∞ for absent velocity and effort.
+    assert_eq!(
+        (sh.lower, sh.upper, sh.effort_limit, sh.velocity_limit),
+        (-1.0, 1.0, 10.0, 2.0)
+    );
+    assert_eq!((el.lower, el.upper), (-2.0, 2.5));
+    assert_eq!((el.effort_limit, el.velocity_limit), (f64::INFINITY, f64::INFINITY));
+
+    // Base body: the base link alone, mass 2 at (0, 0, 0.1), inertia 0.1·1.
+    assert_eq!(chain.base_body.mass, 2.0);
+    assert_relative_eq!(chain.base_body.com, Vector3::new(0.0, 0.0, 0.1));
+    assert_relative_eq!(chain.base_body.inertia, Matrix3::identity() * 0.1);
+
+    // Shoulder body: "upper" alone, mass 1 at (0.5, 0, 0); its inertia diag(0.01, 0.02, 0.03)
+    // is turned by Rz(π/2) of its inertial origin: Rz diag(a, b, c) Rzᵀ = diag(b, a, c).
+    assert_eq!(sh.body.mass, 1.0);
+    assert_relative_eq!(sh.body.com, Vector3::new(0.5, 0.0, 0.0), epsilon = 1e-15);
+    assert_relative_eq!(
+        sh.body.inertia,
+        Matrix3::from_diagonal(&Vector3::new(0.02, 0.01, 0.03)),
+        epsilon = 1e-15
+    );
+
+    // Elbow body: "fore" (0.5 kg at x = 0.25) and the fixed "tool" (0.5 kg at x = 0.5 in the
+    // elbow frame): 1 kg at x = 0.375. Each is d = ∓0.125 x̂ from it, so Steiner adds
+    // 0.5·0.125²·diag(0, 1, 1) = diag(0, 0.0078125, 0.0078125) for each:
+    // diag(0.001 + 0.001, 0.002 + 0.001 + 0.015625, 0.002 + 0.001 + 0.015625).
+    assert_eq!(el.body.mass, 1.0);
+    assert_relative_eq!(el.body.com, Vector3::new(0.375, 0.0, 0.0), epsilon = 1e-15);
+    assert_relative_eq!(
+        el.body.inertia,
+        Matrix3::from_diagonal(&Vector3::new(0.002, 0.018_625, 0.018_625)),
+        epsilon = 1e-15
+    );
+}
+
+#[test]
+fn explicit_base_and_tip_cut_the_chain() {
+    // From "upper" to "fore": one joint, poses relative to "upper"; "base" is the fixed world,
+    // and "tool", beyond the tip, rides on the elbow's body.
+    let chain = parse_chain(ARM, Some("upper"), Some("fore")).unwrap();
+    assert_eq!(chain.joints.len(), 1);
+    let el = &chain.joints[0];
+    assert_relative_eq!(*el.pose_home.translation(), Vector3::new(1.0, 0.0, 0.0));
+    assert_relative_eq!(*chain.tip_pose_home.translation(), Vector3::new(1.0, 0.0, 0.0));
+    assert_eq!(el.body.mass, 1.0);
+    assert_relative_eq!(el.body.com, Vector3::new(0.375, 0.0, 0.0), epsilon = 1e-15);
+    assert_eq!(chain.base_body.mass, 1.0, "the base body is \"upper\"");
+    assert_relative_eq!(chain.base_body.com, Vector3::new(0.5, 0.0, 0.0), epsilon = 1e-15);
+
+    // Base = tip: no joints, identity pose, and everything below rides on the base.
+    let chain = parse_chain(ARM, Some("fore"), Some("fore")).unwrap();
+    assert!(chain.joints.is_empty());
+    assert_eq!(chain.tip_pose_home, Se3::identity());
+    assert_eq!(chain.base_body.mass, 1.0);
+    assert_relative_eq!(chain.base_body.com, Vector3::new(0.375, 0.0, 0.0), epsilon = 1e-15);
+}
+
+#[test]
+fn fixed_joints_before_the_first_moving_joint_compose_into_its_pose() {
+    // world →(fixed, z = 1) mount →(fixed, x = 2, yaw π/2) shoulder link → prismatic along ẑ.
+    let xml = robot(&format!(
+        r#"{}{}{}{}
+               <joint name="f1" type="fixed"><parent link="world"/><child link="mount"/>
+                 <origin xyz="0 0 1"/></joint>
+               <joint name="f2" type="fixed"><parent link="mount"/><child link="s"/>
+                 <origin xyz="2 0 0" rpy="0 0 1.5707963267948966"/></joint>
+               <joint name="p" type="prismatic"><parent link="s"/><child link="slider"/>
+                 <origin xyz="1 0 0"/><axis xyz="0 0 -1"/>
+                 <limit lower="0" upper="0.5" effort="100" velocity="0.1"/></joint>"#,
+        link("world"),
+        massive_link("mount", 3.0, "0 0 0", 0.0),
+        link("s"),
+        link("slider"),
+    ));
+    let chain = parse_chain(&xml, None, None).unwrap();
+    assert_eq!(chain.joints.len(), 1);
+    let p = &chain.joints[0];
+    assert_eq!(p.kind, JointKind::Prismatic);
+    assert_eq!(p.axis, -Vector3::z());
+    assert_eq!((p.lower, p.upper), (0.0, 0.5));
+    // (0, 0, 1) + (2, 0, 0) + Rz(π/2)(1, 0, 0) = (2, 1, 1).
+    assert_relative_eq!(*p.pose_home.translation(), Vector3::new(2.0, 1.0, 1.0), epsilon = 1e-15);
+    // The mount rides on the base: 3 kg at (0, 0, 1).
+    assert_eq!(chain.base_body.mass, 3.0);
+    assert_relative_eq!(chain.base_body.com, Vector3::new(0.0, 0.0, 1.0));
+    // A massless body is exactly zero.
+    assert_eq!(p.body, BodyInertia::zero());
+}
+
+#[test]
+fn continuous_joints_are_unbounded_whatever_their_limit() {
+    let xml = three(Some(&joint("j2", "continuous", "b", "c", "")));
+    let chain = parse_chain(&xml, None, None).unwrap();
+    let j2 = &chain.joints[1];
+    assert_eq!(j2.kind, JointKind::Continuous);
+    assert_eq!((j2.lower, j2.upper), (f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!((j2.velocity_limit, j2.effort_limit), (1.0, 1.0));
+    // Without <limit> at all.
+    let xml = three(Some(
+        r#"<joint name="j2" type="continuous"><parent link="b"/><child link="c"/></joint>"#,
+    ));
+    let j2 = parse_chain(&xml, None, None).unwrap().joints[1].clone();
+    assert_eq!((j2.lower, j2.upper), (f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!(j2.axis, Vector3::x(), "the default axis");
+}
+
+// -----------------------------------------------------------------------------------------
+// A tree
+// -----------------------------------------------------------------------------------------
+
+/// base →(j1: revolute, z = 1) torso, which carries two arms:
+/// left (y = +0.5) and right (y = −0.5, yaw π), the right one a mimic of the left.
+fn tree() -> String {
+    robot(&format!(
+        r#"{}{}{}{}
+               <joint name="j1" type="revolute"><parent link="base"/><child link="torso"/>
+                 <origin xyz="0 0 1"/><axis xyz="0 0 1"/>
+                 <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+               <joint name="left" type="revolute"><parent link="torso"/><child link="left_arm"/>
+                 <origin xyz="0 0.5 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+               <joint name="right" type="revolute"><parent link="torso"/><child link="right_arm"/>
+                 <origin xyz="0 -0.5 0" rpy="0 0 3.141592653589793"/>
+                 <limit lower="-1" upper="1" effort="1" velocity="1"/>
+                 <mimic joint="left" multiplier="-1" offset="0"/></joint>"#,
+        link("base"),
+        massive_link("torso", 4.0, "0 0 0", 0.1),
+        massive_link("left_arm", 1.0, "0.2 0 0", 0.0),
+        massive_link("right_arm", 2.0, "0.3 0 0", 0.0),
+    ))
+}
+
+#[test]
+fn tree_default_tip_lists_the_leaves() {
+    assert_urdf_err(&tree(), None, None, "robot", r#""left_arm", "right_arm""#);
+}
+
+#[test]
+fn tree_with_a_tip_lumps_the_other_branch() {
+    let chain = parse_chain(&tree(), None, Some("left_arm")).unwrap();
+    let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["j1", "left"]);
+    // The right arm (a mimic joint, off the chain: held at zero) rides on the torso.
+    // Its CoM in the torso frame: (0, −0.5, 0) + Rz(π)(0.3, 0, 0) = (−0.3, −0.5, 0).
+    // Total 4 + 2 = 6 kg at (2·(−0.3, −0.5, 0))/6 = (−0.1, −1/6, 0).
+    let torso = &chain.joints[0].body;
+    assert_eq!(torso.mass, 6.0);
+    assert_relative_eq!(torso.com, Vector3::new(-0.1, -1.0 / 6.0, 0.0), epsilon = 1e-15);
+    // About that CoM: torso (4 kg, 0.1·1) at d₁ = (0.1, 1/6, 0), right arm (2 kg, point) at
+    // d₂ = (−0.2, −1/3, 0). Σ m d dᵀ: xx = 4·0.01 + 2·0.04 = 0.12, yy = 4/36 + 2/9 = 1/3,
+    // xy = 4·(0.1/6) + 2·(0.2/3) = 0.2; Σ m‖d‖² = 0.12 + 1/3. So
+    // I = 0.1·1 + (0.12 + 1/3)·1 − Σ m d dᵀ.
+    #[rustfmt::skip]
+    let expected = Matrix3::new(
+        0.1 + 1.0 / 3.0, -0.2, 0.0,
+        -0.2, 0.1 + 0.12, 0.0,
+        0.0, 0.0, 0.1 + 0.12 + 1.0 / 3.0,
+    );
+    assert_relative_eq!(torso.inertia, expected, epsilon = 1e-14);
+    // The left arm is its own body: 1 kg at (0.2, 0, 0) in its joint frame.
+    let left = &chain.joints[1];
+    assert_eq!(left.body.mass, 1.0);
+    assert_relative_eq!(left.body.com, Vector3::new(0.2, 0.0, 0.0));
+    assert_relative_eq!(*left.pose_home.translation(), Vector3::new(0.0, 0.5, 1.0));
+}
+
+#[test]
+fn off_chain_joints_of_any_type_are_held_at_zero() {
+    // A floating joint off the chain is fine; the base here is "torso", so "base" is world.
+    let xml = tree().replace(
+        r#"type="revolute"><parent link="torso"/><child link="right_arm"/>"#,
+        r#"type="floating"><parent link="torso"/><child link="right_arm"/>"#,
+    );
+    assert!(xml.contains("floating"));
+    let chain = parse_chain(&xml, Some("torso"), Some("left_arm")).unwrap();
+    assert_eq!(chain.joints.len(), 1);
+    assert_eq!(chain.base_body.mass, 6.0);
+    assert_relative_eq!(
+        chain.base_body.com,
+        Vector3::new(-0.1, -1.0 / 6.0, 0.0),
+        epsilon = 1e-15
+    );
+}
+
+// -----------------------------------------------------------------------------------------
+// Bad documents, one kind each
+// -----------------------------------------------------------------------------------------
+
+#[test]
+fn not_xml() {
+    assert_urdf_err(r#"<robot><link name="a"></robot>"#, None, None, "document", "");
+    let (e, r) = urdf_err("not xml at all", None, None);
+    assert_eq!(e, "document");
+    assert!(!r.is_empty());
+}
+
+#[test]
+fn root_not_robot() {
+    assert_urdf_err(r#"<sdf><link name="a"/></sdf>"#, None, None, "document", "<robot>");
+}
+
+#[test]
+fn no_links() {
+    assert_urdf_err(r#"<robot name="r"/>"#, None, None, "robot", "no links");
+}
+
+#[test]
+fn duplicate_link() {
+    let xml = robot(&format!("{}{}", link("a"), link("a")));
+    assert_urdf_err(&xml, None, None, r#"link "a""#, "duplicate");
+}
+
+#[test]
+fn duplicate_joint() {
+    let xml = robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        rev("j", "a", "b"),
+        rev("j", "b", "c")
+    ));
+    assert_urdf_err(&xml, None, None, r#"joint "j""#, "duplicate");
+}
+
+#[test]
+fn missing_parent_link() {
+    let xml = three(Some(&rev("j2", "nowhere", "c")));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "missing link");
+    assert!(urdf_err(&xml, None, None).1.contains("nowhere"));
+}
+
+#[test]
+fn missing_child_link() {
+    let xml = three(Some(&rev("j2", "b", "nowhere")));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "missing link");
+    assert!(urdf_err(&xml, None, None).1.contains("child"));
+}
+
+#[test]
+fn link_with_two_parents() {
+    let xml = robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        rev("j1", "a", "c"),
+        rev("j2", "b", "c")
+    ));
+    assert_urdf_err(&xml, None, None, r#"link "c""#, "loop");
+}
+
+#[test]
+fn cycle() {
+    // r → a → b → c → a: every link of the cycle has one parent, yet none is reached from r.
+    let xml = robot(&format!(
+        "{}{}{}{}{}{}{}",
+        link("r"),
+        link("a"),
+        link("b"),
+        link("c"),
+        rev("j1", "a", "b"),
+        rev("j2", "b", "c"),
+        rev("j3", "c", "a"),
+    ));
+    let (e, r) = urdf_err(&xml, None, None);
+    assert_eq!(e, r#"joint "j3""#, "the joint closing the cycle ({r})");
+    assert!(r.contains("loop") && r.contains("cycle"), "{r}");
+    assert!(r.contains(r#""a" → "b" → "c" → "a""#), "{r}");
+    // A joint from a link to itself.
+    let xml = robot(&format!("{}{}", link("a"), rev("self", "a", "a")));
+    assert_urdf_err(&xml, None, None, r#"joint "self""#, "cycle");
+}
+
+#[test]
+fn two_roots() {
+    let xml = robot(&format!(
+        "{}{}{}{}",
+        link("b"),
+        link("a"),
+        link("c"),
+        rev("j", "a", "c")
+    ));
+    assert_urdf_err(
+        &xml,
+        None,
+        None,
+        "robot",
+        r#"root link (a link that is no joint's child): "a", "b""#,
+    );
+}
+
+#[test]
+fn floating_joint_on_the_chain() {
+    let xml = three(Some(&joint("j2", "floating", "b", "c", "")));
+    assert_urdf_err(
+        &xml,
+        None,
+        None,
+        r#"joint "j2""#,
+        "cannot be represented in a serial chain",
+    );
+}
+
+#[test]
+fn planar_joint_on_the_chain() {
+    let xml = three(Some(&joint("j2", "planar", "b", "c", "")));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "planar");
+}
+
+#[test]
+fn unknown_joint_type_on_the_chain() {
+    let xml = three(Some(&joint("j2", "spherical", "b", "c", "")));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "serial chain");
+}
+
+#[test]
+fn mimic_joint_on_the_chain() {
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<mimic joint="j1"/>"#)));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "mimic");
+}
+
+#[test]
+fn malformed_number() {
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<origin xyz="1 2"/>"#)));
+    let (e, r) = urdf_err(&xml, None, None);
+    assert_eq!(e, r#"joint "j2" <origin>"#);
+    assert!(
+        r.contains("xyz") && r.contains(r#""1 2""#) && r.contains("expected 3 numbers"),
+        "{r}"
+    );
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<origin rpy="0 zero 0"/>"#)));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <origin>"#, r#""zero" is not a number"#);
+}
+
+#[test]
+fn nan_number() {
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<axis xyz="NaN 0 1"/>"#)));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <axis>"#, "not a finite number");
+    let xml = robot(&massive_link("a", 1.0, "0 0 0", 0.1).replace(r#"value="1""#, r#"value="inf""#));
+    assert_urdf_err(&xml, None, None, r#"link "a" <mass>"#, "finite");
+}
+
+#[test]
+fn zero_axis() {
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<axis xyz="0 0 0"/>"#)));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <axis>"#, "zero");
+}
+
+#[test]
+fn lower_above_upper() {
+    let xml = three(Some(
+        r#"<joint name="j2" type="prismatic"><parent link="b"/><child link="c"/>
+               <limit lower="1" upper="0.5"/></joint>"#,
+    ));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <limit>"#, "lower");
+}
+
+#[test]
+fn negative_mass() {
+    let xml = robot(&massive_link("a", -1.0, "0 0 0", 0.1));
+    assert_urdf_err(&xml, None, None, r#"link "a""#, "negative mass");
+}
+
+#[test]
+fn inertia_not_positive_semi_definite() {
+    // Eigenvalues of [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are 3, 1, −1.
+    let xml = robot(
+        r#"<link name="a"><inertial><mass value="1"/>
+                 <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    );
+    assert_urdf_err(&xml, None, None, r#"link "a""#, "positive semi-definite");
+}
+
+#[test]
+fn base_not_found() {
+    assert_urdf_err(&three(None), Some("nope"), None, r#"link "nope""#, "base");
+}
+
+#[test]
+fn tip_not_found() {
+    assert_urdf_err(&three(None), None, Some("nope"), r#"link "nope""#, "tip");
+}
+
+#[test]
+fn tip_not_below_base() {
+    assert_urdf_err(&three(None), Some("b"), Some("a"), r#"link "a""#, "not a descendant");
+}
+
+#[test]
+fn revolute_without_limit() {
+    let xml = three(Some(
+        r#"<joint name="j2" type="revolute"><parent link="b"/><child link="c"/></joint>"#,
+    ));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "requires <limit>");
+}
+
+#[test]
+fn prismatic_without_limit() {
+    let xml = three(Some(
+        r#"<joint name="j2" type="prismatic"><parent link="b"/><child link="c"/></joint>"#,
+    ));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "requires <limit>");
+}
+
+#[test]
+fn missing_attributes() {
+    let xml = robot(r#"<link name="a"/><link/>"#);
+    assert_urdf_err(&xml, None, None, "link #2", "name");
+    let xml = three(Some(r#"<joint name="j2"><parent link="b"/><child link="c"/></joint>"#));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "type");
+    let xml = three(Some(r#"<joint name="j2" type="fixed"><parent link="b"/></joint>"#));
+    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "<child");
+    let xml = robot(r#"<link name="a"><inertial><mass value="1"/></inertial></link>"#);
+    assert_urdf_err(&xml, None, None, r#"link "a" <inertial>"#, "<inertia");
+}
+
+#[test]
+fn negative_velocity_limit() {
+    let xml = three(Some(
+        r#"<joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
+               <limit lower="0" upper="1" velocity="-1"/></joint>"#,
+    ));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <limit>"#, "negative");
+}
