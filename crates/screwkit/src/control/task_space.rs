@@ -11,7 +11,7 @@ use nalgebra::{DVector, Vector6};
 pub const PSEUDOINVERSE_TOLERANCE: f64 = 1e-10;
 
 /// Task-space kinematic control, feedforward plus PI (MR eq. 11.16):
-/// V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e dt, with [X_e] = log(X⁻¹ X_d), the
+/// V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e dt, with \[X_e\] = log(X⁻¹ X_d), the
 /// end-effector pose X = T_sb(θ), and joint velocities θ̇ = J_b†(θ) V_b. Gains are per twist
 /// component (6 each).
 #[derive(Debug, Clone, PartialEq)]
