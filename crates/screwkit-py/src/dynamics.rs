@@ -129,9 +129,7 @@ impl PyRobot {
             return done;
         }
         let q = Input::new(q, "q")?;
-        if let Some(done) = self.batched(py, &[&q], &[n, n], |r, x, out| {
-            r.mass_matrix_batch(x[0], out)
-        }) {
+        if let Some(done) = self.batched(py, &[&q], &[n, n], |r, x, out| r.mass_matrix_batch(x[0], out)) {
             return done;
         }
         self.per_rows(py, &[(&q, n)], &[n, n], |r, ws, x, out| {

@@ -677,9 +677,7 @@ impl PyRobot {
         }
         let x = Input::new(q, "q")?;
         if frame == Frame::Space {
-            if let Some(done) = self.batched(py, &[&x], &[4, 4], |r, p, out| {
-                r.fk_batch(p[0], out)
-            }) {
+            if let Some(done) = self.batched(py, &[&x], &[4, 4], |r, p, out| r.fk_batch(p[0], out)) {
                 return done;
             }
         }
@@ -711,9 +709,7 @@ impl PyRobot {
             return done;
         }
         let x = Input::new(q, "q")?;
-        if let Some(done) = self.batched(py, &[&x], &[6, n], |r, p, out| {
-            r.jacobian_batch(p[0], frame, out)
-        }) {
+        if let Some(done) = self.batched(py, &[&x], &[6, n], |r, p, out| r.jacobian_batch(p[0], frame, out)) {
             return done;
         }
         self.per_input(py, &x, "q", &[6, n], jacobian)
