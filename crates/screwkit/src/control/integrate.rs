@@ -89,10 +89,7 @@ pub fn step(
     match integrator {
         Integrator::Euler => {
             let ddq = fd(q, dq)?;
-            for i in 0..n {
-                q[i] += dt * dq[i];
-                dq[i] += dt * ddq[i];
-            }
+            crate::dynamics::euler_update(q, dq, ddq.as_slice(), dt);
         }
         Integrator::SemiImplicitEuler => {
             let ddq = fd(q, dq)?;
@@ -131,6 +128,38 @@ mod tests {
 
     fn energy(r: &Robot, q: &[f64], dq: &[f64]) -> f64 {
         r.kinetic_energy(q, dq).unwrap() + r.potential_energy(q, &G).unwrap()
+    }
+
+    #[test]
+    fn euler_steps_are_the_book_simulators_steps_bit_for_bit() {
+        // One Euler update serves both: control's `step` and the book's ForwardDynamicsTrajectory.
+        let r = load("ur5").unwrap();
+        let (q0, dq0) = (
+            vec![0.3, -0.8, 1.1, 0.2, -0.4, 0.9],
+            vec![0.5, 0.1, -0.3, 0.0, 0.7, -0.2],
+        );
+        let taus = [0.4, -2.0, 1.5, 0.1, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let (dt, substeps) = (0.01, 4);
+        let (qs, dqs) = r
+            .simulate_euler(&q0, &dq0, &taus, &[0.0; 12], &G, dt, substeps)
+            .unwrap();
+        let (mut q, mut dq) = (q0.clone(), dq0.clone());
+        for _ in 0..substeps {
+            step(
+                &r,
+                &mut q,
+                &mut dq,
+                &taus[..6],
+                &G,
+                &Wrench::default(),
+                dt / 4.0,
+                Integrator::Euler,
+            )
+            .unwrap();
+        }
+        assert_eq!(&qs[6..], q.as_slice());
+        assert_eq!(&dqs[6..], dq.as_slice());
+        assert_ne!(q, q0);
     }
 
     #[test]

@@ -27,4 +27,5 @@ mod task_space;
 pub use common::DEFAULT_GRAVITY;
 pub use constrained::ConstrainedDynamics;
 pub use simulate::euler_step;
+pub(crate) use simulate::euler_update;
 pub use task_space::TaskSpaceDynamics;

@@ -33,10 +33,19 @@ pub fn euler_step(q: &[f64], dq: &[f64], ddq: &[f64], dt: f64) -> Result<(Vec<f6
     ] {
         ensure_finite(what, x)?;
     }
-    Ok((
-        q.iter().zip(dq).map(|(a, b)| a + dt * b).collect(),
-        dq.iter().zip(ddq).map(|(a, b)| a + dt * b).collect(),
-    ))
+    let (mut q, mut dq) = (q.to_vec(), dq.to_vec());
+    euler_update(&mut q, &mut dq, ddq, dt);
+    Ok((q, dq))
+}
+
+/// The Euler step in place: θ ← θ + h θ̇, θ̇ ← θ̇ + h θ̈, both from the old state. The one Euler
+/// update of the crate: [`euler_step`], [`Robot::simulate_euler`] and
+/// `control::Integrator::Euler` all take it.
+pub(crate) fn euler_update(q: &mut [f64], dq: &mut [f64], ddq: &[f64], h: f64) {
+    for ((q, dq), ddq) in q.iter_mut().zip(dq.iter_mut()).zip(ddq) {
+        *q += h * *dq;
+        *dq += h * ddq;
+    }
 }
 
 /// # Simulation (Chapter 8)
@@ -82,10 +91,7 @@ impl Robot {
             let f_tip = Wrench::from_vector(&Vector6::from_column_slice(&f_tips[i * 6..(i + 1) * 6]));
             for _ in 0..substeps {
                 self.forward_dynamics_into(&mut ws, &q, &dq, tau, gravity, &f_tip, &mut ddq)?;
-                for k in 0..n {
-                    q[k] += h * dq[k];
-                    dq[k] += h * ddq[k];
-                }
+                euler_update(&mut q, &mut dq, &ddq, h);
             }
             qs.extend_from_slice(&q);
             dqs.extend_from_slice(&dq);
