@@ -73,12 +73,19 @@ test-install:  ## `pip install .` into a fresh virtual environment, as a user wo
 test: test-rs test-py  ## every Rust and Python test (CI also runs lint and test-install)
 
 .PHONY: lint
-lint: build  ## rustfmt, clippy (pedantic), ruff, mypy, and stubtest of the typed stubs against the binary
+lint: build lint-portable  ## rustfmt, clippy (pedantic), ruff, mypy, stubtest of the stubs, a non-x86 build
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets --quiet -- -D warnings
 	$(BIN)/ruff check python tests benches
 	$(BIN)/python -m mypy python/screwkit
 	$(BIN)/python -m mypy.stubtest screwkit._core
+
+# The core compiled for a CPU without x86's vector forms (64-bit ARM), warnings as errors: keeps
+# the portable fallbacks of the kernels building. Only checked, never linked or run.
+.PHONY: lint-portable
+lint-portable:
+	rustup target add aarch64-unknown-linux-gnu
+	RUSTFLAGS="-D warnings" CARGO_TARGET_DIR=target/aarch64-check cargo check -p screwkit --target aarch64-unknown-linux-gnu --quiet
 
 # The benches' native builds share make build's tuned target directory, so nothing compiles twice.
 # Absolute: criterion resolves a relative CARGO_TARGET_DIR against the bench's own crate folder.

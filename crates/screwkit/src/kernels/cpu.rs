@@ -7,6 +7,9 @@
 //! cached; the two forms give equal results bit for bit (`kernels::tests`), so switching is only
 //! a matter of speed, and of which code the tests exercise.
 
+// Elsewhere than on x86-64 the vector forms are not compiled, and nothing asks.
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+
 use std::sync::atomic::{AtomicU8, Ordering};
 
 /// The variable that forces the portable path.

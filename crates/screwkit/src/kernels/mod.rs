@@ -37,5 +37,4 @@ mod sincos;
 mod tests;
 
 pub(crate) use motions::{MotionScales, CHUNK};
-pub(crate) use real::{build, fused, splat_all, Lanes, Real};
-pub(crate) use sincos::{sin_cos, COS_PAIRS, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS};
+pub(crate) use real::{build, splat_all, Lanes, Real};

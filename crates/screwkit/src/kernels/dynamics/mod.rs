@@ -16,7 +16,9 @@ mod rnea;
 mod spatial6;
 
 pub(crate) use aba::AbaJoint;
-pub(crate) use crba::{CrbaScratch, CRBA_PAIRS_MAX, CRBA_SCRATCH, IDENTITY};
+pub(crate) use crba::{CrbaScratch, CRBA_SCRATCH};
+#[cfg(target_arch = "x86_64")]
+pub(crate) use crba::{CRBA_PAIRS_MAX, IDENTITY};
 pub(crate) use spatial6::six_of;
 
 use super::aligned::{align, Aligned, AlignedJoint};

@@ -4,7 +4,10 @@
 use crate::kernels::dynamics::DynamicsChain;
 use crate::kernels::dynamics::{CRBA_PAIRS_MAX, IDENTITY};
 use crate::kernels::kinematics::{Affine, Axis, Columns, KinematicChain};
-use crate::kernels::{fused, sin_cos, COS_PAIRS, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS};
+use crate::kernels::real::fused;
+use crate::kernels::sincos::{
+    sin_cos, COS_PAIRS, PIO2_1, PIO2_2, PIO2_2T, ROUND_MAGIC, SIN_COS_REDUCED_MAX, SIN_PAIRS,
+};
 use crate::kernels::{MotionScales, CHUNK};
 use std::arch::x86_64::{
     __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256, _mm256_blend_pd, _mm256_blendv_pd,
