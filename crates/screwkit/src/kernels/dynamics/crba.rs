@@ -69,10 +69,10 @@ impl DynamicsChain {
             };
             let entry =
                 |p: &[S; 4], c: usize| p[2].madd(x[2][c], p[1].madd(x[1][c], p[0].madd(x[0][c], p[3] * x[3][c])));
-            // Where S holds lanes of states, a row of P is used up as it is formed (fewer values
-            // live at once: with P whole, 107 of the 455 instructions a joint of four lanes were
-            // spills and reloads); for one state, P whole first, which LLVM's straight-line
-            // vectoriser forms column by column. The same operations either way.
+            // Where S holds lanes of states, a row of P is used up as it is formed: fewer values
+            // live at once, so fewer spills to the stack. For one state, P whole first, which
+            // LLVM's straight-line vectoriser forms column by column. The same operations either
+            // way.
             let lanes = std::mem::size_of::<S>() > std::mem::size_of::<f64>();
             let whole: [[S; 4]; 3] = if lanes {
                 [[S::splat(0.0); 4]; 3]
