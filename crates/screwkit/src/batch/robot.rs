@@ -3,14 +3,12 @@
 //! recursions for a robot the kernels do not cover.
 
 use crate::error::{ensure_finite, Error, Result};
-use crate::kernels::batch as lanes;
+use crate::kernels::batch::{self as lanes, BatchPlan};
 use crate::kernels::dynamics::{six_of, DynamicsChain};
 use crate::model::{Robot, Workspace};
 use crate::rigid::{Frame, Wrench};
 use nalgebra::Vector3;
 use rayon::prelude::*;
-
-use crate::kernels::batch::BatchPlan;
 
 /// Rows one at a time through `f` (a Robot method with its workspace), across threads as `plan`
 /// says: for robots the kernels do not cover (inertias without the rigid-body form).
