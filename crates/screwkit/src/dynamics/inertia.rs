@@ -20,20 +20,20 @@
 //!
 //! which is also what [Ad_T_ca]ᵀ G_c [Ad_T_ca] (MR eq. 8.42) gives for the frame {c} at the
 //! centre of mass with the axes of {a}. The upper-left block is Steiner's theorem (MR eq. 8.49,
-//! m[r]ᵀ[r] = m(rᵀr·1 − rrᵀ)). [`check_spatial_inertia`] reads m from the lower-right block, r
-//! from the upper-right one and checks I_c.
+//! m[r]ᵀ[r] = m(rᵀr·1 − rrᵀ)). [`SpatialInertia`] holds (m, r, I_c) and builds this matrix
+//! ([`spatial_inertia`] is its r = 0 case); [`check_spatial_inertia`] reads m from the lower-right
+//! block, r from the upper-right one and checks I_c, with the one validator of [`crate::rigid`].
 
 use crate::error::{ensure_finite, Error, Result};
-use crate::rigid::{skew, unskew, Se3, So3, Twist, Wrench};
+use crate::rigid::inertia::{parse, rotational_inertia_defect, Refusal};
+use crate::rigid::{Se3, So3, Twist, Wrench};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-/// Default tolerance of [`check_rotational_inertia`] and [`check_spatial_inertia`], relative to
-/// the largest entry of the matrix checked.
-///
-/// A thin disc or plate sits exactly on the triangle inequality λ1 + λ2 = λ3, and inertias typed
-/// with six significant digits (as URDF files from CAD tools usually are) miss it by up to ~1e-6
-/// relative; rounding of a few products and an eigenvalue solver stay below ~1e-15.
-pub const INERTIA_TOLERANCE: f64 = 1e-6;
+/// The one spatial-inertia type, its defects and the inertia tolerances, defined in
+/// [`crate::rigid`] (the lowest layer, so that the model and the kernels can use them) and
+/// re-exported here where Chapter 8 looks for them. [`INERTIA_TOLERANCE`] is the default of
+/// [`check_rotational_inertia`] and [`check_spatial_inertia`].
+pub use crate::rigid::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 
 /// A geometric or mass parameter: finite and non-negative.
 fn parameter(what: &'static str, x: f64) -> Result<f64> {
@@ -235,12 +235,14 @@ pub fn rotate_inertia(i_b: &Matrix3<f64>, r_bc: &So3) -> Matrix3<f64> {
 /// assert_eq!(g, Matrix6::from_diagonal(&Vector6::new(2.0, 2.0, 2.0, 5.0, 5.0, 5.0)));
 /// ```
 pub fn spatial_inertia(mass: f64, i_b: &Matrix3<f64>) -> Result<Matrix6<f64>> {
-    let m = parameter("mass", mass)?;
+    let mass = parameter("mass", mass)?;
     ensure_finite("I", i_b.as_slice())?;
-    let mut g = Matrix6::zeros();
-    g.fixed_view_mut::<3, 3>(0, 0).copy_from(i_b);
-    g.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * m));
-    Ok(g)
+    Ok(SpatialInertia {
+        mass,
+        com: Vector3::zeros(),
+        i_c: *i_b,
+    }
+    .matrix())
 }
 
 /// A spatial inertia changed of frame (MR eq. 8.42): with T_ba the configuration of {a} relative
@@ -271,37 +273,6 @@ pub fn transform_spatial_inertia(g_b: &Matrix6<f64>, t_ba: &Se3) -> Matrix6<f64>
 }
 
 // ---------------------------------------------------------------- validity
-
-/// Why a rotational inertia (already finite) is not physically valid, if it is not: the checks of
-/// [`check_rotational_inertia`], each to `tol · scale`.
-fn rotational_inertia_defect(i: &Matrix3<f64>, tol: f64, scale: f64) -> Option<String> {
-    let allowed = tol * scale;
-    let asymmetry = (i - i.transpose()).amax();
-    if asymmetry > allowed {
-        return Some(format!(
-            "not symmetric: the largest |I_ij − I_ji| is {asymmetry:.3e} (allowed {allowed:.3e})"
-        ));
-    }
-    let mut l: [f64; 3] = ((i + i.transpose()) * 0.5).symmetric_eigenvalues().into();
-    l.sort_by(f64::total_cmp);
-    let [l1, l2, l3] = l;
-    if l1 < -allowed {
-        return Some(format!(
-            "not positive semi-definite: the smallest principal moment λ1 = {l1:.6e} is negative \
-             (principal moments {l1:.6e}, {l2:.6e}, {l3:.6e}; allowed {allowed:.3e})"
-        ));
-    }
-    let shortfall = l3 - (l1 + l2);
-    if shortfall > allowed {
-        return Some(format!(
-            "the principal moments violate the triangle inequality λ1 + λ2 ≥ λ3: \
-             λ1 + λ2 = {:.6e} < λ3 = {l3:.6e} by {shortfall:.3e} (principal moments {l1:.6e}, \
-             {l2:.6e}, {l3:.6e}; allowed {allowed:.3e})",
-            l1 + l2
-        ));
-    }
-    None
-}
 
 /// Checks that a 3×3 matrix is the rotational inertia of a physical body about some point
 /// (MR §8.2.1): symmetric, positive semi-definite, and with principal moments λ1 ≤ λ2 ≤ λ3 that
@@ -371,51 +342,22 @@ pub fn check_rotational_inertia(i: &Matrix3<f64>, tol: f64) -> Result<()> {
 /// assert!(check_spatial_inertia(&-g_a, INERTIA_TOLERANCE).is_err());
 /// ```
 pub fn check_spatial_inertia(g: &Matrix6<f64>, tol: f64) -> Result<()> {
-    let fail = |reason: String| Err(Error::InvalidArgument { what: "G", reason });
-    ensure_finite("G", g.as_slice())?;
-    let scale = g.amax();
-    let allowed = tol * scale;
-    let asymmetry = (g - g.transpose()).amax();
-    if asymmetry > allowed {
-        return fail(format!(
-            "not symmetric: the largest |G_ij − G_ji| is {asymmetry:.3e} (allowed {allowed:.3e})"
-        ));
-    }
-    let lower: Matrix3<f64> = g.fixed_view::<3, 3>(3, 3).into();
-    let m = lower.trace() / 3.0;
-    if m <= 0.0 {
-        return fail(format!(
-            "the mass m = trace of the lower-right block / 3 = {m:.6e} must be positive"
-        ));
-    }
-    let deviation = (lower - Matrix3::identity() * m).amax();
-    if deviation > tol * m {
-        return fail(format!(
-            "the lower-right block must be m·1 (m = {m:.6e}): its largest deviation from it is \
-             {deviation:.3e} (allowed {:.3e})",
-            tol * m
-        ));
-    }
-    let b: Matrix3<f64> = g.fixed_view::<3, 3>(0, 3).into();
-    let not_skew = (b + b.transpose()).amax();
-    if not_skew > allowed {
-        return fail(format!(
-            "the upper-right block must be m[r], skew-symmetric with r the centre of mass: its \
-             largest |B_ij + B_ji| is {not_skew:.3e} (allowed {allowed:.3e})"
-        ));
-    }
-    let r = unskew(&((b - b.transpose()) * 0.5)) / m;
+    let body = parse(g, tol, true).map_err(|r| match r {
+        Refusal::NonFinite(e) => e,
+        Refusal::Form(reason) => Error::InvalidArgument { what: "G", reason },
+    })?;
     let a: Matrix3<f64> = g.fixed_view::<3, 3>(0, 0).into();
     let a = (a + a.transpose()) * 0.5;
-    let rx = skew(&r);
-    let i_c = a - rx.transpose() * rx * m;
-    match rotational_inertia_defect(&i_c, tol, a.amax()) {
+    match rotational_inertia_defect(&body.i_c, tol, a.amax()) {
         None => Ok(()),
-        Some(reason) => fail(format!(
-            "the rotational inertia about the centre of mass r = ({:.6e}, {:.6e}, {:.6e}), \
-             I_c = (upper-left block) − m[r]ᵀ[r] with m = {m:.6e}, is {reason}",
-            r.x, r.y, r.z
-        )),
+        Some(reason) => Err(Error::InvalidArgument {
+            what: "G",
+            reason: format!(
+                "the rotational inertia about the centre of mass r = ({:.6e}, {:.6e}, {:.6e}), \
+                 I_c = (upper-left block) − m[r]ᵀ[r] with m = {:.6e}, is {reason}",
+                body.com.x, body.com.y, body.com.z, body.mass
+            ),
+        }),
     }
 }
 
@@ -472,6 +414,7 @@ pub fn kinetic_energy(g: &Matrix6<f64>, v: &Twist) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rigid::skew;
     use approx::assert_relative_eq;
     use nalgebra::Vector6;
 

@@ -6,12 +6,8 @@
 //! and sums and frame changes keep that form. Stored as (m, b, A), the congruence
 //! [Ad_T]ᵀ G [Ad_T] costs a 3×3 rotation and two rank-one updates instead of 6×6 products.
 
-use crate::rigid::Se3;
+use crate::rigid::{Se3, SpatialInertia};
 use nalgebra::{Matrix3, Matrix6, Vector3};
-
-/// How far (relative to the largest entry, at least 1) a 6×6 inertia may be from the rigid-body
-/// form and still be stored as one; others take the general 6×6 path.
-const FORM_TOLERANCE: f64 = 1e-12;
 
 /// (m, b = m·c, A) of G = [[A, [b]], [[b]ᵀ, m·1]].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,21 +17,26 @@ pub(crate) struct RigidInertia {
     pub(crate) a: Matrix3<f64>,
 }
 
+impl From<&SpatialInertia> for RigidInertia {
+    fn from(s: &SpatialInertia) -> Self {
+        RigidInertia {
+            m: s.mass,
+            b: s.com * s.mass,
+            a: s.inertia_about_origin(),
+        }
+    }
+}
+
 impl RigidInertia {
-    /// The 10-number form of G, if G has the rigid-body form (to rounding).
+    /// The 10-number form of G, if G has the rigid-body form to
+    /// [`INERTIA_TOLERANCE`](crate::rigid::INERTIA_TOLERANCE) ([`SpatialInertia::from_matrix`],
+    /// the test `Robot::new` applies): the kernels then run on that rigid-body part of G.
     pub(crate) fn from_matrix(g: &Matrix6<f64>) -> Option<Self> {
-        let scale = g.amax().max(1.0);
-        let m = g[(3, 3)];
-        let upper = g.fixed_view::<3, 3>(0, 3);
-        let b = Vector3::new(upper[(2, 1)], upper[(0, 2)], upper[(1, 0)]);
-        let me = RigidInertia {
-            m,
-            b,
-            a: g.fixed_view::<3, 3>(0, 0).into_owned(),
-        };
-        ((me.to_matrix() - g).amax() <= FORM_TOLERANCE * scale).then_some(me)
+        SpatialInertia::from_matrix(g).ok().map(|s| RigidInertia::from(&s))
     }
 
+    /// G itself (for the tests that compare the 10-number forms with the 6×6 ones).
+    #[cfg(test)]
     pub(crate) fn to_matrix(self) -> Matrix6<f64> {
         let mut g = Matrix6::zeros();
         let bx = crate::rigid::skew(&self.b);

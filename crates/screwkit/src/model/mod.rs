@@ -8,11 +8,10 @@ pub(crate) mod robot;
 pub mod samples;
 pub mod urdf;
 
+pub use crate::rigid::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
 pub use robot::{Frame, Robot, RobotDescription, Workspace, MODEL_TOLERANCE};
-
-use nalgebra::{Matrix3, Vector3};
 
 /// The kinds of joint a serial chain is made of (MR §2.2; one degree of freedom each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -49,25 +48,9 @@ impl JointKind {
 }
 
 /// The mass properties of one rigid body: mass, centre of mass and rotational inertia about the
-/// centre of mass, both expressed in the body's reference frame (MR §8.2.1).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyInertia {
-    /// Mass m ≥ 0 (kg).
-    pub mass: f64,
-    /// Centre of mass in the body's frame (m).
-    pub com: Vector3<f64>,
-    /// Rotational inertia about the centre of mass, in the axes of the body's frame (kg·m²).
-    pub inertia: Matrix3<f64>,
-}
-
-impl BodyInertia {
-    /// No mass at all.
-    #[must_use]
-    pub fn zero() -> Self {
-        BodyInertia {
-            mass: 0.0,
-            com: Vector3::zeros(),
-            inertia: Matrix3::zeros(),
-        }
-    }
-}
+/// centre of mass, in the body's frame (MR §8.2.1).
+///
+/// The former name of [`SpatialInertia`], kept so that code written against it still compiles: it
+/// is the same type (its rotational inertia, once the field `inertia`, is now `i_c`). New code
+/// names [`SpatialInertia`].
+pub type BodyInertia = SpatialInertia;

@@ -1,16 +1,19 @@
 //! Chapter 3: rigid-body motions — SO(3), SE(3), twists, screws and wrenches, with the
-//! representations of Appendix B.
+//! representations of Appendix B; and the spatial inertia of a rigid body (MR §8.2), which the
+//! model, the kernels and Chapter 8 share (see [`SpatialInertia`]).
 //!
 //! Conventions (MR §3.3.2, §3.4): twists are (ω, v) and wrenches (m, f), angular part first.
 //! Exponential coordinates of a rotation are a 3-vector ω̂θ; of a rigid-body motion, a twist Sθ.
 
 mod coefficients;
 mod euler;
+pub(crate) mod inertia;
 mod se3;
 mod so3;
 mod twist;
 
 pub use euler::{GIMBAL_LOCK_THRESHOLD, QUATERNION_TOLERANCE};
+pub use inertia::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use se3::{distance_to_se3, se3_orthogonality_error, Se3};
 pub use so3::{axis_angle, distance_to_so3, orthogonality_error, skew, unskew, unskew_checked, So3, DEFAULT_TOLERANCE};
 pub use twist::{ScrewAxis, Twist, Wrench};

@@ -3,14 +3,13 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 
 use super::tree::Tree;
 use super::xml::{urdf_error, JointType, Model};
 use super::{ChainJoint, UrdfChain};
 use crate::error::Result;
-use crate::model::BodyInertia;
-use crate::rigid::Se3;
+use crate::rigid::{Se3, SpatialInertia};
 
 pub(super) fn extract_chain(
     model: &Model,
@@ -79,7 +78,7 @@ pub(super) fn extract_chain(
         }
     }
     let mut bodies = parts.iter().map(|p| lump(p));
-    let base_body = bodies.next().unwrap_or_else(BodyInertia::zero);
+    let base_body = bodies.next().unwrap_or_else(SpatialInertia::zero);
 
     let joints = path
         .iter()
@@ -117,24 +116,17 @@ pub(super) fn extract_chain(
 
 /// The mass properties of rigidly joined parts, each (mass, pose of its centre-of-mass frame in
 /// the body frame, inertia about its centre of mass in that frame's axes), in the body frame.
-fn lump(parts: &[(f64, Se3, Matrix3<f64>)]) -> BodyInertia {
-    let mass: f64 = parts.iter().map(|p| p.0).sum();
-    if mass == 0.0 {
-        return BodyInertia::zero();
-    }
-    let com = parts
+fn lump(parts: &[(f64, Se3, Matrix3<f64>)]) -> SpatialInertia {
+    let in_body: Vec<SpatialInertia> = parts
         .iter()
-        .fold(Vector3::zeros(), |acc, (m, t, _)| acc + *t.translation() * *m)
-        / mass;
-    let mut inertia = Matrix3::zeros();
-    for (m, t, i) in parts {
-        let r = t.rotation().matrix();
-        let d = t.translation() - com;
-        inertia += r * i * r.transpose() + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m;
-    }
-    BodyInertia {
-        mass,
-        com,
-        inertia: (inertia + inertia.transpose()) * 0.5,
-    }
+        .map(|(m, t, i)| {
+            let r = t.rotation().matrix();
+            SpatialInertia {
+                mass: *m,
+                com: *t.translation(),
+                i_c: r * i * r.transpose(),
+            }
+        })
+        .collect();
+    SpatialInertia::sum(&in_body)
 }

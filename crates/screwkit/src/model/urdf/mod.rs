@@ -30,8 +30,9 @@ use nalgebra::Vector3;
 use roxmltree::Document;
 
 use crate::error::Result;
-use crate::model::{BodyInertia, JointKind};
+use crate::model::JointKind;
 use crate::rigid::Se3;
+use crate::rigid::SpatialInertia;
 use chain::extract_chain;
 use tree::Tree;
 use xml::{urdf_error, Model};
@@ -65,7 +66,7 @@ pub struct ChainJoint {
     /// Lumped mass properties of every link this joint moves rigidly (its child link, the links
     /// fixed to it, the off-chain branches hanging from them and, for the last joint, everything
     /// beyond the tip), in the joint frame.
-    pub body: BodyInertia,
+    pub body: SpatialInertia,
 }
 
 /// The serial chain of a URDF document from a base link to a tip link.
@@ -83,7 +84,7 @@ pub struct UrdfChain {
     pub tip_pose_home: Se3,
     /// Lumped mass properties of what rides on the base (the base link and everything fixed to
     /// it), in the base frame. Informational: a fixed base does not move.
-    pub base_body: BodyInertia,
+    pub base_body: SpatialInertia,
 }
 
 /// Parses a URDF document and extracts the serial chain from `base` to `tip` (MR §4.2: the home
@@ -98,11 +99,11 @@ pub struct UrdfChain {
 /// at its zero position, so the links it carries ride rigidly on the chain link they hang from.
 /// Links not below the base are part of the fixed world and ignored.
 ///
-/// Each body's [`BodyInertia`] is the sum of its links' `<inertial>`s: total mass, combined
-/// centre of mass, and rotational inertia about it by Steiner's theorem (MR §8.2.1),
-/// each link's inertia rotated into the body frame:
+/// Each body's [`SpatialInertia`] is the sum of its links' `<inertial>`s
+/// ([`SpatialInertia::sum`]): total mass, combined centre of mass, and rotational inertia about it
+/// by Steiner's theorem (MR §8.2.1), each link's inertia rotated into the body frame:
 /// I = Σ R I_link Rᵀ + m(‖d‖²·1 − d dᵀ), with d the link's centre of mass relative to the combined
-/// one. A body of zero total mass is [`BodyInertia::zero`].
+/// one. A body of zero total mass is [`SpatialInertia::zero`].
 ///
 /// Every numeric attribute is parsed strictly (a whitespace-separated list of the right length,
 /// each entry a finite number), in every `<link>` and `<joint>` of the document.

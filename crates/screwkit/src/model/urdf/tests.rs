@@ -160,14 +160,14 @@ fn hand_computed_arm() {
     // Base body: the base link alone, mass 2 at (0, 0, 0.1), inertia 0.1·1.
     assert_eq!(chain.base_body.mass, 2.0);
     assert_relative_eq!(chain.base_body.com, Vector3::new(0.0, 0.0, 0.1));
-    assert_relative_eq!(chain.base_body.inertia, Matrix3::identity() * 0.1);
+    assert_relative_eq!(chain.base_body.i_c, Matrix3::identity() * 0.1);
 
     // Shoulder body: "upper" alone, mass 1 at (0.5, 0, 0); its inertia diag(0.01, 0.02, 0.03)
     // is turned by Rz(π/2) of its inertial origin: Rz diag(a, b, c) Rzᵀ = diag(b, a, c).
     assert_eq!(sh.body.mass, 1.0);
     assert_relative_eq!(sh.body.com, Vector3::new(0.5, 0.0, 0.0), epsilon = 1e-15);
     assert_relative_eq!(
-        sh.body.inertia,
+        sh.body.i_c,
         Matrix3::from_diagonal(&Vector3::new(0.02, 0.01, 0.03)),
         epsilon = 1e-15
     );
@@ -179,7 +179,7 @@ fn hand_computed_arm() {
     assert_eq!(el.body.mass, 1.0);
     assert_relative_eq!(el.body.com, Vector3::new(0.375, 0.0, 0.0), epsilon = 1e-15);
     assert_relative_eq!(
-        el.body.inertia,
+        el.body.i_c,
         Matrix3::from_diagonal(&Vector3::new(0.002, 0.018_625, 0.018_625)),
         epsilon = 1e-15
     );
@@ -236,7 +236,7 @@ fn fixed_joints_before_the_first_moving_joint_compose_into_its_pose() {
     assert_eq!(chain.base_body.mass, 3.0);
     assert_relative_eq!(chain.base_body.com, Vector3::new(0.0, 0.0, 1.0));
     // A massless body is exactly zero.
-    assert_eq!(p.body, BodyInertia::zero());
+    assert_eq!(p.body, SpatialInertia::zero());
 }
 
 #[test]
@@ -307,7 +307,7 @@ fn tree_with_a_tip_lumps_the_other_branch() {
         -0.2, 0.1 + 0.12, 0.0,
         0.0, 0.0, 0.1 + 0.12 + 1.0 / 3.0,
     );
-    assert_relative_eq!(torso.inertia, expected, epsilon = 1e-14);
+    assert_relative_eq!(torso.i_c, expected, epsilon = 1e-14);
     // The left arm is its own body: 1 kg at (0.2, 0, 0) in its joint frame.
     let left = &chain.joints[1];
     assert_eq!(left.body.mass, 1.0);

@@ -3,19 +3,8 @@
 
 use super::{parse_chain, UrdfChain};
 use crate::error::Result;
-use crate::model::{BodyInertia, Frame, JointKind, Robot, RobotDescription};
-use crate::rigid::{Se3, So3, Twist};
-use nalgebra::Matrix6;
-
-/// G = [[I_c, 0], [0, m·1]] about the centre of mass (MR eq. 8.32).
-fn spatial_inertia(b: &BodyInertia) -> Matrix6<f64> {
-    let mut g = Matrix6::zeros();
-    g.fixed_view_mut::<3, 3>(0, 0).copy_from(&b.inertia);
-    for i in 3..6 {
-        g[(i, i)] = b.mass;
-    }
-    g
-}
+use crate::model::{Frame, JointKind, Robot, RobotDescription};
+use crate::rigid::{Se3, So3, SpatialInertia, Twist};
 
 /// # Import from URDF (Chapter 4)
 impl Robot {
@@ -61,7 +50,20 @@ impl Robot {
         Robot::new(RobotDescription {
             screws,
             link_frames: Some(frames),
-            inertias: Some(chain.joints.iter().map(|j| spatial_inertia(&j.body)).collect()),
+            // Link frame {i} sits at the body's centre of mass: G_i = [[I_c, 0], [0, m·1]].
+            inertias: Some(
+                chain
+                    .joints
+                    .iter()
+                    .map(|j| {
+                        SpatialInertia {
+                            com: nalgebra::Vector3::zeros(),
+                            ..j.body
+                        }
+                        .matrix()
+                    })
+                    .collect(),
+            ),
             joint_kinds: Some(chain.joints.iter().map(|j| j.kind).collect()),
             lower: Some(chain.joints.iter().map(|j| j.lower).collect()),
             upper: Some(chain.joints.iter().map(|j| j.upper).collect()),
