@@ -33,7 +33,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 /// [`crate::rigid`] (the lowest layer, so that the model and the kernels can use them) and
 /// re-exported here where Chapter 8 looks for them. [`INERTIA_TOLERANCE`] is the default of
 /// [`check_rotational_inertia`] and [`check_spatial_inertia`].
-pub use crate::rigid::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
+pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 
 /// A geometric or mass parameter: finite and non-negative.
 fn parameter(what: &'static str, x: f64) -> Result<f64> {

@@ -1,6 +1,9 @@
 //! Chapter 4: robot models — the immutable [`Robot`] (home pose M, screw axes, link frames,
 //! inertias, joint types and limits), its scratch [`Workspace`], and importers from URDF and
 //! Denavit-Hartenberg tables.
+//!
+//! A model that loads but has something a user should know about (an inertia that is not
+//! physically valid, see the policy on [`SpatialInertia`]) says so in [`Robot::warnings`].
 
 mod builtin;
 mod dh;
@@ -8,10 +11,10 @@ pub(crate) mod robot;
 pub mod samples;
 pub mod urdf;
 
-pub use crate::rigid::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
+pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
-pub use robot::{Frame, Robot, RobotDescription, Workspace, MODEL_TOLERANCE};
+pub use robot::{Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, Workspace, MODEL_TOLERANCE};
 
 /// The kinds of joint a serial chain is made of (MR §2.2; one degree of freedom each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

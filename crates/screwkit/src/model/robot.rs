@@ -2,10 +2,12 @@
 
 use super::JointKind;
 use crate::error::{ensure_finite, Error, Result};
+use crate::rigid::inertia::{assess, Verdict};
 pub use crate::rigid::Frame;
-use crate::rigid::{Se3, Twist};
-use nalgebra::{Matrix6, Matrix6xX};
+use crate::rigid::{InertiaDefect, Se3, SpatialInertia, Twist, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
+use nalgebra::{Matrix3, Matrix6, Matrix6xX};
 use std::cmp::Ordering;
+use std::fmt;
 
 /// Tolerance on ‖ω‖ = 1 (revolute) or ‖v‖ = 1 with ω = 0 (prismatic) for a joint's screw axis,
 /// and on the product of the link frames reproducing M.
@@ -36,6 +38,70 @@ pub struct Robot {
     pub(crate) dynamics: Option<DynamicsModel>,
     /// The chain in joint-aligned frames for the kinematics kernels (`None` without joints).
     pub(crate) kinematic_chain: Option<crate::kernels::kinematics::KinematicChain>,
+    /// What was accepted with a warning, in the order found.
+    pub(crate) warnings: Vec<ModelWarning>,
+}
+
+/// Something [`Robot::new`] or the URDF importer accepted but a user should know about: today, an
+/// inertia that is not physically valid, loaded under the policy documented on
+/// [`SpatialInertia`]. [`Robot::warnings`] lists them; its `Display` is one line with the numbers.
+///
+/// # Example
+/// ```
+/// use screwkit::model::{Frame, LoadedBecause, Robot, RobotDescription};
+/// use screwkit::rigid::{Se3, So3, Twist};
+/// use nalgebra::{Matrix6, Vector3, Vector6};
+/// // principal moments 0.1, 0.1, 1: no body has them (0.1 + 0.1 < 1), yet Pinocchio loads them
+/// let g = Matrix6::from_diagonal(&Vector6::new(0.1, 0.1, 1.0, 1.0, 1.0, 1.0));
+/// let robot = Robot::new(RobotDescription {
+///     screws: vec![Twist::new(Vector3::z(), Vector3::zeros())],
+///     link_frames: Some(vec![Se3::identity(), Se3::identity()]),
+///     inertias: Some(vec![g]),
+///     ..RobotDescription::new("spinner", Se3::identity(), Frame::Space)
+/// }).unwrap();
+/// let w = &robot.warnings()[0];
+/// assert_eq!((w.link.as_str(), w.loaded_because), ("link1", LoadedBecause::NotEnforced));
+/// assert!(w.to_string().contains("triangle inequality"));
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct ModelWarning {
+    /// The link concerned: the robot's name for frame {i} ([`Robot::link_names`]), or for a URDF,
+    /// the `<link>` whose `<inertia>` is at fault.
+    pub link: String,
+    /// What was judged: `"inertia G_3"` (the spatial inertia of body 3 as given to [`Robot::new`],
+    /// for a URDF the lumped body) or `"URDF <inertia>"` (one link's matrix as written).
+    pub what: String,
+    /// What is wrong, with the numbers.
+    pub defect: InertiaDefect,
+    /// Why it was loaded anyway.
+    pub loaded_because: LoadedBecause,
+}
+
+/// Why a [`ModelWarning`]'s defect did not refuse the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum LoadedBecause {
+    /// Positive semi-definite to the rounding of the input's digits: λ1 ≥
+    /// −[`INERTIA_TOLERANCE`]·s.
+    WithinRounding,
+    /// The triangle inequality is not enforced: Pinocchio loads such inertias, and many published
+    /// URDFs have them (placeholders); the model is still the one the file describes.
+    NotEnforced,
+    /// The link does not move on the chosen chain (the base, a link fixed to it, or a link not
+    /// below it), so its inertia cannot enter the dynamics.
+    DoesNotMove,
+}
+
+impl fmt::Display for ModelWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let why = match self.loaded_because {
+            LoadedBecause::WithinRounding => "loaded: within the rounding of its digits",
+            LoadedBecause::NotEnforced => "loaded: the triangle inequality is not enforced (as in Pinocchio)",
+            LoadedBecause::DoesNotMove => "loaded: the link does not move on this chain",
+        };
+        write!(f, "link {:?}, {}: {} ({why})", self.link, self.what, self.defect)
+    }
 }
 
 /// The book's Newton-Euler quantities (MR §8.3.2), precomputed once: the screw axes A_i of the
@@ -91,7 +157,8 @@ pub struct RobotDescription {
     /// The n + 1 link frames M_{0,1}, M_{1,2}, …, M_{n,n+1} (frame {n+1} is the end-effector);
     /// their product must be M. Needed by link poses and dynamics.
     pub link_frames: Option<Vec<Se3>>,
-    /// The n spatial inertias G_i, each in its link frame {i}. Needed by dynamics.
+    /// The n spatial inertias G_i, each in its link frame {i}. Needed by dynamics. Each must be of
+    /// the rigid-body form (see [`SpatialInertia`] and `allow_general_inertias`).
     pub inertias: Option<Vec<Matrix6<f64>>>,
     /// Joint kinds; default: read from each screw (ω ≠ 0: revolute, else prismatic).
     pub joint_kinds: Option<Vec<JointKind>>,
@@ -110,6 +177,11 @@ pub struct RobotDescription {
     /// Accept screw axes that are not normalised (the book library's examples have one, with
     /// ‖ω‖ = √2): a revolute axis then only needs ω ≠ 0, a prismatic one ω = 0 and v ≠ 0.
     pub allow_unnormalized: bool,
+    /// Accept spatial inertias that are not of the rigid-body form (the book library's `Glist`
+    /// takes any 6×6 matrix): such a G_i then only needs to be symmetric and positive
+    /// semi-definite (to [`INERTIA_TOLERANCE`]), and the dynamics take the book-form recursions
+    /// instead of the compiled kernels (several times slower). Default `false`: refused.
+    pub allow_general_inertias: bool,
 }
 
 fn model_err(what: impl Into<String>, reason: impl Into<String>) -> Error {
@@ -134,11 +206,26 @@ fn check_len<T>(what: &str, v: &[T], n: usize) -> Result<()> {
 impl Robot {
     /// Builds and validates a robot from the book's description.
     ///
+    /// Each G_i is stored as given, and judged under the policy documented on
+    /// [`SpatialInertia`]: what is loaded with a warning is listed by [`Robot::warnings`].
+    ///
     /// # Errors
     /// [`Error::Model`] when lengths disagree, a screw axis is not normalised for its joint kind
     /// (to [`MODEL_TOLERANCE`]), a limit pair has lower > upper or is NaN, the link frames do not
-    /// compose to M, or an inertia is not symmetric positive semi-definite; [`Error::NonFinite`]
-    /// for NaN or infinite screw entries.
+    /// compose to M, or for an inertia G_i that is:
+    /// - not of the rigid-body form [[I_c + m\[c\]ᵀ\[c\], m\[c\]], [m\[c\]ᵀ, m·1]] with m ≥ 0 (to
+    ///   [`INERTIA_TOLERANCE`], [`SpatialInertia::from_matrix`]), unless
+    ///   [`RobotDescription::allow_general_inertias`] is set: then only a G_i that is not symmetric
+    ///   or not positive semi-definite is refused;
+    /// - of that form but with I_c clearly not positive semi-definite: its smallest principal
+    ///   moment λ1 < −[`INERTIA_TOLERANCE`]·s, s the largest entry of G_i's upper-left block (every
+    ///   G_i moves with its joint, so a bad one makes the dynamics wrong).
+    ///
+    /// Not refused, but listed in [`Robot::warnings`]: λ1 negative beyond rounding
+    /// ([`INERTIA_ROUNDING_TOLERANCE`]) but within [`INERTIA_TOLERANCE`]·s, and principal moments
+    /// that fail the triangle inequality λ1 + λ2 ≥ λ3 by more than [`INERTIA_TOLERANCE`]·s.
+    ///
+    /// [`Error::NonFinite`] for NaN or infinite screw or inertia entries.
     ///
     /// # Example
     /// ```
@@ -208,10 +295,11 @@ impl Robot {
             check_len("link_frames", frames, n + 1)?;
             check_link_frames(frames, &d.home)?;
         }
+        let mut warnings = Vec::new();
         if let Some(g) = &d.inertias {
             check_len("inertias", g, n)?;
             for (i, gi) in g.iter().enumerate() {
-                check_spatial_inertia(i, gi)?;
+                check_inertia(i, gi, &link_names[i], d.allow_general_inertias, &mut warnings)?;
             }
         }
         let dynamics = match (&d.link_frames, &d.inertias) {
@@ -234,6 +322,7 @@ impl Robot {
             link_frames: d.link_frames,
             link_names,
             inertias: d.inertias,
+            warnings,
         })
     }
 }
@@ -297,30 +386,81 @@ fn check_link_frames(frames: &[Se3], home: &Se3) -> Result<()> {
     Ok(())
 }
 
-fn check_spatial_inertia(i: usize, g: &Matrix6<f64>) -> Result<()> {
+/// G_i under the [policy](SpatialInertia#policy): refused, or accepted with warnings added to
+/// `warnings`.
+fn check_inertia(
+    i: usize,
+    g: &Matrix6<f64>,
+    link: &str,
+    allow_general: bool,
+    warnings: &mut Vec<ModelWarning>,
+) -> Result<()> {
     let what = || format!("inertia G_{}", i + 1);
     ensure_finite("inertias", g.as_slice())?;
-    let scale = g.amax().max(1.0);
-    if (g - g.transpose()).amax() > INERTIA_PSD_TOLERANCE * scale {
-        return Err(model_err(what(), "a spatial inertia must be symmetric"));
+    let body = match SpatialInertia::from_matrix(g) {
+        Ok(body) => body,
+        Err(_) if allow_general => return check_general_inertia(&what(), g),
+        Err(e) => {
+            let reason = match e {
+                Error::InvalidArgument { reason, .. } => reason,
+                other => other.to_string(),
+            };
+            return Err(model_err(
+                what(),
+                format!(
+                    "not the spatial inertia of a rigid body ({reason}); set \
+                     allow_general_inertias to accept any symmetric positive semi-definite 6×6"
+                ),
+            ));
+        }
+    };
+    let a: Matrix3<f64> = g.fixed_view::<3, 3>(0, 0).into();
+    match assess(&body.i_c, a.amax()) {
+        Verdict::Valid => Ok(()),
+        Verdict::Suspicious(defects) => {
+            warnings.extend(defects.into_iter().map(|defect| ModelWarning {
+                link: link.to_owned(),
+                what: what(),
+                loaded_because: match defect {
+                    InertiaDefect::TriangleInequality { .. } => LoadedBecause::NotEnforced,
+                    _ => LoadedBecause::WithinRounding,
+                },
+                defect,
+            }));
+            Ok(())
+        }
+        Verdict::Invalid(defect) => Err(model_err(
+            what(),
+            format!(
+                "the rotational inertia about the centre of mass of link {link:?} is {defect}, \
+                 beyond the tolerance {INERTIA_TOLERANCE:e}·s"
+            ),
+        )),
     }
-    // G + δI has a Cholesky factor exactly when every eigenvalue of G exceeds −δ: a cheap test
+}
+
+/// A G_i not of the rigid-body form, accepted with `allow_general_inertias`: symmetric and
+/// positive semi-definite, both to [`INERTIA_TOLERANCE`] relative to its largest entry s (and
+/// [`INERTIA_ROUNDING_TOLERANCE`] absolute).
+fn check_general_inertia(what: &str, g: &Matrix6<f64>) -> Result<()> {
+    let scale = g.amax();
+    let allowed = INERTIA_TOLERANCE * scale + INERTIA_ROUNDING_TOLERANCE;
+    if (g - g.transpose()).amax() > allowed {
+        return Err(model_err(what, "a spatial inertia must be symmetric"));
+    }
+    // G + δ·1 has a Cholesky factor exactly when every eigenvalue of G exceeds −δ: a cheap test
     // (a 6×6 eigendecomposition costs ten times as much), with the eigenvalues computed only to
     // say by how much a refused G fails.
-    let shifted = g + Matrix6::identity() * (INERTIA_PSD_TOLERANCE * scale);
-    if shifted.cholesky().is_some() {
+    let sym = (g + g.transpose()) * 0.5;
+    if (sym + Matrix6::identity() * allowed).cholesky().is_some() {
         return Ok(());
     }
-    let min = g.symmetric_eigenvalues().min();
+    let min = sym.symmetric_eigenvalues().min();
     Err(model_err(
-        what(),
+        what,
         format!("not positive semi-definite (smallest eigenvalue {min:.3e})"),
     ))
 }
-
-/// How far below zero (relative to the largest entry, at least 1) an eigenvalue of a spatial
-/// inertia may be and still count as positive semi-definite.
-const INERTIA_PSD_TOLERANCE: f64 = 1e-9;
 
 impl RobotDescription {
     /// A description with the given name, home pose and screw frame, no joints yet and every
@@ -342,6 +482,7 @@ impl RobotDescription {
             joint_names: None,
             link_names: None,
             allow_unnormalized: false,
+            allow_general_inertias: false,
         }
     }
 }
@@ -388,6 +529,13 @@ impl Robot {
     #[must_use]
     pub fn inertias(&self) -> Option<&[Matrix6<f64>]> {
         self.inertias.as_deref()
+    }
+
+    /// What [`Robot::new`] (and for a URDF, the importer) accepted with a warning, in the order
+    /// found; empty for a model without doubt. See the policy on [`SpatialInertia`].
+    #[must_use]
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
     }
 
     /// The joint kinds.
@@ -482,4 +630,145 @@ pub struct Workspace {
     /// The vector mass matrix's poses and axes (see `crate::kernels::simd`).
     pub(crate) crba_vector: Vec<f64>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rigid::So3;
+    use nalgebra::{Vector3, Vector6};
+
+    /// A 2R arm about z with unit links, its link frames at the joints, and these inertias.
+    fn arm(inertias: Vec<Matrix6<f64>>, allow_general_inertias: bool) -> Result<Robot> {
+        let x = |d: f64| Se3::from_parts(So3::identity(), Vector3::new(d, 0.0, 0.0));
+        let z = Vector3::z();
+        Robot::new(RobotDescription {
+            screws: vec![
+                Twist::new(z, Vector3::zeros()),
+                Twist::new(z, Vector3::new(0.0, -1.0, 0.0)),
+            ],
+            link_frames: Some(vec![Se3::identity(), x(1.0), x(1.0)]),
+            inertias: Some(inertias),
+            allow_general_inertias,
+            ..RobotDescription::new("2R", x(2.0), Frame::Space)
+        })
+    }
+
+    fn diag(d: [f64; 6]) -> Matrix6<f64> {
+        Matrix6::from_diagonal(&Vector6::from(d))
+    }
+
+    fn ok() -> Matrix6<f64> {
+        SpatialInertia {
+            mass: 2.0,
+            com: Vector3::new(0.5, 0.1, 0.0),
+            i_c: Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.025)),
+        }
+        .matrix()
+    }
+
+    fn model_reason(r: Result<Robot>) -> (String, String) {
+        match r {
+            Err(Error::Model { what, reason }) => (what, reason),
+            other => panic!("expected Error::Model, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn rigid_inertias_load_without_warnings_on_the_fast_path() {
+        // a point mass, a massless body (G = 0), a massless flywheel and a general rigid body
+        let point = diag([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let flywheel = diag([0.1, 0.1, 0.2, 0.0, 0.0, 0.0]);
+        for g in [point, Matrix6::zeros(), flywheel, ok()] {
+            let r = arm(vec![ok(), g], false).unwrap();
+            assert!(r.warnings().is_empty(), "{:?}", r.warnings());
+            assert!(r.dynamics.as_ref().unwrap().kernel.is_some());
+        }
+        for name in crate::model::names() {
+            let r = crate::model::load(name).unwrap();
+            assert!(r.warnings().is_empty(), "{name}: {:?}", r.warnings());
+        }
+    }
+
+    #[test]
+    fn a_matrix_not_of_rigid_body_form_is_refused_unless_allowed() {
+        // symmetric and positive definite, but the mass block is not m·1
+        let general = diag([0.1, 0.1, 0.1, 1.0, 2.0, 3.0]);
+        let (what, reason) = model_reason(arm(vec![ok(), general], false));
+        assert_eq!(what, "inertia G_2");
+        assert!(
+            reason.contains("not the spatial inertia of a rigid body") && reason.contains("allow_general_inertias"),
+            "{reason}"
+        );
+        // the book library's drop-in may pass it: the book-form recursions serve it
+        let r = arm(vec![ok(), general], true).unwrap();
+        assert!(r.warnings().is_empty());
+        assert!(r.dynamics.as_ref().unwrap().kernel.is_none());
+        // but not an asymmetric or indefinite one
+        let mut asymmetric = general;
+        asymmetric[(0, 1)] = 0.5;
+        assert!(model_reason(arm(vec![ok(), asymmetric], true)).1.contains("symmetric"));
+        let (_, reason) = model_reason(arm(vec![ok(), diag([0.1, 0.1, 0.1, 1.0, -2.0, 3.0])], true));
+        assert!(
+            reason.contains("not positive semi-definite (smallest eigenvalue -2.000e0)"),
+            "{reason}"
+        );
+        // and a negative mass is no rigid body
+        let (_, reason) = model_reason(arm(vec![ok(), diag([0.1, 0.1, 0.1, -1.0, -1.0, -1.0])], false));
+        assert!(reason.contains("must not be negative"), "{reason}");
+    }
+
+    #[test]
+    fn a_clearly_bad_rotational_inertia_is_refused() {
+        // rigid form, but I_c about the centre of mass has λ1 = −0.02 (Romeo's `body` has −0.021)
+        let bad = SpatialInertia {
+            mass: 1.0,
+            com: Vector3::new(0.1, 0.0, 0.0),
+            i_c: Matrix3::from_diagonal(&Vector3::new(-0.02, 0.05, 0.1)),
+        };
+        let (what, reason) = model_reason(arm(vec![bad.matrix(), ok()], false));
+        assert_eq!(what, "inertia G_1");
+        assert!(
+            reason.contains(r#"link "link1""#)
+                && reason.contains("not positive semi-definite")
+                && reason.contains("λ1 = -2.000000e-2"),
+            "{reason}"
+        );
+        // with allow_general_inertias too: it is of the rigid-body form, judged as one
+        assert!(arm(vec![bad.matrix(), ok()], true).is_err());
+    }
+
+    #[test]
+    fn rounding_and_the_triangle_inequality_are_warnings() {
+        let i_c = |l1: f64, l3: f64| SpatialInertia {
+            mass: 1.0,
+            com: Vector3::new(0.0, 0.2, 0.0),
+            i_c: Matrix3::from_diagonal(&Vector3::new(l1, 1.0, l3)),
+        };
+        // λ1 = −3.5e-8 on a scale of ~1: positive semi-definite to the input's rounding
+        let r = arm(vec![ok(), i_c(-3.5e-8, 1.0).matrix()], false).unwrap();
+        let [w] = r.warnings() else {
+            panic!("{:?}", r.warnings())
+        };
+        assert_eq!((w.link.as_str(), w.what.as_str()), ("link2", "inertia G_2"));
+        assert_eq!(w.loaded_because, LoadedBecause::WithinRounding);
+        assert!(matches!(w.defect, InertiaDefect::NotPositiveSemiDefinite { .. }));
+        assert!(w.to_string().contains("within the rounding"), "{w}");
+        // λ1 + λ2 = 1.1 < λ3 = 1.5
+        let r = arm(vec![i_c(0.1, 1.5).matrix(), ok()], false).unwrap();
+        let [w] = r.warnings() else {
+            panic!("{:?}", r.warnings())
+        };
+        assert_eq!(
+            (w.link.as_str(), w.loaded_because),
+            ("link1", LoadedBecause::NotEnforced)
+        );
+        let InertiaDefect::TriangleInequality { shortfall, .. } = w.defect else {
+            panic!("{w}")
+        };
+        assert!((shortfall - 0.4).abs() < 1e-12, "{w}");
+        // both at once give two warnings; rounding of arithmetic none
+        let r = arm(vec![i_c(-3.5e-8, 1.5).matrix(), i_c(-1e-15, 1.0).matrix()], false).unwrap();
+        assert_eq!(r.warnings().len(), 2, "{:?}", r.warnings());
+    }
 }

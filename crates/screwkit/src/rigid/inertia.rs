@@ -24,6 +24,7 @@
 use crate::error::{ensure_finite, Error, Result};
 use crate::rigid::{skew, unskew, Se3};
 use nalgebra::{Matrix3, Matrix6, Vector3};
+use std::fmt;
 
 /// How far a matrix may miss the rigid-body form and a physical inertia and still be taken as
 /// one, relative to the largest entry s of what is checked (the input's own rounding).
@@ -32,7 +33,9 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 /// the deviation of the lower-right block from m·1 (≤ tol·m), and by how much the principal
 /// moments λ1 ≤ λ2 ≤ λ3 of I_c may fail λ1 ≥ 0 and λ1 + λ2 ≥ λ3 (≤ tol·s). It is the default of
 /// [`SpatialInertia::from_matrix`], [`check_rotational_inertia`](crate::dynamics::inertia::check_rotational_inertia)
-/// and [`check_spatial_inertia`](crate::dynamics::inertia::check_spatial_inertia).
+/// and [`check_spatial_inertia`](crate::dynamics::inertia::check_spatial_inertia); in
+/// [`Robot::new`](crate::model::Robot::new), a negative λ1 within it loads with a warning and one
+/// beyond it is refused.
 ///
 /// A thin disc or plate sits exactly on the triangle inequality λ1 + λ2 = λ3, and inertias typed
 /// with six significant digits (as URDF files from CAD tools usually are) miss it by up to ~1e-6
@@ -44,7 +47,8 @@ pub const INERTIA_TOLERANCE: f64 = 1e-6;
 ///
 /// The 1 kg·m² floor (an absolute allowance of 1e-12 kg·m²) keeps matrices of noise (entries such
 /// as 1e-35) from being judged on their own scale. A rod's or a point mass's inertia, rotated or
-/// moved, lands this close to zero.
+/// moved, lands this close to zero; a defect larger than this is the input's, and
+/// [`Robot::new`](crate::model::Robot::new) warns about it.
 pub const INERTIA_ROUNDING_TOLERANCE: f64 = 1e-12;
 
 /// The mass properties of one rigid body in a frame {b}: mass m, centre of mass c and rotational
@@ -52,6 +56,20 @@ pub const INERTIA_ROUNDING_TOLERANCE: f64 = 1e-12;
 /// inertia G_b = [[I_c + m\[c\]ᵀ\[c\], m\[c\]], [m\[c\]ᵀ, m·1]] (MR eq. 8.32 at the centre of
 /// mass, moved by eq. 8.42). Every 6×6 matrix of this form with m ≥ 0 and I_c physically valid is
 /// the spatial inertia of some body, and sums and frame changes keep the form.
+///
+/// # Policy
+/// [`SpatialInertia::from_matrix`] refuses a 6×6 matrix that is not of the rigid-body form (to
+/// [`INERTIA_TOLERANCE`]). [`Robot::new`](crate::model::Robot::new) stores each G_i as given but
+/// refuses it unless it has this form (unless
+/// [`RobotDescription::allow_general_inertias`](crate::model::RobotDescription::allow_general_inertias)),
+/// and judges I_c:
+/// - λ1 ≥ −[`INERTIA_ROUNDING_TOLERANCE`]·(s + 1): valid;
+/// - λ1 negative beyond rounding but within [`INERTIA_TOLERANCE`]·s: loaded with a
+///   [`ModelWarning`](crate::model::ModelWarning) (positive semi-definite up to the rounding of
+///   the input's digits);
+/// - λ1 below −[`INERTIA_TOLERANCE`]·s: refused, as every G_i of a robot moves with its joint;
+/// - λ1 + λ2 < λ3 by more than [`INERTIA_TOLERANCE`]·s: loaded with a warning, as Pinocchio loads
+///   such inertias (placeholder values in many published URDFs).
 ///
 /// # Example
 /// ```
@@ -214,8 +232,8 @@ impl SpatialInertia {
     ///    m = 0, where B must vanish, to tol·s);
     /// 4. I_c = ½(A + Aᵀ) − m\[c\]ᵀ\[c\].
     ///
-    /// I_c itself is not judged here; a massless G with a rotational inertia is accepted (m = 0,
-    /// c = 0, I_c = A).
+    /// I_c itself is not judged here (see the [policy](SpatialInertia#policy)); a massless G with a
+    /// rotational inertia is accepted (m = 0, c = 0, I_c = A).
     ///
     /// # Errors
     /// [`Error::NonFinite`] naming `G` for NaN or infinite entries; [`Error::InvalidArgument`]
@@ -312,11 +330,114 @@ pub(crate) fn parse(g: &Matrix6<f64>, tol: f64, positive_mass: bool) -> std::res
 
 // ---------------------------------------------------------------- validity of I_c
 
+/// What is physically wrong with a rotational inertia, with its principal moments
+/// λ1 ≤ λ2 ≤ λ3 (kg·m²) and the scale s its defect is measured against (the largest |entry| of
+/// the matrix judged, kg·m²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum InertiaDefect {
+    /// λ1 < 0: no mass distribution has a negative moment.
+    NotPositiveSemiDefinite {
+        /// λ1 ≤ λ2 ≤ λ3.
+        moments: [f64; 3],
+        /// The scale s.
+        scale: f64,
+    },
+    /// λ1 + λ2 < λ3: impossible for a mass distribution, as λ1 + λ2 − λ3 = 2∫x₃² dm in principal
+    /// axes.
+    TriangleInequality {
+        /// λ1 ≤ λ2 ≤ λ3.
+        moments: [f64; 3],
+        /// λ3 − λ1 − λ2 > 0.
+        shortfall: f64,
+        /// The scale s.
+        scale: f64,
+    },
+}
+
+impl fmt::Display for InertiaDefect {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            InertiaDefect::NotPositiveSemiDefinite {
+                moments: [l1, l2, l3],
+                scale,
+            } => write!(
+                f,
+                "not positive semi-definite: the smallest principal moment λ1 = {l1:.6e} is \
+                 negative (principal moments {l1:.6e}, {l2:.6e}, {l3:.6e}; λ1/s = {:.3e} with s = \
+                 {scale:.3e} the largest entry)",
+                l1 / scale
+            ),
+            InertiaDefect::TriangleInequality {
+                moments: [l1, l2, l3],
+                shortfall,
+                scale,
+            } => write!(
+                f,
+                "the principal moments violate the triangle inequality λ1 + λ2 ≥ λ3 by \
+                 {shortfall:.3e} (principal moments {l1:.6e}, {l2:.6e}, {l3:.6e}; shortfall/s = \
+                 {:.3e} with s = {scale:.3e} the largest entry)",
+                shortfall / scale
+            ),
+        }
+    }
+}
+
+/// How a rotational inertia fares under the [policy](SpatialInertia#policy).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Verdict {
+    /// Valid to the rounding of arithmetic.
+    Valid,
+    /// Loaded with a warning for each defect (positive semi-definite to [`INERTIA_TOLERANCE`], or
+    /// the triangle inequality failing).
+    Suspicious(Vec<InertiaDefect>),
+    /// λ1 below −[`INERTIA_TOLERANCE`]·s: refused on a moving link.
+    Invalid(InertiaDefect),
+}
+
 /// The sorted eigenvalues of the symmetric part of `i`.
 fn principal_moments(i: &Matrix3<f64>) -> [f64; 3] {
     let mut l: [f64; 3] = ((i + i.transpose()) * 0.5).symmetric_eigenvalues().into();
     l.sort_by(f64::total_cmp);
     l
+}
+
+/// The [policy](SpatialInertia#policy) on a finite rotational inertia, its defects measured
+/// against `scale`.
+pub(crate) fn assess(i: &Matrix3<f64>, scale: f64) -> Verdict {
+    let rounding = INERTIA_ROUNDING_TOLERANCE * (scale + 1.0);
+    // I = tr(Σ)·1 − Σ with Σ = ½tr(I)·1 − I = ∫xxᵀdm, whose eigenvalues ½(λ1 + λ2 + λ3) − λk are
+    // half the triangle margins and sum in pairs to the λk. So Σ + (ε/2)·1 positive definite gives
+    // both λ1 + λ2 − λ3 > −ε and λ1 > −ε: a 3×3 Cholesky factor instead of an eigensolver for the
+    // usual valid inertia.
+    let sym = (i + i.transpose()) * 0.5;
+    let sigma = Matrix3::identity() * (0.5 * sym.trace() + 0.5 * rounding) - sym;
+    if sigma.cholesky().is_some() {
+        return Verdict::Valid;
+    }
+    let moments = principal_moments(i);
+    let [l1, l2, l3] = moments;
+    let psd = InertiaDefect::NotPositiveSemiDefinite { moments, scale };
+    if l1 < -rounding && l1 < -INERTIA_TOLERANCE * scale {
+        return Verdict::Invalid(psd);
+    }
+    let mut defects = Vec::new();
+    if l1 < -rounding {
+        defects.push(psd);
+    }
+    let shortfall = l3 - (l1 + l2);
+    if shortfall > rounding && shortfall > INERTIA_TOLERANCE * scale {
+        defects.push(InertiaDefect::TriangleInequality {
+            moments,
+            shortfall,
+            scale,
+        });
+    }
+    if defects.is_empty() {
+        Verdict::Valid
+    } else {
+        Verdict::Suspicious(defects)
+    }
 }
 
 /// Why a rotational inertia (already finite) is not physically valid, if it is not: symmetric,
@@ -436,5 +557,44 @@ mod tests {
         typed[(0, 4)] *= 1.0 + 1e-8;
         typed[(4, 0)] = typed[(0, 4)];
         assert!(SpatialInertia::from_matrix(&typed).is_ok());
+    }
+
+    #[test]
+    fn the_policy_has_three_tiers() {
+        assert_eq!(assess(&diag(1.0, 2.0, 2.5), 2.5), Verdict::Valid);
+        // a rod, a disc and a point mass are valid
+        assert_eq!(assess(&diag(0.0, 1.0, 1.0), 1.0), Verdict::Valid);
+        assert_eq!(assess(&diag(0.5, 0.5, 1.0), 1.0), Verdict::Valid);
+        assert_eq!(assess(&Matrix3::zeros(), 0.0), Verdict::Valid);
+        // rounding of arithmetic, and noise
+        assert_eq!(assess(&diag(-1e-14, 1.0, 1.0), 1.0), Verdict::Valid);
+        assert_eq!(assess(&diag(-1e-35, 1e-35, 1e-35), 1e-35), Verdict::Valid);
+        // positive semi-definite to the rounding of the input's digits: a warning
+        let Verdict::Suspicious(d) = assess(&diag(-3.5e-8, 1.0, 1.0), 1.0) else {
+            panic!("expected a warning")
+        };
+        assert!(matches!(d[..], [InertiaDefect::NotPositiveSemiDefinite { moments: [l1, _, _], .. }] if l1 == -3.5e-8));
+        // the triangle inequality: a warning, with the shortfall
+        let Verdict::Suspicious(d) = assess(&diag(0.1, 0.1, 1.0), 1.0) else {
+            panic!("expected a warning")
+        };
+        let [InertiaDefect::TriangleInequality { shortfall, .. }] = d[..] else {
+            panic!("{d:?}")
+        };
+        assert_relative_eq!(shortfall, 0.8, epsilon = 1e-12);
+        // clearly not positive semi-definite
+        assert!(matches!(assess(&diag(-0.02, 0.05, 0.1), 0.1), Verdict::Invalid(_)));
+    }
+
+    #[test]
+    fn defects_say_their_numbers() {
+        let Verdict::Invalid(d) = assess(&diag(-0.0213, 0.0521, 0.0990), 0.099) else {
+            panic!()
+        };
+        let text = d.to_string();
+        assert!(
+            text.contains("λ1 = -2.130000e-2") && text.contains("s = 9.900e-2"),
+            "{text}"
+        );
     }
 }

@@ -13,7 +13,7 @@ mod so3;
 mod twist;
 
 pub use euler::{GIMBAL_LOCK_THRESHOLD, QUATERNION_TOLERANCE};
-pub use inertia::{SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
+pub use inertia::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use se3::{distance_to_se3, se3_orthogonality_error, Se3};
 pub use so3::{axis_angle, distance_to_so3, orthogonality_error, skew, unskew, unskew_checked, So3, DEFAULT_TOLERANCE};
 pub use twist::{ScrewAxis, Twist, Wrench};
