@@ -34,8 +34,8 @@ use std::fmt;
 /// moments λ1 ≤ λ2 ≤ λ3 of I_c may fail λ1 ≥ 0 and λ1 + λ2 ≥ λ3 (≤ tol·s). It is the default of
 /// [`SpatialInertia::from_matrix`], [`check_rotational_inertia`](crate::dynamics::inertia::check_rotational_inertia)
 /// and [`check_spatial_inertia`](crate::dynamics::inertia::check_spatial_inertia); in
-/// [`Robot::new`](crate::model::Robot::new), a negative λ1 within it loads with a warning and one
-/// beyond it is refused.
+/// [`Robot::new`](crate::model::Robot::new) and the URDF importer, a negative λ1 within it loads with a
+/// warning and one beyond it on a moving link is refused.
 ///
 /// A thin disc or plate sits exactly on the triangle inequality λ1 + λ2 = λ3, and inertias typed
 /// with six significant digits (as URDF files from CAD tools usually are) miss it by up to ~1e-6
@@ -70,6 +70,10 @@ pub const INERTIA_ROUNDING_TOLERANCE: f64 = 1e-12;
 /// - λ1 below −[`INERTIA_TOLERANCE`]·s: refused, as every G_i of a robot moves with its joint;
 /// - λ1 + λ2 < λ3 by more than [`INERTIA_TOLERANCE`]·s: loaded with a warning, as Pinocchio loads
 ///   such inertias (placeholder values in many published URDFs).
+///
+/// The URDF importer judges each link's `<inertia>` the same way, except that a link that does not
+/// move on the chosen chain (the base, links fixed to it, links not below it) cannot make the
+/// dynamics wrong: a bad inertia there is a warning, not a refusal.
 ///
 /// # Example
 /// ```

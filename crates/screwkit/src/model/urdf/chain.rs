@@ -9,6 +9,8 @@ use super::tree::Tree;
 use super::xml::{urdf_error, JointType, Model};
 use super::{ChainJoint, UrdfChain};
 use crate::error::Result;
+use crate::model::{LoadedBecause, ModelWarning};
+use crate::rigid::inertia::Verdict;
 use crate::rigid::{Se3, SpatialInertia};
 
 pub(super) fn extract_chain(
@@ -71,6 +73,8 @@ pub(super) fn extract_chain(
         }
     }
 
+    let warnings = judge_inertias(model, path, &chain_index, &subtree, &body_of)?;
+
     let mut parts: Vec<Vec<(f64, Se3, Matrix3<f64>)>> = vec![Vec::new(); chain_index.len() + 1];
     for &l in &subtree {
         if let Some(inertial) = &model.links[l].inertial {
@@ -111,7 +115,60 @@ pub(super) fn extract_chain(
         joints,
         tip_pose_home: pose_in_base[tip],
         base_body,
+        warnings,
     })
+}
+
+/// Every link's `<inertia>` under the policy on [`SpatialInertia`]: a link that moves with a chain
+/// joint and whose matrix is clearly not positive semi-definite (λ1 < −`INERTIA_TOLERANCE`·s, s its
+/// largest entry) is refused; the same on a link that does not move on this chain (on the base
+/// body, or not below the base) is a warning. Milder defects of a moving link (within rounding,
+/// the triangle inequality) are left to `Robot::new`, which judges the lumped body; those of a
+/// link that does not move cannot matter and are not reported.
+///
+/// The triangle inequality is never a refusal: many published URDFs break it with placeholder
+/// inertias (13 of the 69 files of example-robot-data 6.0.0, e.g. diag(0, 0, 3e-6) dummies), and
+/// Pinocchio loads them; a model built from them is still the model the file describes.
+fn judge_inertias(
+    model: &Model,
+    path: &[usize],
+    chain_index: &HashMap<usize, usize>,
+    subtree: &[usize],
+    body_of: &[usize],
+) -> Result<Vec<ModelWarning>> {
+    let mut moves = vec![false; model.links.len()];
+    for &l in subtree {
+        moves[l] = body_of[l] > 0;
+    }
+    let mut joint_of_body = vec![""; chain_index.len() + 1];
+    for &j in path {
+        if let Some(&k) = chain_index.get(&j) {
+            joint_of_body[k + 1] = &model.joints[j].name;
+        }
+    }
+    let mut warnings = Vec::new();
+    for (l, link) in model.links.iter().enumerate() {
+        let Some(Verdict::Invalid(defect)) = link.inertial.as_ref().map(|i| &i.verdict) else {
+            continue;
+        };
+        if moves[l] {
+            return Err(urdf_error(
+                format!("{} <inertia>", model.link_element(l)),
+                format!(
+                    "the inertia matrix is {defect}; the link moves with joint {:?}, so it enters \
+                     the dynamics (on a link that does not move it would only be a warning)",
+                    joint_of_body[body_of[l]]
+                ),
+            ));
+        }
+        warnings.push(ModelWarning {
+            link: link.name.clone(),
+            what: "URDF <inertia>".to_owned(),
+            defect: *defect,
+            loaded_because: LoadedBecause::DoesNotMove,
+        });
+    }
+    Ok(warnings)
 }
 
 /// The mass properties of rigidly joined parts, each (mass, pose of its centre-of-mass frame in

@@ -30,7 +30,7 @@ use nalgebra::Vector3;
 use roxmltree::Document;
 
 use crate::error::Result;
-use crate::model::JointKind;
+use crate::model::{JointKind, ModelWarning};
 use crate::rigid::Se3;
 use crate::rigid::SpatialInertia;
 use chain::extract_chain;
@@ -85,6 +85,11 @@ pub struct UrdfChain {
     /// Lumped mass properties of what rides on the base (the base link and everything fixed to
     /// it), in the base frame. Informational: a fixed base does not move.
     pub base_body: SpatialInertia,
+    /// What was loaded with a warning: a link that does not move on this chain and whose
+    /// `<inertia>` is clearly not positive semi-definite (see [`parse_chain`]).
+    /// [`Robot::from_chain`](crate::model::Robot::from_chain) passes them on to
+    /// [`Robot::warnings`](crate::model::Robot::warnings).
+    pub warnings: Vec<ModelWarning>,
 }
 
 /// Parses a URDF document and extracts the serial chain from `base` to `tip` (MR §4.2: the home
@@ -105,6 +110,13 @@ pub struct UrdfChain {
 /// I = Σ R I_link Rᵀ + m(‖d‖²·1 − d dᵀ), with d the link's centre of mass relative to the combined
 /// one. A body of zero total mass is [`SpatialInertia::zero`].
 ///
+/// Each link's `<inertia>` is judged under the policy on [`SpatialInertia`], against its own
+/// largest entry s: one clearly not positive semi-definite (smallest eigenvalue below
+/// −[`INERTIA_TOLERANCE`](crate::rigid::INERTIA_TOLERANCE)·s) is refused on a link that moves with
+/// a chain joint, and only listed in [`UrdfChain::warnings`] on a link that does not (the base,
+/// links fixed to it, links not below it). The triangle inequality, and defects within rounding,
+/// are judged on the lumped bodies by [`Robot::new`](crate::model::Robot::new).
+///
 /// Every numeric attribute is parsed strictly (a whitespace-separated list of the right length,
 /// each entry a finite number), in every `<link>` and `<joint>` of the document.
 ///
@@ -117,8 +129,9 @@ pub struct UrdfChain {
 /// - a graph that is not a tree: a link that is the child of two joints, a cycle, no links, or
 ///   more than one root;
 /// - a malformed or non-finite number; a zero `<axis>`; a revolute or prismatic joint without
-///   `<limit>`; lower > upper; a negative velocity or effort limit; a negative mass; an inertia
-///   matrix that is not positive semi-definite; an `<inertial>` without `<mass>` or `<inertia>`;
+///   `<limit>`; lower > upper; a negative velocity or effort limit; a negative mass; on a link
+///   that moves with a chain joint, an inertia matrix clearly not positive semi-definite; an
+///   `<inertial>` without `<mass>` or `<inertia>`;
 /// - a `base` or `tip` that does not exist, a tip that is not below the base, several leaves
 ///   below the base and no `tip`;
 /// - on the chain, a `floating`, `planar` or unknown joint type (not representable in a serial

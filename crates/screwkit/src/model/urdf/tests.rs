@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::error::Error;
+use crate::model::Robot;
 use approx::assert_relative_eq;
 use nalgebra::Matrix3;
 
@@ -515,12 +516,160 @@ fn negative_mass() {
 
 #[test]
 fn inertia_not_positive_semi_definite() {
-    // Eigenvalues of [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are 3, 1, −1.
-    let xml = robot(
-        r#"<link name="a"><inertial><mass value="1"/>
-                 <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    // Eigenvalues of [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are 3, 1, −1: refused on a link that moves
+    // (before the policy of issue 17 this link was the root, refused too; there it now warns,
+    // see `a_bad_inertia_that_does_not_move_is_a_warning`).
+    let xml = robot(&format!(
+        r#"{}<link name="a"><inertial><mass value="1"/>
+                 <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>{}"#,
+        link("root"),
+        rev("j", "root", "a")
+    ));
+    assert_urdf_err(&xml, None, None, r#"link "a" <inertia>"#, "positive semi-definite");
+    let (_, reason) = urdf_err(&xml, None, None);
+    assert!(
+        reason.contains("λ1 = -1.000000e0") && reason.contains(r#"joint "j""#),
+        "{reason}"
     );
-    assert_urdf_err(&xml, None, None, r#"link "a""#, "positive semi-definite");
+    assert!(matches!(Robot::from_urdf(&xml, None, None), Err(Error::Urdf { .. })));
+}
+
+/// A link with mass 1 at its origin and the inertia matrix given as (ixx, ixy, ixz, iyy, iyz, izz).
+fn link_with_inertia(name: &str, i: [&str; 6]) -> String {
+    let [ixx, ixy, ixz, iyy, iyz, izz] = i;
+    format!(
+        r#"<link name="{name}"><inertial><mass value="1"/><inertia ixx="{ixx}" ixy="{ixy}"
+               ixz="{ixz}" iyy="{iyy}" iyz="{iyz}" izz="{izz}"/></inertial></link>"#
+    )
+}
+
+/// The only warning of a robot, which must have exactly one.
+fn only_warning(r: &Robot) -> &crate::model::ModelWarning {
+    match r.warnings() {
+        [w] => w,
+        other => panic!("expected one warning, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_bad_inertia_that_does_not_move_is_a_warning() {
+    use crate::model::LoadedBecause;
+    use crate::rigid::InertiaDefect;
+    // Romeo's root link `body` (romeo_laas_small.urdf): smallest eigenvalue −2.13e-2.
+    let romeo_body = [
+        "0.0564204",
+        "7.26322e-05",
+        "-0.0575115",
+        "0.0521042",
+        "-3.39086e-05",
+        "0.021185",
+    ];
+    let xml = robot(&format!(
+        "{}{}{}{}{}",
+        link_with_inertia("body", romeo_body),
+        massive_link("a", 1.0, "0 0 0", 0.1),
+        massive_link("b", 1.0, "0 0 0", 0.1),
+        rev("j1", "body", "a"),
+        rev("j2", "a", "b"),
+    ));
+    // the root is the base: it does not move
+    let r = Robot::from_urdf(&xml, None, None).unwrap();
+    let w = only_warning(&r);
+    assert_eq!((w.link.as_str(), w.what.as_str()), ("body", "URDF <inertia>"));
+    assert_eq!(w.loaded_because, LoadedBecause::DoesNotMove);
+    let InertiaDefect::NotPositiveSemiDefinite {
+        moments: [l1, ..],
+        scale,
+    } = w.defect
+    else {
+        panic!("{w}")
+    };
+    assert!((l1 + 2.134_675e-2).abs() < 1e-8 && scale == 0.057_511_5, "{w}");
+    assert!(w.to_string().contains("does not move"), "{w}");
+    // a chain from `a` on: `body` is not below the base, part of the fixed world
+    let r = Robot::from_urdf(&xml, Some("a"), None).unwrap();
+    assert_eq!(only_warning(&r).loaded_because, LoadedBecause::DoesNotMove);
+    // the same link fixed to the base (TIAGo's base antenna: 1 mg, eigenvalue −3.5e-8 kg·m², that
+    // is −0.58 of its own largest entry)
+    let antenna = [
+        "0.00000002371",
+        "0.00000006119",
+        "0.00000001179",
+        "0.00000002833",
+        "0.00000000774",
+        "0.00000003849",
+    ];
+    let xml = robot(&format!(
+        "{}{}{}{}{}",
+        link("base"),
+        link_with_inertia("antenna", antenna),
+        massive_link("a", 1.0, "0 0 0", 0.1),
+        joint("fix", "fixed", "base", "antenna", ""),
+        rev("j1", "base", "a"),
+    ));
+    let r = Robot::from_urdf(&xml, None, Some("a")).unwrap();
+    assert_eq!(only_warning(&r).link, "antenna");
+    // and moving, it is refused
+    let xml = robot(&format!(
+        "{}{}{}",
+        link("base"),
+        link_with_inertia("antenna", antenna),
+        rev("j1", "base", "antenna"),
+    ));
+    assert_urdf_err(
+        &xml,
+        None,
+        None,
+        r#"link "antenna" <inertia>"#,
+        "positive semi-definite",
+    );
+}
+
+#[test]
+fn a_moving_inertia_positive_semi_definite_to_rounding_is_a_warning() {
+    use crate::model::LoadedBecause;
+    use crate::rigid::InertiaDefect;
+    // [[½, ½ + 3.5e-8], [½ + 3.5e-8, ½]] has eigenvalues −3.5e-8 and 1 + 3.5e-8; with izz = 1 the
+    // largest entry is 1, so λ1 is −3.5e-8 relative.
+    let xml = robot(&format!(
+        "{}{}{}",
+        link("base"),
+        link_with_inertia("a", ["0.5", "0.500000035", "0", "0.5", "0", "1"]),
+        rev("j1", "base", "a"),
+    ));
+    assert!(parse_chain(&xml, None, None).unwrap().warnings.is_empty());
+    let r = Robot::from_urdf(&xml, None, None).unwrap();
+    let w = only_warning(&r);
+    assert_eq!((w.link.as_str(), w.what.as_str()), ("a", "inertia G_1"));
+    assert_eq!(w.loaded_because, LoadedBecause::WithinRounding);
+    let InertiaDefect::NotPositiveSemiDefinite { moments: [l1, ..], .. } = w.defect else {
+        panic!("{w}")
+    };
+    assert!((l1 + 3.5e-8).abs() < 1e-12, "{w}");
+}
+
+#[test]
+fn a_triangle_inequality_violation_is_a_warning() {
+    use crate::model::LoadedBecause;
+    use crate::rigid::InertiaDefect;
+    // principal moments 0.1, 0.1, 1: 0.1 + 0.1 < 1 by 0.8
+    let xml = robot(&format!(
+        "{}{}{}",
+        link("base"),
+        link_with_inertia("a", ["0.1", "0", "0", "0.1", "0", "1"]),
+        rev("j1", "base", "a"),
+    ));
+    let r = Robot::from_urdf(&xml, None, None).unwrap();
+    let w = only_warning(&r);
+    assert_eq!((w.link.as_str(), w.loaded_because), ("a", LoadedBecause::NotEnforced));
+    let InertiaDefect::TriangleInequality { shortfall, .. } = w.defect else {
+        panic!("{w}")
+    };
+    assert_relative_eq!(shortfall, 0.8, epsilon = 1e-12);
+    assert!(
+        r.dynamics.as_ref().is_some_and(|d| d.kernel.is_some()),
+        "the fast path still serves it"
+    );
 }
 
 #[test]

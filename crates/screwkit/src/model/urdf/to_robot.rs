@@ -15,8 +15,14 @@ impl Robot {
     /// joint i's frame and its origin at the centre of mass of what joint i moves (the joint
     /// frame when that is massless); {n+1} is the tip link's frame.
     ///
+    /// What loads with a warning (see the policy on [`SpatialInertia`]) is listed in
+    /// [`Robot::warnings`]: first the importer's (links that do not move), then those of
+    /// [`Robot::new`] on the lumped bodies.
+    ///
     /// # Errors
-    /// [`Error::Urdf`](crate::Error::Urdf) from the parser, or if the chain has no moving joint.
+    /// [`Error::Urdf`](crate::Error::Urdf) from the parser, or if the chain has no moving joint;
+    /// [`Error::Model`](crate::Error::Model) from [`Robot::new`] (a lumped body whose inertia is
+    /// clearly not positive semi-definite).
     pub fn from_urdf(xml: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot> {
         Self::from_chain(&parse_chain(xml, base, tip)?)
     }
@@ -47,7 +53,7 @@ impl Robot {
             previous = com;
         }
         frames.push(previous.inverse() * chain.tip_pose_home);
-        Robot::new(RobotDescription {
+        let mut robot = Robot::new(RobotDescription {
             screws,
             link_frames: Some(frames),
             // Link frame {i} sits at the body's centre of mass: G_i = [[I_c, 0], [0, m·1]].
@@ -79,6 +85,8 @@ impl Robot {
                     .collect(),
             ),
             ..RobotDescription::new(&chain.robot_name, chain.tip_pose_home, Frame::Space)
-        })
+        })?;
+        robot.warnings.splice(0..0, chain.warnings.iter().cloned());
+        Ok(robot)
     }
 }

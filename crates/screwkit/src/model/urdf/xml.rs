@@ -3,26 +3,25 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use roxmltree::Node;
 
 use crate::error::{Error, Result};
 use crate::model::JointKind;
+use crate::rigid::inertia::{assess, Verdict};
 use crate::rigid::{Se3, So3};
 
 /// An `<axis>` whose norm is at or below this is refused as the zero vector: it has no direction.
 const AXIS_NORM_THRESHOLD: f64 = 1e-12;
 
-/// Tolerance on the eigenvalues of an `<inertia>` matrix: it is accepted as positive
-/// semi-definite when its smallest eigenvalue is ≥ −`INERTIA_PSD_TOLERANCE`·(1 + largest
-/// |eigenvalue|), in kg·m².
-const INERTIA_PSD_TOLERANCE: f64 = 1e-12;
-
-/// A link's `<inertial>`: mass, and the pose (in the link frame) and matrix of its inertia.
+/// A link's `<inertial>`: mass, and the pose (in the link frame) and matrix of its inertia,
+/// with how that matrix fares under the inertia policy (judged in `extract_chain`, which knows
+/// whether the link moves).
 pub(super) struct Inertial {
     pub(super) mass: f64,
     pub(super) origin: Se3,
     pub(super) inertia: Matrix3<f64>,
+    pub(super) verdict: Verdict,
 }
 
 pub(super) struct Link {
@@ -248,31 +247,14 @@ fn parse_inertial(link_element: &str, node: Node) -> Result<Inertial> {
     let (ixx, ixy, ixz) = (entry("ixx")?, entry("ixy")?, entry("ixz")?);
     let (iyy, iyz, izz) = (entry("iyy")?, entry("iyz")?, entry("izz")?);
     let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-    check_inertia(&inertia_element, &inertia)?;
-    Ok(Inertial { mass, origin, inertia })
-}
-
-/// Refuses an inertia matrix that is not positive semi-definite (beyond rounding: the tolerance
-/// is relative to its largest moment, with a floor of 1e-12 kg·m² for matrices of noise such as
-/// 1e-35). The triangle inequality λ₁ + λ₂ ≥ λ₃ is deliberately not enforced here: many
-/// published URDFs break it with placeholder inertias (13 of the 69 files of example-robot-data
-/// 6.0.0, e.g. diag(0, 0, 3e-6) dummies), and Pinocchio loads them; a model built from them is
-/// still the model the file describes.
-fn check_inertia(element: &str, inertia: &Matrix3<f64>) -> Result<()> {
-    let mut moments: Vec<f64> = SymmetricEigen::new(*inertia).eigenvalues.iter().copied().collect();
-    moments.sort_by(f64::total_cmp);
-    let scale = moments.iter().fold(0.0_f64, |acc, x| acc.max(x.abs()));
-    let (l1, l2, l3) = (moments[0], moments[1], moments[2]);
-    if l1 < -INERTIA_PSD_TOLERANCE * (scale + 1.0) {
-        return Err(urdf_error(
-            element,
-            format!(
-                "the inertia matrix is not positive semi-definite (eigenvalues {l1:e}, {l2:e}, \
-                 {l3:e})"
-            ),
-        ));
-    }
-    Ok(())
+    // Its own largest entry is the scale: a link's defect is judged against its own inertia.
+    let verdict = assess(&inertia, inertia.amax());
+    Ok(Inertial {
+        mass,
+        origin,
+        inertia,
+        verdict,
+    })
 }
 
 pub(super) fn urdf_error(element: impl Into<String>, reason: impl Into<String>) -> Error {
