@@ -71,9 +71,15 @@ pub const INERTIA_ROUNDING_TOLERANCE: f64 = 1e-12;
 /// - λ1 + λ2 < λ3 by more than [`INERTIA_TOLERANCE`]·s: loaded with a warning, as Pinocchio loads
 ///   such inertias (placeholder values in many published URDFs).
 ///
-/// The URDF importer judges each link's `<inertia>` the same way, except that a link that does not
-/// move on the chosen chain (the base, links fixed to it, links not below it) cannot make the
-/// dynamics wrong: a bad inertia there is a warning, not a refusal.
+/// The compiled dynamics kernels run on the rigid-body part of each G_i (this type, read by
+/// [`SpatialInertia::from_matrix`]), which differs from the G_i stored by at most the input's own
+/// rounding; a general G_i (allowed as above) takes the book-form recursions.
+///
+/// The URDF importer refuses a link's `<inertia>` that is clearly not positive semi-definite in
+/// the same way (judged against the link's own largest entry), and leaves milder defects to
+/// `Robot::new`, which judges the lumped bodies. But a link that does not move on the chosen chain
+/// (the base, links fixed to it, links not below it) cannot make the dynamics wrong: a bad inertia
+/// there is a warning, not a refusal.
 ///
 /// # Example
 /// ```
