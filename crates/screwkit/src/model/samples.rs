@@ -12,6 +12,8 @@
 //! assert!((&m - m.transpose()).amax() < 1e-12);
 //! assert_eq!(samples::mixed_robot().dof(), 5);
 //! assert_eq!(samples::sliding_first_robot().dof(), 4);
+//! // Physically valid inertias: nothing to warn about.
+//! assert!(r.warnings().is_empty() && samples::mixed_robot().warnings().is_empty());
 //! ```
 
 use super::{Frame, Robot, RobotDescription};
@@ -67,7 +69,7 @@ pub fn random_chain(n: usize) -> Robot {
 }
 
 /// A robot with these space screws, link frames whose product is M and box-like inertias
-/// away from the frames' origins.
+/// (principal moments that meet the triangle inequality) away from the frames' origins.
 fn chain_of(screws: Vec<Twist>) -> Robot {
     let n = screws.len();
     let home = Se3::from_parts(So3::exp(&Vector3::new(0.2, -0.1, 0.4)), Vector3::new(0.5, 0.3, 0.9));
@@ -85,7 +87,7 @@ fn chain_of(screws: Vec<Twist>) -> Robot {
     let inertias = (0..n)
         .map(|i| {
             let x = (i % 5) as f64;
-            let g_c = Matrix6::from_diagonal(&Vector6::new(0.02 + 0.01 * x, 0.03, 0.015, 1.5 + x, 1.5 + x, 1.5 + x));
+            let g_c = Matrix6::from_diagonal(&Vector6::new(0.02 + 0.002 * x, 0.03, 0.015, 1.5 + x, 1.5 + x, 1.5 + x));
             let t = Se3::from_parts(
                 So3::exp(&Vector3::new(0.1, -0.3 * x, 0.2)),
                 Vector3::new(0.05, 0.02 * x, -0.1),
