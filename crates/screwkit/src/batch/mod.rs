@@ -103,7 +103,7 @@ pub fn map<const I: usize, O: Send>(
     batched: bool,
     f: impl Fn(&[f64; I]) -> Result<O> + Sync,
 ) -> Result<Vec<O>> {
-    if I == 0 || input.len() % I != 0 {
+    if I == 0 || !input.len().is_multiple_of(I) {
         return Err(Error::Shape {
             what,
             expected: format!("a multiple of {I} values"),
@@ -157,7 +157,7 @@ pub fn map2<const I: usize, const J: usize, O: Send>(
     crate::error::ensure_finite(what.0, a)?;
     crate::error::ensure_finite(what.1, b)?;
     let (na, nb) = (a.len() / I, b.len() / J);
-    if a.len() % I != 0 || b.len() % J != 0 || (na != nb && na != 1 && nb != 1) {
+    if !a.len().is_multiple_of(I) || !b.len().is_multiple_of(J) || (na != nb && na != 1 && nb != 1) {
         return Err(Error::Shape {
             what: what.1,
             expected: format!("{na} item(s) of {J} values to pair with {}", what.0),
@@ -198,7 +198,7 @@ pub fn map_rows<W, O: Send>(
     init: impl Fn() -> W + Sync + Send,
     f: impl Fn(&mut W, &[f64]) -> Result<O> + Sync + Send,
 ) -> Result<Vec<O>> {
-    if len == 0 || input.len() % len != 0 {
+    if len == 0 || !input.len().is_multiple_of(len) {
         return Err(Error::Shape {
             what,
             expected: format!("a multiple of {len} values"),
@@ -246,7 +246,7 @@ pub fn map_rows_into<W>(
     init: impl Fn() -> W + Sync + Send,
     f: impl Fn(&mut W, &[f64], &mut [f64]) -> Result<()> + Sync + Send,
 ) -> Result<()> {
-    if len == 0 || input.len() % len != 0 || out.len() != input.len() / len * out_len {
+    if len == 0 || !input.len().is_multiple_of(len) || out.len() != input.len() / len * out_len {
         return Err(Error::Shape {
             what,
             expected: format!("a multiple of {len} values"),
