@@ -5,6 +5,7 @@
 //! A model that loads but has something a user should know about (an inertia that is not
 //! physically valid, see the policy on [`SpatialInertia`]) says so in [`Robot::warnings`].
 
+mod book_lists;
 mod builtin;
 mod dh;
 pub(crate) mod robot;
