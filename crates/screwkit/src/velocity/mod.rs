@@ -1,6 +1,8 @@
 //! Chapter 5: velocity kinematics and statics — space and body Jacobians, joint torques from
 //! wrenches, manipulability and force ellipsoids, singularities.
 
+mod statics;
+
 use crate::error::Result;
 use crate::model::{Frame, Robot, Workspace};
 use crate::rigid::{Se3, Twist};
