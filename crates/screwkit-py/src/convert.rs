@@ -1,5 +1,5 @@
-//! numpy ↔ core: extracting arrays, checking batch shapes, running a per-item core function over
-//! a batch (with the GIL released for large ones) and building the result arrays. No math here.
+//! numpy ↔ core: extracting arrays, checking shapes and building the result arrays (the batch
+//! paths are in `dispatch`). No math here.
 
 use crate::errors::{OrRaise, ScrewkitError};
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector4, Vector6};
@@ -9,7 +9,7 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
-use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
+use screwkit::batch;
 use std::borrow::Cow;
 
 /// An input array: its shape and a copy of its values, row-major.
@@ -17,6 +17,7 @@ use std::borrow::Cow;
 /// Inputs are copied out of numpy at once: for the small arrays of single calls a copy is cheaper
 /// than numpy's borrow bookkeeping, and large batches need data Rust owns anyway before the GIL is
 /// released.
+#[derive(Clone)]
 pub(crate) struct Input {
     shape: Vec<usize>,
     values: Vec<f64>,
@@ -75,6 +76,11 @@ impl Input {
     pub(crate) fn values(&self) -> Cow<'_, [f64]> {
         Cow::Borrowed(&self.values)
     }
+
+    /// The values in row-major order, borrowed.
+    pub(crate) fn slice(&self) -> &[f64] {
+        &self.values
+    }
 }
 
 /// A flat row-major buffer as an array of the given shape; a float for the empty shape.
@@ -104,6 +110,7 @@ pub(crate) fn to_array<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) ->
 
 /// A row-major buffer copied into a new array of the given shape (1-D or 2-D; others as
 /// [`to_array`]): numpy allocates the data itself, with no owner object for a Rust buffer.
+#[inline]
 pub(crate) fn slice_to_array<'py>(py: Python<'py>, flat: &[f64], shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
     use numpy::ToPyArray;
     match *shape {
@@ -114,112 +121,6 @@ pub(crate) fn slice_to_array<'py>(py: Python<'py>, flat: &[f64], shape: &[usize]
             .into_any()),
         _ => to_array(py, flat.to_vec(), shape),
     }
-}
-
-fn shape_of(lead: &[usize], item: &[usize]) -> Vec<usize> {
-    lead.iter().chain(item).copied().collect()
-}
-
-/// Runs `f` on every `I`-item of `x`; large batches run without the GIL (the input is already a
-/// copy that Rust owns).
-pub(crate) fn run<const I: usize, O: Send>(
-    py: Python<'_>,
-    x: &Input,
-    batched: bool,
-    f: impl Fn(&[f64; I]) -> screwkit::Result<O> + Sync + Send,
-) -> PyResult<Vec<O>> {
-    let (values, what) = (&x.values[..], x.what);
-    if values.len() / I.max(1) >= PARALLEL_MIN_ITEMS {
-        py.detach(|| batch::map::<I, O>(what, values, batched, f)).or_raise()
-    } else {
-        batch::map::<I, O>(what, values, batched, f).or_raise()
-    }
-}
-
-/// Shape (..., *item_in) → (..., *item_out) through a per-item function.
-pub(crate) fn unary<'py, const I: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Input,
-    item_in: &[usize],
-    item_out: &[usize],
-    f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
-) -> PyResult<Bound<'py, PyAny>> {
-    let lead = x.leading(item_in)?;
-    let out = run::<I, [f64; O]>(py, x, !lead.is_empty(), f)?;
-    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
-}
-
-/// Shape (..., *item_in) → a float, or an array of shape (...) for a batch.
-pub(crate) fn unary_scalar<'py, const I: usize>(
-    py: Python<'py>,
-    x: &Input,
-    item_in: &[usize],
-    f: impl Fn(&[f64; I]) -> screwkit::Result<f64> + Sync + Send,
-) -> PyResult<Bound<'py, PyAny>> {
-    let lead = x.leading(item_in)?;
-    let out = run::<I, f64>(py, x, !lead.is_empty(), f)?;
-    to_array(py, out, &lead)
-}
-
-/// Shape (..., *item_in) → a bool, or a bool array of shape (...) for a batch.
-pub(crate) fn unary_bool<'py, const I: usize>(
-    py: Python<'py>,
-    x: &Input,
-    item_in: &[usize],
-    f: impl Fn(&[f64; I]) -> screwkit::Result<bool> + Sync + Send,
-) -> PyResult<Bound<'py, PyAny>> {
-    let lead = x.leading(item_in)?;
-    let out = run::<I, bool>(py, x, !lead.is_empty(), f)?;
-    if lead.is_empty() {
-        Ok(pyo3::types::PyBool::new(py, out[0]).to_owned().into_any())
-    } else {
-        Ok(PyArray1::from_vec(py, out).reshape(lead)?.into_any())
-    }
-}
-
-/// Shape (..., *item_in) → a pair of arrays (..., *a) and (..., *b), from a per-item function
-/// returning the `A` values of the first followed by the `B` values of the second.
-pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
-    py: Python<'py>,
-    x: &Input,
-    item_in: &[usize],
-    (a, b): (&[usize], &[usize]),
-    f: impl Fn(&[f64; I]) -> screwkit::Result<([f64; A], [f64; B])> + Sync + Send,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let lead = x.leading(item_in)?;
-    let out = run::<I, ([f64; A], [f64; B])>(py, x, !lead.is_empty(), f)?;
-    let (first, second): (Vec<[f64; A]>, Vec<[f64; B]>) = out.into_iter().unzip();
-    let first = to_array(py, first.into_flattened(), &shape_of(&lead, a))?;
-    let second = to_array(py, second.into_flattened(), &shape_of(&lead, b))?;
-    Ok((first, second))
-}
-
-/// Two inputs paired item by item (one of them may be a single item) → (..., *item_out).
-pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
-    py: Python<'py>,
-    x: &Input,
-    y: &Input,
-    (item_x, item_y, item_out): (&[usize], &[usize], &[usize]),
-    f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<[f64; O]> + Sync + Send,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (lx, ly) = (x.leading(item_x)?, y.leading(item_y)?);
-    if !lx.is_empty() && !ly.is_empty() && lx != ly {
-        return Err(crate::errors::to_py(&screwkit::Error::Shape {
-            what: y.what,
-            expected: format!("batch dimensions {lx:?} (those of {}) or a single item", x.what),
-            got: format!("batch dimensions {ly:?}"),
-        }));
-    }
-    let lead = if lx.is_empty() { ly } else { lx };
-    let batched = !lead.is_empty();
-    let (vx, vy, what) = (&x.values[..], &y.values[..], (x.what, y.what));
-    let out = if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
-        py.detach(|| batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f))
-    } else {
-        batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f)
-    }
-    .or_raise()?;
-    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
 }
 
 // Items arrive and leave row-major; nalgebra stores column-major.

@@ -3,6 +3,7 @@
 //! a tip wrench, (3,) for gravity) pair with every row of a batch.
 
 use crate::convert::{m4, to_array, Input};
+use crate::dispatch::{Arg, Method};
 use crate::errors::OrRaise;
 use crate::model::PyRobot;
 use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
@@ -19,12 +20,8 @@ fn gravity_of(g: Option<&Bound<'_, PyAny>>) -> PyResult<Input> {
     }
 }
 
-fn f_tip_of(f: Option<&Bound<'_, PyAny>>) -> PyResult<Input> {
-    match f {
-        Some(f) => Input::new(f, "f_tip"),
-        None => Ok(Input::from_values("f_tip", vec![6], vec![0.0; 6])),
-    }
-}
+/// The tip wrench when none is given.
+const NO_WRENCH: [f64; 6] = [0.0; 6];
 
 fn g3(x: &[f64]) -> Vector3<f64> {
     Vector3::new(x[0], x[1], x[2])
@@ -93,48 +90,26 @@ impl PyRobot {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        if let (None, None) = (gravity, f_tip) {
-            let fixed: [&[f64]; 2] = [&DEFAULT_GRAVITY, &[0.0; 6]];
-            let args = [(q, "q"), (dq, "dq"), (ddq, "ddq")];
-            if let Some(done) = self.single(py, args, &fixed, &[n], |r, ws, x, out| {
-                r.inverse_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
-            }) {
-                return done;
-            }
-        }
-        let (q, dq, ddq) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(ddq, "ddq")?);
-        let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
-        if g.shape() == [3] && f.shape() == [6] {
-            let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
-            if let Some(done) = self.batched(py, &[&q, &dq, &ddq], &[n], |r, x, out| {
-                r.inverse_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out)
-            }) {
-                return done;
-            }
-        }
-        self.per_rows(
-            py,
-            &[(&q, n), (&dq, n), (&ddq, n), (&g, 3), (&f, 6)],
-            &[n],
-            |r, ws, x, out| r.inverse_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out),
-        )
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::rows(ddq, "ddq", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+            Arg::shared(f_tip, "f_tip", &NO_WRENCH),
+        ];
+        let method = Method::new(&[n], |r, ws, x, out| {
+            r.inverse_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
+        })
+        .batch(|r, x, out| r.inverse_dynamics_batch(x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out));
+        self.call(py, args, method)
     }
 
     /// mass_matrix(q) -> (..., n, n): M(θ) (MR eq. 8.57), by the composite-rigid-body algorithm.
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        if let Some(done) = self.single(py, [(q, "q")], &[], &[n, n], |r, ws, x, out| {
-            r.mass_matrix_into(ws, x[0], out)
-        }) {
-            return done;
-        }
-        let q = Input::new(q, "q")?;
-        if let Some(done) = self.batched(py, &[&q], &[n, n], |r, x, out| r.mass_matrix_batch(x[0], out)) {
-            return done;
-        }
-        self.per_rows(py, &[(&q, n)], &[n, n], |r, ws, x, out| {
-            r.mass_matrix_into(ws, x[0], out)
-        })
+        let method = Method::new(&[n, n], |r, ws, x, out| r.mass_matrix_into(ws, x[0], out))
+            .batch(|r, x, out| r.mass_matrix_batch(x[0], out));
+        self.call(py, [Arg::rows(q, "q", n)], method)
     }
 
     /// velocity_forces(q, dq) -> (..., n): the Coriolis and centripetal terms c(θ, θ̇).
@@ -145,11 +120,15 @@ impl PyRobot {
         dq: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, dq) = (Input::new(q, "q")?, Input::new(dq, "dq")?);
-        self.per_rows(py, &[(&q, n), (&dq, n)], &[n], |r, _, x, out| {
-            out.copy_from_slice(r.velocity_forces(x[0], x[1])?.as_slice());
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)];
+        self.call(
+            py,
+            args,
+            Method::new(&[n], |r, _, x, out| {
+                out.copy_from_slice(r.velocity_forces(x[0], x[1])?.as_slice());
+                Ok(())
+            }),
+        )
     }
 
     /// gravity_forces(q, gravity=(0, 0, -9.81)) -> (..., n): the gravity torques g(θ).
@@ -161,11 +140,15 @@ impl PyRobot {
         gravity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, g) = (Input::new(q, "q")?, gravity_of(gravity)?);
-        self.per_rows(py, &[(&q, n), (&g, 3)], &[n], |r, _, x, out| {
-            out.copy_from_slice(r.gravity_forces(x[0], &g3(x[1]))?.as_slice());
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY)];
+        self.call(
+            py,
+            args,
+            Method::new(&[n], |r, _, x, out| {
+                out.copy_from_slice(r.gravity_forces(x[0], &g3(x[1]))?.as_slice());
+                Ok(())
+            }),
+        )
     }
 
     /// end_effector_forces(q, f_tip) -> (..., n): Jᵀ(θ) F_tip, the torques that resist a tip wrench
@@ -177,11 +160,15 @@ impl PyRobot {
         f_tip: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, f) = (Input::new(q, "q")?, Input::new(f_tip, "f_tip")?);
-        self.per_rows(py, &[(&q, n), (&f, 6)], &[n], |r, _, x, out| {
-            out.copy_from_slice(r.end_effector_forces(x[0], &wrench(x[1]))?.as_slice());
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::rows(f_tip, "f_tip", 6)];
+        self.call(
+            py,
+            args,
+            Method::new(&[n], |r, _, x, out| {
+                out.copy_from_slice(r.end_effector_forces(x[0], &wrench(x[1]))?.as_slice());
+                Ok(())
+            }),
+        )
     }
 
     /// coriolis_matrix(q, dq) -> (..., n, n): C(θ, θ̇) from the Christoffel symbols (MR eq. 8.14),
@@ -193,20 +180,23 @@ impl PyRobot {
         dq: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, dq) = (Input::new(q, "q")?, Input::new(dq, "dq")?);
-        self.per_rows(py, &[(&q, n), (&dq, n)], &[n, n], |r, _, x, out| {
-            write_matrix(&r.coriolis_matrix(x[0], x[1])?, out);
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)];
+        self.call(
+            py,
+            args,
+            Method::new(&[n, n], |r, _, x, out| {
+                write_matrix(&r.coriolis_matrix(x[0], x[1])?, out);
+                Ok(())
+            }),
+        )
     }
 
     /// christoffel(q) -> (..., n, n, n): the Christoffel symbols Γ[i, j, k] of the first kind
     /// (MR eq. 8.13), so that c_i = Σ_jk Γ[i, j, k] θ̇_j θ̇_k.
     fn christoffel<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let q = Input::new(q, "q")?;
-        self.per_rows(py, &[(&q, n)], &[n, n, n], |r, _, x, out| {
-            for (gi, o) in r.christoffel(x[0])?.iter().zip(out.chunks_exact_mut(n * n)) {
+        self.per_q(py, q, &[n, n, n], |r, _, q, out| {
+            for (gi, o) in r.christoffel(q)?.iter().zip(out.chunks_exact_mut(n * n)) {
                 write_matrix(gi, o);
             }
             Ok(())
@@ -226,31 +216,18 @@ impl PyRobot {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        if let (None, None) = (gravity, f_tip) {
-            let fixed: [&[f64]; 2] = [&DEFAULT_GRAVITY, &[0.0; 6]];
-            let args = [(q, "q"), (dq, "dq"), (tau, "tau")];
-            if let Some(done) = self.single(py, args, &fixed, &[n], |r, ws, x, out| {
-                r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
-            }) {
-                return done;
-            }
-        }
-        let (q, dq, tau) = (Input::new(q, "q")?, Input::new(dq, "dq")?, Input::new(tau, "tau")?);
-        let (g, f) = (gravity_of(gravity)?, f_tip_of(f_tip)?);
-        if g.shape() == [3] && f.shape() == [6] {
-            let (g3v, fw) = (g3(&g.values()), wrench(&f.values()));
-            if let Some(done) = self.batched(py, &[&q, &dq, &tau], &[n], |r, x, out| {
-                r.forward_dynamics_batch(x[0], x[1], x[2], &g3v, &fw, out)
-            }) {
-                return done;
-            }
-        }
-        self.per_rows(
-            py,
-            &[(&q, n), (&dq, n), (&tau, n), (&g, 3), (&f, 6)],
-            &[n],
-            |r, ws, x, out| r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out),
-        )
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::rows(tau, "tau", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+            Arg::shared(f_tip, "f_tip", &NO_WRENCH),
+        ];
+        let method = Method::new(&[n], |r, ws, x, out| {
+            r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
+        })
+        .batch(|r, x, out| r.forward_dynamics_batch(x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out));
+        self.call(py, args, method)
     }
 
     /// kinetic_energy(q, dq) -> float (or (...)): ½ θ̇ᵀ M(θ) θ̇.
@@ -261,11 +238,15 @@ impl PyRobot {
         dq: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, dq) = (Input::new(q, "q")?, Input::new(dq, "dq")?);
-        self.per_rows(py, &[(&q, n), (&dq, n)], &[], |r, _, x, out| {
-            out[0] = r.kinetic_energy(x[0], x[1])?;
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)];
+        self.call(
+            py,
+            args,
+            Method::new(&[], |r, _, x, out| {
+                out[0] = r.kinetic_energy(x[0], x[1])?;
+                Ok(())
+            }),
+        )
     }
 
     /// potential_energy(q, gravity=(0, 0, -9.81)) -> float (or (...)): −Σ m_i gᵀ r_i, so that
@@ -278,11 +259,15 @@ impl PyRobot {
         gravity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let (q, g) = (Input::new(q, "q")?, gravity_of(gravity)?);
-        self.per_rows(py, &[(&q, n), (&g, 3)], &[], |r, _, x, out| {
-            out[0] = r.potential_energy(x[0], &g3(x[1]))?;
-            Ok(())
-        })
+        let args = [Arg::rows(q, "q", n), Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY)];
+        self.call(
+            py,
+            args,
+            Method::new(&[], |r, _, x, out| {
+                out[0] = r.potential_energy(x[0], &g3(x[1]))?;
+                Ok(())
+            }),
+        )
     }
 
     /// task_space_dynamics(q, dq, gravity=(0, 0, -9.81)) -> (Lambda (..., 6, 6), eta (..., 6)):
@@ -297,14 +282,19 @@ impl PyRobot {
         gravity: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.dof();
-        let (q, dq, g) = (Input::new(q, "q")?, Input::new(dq, "dq")?, gravity_of(gravity)?);
-        let flat = self.per_rows(py, &[(&q, n), (&dq, n), (&g, 3)], &[42], |r, _, x, out| {
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+        ];
+        let method = Method::new(&[42], |r, _, x, out| {
             let t = r.task_space_dynamics(x[0], x[1], &g3(x[2]))?;
             let lambda: Matrix6<f64> = t.lambda.transpose(); // row-major
             out[..36].copy_from_slice(lambda.as_slice());
             out[36..].copy_from_slice(t.eta.as_slice());
             Ok(())
-        })?;
+        });
+        let flat = self.call(py, args, method)?;
         split(py, &flat, &[6, 6], &[6])
     }
 
@@ -326,34 +316,30 @@ impl PyRobot {
         let n = self.inner.dof();
         let a = matrix_arg(A, "A")?;
         let k = a.nrows();
-        let adq = match a_dot_dq {
-            Some(x) => Input::new(x, "a_dot_dq")?,
-            None => Input::from_values("a_dot_dq", vec![k], vec![0.0; k]),
-        };
-        let (q, dq, tau, g) = (
-            Input::new(q, "q")?,
-            Input::new(dq, "dq")?,
-            Input::new(tau, "tau")?,
-            gravity_of(gravity)?,
-        );
-        let flat = self.per_rows(
-            py,
-            &[(&q, n), (&dq, n), (&tau, n), (&g, 3), (&adq, k)],
-            &[n + k],
-            |r, _, x, out| {
-                let c = r.constrained_dynamics(
-                    x[0],
-                    x[1],
-                    x[2],
-                    &a,
-                    &g3(x[3]),
-                    Some(&nalgebra::DVector::from_column_slice(x[4])),
-                )?;
-                out[..n].copy_from_slice(c.ddq.as_slice());
-                out[n..].copy_from_slice(c.multipliers.as_slice());
-                Ok(())
-            },
-        )?;
+        let no_adq = vec![0.0; k];
+        // Converted first, as it always was: its conversion error comes before the others'.
+        let adq = a_dot_dq.map(|x| Input::new(x, "a_dot_dq")).transpose()?;
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::rows(tau, "tau", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+            Arg::shared_input(adq.as_ref(), "a_dot_dq", &no_adq),
+        ];
+        let method = Method::new(&[n + k], |r, _, x, out| {
+            let c = r.constrained_dynamics(
+                x[0],
+                x[1],
+                x[2],
+                &a,
+                &g3(x[3]),
+                Some(&nalgebra::DVector::from_column_slice(x[4])),
+            )?;
+            out[..n].copy_from_slice(c.ddq.as_slice());
+            out[n..].copy_from_slice(c.multipliers.as_slice());
+            Ok(())
+        });
+        let flat = self.call(py, args, method)?;
         split(py, &flat, &[n], &[k])
     }
 
@@ -368,9 +354,8 @@ impl PyRobot {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.dof();
         let a = matrix_arg(A, "A")?;
-        let q = Input::new(q, "q")?;
-        let flat = self.per_rows(py, &[(&q, n)], &[2 * n * n], |r, _, x, out| {
-            let (p, p_ddq) = r.constraint_projections(x[0], &a)?;
+        let flat = self.per_q(py, q, &[2 * n * n], |r, _, q, out| {
+            let (p, p_ddq) = r.constraint_projections(q, &a)?;
             write_matrix(&p, &mut out[..n * n]);
             write_matrix(&p_ddq, &mut out[n * n..]);
             Ok(())

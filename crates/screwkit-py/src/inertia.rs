@@ -4,7 +4,8 @@
 //! the same way; the closed forms take plain floats. Each body only converts: items in, one core
 //! call, items out.
 
-use crate::convert::{arr6, binary, m3, m4, rows3, rows6, run, to_array, tolerance, unary, v3, v6, Input};
+use crate::convert::{arr6, m3, m4, rows3, rows6, to_array, tolerance, v3, v6, Input};
+use crate::dispatch::{binary, run, unary};
 use crate::errors::{to_py, OrRaise};
 use nalgebra::Matrix6;
 use pyo3::prelude::*;

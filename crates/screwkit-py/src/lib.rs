@@ -5,6 +5,7 @@
 
 mod control;
 mod convert;
+mod dispatch;
 mod dynamics;
 mod errors;
 mod ik;

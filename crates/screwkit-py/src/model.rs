@@ -2,12 +2,13 @@
 //! methods, `screwkit.robots`, and the screw-list functions `screwkit.mr` uses.
 //!
 //! Every method that takes joints takes one vector (n,) or a batch (..., n); batches run in
-//! parallel with one workspace per thread.
+//! parallel with one workspace per thread (see `dispatch`).
 
-use crate::convert::{m4, rows4, slice_to_array, to_array, tolerance, Input};
+use crate::convert::{m4, rows4, to_array, tolerance, Input};
+use crate::dispatch::{Arg, Method};
 use crate::errors::{OrRaise, ScrewkitError};
 use numpy::ndarray::Array2;
-use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use screwkit::batch;
@@ -111,247 +112,12 @@ impl PyRobot {
     }
 
     /// Runs `f` with the kept workspace, or a fresh one while another thread holds it.
-    fn with_workspace<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
+    #[inline]
+    pub(crate) fn with_workspace<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
         match self.scratch.try_lock() {
             Ok(mut kept) => f(kept.get_or_insert_with(|| self.inner.workspace())),
             Err(_) => f(&mut self.inner.workspace()),
         }
-    }
-
-    /// Runs `f` on each configuration of `q` ((n,) or (..., n)), each writing its result of shape
-    /// `item` (row-major) into its slice of the output.
-    fn per_q<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        what: &'static str,
-        item: &[usize],
-        f: impl Fn(&Robot, &mut Workspace, &[f64], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.per_input(py, &Input::new(q, what)?, what, item, f)
-    }
-
-    /// [`PyRobot::per_q`] on an input already converted.
-    fn per_input<'py>(
-        &self,
-        py: Python<'py>,
-        x: &Input,
-        what: &'static str,
-        item: &[usize],
-        f: impl Fn(&Robot, &mut Workspace, &[f64], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.inner.dof();
-        let lead = x.leading(&[n])?;
-        let robot = &*self.inner;
-        let item_len: usize = item.iter().product();
-        let values = x.values();
-        if lead.is_empty() {
-            // One configuration: no batch machinery, and the kept workspace.
-            let mut out = vec![0.0; item_len];
-            screwkit::ensure_finite(what, &values).or_raise()?;
-            self.with_workspace(|ws| f(robot, ws, &values, &mut out)).or_raise()?;
-            return to_array(py, out, item);
-        }
-        let mut out = vec![0.0; values.len() / n * item_len];
-        let batched = !lead.is_empty();
-        let run = |v: &[f64], out: &mut [f64]| {
-            batch::map_rows_into(
-                what,
-                v,
-                n,
-                out,
-                item_len,
-                batched,
-                || robot.workspace(),
-                |ws, row, o| f(robot, ws, row, o),
-            )
-        };
-        if values.len() / n >= 64 {
-            py.detach(|| run(&values, &mut out))
-        } else {
-            run(&values, &mut out)
-        }
-        .or_raise()?;
-        let shape: Vec<usize> = lead.iter().chain(item).copied().collect();
-        to_array(py, out, &shape)
-    }
-}
-
-impl PyRobot {
-    /// The single-call fast path of the hot methods: every joint argument a float64 vector of
-    /// length n, copied out with no batch bookkeeping, and the kept workspace. `None` when an
-    /// argument is anything else: the general path then handles it, or reports what is wrong.
-    /// `fixed` follows the joint arguments (defaults such as gravity).
-    pub(crate) fn single<'py, const K: usize>(
-        &self,
-        py: Python<'py>,
-        args: [(&Bound<'py, PyAny>, &'static str); K],
-        fixed: &[&[f64]],
-        item: &[usize],
-        f: impl FnOnce(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()>,
-    ) -> Option<PyResult<Bound<'py, PyAny>>> {
-        let n = self.inner.dof();
-        let mut values: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
-        for (v, (obj, _)) in values.iter_mut().zip(&args) {
-            let a = obj.cast::<PyArray1<f64>>().ok()?;
-            if PyUntypedArrayMethods::len(a) != n {
-                return None;
-            }
-            *v = a.to_vec().ok()?;
-        }
-        for (v, (_, what)) in values.iter().zip(&args) {
-            if let Err(e) = screwkit::ensure_finite(what, v) {
-                return Some(Err(crate::errors::to_py(&e)));
-            }
-        }
-        let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-        for (part, v) in parts
-            .iter_mut()
-            .zip(values.iter().map(Vec::as_slice).chain(fixed.iter().copied()))
-        {
-            *part = v;
-        }
-        let parts = &parts[..(K + fixed.len()).min(MAX_INPUTS)];
-        let len: usize = item.iter().product();
-        let (mut stack, mut heap) = ([0.0; 64], Vec::new());
-        let out: &mut [f64] = if len <= stack.len() {
-            &mut stack[..len]
-        } else {
-            heap.resize(len, 0.0);
-            &mut heap
-        };
-        let robot = &*self.inner;
-        Some(
-            self.with_workspace(|ws| f(robot, ws, parts, out))
-                .or_raise()
-                .and_then(|()| slice_to_array(py, out, item)),
-        )
-    }
-}
-
-impl PyRobot {
-    /// The batch path of the hot methods, through the core's batch kernels (SIMD lanes across
-    /// items, threads across chunks): every input a batch of rows of n with the same leading
-    /// dimensions. `None` otherwise (the general path then handles it).
-    pub(crate) fn batched<'py>(
-        &self,
-        py: Python<'py>,
-        inputs: &[&Input],
-        item: &[usize],
-        f: impl FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
-    ) -> Option<PyResult<Bound<'py, PyAny>>> {
-        let n = self.inner.dof();
-        let lead = inputs.first()?.leading(&[n]).ok()?;
-        if lead.is_empty() || n == 0 {
-            return None;
-        }
-        for x in inputs {
-            if x.leading(&[n]).ok()? != lead {
-                return None;
-            }
-        }
-        let rows: usize = lead.iter().product();
-        let mut out = vec![0.0; rows * item.iter().product::<usize>()];
-        let values: Vec<_> = inputs.iter().map(|x| x.values()).collect();
-        let parts: Vec<&[f64]> = values.iter().map(|v| &**v).collect();
-        let robot = &*self.inner;
-        let result = if rows >= 64 {
-            py.detach(|| f(robot, &parts, &mut out))
-        } else {
-            f(robot, &parts, &mut out)
-        };
-        let shape: Vec<usize> = lead.iter().chain(item).copied().collect();
-        Some(result.or_raise().and_then(|()| to_array(py, out, &shape)))
-    }
-}
-
-/// The most inputs a robot method takes per row (q, dq, τ, gravity, a tip wrench, Ȧθ̇).
-const MAX_INPUTS: usize = 6;
-
-impl PyRobot {
-    /// Like `per_q` for several inputs with their own row lengths (q, dq, … of n; a wrench of 6):
-    /// each is one row or a batch with the same leading dimensions as the others, and a single
-    /// row pairs with every row of the batch. `f` gets the rows in order.
-    pub(crate) fn per_rows<'py>(
-        &self,
-        py: Python<'py>,
-        inputs: &[(&Input, usize)],
-        item: &[usize],
-        f: impl Fn(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let mut lead: Vec<usize> = Vec::new();
-        for (x, len) in inputs {
-            let l = x.leading(&[*len])?;
-            if !l.is_empty() {
-                if !lead.is_empty() && l != lead {
-                    return Err(crate::errors::to_py(&Error::Shape {
-                        what: x.what,
-                        expected: format!("batch dimensions {lead:?} (those of the other inputs) or a single row"),
-                        got: format!("{:?}", x.shape()),
-                    }));
-                }
-                lead = l;
-            }
-        }
-        let robot = &*self.inner;
-        let item_len: usize = item.iter().product();
-        if lead.is_empty() {
-            // One row of each input: no batch machinery, and the kept workspace.
-            let values: Vec<_> = inputs.iter().map(|(x, _)| x.values()).collect();
-            let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-            for ((part, v), (x, _)) in parts.iter_mut().zip(&values).zip(inputs) {
-                screwkit::ensure_finite(x.what, v).or_raise()?;
-                *part = v;
-            }
-            let mut out = vec![0.0; item_len];
-            let parts = &parts[..inputs.len().min(MAX_INPUTS)];
-            self.with_workspace(|ws| f(robot, ws, parts, &mut out)).or_raise()?;
-            return to_array(py, out, item);
-        }
-        let rows: usize = lead.iter().product();
-        let width: usize = inputs.iter().map(|(_, len)| len).sum();
-        // One combined row per item: the inputs side by side (a single row repeated).
-        let mut flat = Vec::with_capacity(rows * width);
-        for r in 0..rows {
-            for (x, len) in inputs {
-                let v = x.values();
-                let k = if v.len() == *len { 0 } else { r };
-                flat.extend_from_slice(&v[k * len..(k + 1) * len]);
-            }
-        }
-        let lens: Vec<usize> = inputs.iter().map(|(_, len)| *len).collect();
-        let mut out = vec![0.0; rows * item_len];
-        let batched = !lead.is_empty();
-        let what = inputs.first().map_or("q", |(x, _)| x.what);
-        let run = |out: &mut [f64]| {
-            batch::map_rows_into(
-                what,
-                &flat,
-                width,
-                out,
-                item_len,
-                batched,
-                || robot.workspace(),
-                |ws, row, o| {
-                    // At most MAX_INPUTS inputs (the callers are fixed): an array, no allocation per row.
-                    let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-                    let mut start = 0;
-                    for (part, len) in parts.iter_mut().zip(&lens) {
-                        *part = &row[start..start + len];
-                        start += len;
-                    }
-                    f(robot, ws, &parts[..lens.len().min(MAX_INPUTS)], o)
-                },
-            )
-        };
-        if rows >= 64 {
-            py.detach(|| run(&mut out))
-        } else {
-            run(&mut out)
-        }
-        .or_raise()?;
-        let shape: Vec<usize> = lead.iter().chain(item).copied().collect();
-        to_array(py, out, &shape)
     }
 }
 
@@ -661,34 +427,25 @@ impl PyRobot {
     /// frame="body", eq. 4.16; the two agree to rounding).
     #[pyo3(signature = (q, frame = "space"))]
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
-        let frame = frame_arg(frame)?;
-        let fk = move |r: &Robot, q: &[f64], out: &mut [f64]| -> screwkit::Result<()> {
-            write_se3(
-                &match frame {
-                    Frame::Space => r.fk(q)?,
-                    Frame::Body => r.fk_body(q)?,
-                },
-                out,
-            );
+        let (frame, n) = (frame_arg(frame)?, self.inner.dof());
+        let fk = move |r: &Robot, _: &mut Workspace, x: &[&[f64]], out: &mut [f64]| -> screwkit::Result<()> {
+            let t = match frame {
+                Frame::Space => r.fk(x[0])?,
+                Frame::Body => r.fk_body(x[0])?,
+            };
+            write_se3(&t, out);
             Ok(())
         };
-        if let Some(done) = self.single(py, [(q, "q")], &[], &[4, 4], |r, _, x, out| fk(r, x[0], out)) {
-            return done;
-        }
-        let x = Input::new(q, "q")?;
-        if frame == Frame::Space {
-            if let Some(done) = self.batched(py, &[&x], &[4, 4], |r, p, out| r.fk_batch(p[0], out)) {
-                return done;
-            }
-        }
-        self.per_input(py, &x, "q", &[4, 4], move |r, _, q, out| fk(r, q, out))
+        // The batch kernel computes the space form (the body form agrees only to rounding).
+        let method = Method::new(&[4, 4], fk).batch_if(frame == Frame::Space, |r, x, out| r.fk_batch(x[0], out));
+        self.call(py, [Arg::rows(q, "q", n)], method)
     }
 
     /// link_poses(q) -> (..., n + 1, 4, 4): the poses of the link frames {1}, …, {n+1} (the last
     /// is the end-effector; for a URDF robot the frames sit at the links' centres of mass).
     fn link_poses<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let count = self.inner.dof() + 1;
-        self.per_q(py, q, "q", &[count, 4, 4], |r, _, q, out| {
+        self.per_q(py, q, &[count, 4, 4], |r, _, q, out| {
             for (t, o) in r.link_poses(q)?.iter().zip(out.chunks_exact_mut(16)) {
                 write_se3(t, o);
             }
@@ -701,18 +458,12 @@ impl PyRobot {
     #[pyo3(signature = (q, frame = "space"))]
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
         let (frame, n) = (frame_arg(frame)?, self.inner.dof());
-        let jacobian = move |r: &Robot, ws: &mut Workspace, q: &[f64], out: &mut [f64]| {
-            write_6xn(r.jacobian_into(ws, q, frame)?, out);
+        let method = Method::new(&[6, n], move |r, ws, x, out| {
+            write_6xn(r.jacobian_into(ws, x[0], frame)?, out);
             Ok(())
-        };
-        if let Some(done) = self.single(py, [(q, "q")], &[], &[6, n], |r, ws, x, out| jacobian(r, ws, x[0], out)) {
-            return done;
-        }
-        let x = Input::new(q, "q")?;
-        if let Some(done) = self.batched(py, &[&x], &[6, n], |r, p, out| r.jacobian_batch(p[0], frame, out)) {
-            return done;
-        }
-        self.per_input(py, &x, "q", &[6, n], jacobian)
+        })
+        .batch(move |r, x, out| r.jacobian_batch(x[0], frame, out));
+        self.call(py, [Arg::rows(q, "q", n)], method)
     }
 
     /// joint_torques(q, wrench, frame="space") -> (..., n): τ = Jᵀ F (MR eq. 5.26), the torques
@@ -731,7 +482,7 @@ impl PyRobot {
         screwkit::ensure_finite("wrench", &f).or_raise()?;
         let f = nalgebra::Vector6::from_column_slice(&f);
         let n = self.inner.dof();
-        self.per_q(py, q, "q", &[n], move |r, ws, q, out| {
+        self.per_q(py, q, &[n], move |r, ws, q, out| {
             let j = r.jacobian_into(ws, q, frame)?;
             out.copy_from_slice((j.transpose() * f).as_slice());
             Ok(())
@@ -743,7 +494,7 @@ impl PyRobot {
     #[pyo3(signature = (q, tol = SINGULARITY_TOLERANCE))]
     fn is_singular<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, tol: f64) -> PyResult<Bound<'py, PyAny>> {
         let tol = tolerance(tol)?;
-        let out = self.per_q(py, q, "q", &[], move |r, _, q, out| {
+        let out = self.per_q(py, q, &[], move |r, _, q, out| {
             out[0] = if r.is_singular(q, tol)? { 1.0 } else { 0.0 };
             Ok(())
         })?;
@@ -833,7 +584,7 @@ impl PyRobot {
         let (part, frame) = (part_arg(part)?, frame_arg(frame)?);
         let k = if part == EllipsoidPart::Full { 6 } else { 3 };
         // One flat row per configuration: axes (k·k), lengths (k), μ1, μ2, μ3.
-        let flat = self.per_q(py, q, "q", &[k * k + k + 3], move |r, _, q, out| {
+        let flat = self.per_q(py, q, &[k * k + k + 3], move |r, _, q, out| {
             let e = if force {
                 r.force_ellipsoid(q, part, frame)?
             } else {

@@ -3,10 +3,8 @@
 //! Every function takes one item or a batch with leading dimensions and returns results stacked
 //! the same way. Each body only converts: items in, one core call, items out.
 
-use crate::convert::{
-    arr3, arr4, arr6, binary, m3, m4, rows3, rows4, rows6, tolerance, unary, unary_bool, unary_pair, unary_scalar, v3,
-    v4, v6, Input,
-};
+use crate::convert::{arr3, arr4, arr6, m3, m4, rows3, rows4, rows6, tolerance, v3, v4, v6, Input};
+use crate::dispatch::{binary, unary, unary_bool, unary_pair, unary_scalar};
 use crate::errors::OrRaise;
 use pyo3::prelude::*;
 use screwkit::rigid::{self, Se3, So3, Twist, Wrench, DEFAULT_TOLERANCE, QUATERNION_TOLERANCE};

@@ -1,0 +1,488 @@
+//! Batch dispatch: how a call with one item or a batch of items reaches the core.
+//!
+//! Two families of entry points:
+//! - per-item functions of fixed-size items (Chapter 3, §8.2: rotations, transforms, inertias):
+//!   [`unary`], [`binary`] and their variants map a core function over `(..., *item)` arrays;
+//! - the methods of `screwkit.Robot`: each declares its arguments ([`Arg`]) and its forms
+//!   ([`Method`]: one row through the core, and optionally the core's batch kernel) once, and
+//!   [`PyRobot::call`] picks the path. Every argument form (left out, given as a number array, a
+//!   list, one row or a batch) goes through that one function, so no path is reserved for calls
+//!   that leave their optional arguments out.
+//!
+//! No math here: only shapes, the GIL and which core function runs.
+
+use crate::convert::{slice_to_array, to_array, Input};
+use crate::errors::{to_py, OrRaise};
+use crate::model::PyRobot;
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
+use screwkit::model::{Robot, Workspace};
+use screwkit::Error;
+use std::borrow::Cow;
+
+/// Robot batches of at least this many rows run with the GIL released.
+///
+/// A robot row costs from about 100 ns (forward kinematics) to tens of µs (Christoffel symbols),
+/// so at 64 rows the work outweighs releasing and retaking the GIL, and other Python threads
+/// can run meanwhile. Releasing is not parallelism: the core splits a batch across threads
+/// itself, later, and always with the GIL already released here, since this threshold is below
+/// both of the core's: [`batch::PARALLEL_MIN_ROWS`] (512 rows, the SIMD batch kernels
+/// behind [`Robot::fk_batch`] and the dynamics batches) and `PARALLEL_MIN_ITEMS / 8` (256 rows,
+/// [`batch::map_rows_into`], the row-by-row path). Per-item functions ([`run`], [`binary`]) keep
+/// the GIL up to [`PARALLEL_MIN_ITEMS`] (2048) items, where their items (about 60 ns each) also
+/// start running on several threads.
+pub(crate) const GIL_RELEASE_MIN_ROWS: usize = 64;
+
+const _: () =
+    assert!(GIL_RELEASE_MIN_ROWS <= PARALLEL_MIN_ITEMS / 8 && GIL_RELEASE_MIN_ROWS <= batch::PARALLEL_MIN_ROWS);
+
+// ---------------------------------------------------------------- per-item functions
+
+fn shape_of(lead: &[usize], item: &[usize]) -> Vec<usize> {
+    lead.iter().chain(item).copied().collect()
+}
+
+/// Runs `f` on every `I`-item of `x`; large batches run without the GIL (the input is already a
+/// copy that Rust owns).
+pub(crate) fn run<const I: usize, O: Send>(
+    py: Python<'_>,
+    x: &Input,
+    batched: bool,
+    f: impl Fn(&[f64; I]) -> screwkit::Result<O> + Sync + Send,
+) -> PyResult<Vec<O>> {
+    let (values, what) = (x.slice(), x.what);
+    if values.len() / I.max(1) >= PARALLEL_MIN_ITEMS {
+        py.detach(|| batch::map::<I, O>(what, values, batched, f)).or_raise()
+    } else {
+        batch::map::<I, O>(what, values, batched, f).or_raise()
+    }
+}
+
+/// Shape (..., *item_in) → (..., *item_out) through a per-item function.
+pub(crate) fn unary<'py, const I: usize, const O: usize>(
+    py: Python<'py>,
+    x: &Input,
+    item_in: &[usize],
+    item_out: &[usize],
+    f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let lead = x.leading(item_in)?;
+    let out = run::<I, [f64; O]>(py, x, !lead.is_empty(), f)?;
+    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
+}
+
+/// Shape (..., *item_in) → a float, or an array of shape (...) for a batch.
+pub(crate) fn unary_scalar<'py, const I: usize>(
+    py: Python<'py>,
+    x: &Input,
+    item_in: &[usize],
+    f: impl Fn(&[f64; I]) -> screwkit::Result<f64> + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let lead = x.leading(item_in)?;
+    let out = run::<I, f64>(py, x, !lead.is_empty(), f)?;
+    to_array(py, out, &lead)
+}
+
+/// Shape (..., *item_in) → a bool, or a bool array of shape (...) for a batch.
+pub(crate) fn unary_bool<'py, const I: usize>(
+    py: Python<'py>,
+    x: &Input,
+    item_in: &[usize],
+    f: impl Fn(&[f64; I]) -> screwkit::Result<bool> + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let lead = x.leading(item_in)?;
+    let out = run::<I, bool>(py, x, !lead.is_empty(), f)?;
+    if lead.is_empty() {
+        Ok(pyo3::types::PyBool::new(py, out[0]).to_owned().into_any())
+    } else {
+        Ok(PyArray1::from_vec(py, out).reshape(lead)?.into_any())
+    }
+}
+
+/// Shape (..., *item_in) → a pair of arrays (..., *a) and (..., *b), from a per-item function
+/// returning the `A` values of the first followed by the `B` values of the second.
+pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
+    py: Python<'py>,
+    x: &Input,
+    item_in: &[usize],
+    (a, b): (&[usize], &[usize]),
+    f: impl Fn(&[f64; I]) -> screwkit::Result<([f64; A], [f64; B])> + Sync + Send,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let lead = x.leading(item_in)?;
+    let out = run::<I, ([f64; A], [f64; B])>(py, x, !lead.is_empty(), f)?;
+    let (first, second): (Vec<[f64; A]>, Vec<[f64; B]>) = out.into_iter().unzip();
+    let first = to_array(py, first.into_flattened(), &shape_of(&lead, a))?;
+    let second = to_array(py, second.into_flattened(), &shape_of(&lead, b))?;
+    Ok((first, second))
+}
+
+/// Two inputs paired item by item (one of them may be a single item) → (..., *item_out).
+pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
+    py: Python<'py>,
+    x: &Input,
+    y: &Input,
+    (item_x, item_y, item_out): (&[usize], &[usize], &[usize]),
+    f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<[f64; O]> + Sync + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (lx, ly) = (x.leading(item_x)?, y.leading(item_y)?);
+    if !lx.is_empty() && !ly.is_empty() && lx != ly {
+        return Err(to_py(&Error::Shape {
+            what: y.what,
+            expected: format!("batch dimensions {lx:?} (those of {}) or a single item", x.what),
+            got: format!("batch dimensions {ly:?}"),
+        }));
+    }
+    let lead = if lx.is_empty() { ly } else { lx };
+    let batched = !lead.is_empty();
+    let (vx, vy, what) = (x.slice(), y.slice(), (x.what, y.what));
+    let out = if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
+        py.detach(|| batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f))
+    } else {
+        batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f)
+    }
+    .or_raise()?;
+    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
+}
+
+// ---------------------------------------------------------------- robot methods
+
+/// The most inputs a robot method takes per row (q, dq, τ, gravity, a tip wrench, Ȧθ̇).
+const MAX_INPUTS: usize = 6;
+
+/// Results up to this many values are written on the stack in single calls.
+const STACK_RESULT: usize = 64;
+
+/// Where an argument's values come from.
+#[derive(Clone, Copy)]
+enum Source<'a, 'py> {
+    /// A Python object, converted here.
+    Object(&'a Bound<'py, PyAny>),
+    /// An input the method has already converted.
+    Converted(&'a Input),
+    /// The default of an argument left out: one row.
+    Default(&'a [f64]),
+}
+
+/// One argument of a robot method: its name, where its values come from, the length of one row
+/// of it, and how the core's batch kernel takes it.
+#[derive(Clone, Copy)]
+pub(crate) struct Arg<'a, 'py> {
+    what: &'static str,
+    source: Source<'a, 'py>,
+    len: usize,
+    /// The batch kernel takes one row of it for every item (gravity, a tip wrench); otherwise
+    /// one row per item (q, dq, …).
+    shared: bool,
+}
+
+impl<'a, 'py> Arg<'a, 'py> {
+    /// Rows of `len` values (q, dq, ddq, tau: n), one row or a batch; a single row pairs with
+    /// every row of the other arguments' batch.
+    pub(crate) fn rows(obj: &'a Bound<'py, PyAny>, what: &'static str, len: usize) -> Self {
+        Arg {
+            what,
+            source: Source::Object(obj),
+            len,
+            shared: false,
+        }
+    }
+
+    /// A row that is the same for every item in the core's batch kernels (gravity, a tip
+    /// wrench): `default` (its length the row's) when left out. Given as a batch of rows, it
+    /// pairs row by row like [`Arg::rows`] (and the batch then goes row by row).
+    pub(crate) fn shared(obj: Option<&'a Bound<'py, PyAny>>, what: &'static str, default: &'a [f64]) -> Self {
+        Arg {
+            what,
+            source: obj.map_or(Source::Default(default), Source::Object),
+            len: default.len(),
+            shared: true,
+        }
+    }
+
+    /// [`Arg::shared`] for an argument the method converted already (to fix the order in which
+    /// conversion errors are reported).
+    pub(crate) fn shared_input(x: Option<&'a Input>, what: &'static str, default: &'a [f64]) -> Self {
+        Arg {
+            what,
+            source: x.map_or(Source::Default(default), Source::Converted),
+            len: default.len(),
+            shared: true,
+        }
+    }
+
+    fn input(&self) -> PyResult<Cow<'a, Input>> {
+        Ok(match self.source {
+            Source::Object(obj) => Cow::Owned(Input::new(obj, self.what)?),
+            Source::Converted(x) => Cow::Borrowed(x),
+            Source::Default(d) => Cow::Owned(Input::from_values(self.what, vec![d.len()], d.to_vec())),
+        })
+    }
+}
+
+/// The row form of a robot method: the robot, a workspace, one row of each argument (in the
+/// order of the [`Arg`]s), and the result's slice to write.
+pub(crate) trait RowFn:
+    Fn(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Sync + Send
+{
+}
+impl<F: Fn(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Sync + Send> RowFn for F {}
+
+/// The batch form of a robot method: the robot, every argument (the per-item ones as N rows
+/// side by side, the shared ones as one row), and the N results to write.
+pub(crate) trait BatchFn: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send {}
+impl<F: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send> BatchFn for F {}
+
+/// A method without a batch kernel.
+pub(crate) type NoBatch = fn(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()>;
+
+/// How a robot method computes: the shape of one result, its row form (single calls, and batches
+/// the kernel does not cover) and optionally the core's batch kernel (SIMD lanes across items,
+/// threads across chunks), which must equal the row form item by item.
+pub(crate) struct Method<R, B> {
+    /// The result's shape (rank ≤ 3), first `rank` entries, and its number of values.
+    item: [usize; 3],
+    rank: usize,
+    len: usize,
+    row: R,
+    batch: Option<B>,
+}
+
+impl<R, B> Method<R, B> {
+    fn item(&self) -> &[usize] {
+        &self.item[..self.rank]
+    }
+}
+
+impl<R> Method<R, NoBatch>
+where
+    R: Fn(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
+{
+    /// A method whose items all go through `row`; results of shape `item` (of rank 3 at most).
+    pub(crate) fn new(item: &[usize], row: R) -> Self {
+        let mut dims = [0; 3];
+        dims[..item.len()].copy_from_slice(item);
+        Method {
+            item: dims,
+            rank: item.len(),
+            len: item.iter().product(),
+            row,
+            batch: None,
+        }
+    }
+
+    /// The same method with a batch kernel for batches of every per-item argument (with the same
+    /// leading dimensions) and one row of every shared one.
+    pub(crate) fn batch<B>(self, batch: B) -> Method<R, B>
+    where
+        B: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
+    {
+        self.batch_if(true, batch)
+    }
+
+    /// [`Method::batch`] where the core has a kernel for these arguments only when `available`.
+    pub(crate) fn batch_if<B>(self, available: bool, batch: B) -> Method<R, B>
+    where
+        B: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
+    {
+        Method {
+            item: self.item,
+            rank: self.rank,
+            len: self.len,
+            row: self.row,
+            batch: available.then_some(batch),
+        }
+    }
+}
+
+impl PyRobot {
+    /// Runs a robot method on its arguments: one row of each (one result of shape `item`), or
+    /// batches with the same leading dimensions, a single row pairing with every row of the
+    /// others (results stacked along the leading dimensions).
+    ///
+    /// The paths, in order: every argument a float64 vector of its row length, or left out (one
+    /// call: no conversion bookkeeping, the kept workspace); one row of each in any other form;
+    /// the batch kernel, when the method has one and the batch is of its form; row by row.
+    pub(crate) fn call<'py, const K: usize, R: RowFn, B: BatchFn>(
+        &self,
+        py: Python<'py>,
+        args: [Arg<'_, 'py>; K],
+        method: Method<R, B>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if let Some(done) = self.one_row_fast(py, &args, &method) {
+            return done;
+        }
+        let inputs = args.iter().map(Arg::input).collect::<PyResult<Vec<_>>>()?;
+        let n = self.inner.dof();
+        let mut lead: Vec<usize> = Vec::new();
+        let mut leads = Vec::with_capacity(args.len());
+        for (x, a) in inputs.iter().zip(args) {
+            let l = x.leading(&[a.len])?;
+            if !l.is_empty() {
+                if !lead.is_empty() && l != lead {
+                    return Err(to_py(&Error::Shape {
+                        what: x.what,
+                        expected: format!("batch dimensions {lead:?} (those of the other inputs) or a single row"),
+                        got: format!("{:?}", x.shape()),
+                    }));
+                }
+                lead.clone_from(&l);
+            }
+            leads.push(l);
+        }
+        let values: Vec<&[f64]> = inputs.iter().map(|x| x.slice()).collect();
+        if lead.is_empty() {
+            return self.one_row(py, &values, &args, &method);
+        }
+        let kernel_form = n > 0 && args.iter().zip(&leads).all(|(a, l)| l.is_empty() == a.shared);
+        let shape = shape_of(&lead, method.item());
+        let rows: usize = lead.iter().product();
+        let mut out = vec![0.0; rows * method.len];
+        let (robot, item_len) = (&*self.inner, method.len);
+        let Method { row, batch, .. } = method;
+        let result = match batch {
+            Some(kernel) if kernel_form => without_gil_from(py, rows, || kernel(robot, &values, &mut out)),
+            _ => {
+                let lens: Vec<usize> = args.iter().map(|a| a.len).collect();
+                let what = inputs.first().map_or("q", |x| x.what);
+                without_gil_from(py, rows, || {
+                    by_rows(robot, what, &values, &lens, rows, item_len, &mut out, &row)
+                })
+            }
+        };
+        result.or_raise()?;
+        to_array(py, out, &shape)
+    }
+
+    /// One row of each argument, as a float64 vector or its default; `None` when an argument is
+    /// anything else (the general path then handles it, or reports what is wrong).
+    #[inline(always)]
+    fn one_row_fast<'py, const K: usize, R: RowFn, B>(
+        &self,
+        py: Python<'py>,
+        args: &[Arg<'_, 'py>; K],
+        method: &Method<R, B>,
+    ) -> Option<PyResult<Bound<'py, PyAny>>> {
+        let mut owned: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+        for (v, a) in owned.iter_mut().zip(args) {
+            if let Source::Object(obj) = a.source {
+                let x = obj.cast::<PyArray1<f64>>().ok()?;
+                if PyUntypedArrayMethods::len(x) != a.len {
+                    return None;
+                }
+                *v = x.to_vec().ok()?;
+            }
+        }
+        let mut values: [&[f64]; K] = [&[]; K];
+        for ((value, v), a) in values.iter_mut().zip(&owned).zip(args) {
+            *value = match a.source {
+                Source::Object(_) => v,
+                Source::Converted(x) if x.shape() == [a.len] => x.slice(),
+                Source::Converted(_) => return None,
+                Source::Default(d) => d,
+            };
+        }
+        Some(self.one_row(py, &values, args, method))
+    }
+
+    /// One row of each argument: checked finite in order (the defaults are), then the row form
+    /// with the kept workspace.
+    #[inline(always)]
+    fn one_row<'py, R: RowFn, B>(
+        &self,
+        py: Python<'py>,
+        values: &[&[f64]],
+        args: &[Arg<'_, 'py>],
+        method: &Method<R, B>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        for (v, a) in values.iter().zip(args) {
+            if !matches!(a.source, Source::Default(_)) {
+                screwkit::ensure_finite(a.what, v).or_raise()?;
+            }
+        }
+        let len = method.len;
+        let (mut stack, mut heap) = ([0.0; STACK_RESULT], Vec::new());
+        let out: &mut [f64] = if len <= STACK_RESULT {
+            &mut stack[..len]
+        } else {
+            heap.resize(len, 0.0);
+            &mut heap
+        };
+        let robot = &*self.inner;
+        self.with_workspace(|ws| (method.row)(robot, ws, values, out))
+            .or_raise()?;
+        slice_to_array(py, out, method.item())
+    }
+
+    /// A method of the joint values alone: `f(robot, workspace, q, result)` on each row of `q`.
+    pub(crate) fn per_q<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        item: &[usize],
+        f: impl Fn(&Robot, &mut Workspace, &[f64], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.inner.dof();
+        self.call(
+            py,
+            [Arg::rows(q, "q", n)],
+            Method::new(item, move |r, ws, x, out| f(r, ws, x[0], out)),
+        )
+    }
+}
+
+/// Runs `f` without the GIL for batches of [`GIL_RELEASE_MIN_ROWS`] rows or more.
+fn without_gil_from<T: Send>(py: Python<'_>, rows: usize, f: impl FnOnce() -> T + Send) -> T {
+    if rows >= GIL_RELEASE_MIN_ROWS {
+        py.detach(f)
+    } else {
+        f()
+    }
+}
+
+/// A batch row by row through the row form, one workspace per thread: the arguments side by side
+/// in one combined row per item (a single row repeated), checked finite as a whole.
+#[allow(clippy::too_many_arguments)]
+fn by_rows(
+    robot: &Robot,
+    what: &'static str,
+    values: &[&[f64]],
+    lens: &[usize],
+    rows: usize,
+    item_len: usize,
+    out: &mut [f64],
+    row: &impl RowFn,
+) -> screwkit::Result<()> {
+    let width: usize = lens.iter().sum();
+    let combined: Cow<'_, [f64]> = if let [only] = values {
+        Cow::Borrowed(only)
+    } else {
+        let mut flat = Vec::with_capacity(rows * width);
+        for r in 0..rows {
+            for (v, len) in values.iter().zip(lens) {
+                let k = if v.len() == *len { 0 } else { r };
+                flat.extend_from_slice(&v[k * len..(k + 1) * len]);
+            }
+        }
+        Cow::Owned(flat)
+    };
+    batch::map_rows_into(
+        what,
+        &combined,
+        width,
+        out,
+        item_len,
+        true,
+        || robot.workspace(),
+        |ws, combined_row, o| {
+            // At most MAX_INPUTS arguments (the methods are fixed): an array, no allocation per row.
+            let mut parts: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            let mut start = 0;
+            for (part, len) in parts.iter_mut().zip(lens) {
+                *part = &combined_row[start..start + len];
+                start += len;
+            }
+            row(robot, ws, &parts[..lens.len().min(MAX_INPUTS)], o)
+        },
+    )
+}
