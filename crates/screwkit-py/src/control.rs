@@ -1,9 +1,10 @@
 //! Chapter 11 bindings: integrator steps, controllers and the simulation loop.
 
-use crate::convert::{to_array, Input};
+use crate::convert::{
+    self, finite_vector, matrix, number_or_vector, row_or_rows, shape_error, to_array, transform, vector, Input,
+};
 use crate::errors::{to_py, OrRaise};
 use crate::model::PyRobot;
-use crate::trajectory::{gravity, matrix_arg, shape_err, transform, vec_arg};
 use nalgebra::Vector6;
 use pyo3::prelude::*;
 use screwkit::control::{self as ctl, Controller, Gains, Integrator, Reference, TaskSpacePi, Torques};
@@ -17,10 +18,6 @@ type Sim<'py> = (
     Bound<'py, PyAny>,
     Bound<'py, PyAny>,
 );
-
-fn integrator(name: &str) -> PyResult<Integrator> {
-    Integrator::from_name(name).or_raise()
-}
 
 /// integrate_step(robot, q, dq, tau, dt, integrator="rk4", gravity=(0, 0, -9.81), f_tip=None)
 /// -> (q, dq): one step of length dt under the torques tau (held over the step), by forward
@@ -40,30 +37,22 @@ pub(crate) fn integrate_step<'py>(
     f_tip: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Pair<'py>> {
     let n = robot.inner.dof();
-    let (mut q, mut dq, tau) = (vec_arg(q, "q", n)?, vec_arg(dq, "dq", n)?, vec_arg(tau, "tau", n)?);
+    let (mut q, mut dq, tau) = (vector(q, "q", n)?, vector(dq, "dq", n)?, vector(tau, "tau", n)?);
     let f = match f_tip {
-        Some(f) => Wrench::from_vector(&Vector6::from_column_slice(&vec_arg(f, "f_tip", 6)?)),
+        Some(f) => Wrench::from_vector(&Vector6::from_column_slice(&vector(f, "f_tip", 6)?)),
         None => Wrench::default(),
     };
-    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    let (g, integ) = (convert::gravity(gravity)?, convert::integrator(integrator)?);
     ctl::step(&robot.inner, &mut q, &mut dq, &tau, &g, &f, dt, integ).or_raise()?;
     Ok((to_array(py, q, &[n])?, to_array(py, dq, &[n])?))
 }
 
 fn gains(kp: &Bound<'_, PyAny>, ki: &Bound<'_, PyAny>, kd: &Bound<'_, PyAny>, n: usize) -> PyResult<Gains> {
     // A number applies to every joint.
-    let one = |x: &Bound<'_, PyAny>, what: &'static str| -> PyResult<Vec<f64>> {
-        let v = Input::new(x, what)?;
-        match v.shape() {
-            [] => Ok(vec![v.values()[0]; n]),
-            [m] if *m == n => Ok(v.values().into_owned()),
-            s => Err(shape_err(what, format!("a number or ({n},)"), s)),
-        }
-    };
     Ok(Gains {
-        kp: one(kp, "kp")?,
-        ki: one(ki, "ki")?,
-        kd: one(kd, "kd")?,
+        kp: number_or_vector(kp, "kp", n)?,
+        ki: number_or_vector(ki, "ki", n)?,
+        kd: number_or_vector(kd, "kd", n)?,
     })
 }
 
@@ -74,17 +63,9 @@ fn reference(
     n: usize,
 ) -> PyResult<Reference> {
     // A single row (n,) is a set point.
-    let rows = |x: &Bound<'_, PyAny>, what: &'static str| -> PyResult<Vec<f64>> {
-        let v = Input::new(x, what)?;
-        match v.shape() {
-            [m] if *m == n => Ok(v.values().into_owned()),
-            [_, m] if *m == n => Ok(v.values().into_owned()),
-            s => Err(shape_err(what, format!("({n},) or (steps, {n})"), s)),
-        }
-    };
-    let q = rows(q_d, "q_d")?;
-    let dq = dq_d.map(|x| rows(x, "dq_d")).transpose()?;
-    let ddq = ddq_d.map(|x| rows(x, "ddq_d")).transpose()?;
+    let q = row_or_rows(q_d, "q_d", n)?;
+    let dq = dq_d.map(|x| row_or_rows(x, "dq_d", n)).transpose()?;
+    let ddq = ddq_d.map(|x| row_or_rows(x, "ddq_d", n)).transpose()?;
     Reference::new(n, q, dq, ddq).or_raise()
 }
 
@@ -146,15 +127,15 @@ pub(crate) fn simulate_torques<'py>(
     progress: bool,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
-    let (q0, dq0) = (vec_arg(q0, "q0", n)?, vec_arg(dq0, "dq0", n)?);
+    let (q0, dq0) = (vector(q0, "q0", n)?, vector(dq0, "dq0", n)?);
     let t = Input::new(tau, "tau")?;
     let vals = t.values().into_owned();
     let source = match t.shape() {
         [m] if *m == n => Torques::Constant(&vals),
         [r, m] if *m == n && *r == steps => Torques::Table(&vals),
-        s => return Err(shape_err("tau", format!("({n},) or ({steps}, {n})"), s)),
+        s => return Err(shape_error("tau", format!("({n},) or ({steps}, {n})"), s)),
     };
-    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    let (g, integ) = (convert::gravity(gravity)?, convert::integrator(integrator)?);
     run(py, robot, &q0, &dq0, source, (dt, steps, integ), &g, progress)
 }
 
@@ -188,12 +169,12 @@ pub(crate) fn simulate_controlled<'py>(
     progress: bool,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
-    let (q0, dq0) = (vec_arg(q0, "q0", n)?, vec_arg(dq0, "dq0", n)?);
+    let (q0, dq0) = (vector(q0, "q0", n)?, vector(dq0, "dq0", n)?);
     let gains = self::gains(kp, ki, kd, n)?;
     let reference = self::reference(q_d, dq_d, ddq_d, n)?;
-    let (g, integ) = (self::gravity(gravity)?, self::integrator(integrator)?);
+    let (g, integ) = (convert::gravity(gravity)?, convert::integrator(integrator)?);
     let g_model = match model_gravity {
-        Some(x) => self::gravity(Some(x))?,
+        Some(x) => convert::gravity(Some(x))?,
         None => g,
     };
     if let Some(m) = model {
@@ -253,7 +234,7 @@ pub(crate) fn computed_torque<'py>(
     book_integral: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let n = model.inner.dof();
-    let v = |x: &Bound<'py, PyAny>, what| vec_arg(x, what, n);
+    let v = |x: &Bound<'py, PyAny>, what| vector(x, what, n);
     let (q, dq, e, qd, dqd, ddqd) = (
         v(q, "thetalist")?,
         v(dq, "dthetalist")?,
@@ -262,7 +243,7 @@ pub(crate) fn computed_torque<'py>(
         v(dq_d, "dthetalistd")?,
         v(ddq_d, "ddthetalistd")?,
     );
-    let g = self::gravity(Some(gravity))?;
+    let g = convert::gravity(Some(gravity))?;
     let gains = self::gains(kp, ki, kd, n)?;
     let tau = if book_integral {
         ctl::computed_torque_book(
@@ -308,15 +289,15 @@ pub(crate) fn simulate_control_book<'py>(
     int_res: usize,
 ) -> PyResult<Pair<'py>> {
     let n = robot.inner.dof();
-    let (q0, dq0) = (vec_arg(q0, "thetalist", n)?, vec_arg(dq0, "dthetalist", n)?);
-    let (qd, rows, _) = matrix_arg(q_d, "thetamatd", 0, n)?;
-    let (dqd, _, _) = matrix_arg(dq_d, "dthetamatd", rows, n)?;
-    let (ddqd, _, _) = matrix_arg(ddq_d, "ddthetamatd", rows, n)?;
+    let (q0, dq0) = (vector(q0, "thetalist", n)?, vector(dq0, "dthetalist", n)?);
+    let (qd, rows, _) = matrix(q_d, "thetamatd", 0, n)?;
+    let (dqd, _, _) = matrix(dq_d, "dthetamatd", rows, n)?;
+    let (ddqd, _, _) = matrix(ddq_d, "ddthetamatd", rows, n)?;
     let f = match f_tips {
-        Some(f) => matrix_arg(f, "Ftipmat", rows, 6)?.0,
+        Some(f) => matrix(f, "Ftipmat", rows, 6)?.0,
         None => vec![0.0; rows * 6],
     };
-    let (g, gm) = (self::gravity(Some(gravity))?, self::gravity(Some(gravity_model))?);
+    let (g, gm) = (convert::gravity(Some(gravity))?, convert::gravity(Some(gravity_model))?);
     let (r, m) = (&*robot.inner, &*model.inner);
     let (taus, qs) = py
         .detach(|| {
@@ -359,12 +340,11 @@ pub(crate) fn task_space_command<'py>(
     dt: f64,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
-    let q = vec_arg(q, "q", n)?;
+    let q = vector(q, "q", n)?;
     let x_d = transform(X_d, "X_d", screwkit::rigid::DEFAULT_TOLERANCE)?;
-    let v_d = Twist::from_vector(&Vector6::from_column_slice(&vec_arg(V_d, "V_d", 6)?));
+    let v_d = Twist::from_vector(&Vector6::from_column_slice(&vector(V_d, "V_d", 6)?));
     let g6 = self::gains(kp, ki, ki, 6)?;
-    let integral = vec_arg(integral, "integral", 6)?;
-    screwkit::ensure_finite("integral", &integral).or_raise()?;
+    let integral = finite_vector(integral, "integral", 6)?;
     let arr = |v: &[f64]| -> [f64; 6] { [v[0], v[1], v[2], v[3], v[4], v[5]] };
     let mut c = TaskSpacePi::new(arr(&g6.kp), arr(&g6.ki));
     c.integral = Vector6::from_column_slice(&integral);

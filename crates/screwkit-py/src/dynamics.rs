@@ -2,23 +2,16 @@
 //! `screwkit.mr` uses. Every method takes one state or a batch; inputs of shape (n,) (or (6,) for
 //! a tip wrench, (3,) for gravity) pair with every row of a batch.
 
-use crate::convert::{m4, to_array, Input};
+use crate::convert::{dmatrix, link_frame_list, screw_columns, spatial_inertias, to_array, write_rows, Input};
 use crate::dispatch::{Arg, Method};
 use crate::errors::OrRaise;
 use crate::model::PyRobot;
-use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 use pyo3::prelude::*;
 use screwkit::dynamics::DEFAULT_GRAVITY;
 use screwkit::model::{Frame, Robot, RobotDescription};
 use screwkit::rigid::{Se3, Wrench};
 use screwkit::Error;
-
-fn gravity_of(g: Option<&Bound<'_, PyAny>>) -> PyResult<Input> {
-    match g {
-        Some(g) => Input::new(g, "gravity"),
-        None => Ok(Input::from_values("gravity", vec![3], DEFAULT_GRAVITY.to_vec())),
-    }
-}
 
 /// The tip wrench when none is given.
 const NO_WRENCH: [f64; 6] = [0.0; 6];
@@ -29,28 +22,6 @@ fn g3(x: &[f64]) -> Vector3<f64> {
 
 fn wrench(x: &[f64]) -> Wrench {
     Wrench::from_vector(&Vector6::from_column_slice(x))
-}
-
-fn write_matrix(m: &DMatrix<f64>, out: &mut [f64]) {
-    let n = m.ncols();
-    for r in 0..m.nrows() {
-        for c in 0..n {
-            out[r * n + c] = m[(r, c)];
-        }
-    }
-}
-
-fn matrix_arg(a: &Bound<'_, PyAny>, what: &'static str) -> PyResult<DMatrix<f64>> {
-    let x = Input::new(a, what)?;
-    let shape = x.shape().to_vec();
-    if shape.len() != 2 {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what,
-            expected: "(k, n)".into(),
-            got: format!("{shape:?}"),
-        }));
-    }
-    Ok(DMatrix::from_row_slice(shape[0], shape[1], &x.values()))
 }
 
 /// Splits the last axis of `flat` (…, a + b) into two arrays (…, *shape_a) and (…, *shape_b).
@@ -185,7 +156,7 @@ impl PyRobot {
             py,
             args,
             Method::new(&[n, n], |r, _, x, out| {
-                write_matrix(&r.coriolis_matrix(x[0], x[1])?, out);
+                write_rows(&r.coriolis_matrix(x[0], x[1])?, out);
                 Ok(())
             }),
         )
@@ -197,7 +168,7 @@ impl PyRobot {
         let n = self.inner.dof();
         self.per_q(py, q, &[n, n, n], |r, _, q, out| {
             for (gi, o) in r.christoffel(q)?.iter().zip(out.chunks_exact_mut(n * n)) {
-                write_matrix(gi, o);
+                write_rows(gi, o);
             }
             Ok(())
         })
@@ -314,7 +285,7 @@ impl PyRobot {
         a_dot_dq: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.dof();
-        let a = matrix_arg(A, "A")?;
+        let a = dmatrix(A, "A")?;
         let k = a.nrows();
         let no_adq = vec![0.0; k];
         // Converted first, as it always was: its conversion error comes before the others'.
@@ -353,11 +324,11 @@ impl PyRobot {
         A: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.dof();
-        let a = matrix_arg(A, "A")?;
+        let a = dmatrix(A, "A")?;
         let flat = self.per_q(py, q, &[2 * n * n], |r, _, q, out| {
             let (p, p_ddq) = r.constraint_projections(q, &a)?;
-            write_matrix(&p, &mut out[..n * n]);
-            write_matrix(&p_ddq, &mut out[n * n..]);
+            write_rows(&p, &mut out[..n * n]);
+            write_rows(&p_ddq, &mut out[n * n..]);
             Ok(())
         })?;
         split(py, &flat, &[n, n], &[n, n])
@@ -386,7 +357,7 @@ impl PyRobot {
             Input::new(dq0, "dq0")?,
             Input::new(taus, "taus")?,
         );
-        let g = gravity_of(gravity)?;
+        let g = Input::or_default(gravity, "gravity", &DEFAULT_GRAVITY)?;
         if taus.shape().len() != 2 || taus.shape()[1] != n {
             return Err(crate::errors::to_py(&Error::Shape {
                 what: "taus",
@@ -475,29 +446,10 @@ pub(crate) fn robot_from_lists(
 static LAST_ROBOT: std::sync::Mutex<Option<(Vec<f64>, std::sync::Arc<Robot>)>> = std::sync::Mutex::new(None);
 
 fn build_from_lists(s: &Input, m: &Input, g: &Input) -> PyResult<Robot> {
-    let screws = crate::model::screw_columns(s)?;
+    let screws = screw_columns(s)?;
     let n = screws.len();
-    if m.shape() != [n + 1, 4, 4] {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what: "Mlist",
-            expected: format!("({}, 4, 4)", n + 1),
-            got: format!("{:?}", m.shape()),
-        }));
-    }
-    let frames: Vec<Se3> = m
-        .values()
-        .chunks_exact(16)
-        .map(|c| Se3::from_matrix("Mlist", &m4(c.try_into().unwrap_or(&[0.0; 16])), crate::MR_TOLERANCE))
-        .collect::<screwkit::Result<_>>()
-        .or_raise()?;
-    if g.shape() != [n, 6, 6] {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what: "Glist",
-            expected: format!("({n}, 6, 6)"),
-            got: format!("{:?}", g.shape()),
-        }));
-    }
-    let inertias = g.values().chunks_exact(36).map(Matrix6::from_row_slice).collect();
+    let frames = link_frame_list(m, n + 1, crate::MR_TOLERANCE)?;
+    let inertias = spatial_inertias(g, n)?;
     let home = frames.iter().fold(Se3::identity(), |a, f| a * *f);
     Robot::new(RobotDescription {
         screws,

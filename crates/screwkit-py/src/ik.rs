@@ -1,20 +1,18 @@
 //! Chapter 6 bindings: `Robot.ik`, `Robot.ik_all`, the `IkResult` they return, the closed forms
 //! of the planar arms, and the book's Newton-Raphson for `screwkit.mr`.
 
-use crate::convert::{m4, to_array, tolerance, Input};
+use crate::convert::{count_at_least, finite_vector, screw_columns, targets, to_array, tolerance, transform, Input};
 use crate::errors::{to_py, IkNotConvergedError, OrRaise};
-use crate::model::{frame_arg, screw_columns, thetas, transform_arg, PyRobot};
+use crate::model::PyRobot;
 use crate::MR_TOLERANCE;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use screwkit::batch;
 use screwkit::ik::analytic::{self, ANALYTIC_TOLERANCE};
 use screwkit::ik::newton::{self, BOOK_MAX_ITERATIONS};
 use screwkit::ik::solver::DEFAULT_REST_GAIN;
 use screwkit::ik::{IkOptions, IkSolution, DEFAULT_IK_TOLERANCE, DEFAULT_MAX_ITERATIONS, DEFAULT_RESTARTS};
 use screwkit::model::Frame;
-use screwkit::rigid::{Se3, DEFAULT_TOLERANCE};
 use screwkit::Error;
 
 /// What `Robot.ik` found: `q`, whether it `converged`, the `iterations` and `attempts` it took,
@@ -102,32 +100,6 @@ impl PyIkResult {
     }
 }
 
-/// Targets (4, 4) or (..., 4, 4), each validated as a rigid motion; and the leading dimensions.
-fn targets(t: &Bound<'_, PyAny>) -> PyResult<(Vec<Se3>, Vec<usize>)> {
-    let x = Input::new(t, "T_sd")?;
-    let lead = x.leading(&[4, 4])?;
-    let items = batch::map::<16, Se3>("T_sd", &x.values(), !lead.is_empty(), |m| {
-        Se3::from_matrix("T_sd", &m4(m), DEFAULT_TOLERANCE)
-    })
-    .or_raise()?;
-    Ok((items, lead))
-}
-
-fn count(what: &'static str, value: i64, min: i64) -> PyResult<usize> {
-    if value < min {
-        return Err(to_py(&Error::InvalidArgument {
-            what,
-            reason: format!("expected a whole number ≥ {min}, got {value}"),
-        }));
-    }
-    usize::try_from(value).map_err(|_| {
-        to_py(&Error::InvalidArgument {
-            what,
-            reason: "too large".into(),
-        })
-    })
-}
-
 #[pymethods]
 impl PyRobot {
     /// ik(T_sd, q0=None, *, tol_omega=1e-6, tol_v=1e-6, respect_limits=True, max_iterations=100,
@@ -162,13 +134,13 @@ impl PyRobot {
         rest_gain: f64,
     ) -> PyResult<PyIkResult> {
         let n = self.inner.dof();
-        let rest = rest.map(|r| thetas(r, n)).transpose()?;
+        let rest = rest.map(|r| finite_vector(r, "thetalist", n)).transpose()?;
         let opts = IkOptions {
             tol_omega,
             tol_v,
             respect_limits,
-            max_iterations: count("max_iterations", max_iterations, 1)?,
-            restarts: count("restarts", restarts, 0)?,
+            max_iterations: count_at_least("max_iterations", max_iterations, 1)?,
+            restarts: count_at_least("restarts", restarts, 0)?,
             seed,
             rest,
             rest_gain,
@@ -309,10 +281,10 @@ pub(crate) fn ik_newton(
     frame: &str,
     max_iterations: i64,
 ) -> PyResult<(Vec<f64>, bool, usize, f64, f64)> {
-    let home = transform_arg(M, "M", MR_TOLERANCE)?;
+    let home = transform(M, "M", MR_TOLERANCE)?;
     let s = screw_columns(&Input::new(screws, "screws")?)?;
-    let t = transform_arg(T, "T", MR_TOLERANCE)?;
-    let q0 = thetas(thetalist0, s.len())?;
+    let t = transform(T, "T", MR_TOLERANCE)?;
+    let q0 = finite_vector(thetalist0, "thetalist", s.len())?;
     for (what, tol) in [("eomg", eomg), ("ev", ev)] {
         if tol.is_nan() || tol < 0.0 {
             return Err(to_py(&Error::InvalidArgument {
@@ -321,8 +293,8 @@ pub(crate) fn ik_newton(
             }));
         }
     }
-    let max_iterations = count("max_iterations", max_iterations, 0)?;
-    let r = match frame_arg(frame)? {
+    let max_iterations = count_at_least("max_iterations", max_iterations, 0)?;
+    let r = match crate::convert::frame(frame)? {
         Frame::Body => newton::ik_body(&home, &s, &t, &q0, eomg, ev, max_iterations),
         Frame::Space => newton::ik_space(&home, &s, &t, &q0, eomg, ev, max_iterations),
     };

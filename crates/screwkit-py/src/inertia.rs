@@ -4,13 +4,15 @@
 //! the same way; the closed forms take plain floats. Each body only converts: items in, one core
 //! call, items out.
 
-use crate::convert::{arr6, m3, m4, rows3, rows6, to_array, tolerance, v3, v6, Input};
+use crate::convert::{
+    arr6, m3, rotation_item, rows3, rows6, single_matrix6, to_array, tolerance, transform_item, v3, v6, Input,
+};
 use crate::dispatch::{binary, run, unary};
-use crate::errors::{to_py, OrRaise};
+use crate::errors::OrRaise;
 use nalgebra::Matrix6;
 use pyo3::prelude::*;
 use screwkit::dynamics::inertia::{self, INERTIA_TOLERANCE};
-use screwkit::rigid::{Se3, So3, Twist, DEFAULT_TOLERANCE};
+use screwkit::rigid::{Twist, DEFAULT_TOLERANCE};
 
 const V3: &[usize] = &[3];
 const V6: &[usize] = &[6];
@@ -26,21 +28,6 @@ fn m6(x: &[f64; 36]) -> Matrix6<f64> {
 /// A 3×3 result as a (3, 3) array.
 fn matrix3(py: Python<'_>, i: screwkit::Result<nalgebra::Matrix3<f64>>) -> PyResult<Bound<'_, PyAny>> {
     to_array(py, rows3(&i.or_raise()?).to_vec(), M3)
-}
-
-/// One finite 6×6 matrix, without batch dimensions.
-fn single_matrix6(x: &Input) -> PyResult<Matrix6<f64>> {
-    let lead = x.leading(M6)?;
-    if !lead.is_empty() {
-        return Err(to_py(&screwkit::Error::Shape {
-            what: x.what,
-            expected: "(6, 6): one spatial inertia".to_string(),
-            got: format!("batch dimensions {lead:?}"),
-        }));
-    }
-    let values = x.values();
-    screwkit::ensure_finite(x.what, &values[..]).or_raise()?;
-    Ok(Matrix6::from_row_slice(&values[..]))
 }
 
 // ---------------------------------------------------------------- closed forms
@@ -114,7 +101,7 @@ pub(crate) fn inertia_rotate<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (x, y, tol) = (Input::new(I, "I")?, Input::new(R, "R")?, tolerance(tol)?);
     binary::<9, 9, 9>(py, &x, &y, (M3, M3, M3), |i, r| {
-        let r_bc = So3::from_matrix("R", &m3(r), tol)?;
+        let r_bc = rotation_item("R", r, tol)?;
         Ok(rows3(&inertia::rotate_inertia(&m3(i), &r_bc)))
     })
 }
@@ -143,7 +130,7 @@ pub(crate) fn inertia_transform<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (x, y, tol) = (Input::new(G_b, "G_b")?, Input::new(T_ba, "T_ba")?, tolerance(tol)?);
     binary::<36, 16, 36>(py, &x, &y, (M6, M4, M6), |g, t| {
-        let t_ba = Se3::from_matrix("T_ba", &m4(t), tol)?;
+        let t_ba = transform_item("T_ba", t, tol)?;
         Ok(rows6(&inertia::transform_spatial_inertia(&m6(g), &t_ba)))
     })
 }

@@ -1,32 +1,12 @@
 //! Chapter 2 bindings: `screwkit.mechanisms` (joint catalogue, Grübler's formula, Pfaffian
 //! constraints). Conversion only.
 
+use crate::convert::{count, finite_vector_any, joint_letter, lie_rank_tuple, space, Callback};
 use crate::errors::{OrRaise, ScrewkitError};
-use crate::mobile::{count, lie_rank_tuple, vector_arg, Callback};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
-use screwkit::mechanisms::{self, JointType, Space};
+use screwkit::mechanisms::{self, Space};
 use screwkit::mobile::{LIE_MAX_DEPTH, LIE_RANK_TOLERANCE};
-
-fn space_arg(space: &str) -> PyResult<Space> {
-    match space {
-        "planar" => Ok(Space::Planar),
-        "spatial" => Ok(Space::Spatial),
-        other => Err(ScrewkitError::new_err(format!(
-            "space: expected \"planar\" or \"spatial\", got {other:?}"
-        ))),
-    }
-}
-
-fn letter_arg(s: &str) -> PyResult<JointType> {
-    let mut chars = s.chars();
-    match (chars.next(), chars.next()) {
-        (Some(c), None) => JointType::from_letter(c).or_raise(),
-        _ => Err(ScrewkitError::new_err(format!(
-            "joints: expected a joint letter (R, P, H, C, U, S), got {s:?}"
-        ))),
-    }
-}
 
 /// mechanisms_joint(letter) -> (letter, freedoms, planar constraints or None, spatial
 /// constraints): one row of MR Table 2.1.
@@ -35,7 +15,7 @@ pub(crate) fn mechanisms_joint(letter: &Bound<'_, PyAny>) -> PyResult<(char, usi
     let s = letter
         .cast::<PyString>()
         .map_err(|_| ScrewkitError::new_err("letter: expected a one-letter string"))?;
-    let j = letter_arg(&s.to_cow()?)?;
+    let j = joint_letter(&s.to_cow()?)?;
     Ok((
         j.letter(),
         j.freedoms(),
@@ -55,7 +35,7 @@ pub(crate) fn mechanisms_dof(
     joints: &Bound<'_, PyAny>,
     space: &str,
 ) -> PyResult<(i64, usize, usize, usize, usize)> {
-    let space = space_arg(space)?;
+    let space = self::space(space)?;
     let n = count(n_links, "n_links")?;
     let items: Vec<Bound<'_, PyAny>> = if let Ok(s) = joints.cast::<PyString>() {
         let text = s.to_cow()?.into_owned();
@@ -72,7 +52,7 @@ pub(crate) fn mechanisms_dof(
     let mut freedoms = Vec::with_capacity(items.len());
     for item in &items {
         if let Ok(s) = item.cast::<PyString>() {
-            let j = letter_arg(&s.to_cow()?)?;
+            let j = joint_letter(&s.to_cow()?)?;
             if j.constraints(space).is_none() {
                 // The core refuses it, saying why.
                 mechanisms::dof_of_joints(n, &[j], space).or_raise()?;
@@ -101,7 +81,7 @@ pub(crate) fn mechanisms_pfaffian<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let depth = depth.map_or(Ok(LIE_MAX_DEPTH), |d| count(d, "depth"))?;
     let a = Callback::new(A, "A")?;
-    let q = vector_arg(q, "q")?;
+    let q = finite_vector_any(q, "q")?;
     let f = |x: &[f64]| a.matrix(x);
     let c = Callback::finish(&[&a], mechanisms::classify_pfaffian(&f, &q, depth, tol))?;
     let lie = c.lie.as_ref().map(|l| lie_rank_tuple(py, l)).transpose()?;

@@ -1,197 +1,21 @@
 //! Chapter 13 bindings: `screwkit.mobile` (wheeled bases, odometry, mobile manipulation, Lie
 //! brackets) and `screwkit.mobile.capstone`.
 //!
-//! Python callables become core vector fields through [`Callback`]: the core calls back with the
-//! GIL held; an exception raised inside the callable is kept and re-raised to the caller as is.
-//! Everything else only converts.
+//! Python callables become core vector fields through [`Callback`]. Everything else only
+//! converts.
 
-use crate::convert::{m4, Input};
-use crate::errors::{to_py, OrRaise, ScrewkitError};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
-use numpy::PyArray1;
+use crate::convert::{
+    chassis_q, count, finite_array, finite_matrix6, finite_transform, finite_vector_any, lie_rank_tuple,
+    matrix_to_array, number, screw_columns, se3_to_array, shape_error, to_array, type_name, vector_to_array, Callback,
+    Input,
+};
+use crate::errors::{OrRaise, ScrewkitError};
+use nalgebra::{DMatrix, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use screwkit::mobile::capstone::{self, Timing, CAPSTONE_PINV_TOLERANCE};
-use screwkit::mobile::{
-    self, BaseKind, LieRank, MobileManipulator, Wheel, WheeledBase, LIE_MAX_DEPTH, LIE_RANK_TOLERANCE,
-};
-use screwkit::rigid::{Se3, DEFAULT_TOLERANCE};
-use screwkit::Error;
-use std::cell::RefCell;
-
-// ---------------------------------------------------------------- arguments
-
-/// A Python number as a float; anything else is a ScrewkitError naming the argument.
-pub(crate) fn number(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<f64> {
-    if obj.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(ScrewkitError::new_err(format!("{what}: expected a number, got a bool")));
-    }
-    obj.extract::<f64>()
-        .map_err(|_| ScrewkitError::new_err(format!("{what}: expected a number, got {}", type_name(obj))))
-}
-
-/// A Python int ≥ 0; anything else is a ScrewkitError naming the argument.
-pub(crate) fn count(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<usize> {
-    if obj.is_instance_of::<pyo3::types::PyBool>() || !obj.is_instance_of::<pyo3::types::PyInt>() {
-        return Err(ScrewkitError::new_err(format!(
-            "{what}: expected an int, got {}",
-            type_name(obj)
-        )));
-    }
-    obj.extract::<usize>()
-        .map_err(|_| ScrewkitError::new_err(format!("{what}: expected a non-negative int")))
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| "?".to_string(), |n| n.to_string())
-}
-
-fn shape_error(what: &'static str, expected: String, got: &[usize]) -> PyErr {
-    to_py(&Error::Shape {
-        what,
-        expected,
-        got: format!("{got:?}"),
-    })
-}
-
-/// A finite 1-D array of any length.
-pub(crate) fn vector_arg(obj: &Bound<'_, PyAny>, what: &'static str) -> PyResult<Vec<f64>> {
-    let x = Input::new(obj, what)?;
-    if x.shape().len() != 1 {
-        return Err(shape_error(what, "(n,)".into(), x.shape()));
-    }
-    let v = x.values().into_owned();
-    screwkit::ensure_finite(what, &v).or_raise()?;
-    Ok(v)
-}
-
-/// A finite array of exactly the given shape, row-major.
-fn array_arg(obj: &Bound<'_, PyAny>, what: &'static str, shape: &[usize]) -> PyResult<Vec<f64>> {
-    let x = Input::new(obj, what)?;
-    if x.shape() != shape {
-        return Err(shape_error(what, format!("{shape:?}"), x.shape()));
-    }
-    let v = x.values().into_owned();
-    screwkit::ensure_finite(what, &v).or_raise()?;
-    Ok(v)
-}
-
-fn se3_arg(obj: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult<Se3> {
-    let v = array_arg(obj, what, &[4, 4])?;
-    let item: [f64; 16] = v[..].try_into().unwrap_or([0.0; 16]);
-    Se3::from_matrix(what, &m4(&item), tol).or_raise()
-}
-
-fn matrix6_arg(obj: &Bound<'_, PyAny>, what: &'static str) -> PyResult<Matrix6<f64>> {
-    Ok(Matrix6::from_row_slice(&array_arg(obj, what, &[6, 6])?))
-}
-
-fn vector3(v: &[f64], what: &'static str) -> PyResult<Vector3<f64>> {
-    if v.len() != 3 {
-        return Err(shape_error(what, "(3,): (φ, x, y)".into(), &[v.len()]));
-    }
-    Ok(Vector3::new(v[0], v[1], v[2]))
-}
-
-fn dmatrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyAny>> {
-    crate::convert::to_array(py, m.transpose().as_slice().to_vec(), &[m.nrows(), m.ncols()])
-}
-
-fn vec_array<'py>(py: Python<'py>, v: &[f64]) -> PyResult<Bound<'py, PyAny>> {
-    crate::convert::to_array(py, v.to_vec(), &[v.len()])
-}
-
-fn se3_array<'py>(py: Python<'py>, t: &Se3) -> PyResult<Bound<'py, PyAny>> {
-    crate::convert::to_array(py, crate::convert::rows4(&t.to_matrix()).to_vec(), &[4, 4])
-}
-
-// ---------------------------------------------------------------- callables
-
-/// A Python callable q ↦ array used as a core vector field (or matrix field).
-pub(crate) struct Callback<'py> {
-    f: Bound<'py, PyAny>,
-    what: &'static str,
-    error: RefCell<Option<PyErr>>,
-}
-
-impl<'py> Callback<'py> {
-    pub(crate) fn new(f: &Bound<'py, PyAny>, what: &'static str) -> PyResult<Self> {
-        if !f.is_callable() {
-            return Err(ScrewkitError::new_err(format!(
-                "{what}: expected a callable taking q (n,), got {}",
-                type_name(f)
-            )));
-        }
-        Ok(Callback {
-            f: f.clone(),
-            what,
-            error: RefCell::new(None),
-        })
-    }
-
-    /// Calls f(q) and converts the result; a Python error is kept for [`Callback::finish`].
-    fn call(&self, q: &[f64]) -> screwkit::Result<Input> {
-        let py = self.f.py();
-        let out = self
-            .f
-            .call1((PyArray1::from_slice(py, q),))
-            .and_then(|v| Input::new(&v, self.what));
-        out.map_err(|e| {
-            self.error.borrow_mut().get_or_insert(e);
-            Error::InvalidArgument {
-                what: self.what,
-                reason: "the callable raised an exception".into(),
-            }
-        })
-    }
-
-    /// The callable as a vector field: f(q) must have shape (n,).
-    pub(crate) fn field(&self, q: &[f64]) -> screwkit::Result<DVector<f64>> {
-        let x = self.call(q)?;
-        if x.shape().len() != 1 {
-            return Err(Error::Shape {
-                what: self.what,
-                expected: format!("({},): the field's value at q", q.len()),
-                got: format!("{:?}", x.shape()),
-            });
-        }
-        Ok(DVector::from_vec(x.values().into_owned()))
-    }
-
-    /// The callable as a matrix field: f(q) of shape (k, n), or (n,) for one row.
-    pub(crate) fn matrix(&self, q: &[f64]) -> screwkit::Result<DMatrix<f64>> {
-        let x = self.call(q)?;
-        let (rows, cols) = match *x.shape() {
-            [c] => (1, c),
-            [r, c] => (r, c),
-            _ => {
-                return Err(Error::Shape {
-                    what: self.what,
-                    expected: format!("(k, {}): the constraint matrix at q", q.len()),
-                    got: format!("{:?}", x.shape()),
-                })
-            }
-        };
-        Ok(DMatrix::from_row_slice(rows, cols, &x.values()))
-    }
-
-    /// The Python error a call raised, if any, takes precedence over the core's result.
-    pub(crate) fn finish<T>(callbacks: &[&Callback<'_>], result: screwkit::Result<T>) -> PyResult<T> {
-        for c in callbacks {
-            if let Some(e) = c.error.borrow_mut().take() {
-                return Err(e);
-            }
-        }
-        result.or_raise()
-    }
-}
-
-/// (rank, n, rank_by_depth, vectors) for Python.
-pub(crate) fn lie_rank_tuple<'py>(py: Python<'py>, r: &LieRank) -> PyResult<Bound<'py, PyTuple>> {
-    (r.rank, r.n, r.rank_by_depth.clone(), dmatrix(py, &r.vectors)?).into_pyobject(py)
-}
+use screwkit::mobile::{self, BaseKind, MobileManipulator, Wheel, WheeledBase, LIE_MAX_DEPTH, LIE_RANK_TOLERANCE};
+use screwkit::rigid::DEFAULT_TOLERANCE;
 
 /// lie_bracket(g1, g2, q, *, step=ε^(1/3)) -> (n,): [g1, g2](q) = (∂g2/∂q) g1 − (∂g1/∂q) g2
 /// (MR §13.3.2) for callables g(q) -> (n,), by central differences along the other field with
@@ -207,12 +31,12 @@ pub(crate) fn mobile_lie_bracket<'py>(
     step: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (a, b) = (Callback::new(g1, "g1")?, Callback::new(g2, "g2")?);
-    let q = vector_arg(q, "q")?;
+    let q = finite_vector_any(q, "q")?;
     let step = step.unwrap_or_else(|| mobile::bracket_step(1, 0.0));
     let fa = |x: &[f64]| a.field(x);
     let fb = |x: &[f64]| b.field(x);
     let r = Callback::finish(&[&a, &b], mobile::lie_bracket(&fa, &fb, &q, step))?;
-    vec_array(py, r.as_slice())
+    vector_to_array(py, r.as_slice())
 }
 
 /// lie_algebra_rank(fields, q, *, depth=None (3), tol=1e-5) -> (rank, n, rank_by_depth, vectors): the Lie
@@ -236,7 +60,7 @@ pub(crate) fn mobile_lie_algebra_rank<'py>(
         .iter()
         .map(|f| Callback::new(f, "fields"))
         .collect::<PyResult<Vec<_>>>()?;
-    let q = vector_arg(q, "q")?;
+    let q = finite_vector_any(q, "q")?;
     let closures: Vec<_> = callbacks.iter().map(|c| move |x: &[f64]| c.field(x)).collect();
     let refs: Vec<&dyn mobile::VectorField> = closures.iter().map(|c| c as &dyn mobile::VectorField).collect();
     let r = mobile::lie_algebra_rank(&refs, &q, depth, tol);
@@ -305,11 +129,11 @@ impl PyWheeledBase {
         gammas: &Bound<'_, PyAny>,
         radii: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let beta = vector_arg(betas, "betas")?;
+        let beta = finite_vector_any(betas, "betas")?;
         let m = beta.len();
-        let p = array_arg(positions, "positions", &[m, 2])?;
-        let gamma = array_arg(gammas, "gammas", &[m])?;
-        let radius = array_arg(radii, "radii", &[m])?;
+        let p = finite_array(positions, "positions", &[m, 2])?;
+        let gamma = finite_array(gammas, "gammas", &[m])?;
+        let radius = finite_array(radii, "radii", &[m])?;
         let wheels = (0..m)
             .map(|i| Wheel {
                 position: [p[2 * i], p[2 * i + 1]],
@@ -342,24 +166,24 @@ impl PyWheeledBase {
     /// H(0), (m, 3): wheel speeds u = H(0) V_b for V_b = (ω_bz, v_bx, v_by).
     #[getter]
     fn H0<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        dmatrix(py, self.inner.h0())
+        matrix_to_array(py, self.inner.h0())
     }
 
     /// F = H(0)⁺, (3, m): the odometry matrix, V_b = F Δθ.
     #[getter]
     fn F<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        dmatrix(py, self.inner.f())
+        matrix_to_array(py, self.inner.f())
     }
 
     /// F6 = [0; 0; F; 0], (6, m): the chassis twist (ω, v) in SE(3).
     #[getter]
     fn F6<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        dmatrix(py, &self.inner.f6())
+        matrix_to_array(py, &self.inner.f6())
     }
 
     /// H(phi) -> (m, 3): u = H(φ) q̇ for q = (φ, x, y).
     fn H<'py>(&self, py: Python<'py>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        dmatrix(py, &self.inner.h(number(phi, "phi")?).or_raise()?)
+        matrix_to_array(py, &self.inner.h(number(phi, "phi")?).or_raise()?)
     }
 
     /// odometry(q, dtheta) -> (3,): the chassis q = (φ, x, y) after wheel increments dtheta (m,),
@@ -370,10 +194,10 @@ impl PyWheeledBase {
         q: &Bound<'py, PyAny>,
         dtheta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = vector3(&vector_arg(q, "q")?, "q")?;
-        let d = vector_arg(dtheta, "dtheta")?;
+        let q = chassis_q(q)?;
+        let d = finite_vector_any(dtheta, "dtheta")?;
         let out = self.inner.odometry(&q, &d).or_raise()?;
-        vec_array(py, out.as_slice())
+        vector_to_array(py, out.as_slice())
     }
 
     /// car_twist(speed, steer) -> (3,): V_b = (v tan ψ / ℓ, v, 0) of a car.
@@ -387,7 +211,7 @@ impl PyWheeledBase {
             .inner
             .car_twist(number(speed, "speed")?, number(steer, "steer")?)
             .or_raise()?;
-        vec_array(py, v.as_slice())
+        vector_to_array(py, v.as_slice())
     }
 
     fn __repr__(&self) -> String {
@@ -420,9 +244,9 @@ impl PyMobileManipulator {
         B_list: &Bound<'_, PyAny>,
         chassis_height: f64,
     ) -> PyResult<Self> {
-        let t_b0 = se3_arg(T_b0, "T_b0", DEFAULT_TOLERANCE)?;
-        let m_0e = se3_arg(M_0e, "M_0e", DEFAULT_TOLERANCE)?;
-        let b = crate::model::screw_columns(&Input::new(B_list, "B_list")?)?;
+        let t_b0 = finite_transform(T_b0, "T_b0", DEFAULT_TOLERANCE)?;
+        let m_0e = finite_transform(M_0e, "M_0e", DEFAULT_TOLERANCE)?;
+        let b = screw_columns(&Input::new(B_list, "B_list")?)?;
         let base = base
             .cast::<PyWheeledBase>()
             .map_err(|_| ScrewkitError::new_err(format!("base: expected a WheeledBase, got {}", type_name(base))))?;
@@ -442,13 +266,13 @@ impl PyMobileManipulator {
     /// T_b0, (4, 4).
     #[getter]
     fn T_b0<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        se3_array(py, &self.inner.t_b0)
+        se3_to_array(py, &self.inner.t_b0)
     }
 
     /// M_0e, (4, 4).
     #[getter]
     fn M_0e<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        se3_array(py, &self.inner.m_0e)
+        se3_to_array(py, &self.inner.m_0e)
     }
 
     /// The body screws, (6, n).
@@ -459,7 +283,7 @@ impl PyMobileManipulator {
         for (i, b) in self.inner.b_list.iter().enumerate() {
             m.column_mut(i).copy_from(&b.to_vector());
         }
-        dmatrix(py, &m)
+        matrix_to_array(py, &m)
     }
 
     /// Height of the chassis frame above the floor (m).
@@ -476,14 +300,14 @@ impl PyMobileManipulator {
 
     /// jacobian(theta) -> (6, m + n): J_e = [J_base J_arm] in {e} (MR §13.5).
     fn jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let t = vector_arg(theta, "theta")?;
-        dmatrix(py, &self.inner.jacobian(&t).or_raise()?)
+        let t = finite_vector_any(theta, "theta")?;
+        matrix_to_array(py, &self.inner.jacobian(&t).or_raise()?)
     }
 
     /// chassis_pose(q) -> (4, 4): T_sb(q) for q = (φ, x, y).
     fn chassis_pose<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let q = vector3(&vector_arg(q, "q")?, "q")?;
-        se3_array(py, &self.inner.chassis_pose(&q).or_raise()?)
+        let q = chassis_q(q)?;
+        se3_to_array(py, &self.inner.chassis_pose(&q).or_raise()?)
     }
 
     /// end_effector(q, theta) -> (4, 4): X = T_sb(q) T_b0 T_0e(θ).
@@ -493,9 +317,9 @@ impl PyMobileManipulator {
         q: &Bound<'py, PyAny>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = vector3(&vector_arg(q, "q")?, "q")?;
-        let t = vector_arg(theta, "theta")?;
-        se3_array(py, &self.inner.end_effector(&q, &t).or_raise()?)
+        let q = chassis_q(q)?;
+        let t = finite_vector_any(theta, "theta")?;
+        se3_to_array(py, &self.inner.end_effector(&q, &t).or_raise()?)
     }
 
     fn __repr__(&self) -> String {
@@ -537,8 +361,8 @@ pub(crate) fn capstone_next_state<'py>(
     dt: &Bound<'py, PyAny>,
     max_speed: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let c = vector_arg(config, "config")?;
-    let s = vector_arg(speeds, "speeds")?;
+    let c = finite_vector_any(config, "config")?;
+    let s = finite_vector_any(speeds, "speeds")?;
     let out = capstone::next_state(
         &robot_arg(robot)?.get().inner,
         &c,
@@ -547,7 +371,7 @@ pub(crate) fn capstone_next_state<'py>(
         number(max_speed, "max_speed")?,
     )
     .or_raise()?;
-    vec_array(py, &out)
+    vector_to_array(py, &out)
 }
 
 /// capstone_trajectory_generator(Tse_initial, Tsc_initial, Tsc_final, Tce_grasp, Tce_standoff, k,
@@ -577,17 +401,17 @@ pub(crate) fn capstone_trajectory_generator<'py>(
         gripper_time,
     };
     let rows = capstone::trajectory_generator(
-        &se3_arg(Tse_initial, "Tse_initial", tol)?,
-        &se3_arg(Tsc_initial, "Tsc_initial", tol)?,
-        &se3_arg(Tsc_final, "Tsc_final", tol)?,
-        &se3_arg(Tce_grasp, "Tce_grasp", tol)?,
-        &se3_arg(Tce_standoff, "Tce_standoff", tol)?,
+        &finite_transform(Tse_initial, "Tse_initial", tol)?,
+        &finite_transform(Tsc_initial, "Tsc_initial", tol)?,
+        &finite_transform(Tsc_final, "Tsc_final", tol)?,
+        &finite_transform(Tce_grasp, "Tce_grasp", tol)?,
+        &finite_transform(Tce_standoff, "Tce_standoff", tol)?,
         count(k, "k")?,
         &timing,
     )
     .or_raise()?;
     let n = rows.len();
-    crate::convert::to_array(py, rows.into_flattened(), &[n, 13])
+    to_array(py, rows.into_flattened(), &[n, 13])
 }
 
 /// capstone_feedback_control(robot, config, X, Xd, Xd_next, Kp, Ki, dt, *, integral=None,
@@ -609,29 +433,29 @@ pub(crate) fn capstone_feedback_control<'py>(
     pinv_tol: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let tol = DEFAULT_TOLERANCE;
-    let c = vector_arg(config, "config")?;
+    let c = finite_vector_any(config, "config")?;
     let integral = match integral {
-        Some(i) => Vector6::from_row_slice(&array_arg(i, "integral", &[6])?),
+        Some(i) => Vector6::from_row_slice(&finite_array(i, "integral", &[6])?),
         None => Vector6::zeros(),
     };
     let out = capstone::feedback_control(
         &robot_arg(robot)?.get().inner,
         &c,
-        &se3_arg(X, "X", tol)?,
-        &se3_arg(Xd, "Xd", tol)?,
-        &se3_arg(Xd_next, "Xd_next", tol)?,
-        &matrix6_arg(Kp, "Kp")?,
-        &matrix6_arg(Ki, "Ki")?,
+        &finite_transform(X, "X", tol)?,
+        &finite_transform(Xd, "Xd", tol)?,
+        &finite_transform(Xd_next, "Xd_next", tol)?,
+        &finite_matrix6(Kp, "Kp")?,
+        &finite_matrix6(Ki, "Ki")?,
         number(dt, "dt")?,
         &integral,
         pinv_tol,
     )
     .or_raise()?;
     (
-        vec_array(py, out.v.as_slice())?,
-        vec_array(py, out.speeds.as_slice())?,
-        vec_array(py, out.x_err.as_slice())?,
-        vec_array(py, out.integral.as_slice())?,
+        vector_to_array(py, out.v.as_slice())?,
+        vector_to_array(py, out.speeds.as_slice())?,
+        vector_to_array(py, out.x_err.as_slice())?,
+        vector_to_array(py, out.integral.as_slice())?,
     )
         .into_pyobject(py)
 }
@@ -652,7 +476,7 @@ pub(crate) fn capstone_simulate<'py>(
     max_speed: &Bound<'py, PyAny>,
     pinv_tol: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let c = vector_arg(config, "config")?;
+    let c = finite_vector_any(config, "config")?;
     let x = Input::new(reference, "reference")?;
     if x.shape().len() != 2 || x.shape()[1] != 13 {
         return Err(shape_error(
@@ -670,8 +494,8 @@ pub(crate) fn capstone_simulate<'py>(
         &robot_arg(robot)?.get().inner,
         &c,
         &rows,
-        &matrix6_arg(Kp, "Kp")?,
-        &matrix6_arg(Ki, "Ki")?,
+        &finite_matrix6(Kp, "Kp")?,
+        &finite_matrix6(Ki, "Ki")?,
         number(dt, "dt")?,
         number(max_speed, "max_speed")?,
         pinv_tol,
@@ -679,9 +503,9 @@ pub(crate) fn capstone_simulate<'py>(
     .or_raise()?;
     let width = c.len() + 1;
     let n = sim.configs.len();
-    let configs = crate::convert::to_array(py, sim.configs.into_iter().flatten().collect(), &[n, width])?;
+    let configs = to_array(py, sim.configs.into_iter().flatten().collect(), &[n, width])?;
     let errs: Vec<f64> = sim.x_errs.iter().flat_map(|e| e.iter().copied()).collect();
-    let errors = crate::convert::to_array(py, errs, &[n - 1, 6])?;
+    let errors = to_array(py, errs, &[n - 1, 6])?;
     (configs, errors).into_pyobject(py)
 }
 

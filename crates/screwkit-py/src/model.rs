@@ -4,87 +4,20 @@
 //! Every method that takes joints takes one vector (n,) or a batch (..., n); batches run in
 //! parallel with one workspace per thread (see `dispatch`).
 
-use crate::convert::{m4, rows4, to_array, tolerance, Input};
+use crate::convert::{
+    self, ellipsoid_part, finite_vector, joint_kinds, rows_of, rows_of_se3, screw_columns, screws_to_array,
+    spatial_inertias, to_array, tolerance, transform, transforms, vector, write_rows, write_se3, Input,
+};
 use crate::dispatch::{Arg, Method};
-use crate::errors::{OrRaise, ScrewkitError};
-use numpy::ndarray::Array2;
+use crate::errors::OrRaise;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
-use screwkit::batch;
-use screwkit::model::{self, DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription, Workspace};
-use screwkit::rigid::{Se3, Twist, DEFAULT_TOLERANCE};
+use screwkit::model::{self, DhRow, Frame, Robot, RobotDescription, Workspace};
+use screwkit::rigid::DEFAULT_TOLERANCE;
 use screwkit::velocity::{EllipsoidPart, SINGULARITY_TOLERANCE};
 use screwkit::Error;
 use std::sync::Arc;
-
-pub(crate) fn frame_arg(frame: &str) -> PyResult<Frame> {
-    match frame {
-        "space" => Ok(Frame::Space),
-        "body" => Ok(Frame::Body),
-        _ => Err(ScrewkitError::new_err(format!(
-            "frame: expected \"space\" or \"body\", got {frame:?}"
-        ))),
-    }
-}
-
-fn part_arg(part: &str) -> PyResult<EllipsoidPart> {
-    match part {
-        "angular" => Ok(EllipsoidPart::Angular),
-        "linear" => Ok(EllipsoidPart::Linear),
-        "full" => Ok(EllipsoidPart::Full),
-        _ => Err(ScrewkitError::new_err(format!(
-            "part: expected \"angular\", \"linear\" or \"full\", got {part:?}"
-        ))),
-    }
-}
-
-/// Twists from the columns of a (6, n) array, as the book's Slist/Blist (a flat 6-vector is one
-/// axis, as the book's library also accepts).
-pub(crate) fn screw_columns(x: &Input) -> PyResult<Vec<Twist>> {
-    let shape = if x.shape() == [6] {
-        vec![6, 1]
-    } else {
-        x.shape().to_vec()
-    };
-    if shape.len() != 2 || shape[0] != 6 || shape[1] == 0 {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what: x.what,
-            expected: "(6, n): one screw axis per column, as the book's Slist".into(),
-            got: format!("{shape:?}"),
-        }));
-    }
-    let n = shape[1];
-    let v = x.values();
-    screwkit::ensure_finite(x.what, &v).or_raise()?;
-    Ok((0..n)
-        .map(|i| Twist::from_vector(&nalgebra::Vector6::from_fn(|r, _| v[r * n + i])))
-        .collect())
-}
-
-pub(crate) fn transforms(x: &Input, count: usize, tol: f64) -> PyResult<Vec<Se3>> {
-    let lead = x.leading(&[4, 4])?;
-    if lead != [count] {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what: x.what,
-            expected: format!("({count}, 4, 4)"),
-            got: format!("{:?}", x.shape()),
-        }));
-    }
-    let what = x.what;
-    batch::map::<16, Se3>(what, &x.values(), true, |m| Se3::from_matrix(what, &m4(m), tol)).or_raise()
-}
-
-fn vector(x: &Input, n: usize) -> PyResult<Vec<f64>> {
-    if x.shape() != [n] {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what: x.what,
-            expected: format!("({n},)"),
-            got: format!("{:?}", x.shape()),
-        }));
-    }
-    Ok(x.values().into_owned())
-}
 
 /// A robot: an open chain in the book's terms (MR §4.1, §8.3). Build it with
 /// `Robot.from_screws`, `Robot.from_urdf`, `Robot.from_dh` or `screwkit.robots.load`.
@@ -121,32 +54,6 @@ impl PyRobot {
     }
 }
 
-fn write_se3(t: &Se3, out: &mut [f64]) {
-    out.copy_from_slice(&rows4(&t.to_matrix()));
-}
-
-/// A 6×n matrix written row-major.
-fn write_6xn(m: &nalgebra::Matrix6xX<f64>, out: &mut [f64]) {
-    let n = m.ncols();
-    for (c, col) in m.column_iter().enumerate() {
-        for r in 0..6 {
-            out[r * n + c] = col[r];
-        }
-    }
-}
-
-pub(crate) fn rows_of_se3(t: &Se3) -> Vec<f64> {
-    rows4(&t.to_matrix()).to_vec()
-}
-
-fn rows_of(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
-}
-
-fn rows_of_6xn(m: &nalgebra::Matrix6xX<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
-}
-
 #[pymethods]
 impl PyRobot {
     /// Robot.from_screws(M, screws, frame="space", link_frames=None, inertias=None, lower=None,
@@ -180,49 +87,22 @@ impl PyRobot {
         velocity_limits: Option<&Bound<'_, PyAny>>,
         effort_limits: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let home = transform_arg(M, "M", DEFAULT_TOLERANCE)?;
+        let home = transform(M, "M", DEFAULT_TOLERANCE)?;
         let screws = screw_columns(&Input::new(screws, "screws")?)?;
         let n = screws.len();
         let link_frames = link_frames
             .map(|x| transforms(&Input::new(x, "link_frames")?, n + 1, DEFAULT_TOLERANCE))
             .transpose()?;
         let inertias = inertias
-            .map(|x| {
-                let x = Input::new(x, "inertias")?;
-                if x.shape() != [n, 6, 6] {
-                    return Err(crate::errors::to_py(&Error::Shape {
-                        what: "inertias",
-                        expected: format!("({n}, 6, 6)"),
-                        got: format!("{:?}", x.shape()),
-                    }));
-                }
-                Ok(x.values()
-                    .chunks_exact(36)
-                    .map(nalgebra::Matrix6::from_row_slice)
-                    .collect::<Vec<_>>())
-            })
+            .map(|x| spatial_inertias(&Input::new(x, "inertias")?, n))
             .transpose()?;
-        let joint_kinds = joint_types
-            .map(|t| {
-                t.iter()
-                    .map(|s| {
-                        JointKind::from_name(s).ok_or_else(|| {
-                            ScrewkitError::new_err(format!(
-                                "joint_types: {s:?} is not one of \"revolute\", \"continuous\", \"prismatic\""
-                            ))
-                        })
-                    })
-                    .collect::<PyResult<Vec<_>>>()
-            })
-            .transpose()?;
-        let lower = lower.map(|x| vector(&Input::new(x, "lower")?, n)).transpose()?;
-        let upper = upper.map(|x| vector(&Input::new(x, "upper")?, n)).transpose()?;
-        let velocity_limits = velocity_limits
-            .map(|x| vector(&Input::new(x, "velocity_limits")?, n))
-            .transpose()?;
-        let effort_limits = effort_limits
-            .map(|x| vector(&Input::new(x, "effort_limits")?, n))
-            .transpose()?;
+        let joint_kinds = joint_kinds(joint_types, |s| {
+            format!("joint_types: {s:?} is not one of \"revolute\", \"continuous\", \"prismatic\"")
+        })?;
+        let lower = lower.map(|x| vector(x, "lower", n)).transpose()?;
+        let upper = upper.map(|x| vector(x, "upper", n)).transpose()?;
+        let velocity_limits = velocity_limits.map(|x| vector(x, "velocity_limits", n)).transpose()?;
+        let effort_limits = effort_limits.map(|x| vector(x, "effort_limits", n)).transpose()?;
         Robot::new(RobotDescription {
             screws,
             link_frames,
@@ -235,7 +115,7 @@ impl PyRobot {
             joint_names: names,
             link_names,
             allow_unnormalized,
-            ..RobotDescription::new(name, home, frame_arg(frame)?)
+            ..RobotDescription::new(name, home, convert::frame(frame)?)
         })
         .map(PyRobot::wrap)
         .or_raise()
@@ -302,26 +182,9 @@ impl PyRobot {
                 theta: r[3],
             })
             .collect();
-        let convention = match convention {
-            "standard" => DhConvention::Standard,
-            "modified" => DhConvention::Modified,
-            _ => {
-                return Err(ScrewkitError::new_err(format!(
-                    "convention: expected \"standard\" or \"modified\", got {convention:?}"
-                )))
-            }
-        };
-        let kinds = joint_types
-            .map(|t| {
-                t.iter()
-                    .map(|s| {
-                        JointKind::from_name(s)
-                            .ok_or_else(|| ScrewkitError::new_err(format!("joint_types: unknown type {s:?}")))
-                    })
-                    .collect::<PyResult<Vec<_>>>()
-            })
-            .transpose()?;
-        let tool = tool.map(|t| transform_arg(t, "tool", DEFAULT_TOLERANCE)).transpose()?;
+        let convention = convert::dh_convention(convention)?;
+        let kinds = joint_kinds(joint_types, |s| format!("joint_types: unknown type {s:?}"))?;
+        let tool = tool.map(|t| transform(t, "tool", DEFAULT_TOLERANCE)).transpose()?;
         Robot::from_dh(&rows, convention, kinds, tool)
             .map(PyRobot::wrap)
             .or_raise()
@@ -384,19 +247,19 @@ impl PyRobot {
     /// The home pose M of the end-effector (4, 4).
     #[getter]
     fn home<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_array(py, rows_of_se3(self.inner.home()), &[4, 4])
+        convert::se3_to_array(py, self.inner.home())
     }
 
     /// Space screw axes S_i, one per column (6, n), as the book's Slist.
     #[getter]
     fn screws_space<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        screws_array(py, self.inner.screws_space())
+        screws_to_array(py, self.inner.screws_space())
     }
 
     /// Body screw axes B_i, one per column (6, n), as the book's Blist.
     #[getter]
     fn screws_body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        screws_array(py, self.inner.screws_body())
+        screws_to_array(py, self.inner.screws_body())
     }
 
     /// Link frames M_{i-1,i} (n + 1, 4, 4), as the book's Mlist, or None.
@@ -413,13 +276,7 @@ impl PyRobot {
     fn inertias<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.inner
             .inertias()
-            .map(|g| {
-                to_array(
-                    py,
-                    g.iter().flat_map(|m| m.transpose().as_slice().to_vec()).collect(),
-                    &[g.len(), 6, 6],
-                )
-            })
+            .map(|g| to_array(py, g.iter().flat_map(rows_of).collect(), &[g.len(), 6, 6]))
             .transpose()
     }
 
@@ -427,7 +284,7 @@ impl PyRobot {
     /// frame="body", eq. 4.16; the two agree to rounding).
     #[pyo3(signature = (q, frame = "space"))]
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
-        let (frame, n) = (frame_arg(frame)?, self.inner.dof());
+        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
         let fk = move |r: &Robot, _: &mut Workspace, x: &[&[f64]], out: &mut [f64]| -> screwkit::Result<()> {
             let t = match frame {
                 Frame::Space => r.fk(x[0])?,
@@ -457,9 +314,9 @@ impl PyRobot {
     /// body Jacobian J_b (eq. 5.18); rows are (ω, v).
     #[pyo3(signature = (q, frame = "space"))]
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
-        let (frame, n) = (frame_arg(frame)?, self.inner.dof());
+        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
         let method = Method::new(&[6, n], move |r, ws, x, out| {
-            write_6xn(r.jacobian_into(ws, x[0], frame)?, out);
+            write_rows(r.jacobian_into(ws, x[0], frame)?, out);
             Ok(())
         })
         .batch(move |r, x, out| r.jacobian_batch(x[0], frame, out));
@@ -476,11 +333,8 @@ impl PyRobot {
         wrench: &Bound<'py, PyAny>,
         frame: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let frame = frame_arg(frame)?;
-        let w = Input::new(wrench, "wrench")?;
-        let f = vector(&w, 6)?;
-        screwkit::ensure_finite("wrench", &f).or_raise()?;
-        let f = nalgebra::Vector6::from_column_slice(&f);
+        let frame = convert::frame(frame)?;
+        let f = nalgebra::Vector6::from_column_slice(&finite_vector(wrench, "wrench", 6)?);
         let n = self.inner.dof();
         self.per_q(py, q, &[n], move |r, ws, q, out| {
             let j = r.jacobian_into(ws, q, frame)?;
@@ -581,7 +435,7 @@ impl PyRobot {
         frame: &str,
         force: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (part, frame) = (part_arg(part)?, frame_arg(frame)?);
+        let (part, frame) = (ellipsoid_part(part)?, convert::frame(frame)?);
         let k = if part == EllipsoidPart::Full { 6 } else { 3 };
         // One flat row per configuration: axes (k·k), lengths (k), μ1, μ2, μ3.
         let flat = self.per_q(py, q, &[k * k + k + 3], move |r, _, q, out| {
@@ -602,12 +456,6 @@ impl PyRobot {
     }
 }
 
-fn screws_array<'py>(py: Python<'py>, s: &[Twist]) -> PyResult<Bound<'py, PyAny>> {
-    let n = s.len();
-    let a = Array2::from_shape_fn((6, n), |(r, c)| s[c].to_vector()[r]);
-    Ok(numpy::PyArray2::from_owned_array(py, a).into_any())
-}
-
 /// load_robot(name) -> Robot: a built-in robot (see robot_names()).
 #[pyfunction]
 pub(crate) fn load_robot(name: &str) -> PyResult<PyRobot> {
@@ -621,28 +469,6 @@ pub(crate) fn robot_names() -> Vec<&'static str> {
 }
 
 // ------------------------------------------------------------ screw-list functions (screwkit.mr)
-
-/// One 4×4 transformation argument, validated to `tol`.
-pub(crate) fn transform_arg(m: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult<Se3> {
-    let x = Input::new(m, what)?;
-    if x.shape() != [4, 4] {
-        return Err(crate::errors::to_py(&Error::Shape {
-            what,
-            expected: "(4, 4)".into(),
-            got: format!("{:?}", x.shape()),
-        }));
-    }
-    let v = x.values();
-    let item: &[f64; 16] = v[..].try_into().unwrap_or(&[0.0; 16]);
-    Se3::from_matrix(what, &m4(item), tol).or_raise()
-}
-
-pub(crate) fn thetas(t: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
-    let x = Input::new(t, "thetalist")?;
-    let v = vector(&x, n)?;
-    screwkit::ensure_finite("thetalist", &v).or_raise()?;
-    Ok(v)
-}
 
 /// fk_screws(M, screws, thetalist, frame="space", *, tol=1e-6) -> (4, 4): the product of
 /// exponentials for any screw list (6, n) (the book's FKinSpace / FKinBody).
@@ -658,15 +484,15 @@ pub(crate) fn fk_screws<'py>(
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (home, s) = (
-        transform_arg(M, "M", tolerance(tol)?)?,
+        transform(M, "M", tolerance(tol)?)?,
         screw_columns(&Input::new(screws, "screws")?)?,
     );
-    let q = thetas(thetalist, s.len())?;
-    let t = match frame_arg(frame)? {
+    let q = finite_vector(thetalist, "thetalist", s.len())?;
+    let t = match convert::frame(frame)? {
         Frame::Space => screwkit::fk::fk_space(&home, &s, &q),
         Frame::Body => screwkit::fk::fk_body(&home, &s, &q),
     };
-    to_array(py, rows_of_se3(&t), &[4, 4])
+    convert::se3_to_array(py, &t)
 }
 
 /// jacobian_screws(screws, thetalist, frame="space") -> (6, n): the Jacobian of any screw list
@@ -680,13 +506,13 @@ pub(crate) fn jacobian_screws<'py>(
     frame: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let s = screw_columns(&Input::new(screws, "screws")?)?;
-    let q = thetas(thetalist, s.len())?;
+    let q = finite_vector(thetalist, "thetalist", s.len())?;
     let mut j = nalgebra::Matrix6xX::zeros(s.len());
-    match frame_arg(frame)? {
+    match convert::frame(frame)? {
         Frame::Space => screwkit::velocity::jacobian_space_into(&s, &q, &mut j),
         Frame::Body => screwkit::velocity::jacobian_body_into(&s, &q, &mut j),
     }
-    to_array(py, rows_of_6xn(&j), &[6, s.len()])
+    to_array(py, rows_of(&j), &[6, s.len()])
 }
 
 /// Adds this module's class and functions.

@@ -3,7 +3,9 @@
 //! Every function takes one item or a batch with leading dimensions and returns results stacked
 //! the same way. Each body only converts: items in, one core call, items out.
 
-use crate::convert::{arr3, arr4, arr6, m3, m4, rows3, rows4, rows6, tolerance, v3, v4, v6, Input};
+use crate::convert::{
+    arr3, arr4, arr6, m3, m4, rotation_item, rows3, rows4, rows6, tolerance, transform_item, v3, v4, v6, Input,
+};
 use crate::dispatch::{binary, unary, unary_bool, unary_pair, unary_scalar};
 use crate::errors::OrRaise;
 use pyo3::prelude::*;
@@ -18,11 +20,11 @@ const M6: &[usize] = &[6, 6];
 const SCALAR: &[usize] = &[];
 
 fn rotation(m: &[f64; 9], tol: f64) -> screwkit::Result<So3> {
-    So3::from_matrix("R", &m3(m), tol)
+    rotation_item("R", m, tol)
 }
 
 fn transform(m: &[f64; 16], tol: f64) -> screwkit::Result<Se3> {
-    Se3::from_matrix("T", &m4(m), tol)
+    transform_item("T", m, tol)
 }
 
 // ---------------------------------------------------------------- SO(3)

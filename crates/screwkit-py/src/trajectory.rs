@@ -1,85 +1,13 @@
 //! Chapter 9 bindings: time scalings, paths, via points and the time-optimal time scaling.
 
-use crate::convert::{m4, rows4, to_array, Input};
+use crate::convert::{self, matrix, rows4, times, to_array, transform, vector, Input};
 use crate::errors::{to_py, OrRaise};
 use crate::model::PyRobot;
-use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use screwkit::dynamics::DEFAULT_GRAVITY;
 use screwkit::rigid::Se3;
 use screwkit::trajectory::{self as tr, JointPath, Limits, SampledPath, SplineEnds, TimeScaling, ViaPoints};
 use screwkit::Error;
-
-pub(crate) fn shape_err(what: &'static str, expected: String, got: &[usize]) -> PyErr {
-    to_py(&Error::Shape {
-        what,
-        expected,
-        got: format!("{got:?}"),
-    })
-}
-
-/// A 1-D array (or a number, as one value) and whether it was a number.
-pub(crate) fn times(t: &Bound<'_, PyAny>, what: &'static str) -> PyResult<(Vec<f64>, bool)> {
-    let x = Input::new(t, what)?;
-    match x.shape().len() {
-        0 => Ok((x.values().into_owned(), true)),
-        1 => Ok((x.values().into_owned(), false)),
-        _ => Err(shape_err(what, "a number or (N,)".into(), x.shape())),
-    }
-}
-
-/// A vector of exactly n values (n = 0: any length ≥ 1).
-pub(crate) fn vec_arg(obj: &Bound<'_, PyAny>, what: &'static str, n: usize) -> PyResult<Vec<f64>> {
-    let x = Input::new(obj, what)?;
-    if x.shape().len() != 1 || (n > 0 && x.shape()[0] != n) || x.shape()[0] == 0 {
-        let expected = if n > 0 {
-            format!("({n},)")
-        } else {
-            "(n,) with n ≥ 1".into()
-        };
-        return Err(shape_err(what, expected, x.shape()));
-    }
-    Ok(x.values().into_owned())
-}
-
-/// A 2-D array of `rows` (0: any) rows of `cols` (0: any) columns: (values, rows, cols).
-pub(crate) fn matrix_arg(
-    obj: &Bound<'_, PyAny>,
-    what: &'static str,
-    rows: usize,
-    cols: usize,
-) -> PyResult<(Vec<f64>, usize, usize)> {
-    let x = Input::new(obj, what)?;
-    let s = x.shape();
-    if s.len() != 2 || (rows > 0 && s[0] != rows) || (cols > 0 && s[1] != cols) || s[1] == 0 {
-        let r = if rows > 0 { rows.to_string() } else { "N".into() };
-        let c = if cols > 0 { cols.to_string() } else { "n".into() };
-        return Err(shape_err(what, format!("({r}, {c})"), s));
-    }
-    Ok((x.values().into_owned(), s[0], s[1]))
-}
-
-pub(crate) fn transform(obj: &Bound<'_, PyAny>, what: &'static str, tol: f64) -> PyResult<Se3> {
-    let x = Input::new(obj, what)?;
-    if x.shape() != [4, 4] {
-        return Err(shape_err(what, "(4, 4)".into(), x.shape()));
-    }
-    let v = x.values();
-    let item: &[f64; 16] = v[..].try_into().unwrap_or(&[0.0; 16]);
-    Se3::from_matrix(what, &m4(item), tol).or_raise()
-}
-
-pub(crate) fn gravity(g: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
-    match g {
-        None => Ok(Vector3::from_column_slice(&DEFAULT_GRAVITY)),
-        Some(g) => {
-            let v = vec_arg(g, "gravity", 3)?;
-            screwkit::ensure_finite("gravity", &v).or_raise()?;
-            Ok(Vector3::from_column_slice(&v))
-        }
-    }
-}
 
 /// A time scaling s(t) from 0 to 1, at rest at both ends (MR §9.2.2). Build one with
 /// `TimeScaling.cubic(T)`, `.quintic(T)`, `.trapezoidal(v=, a=, T=)` (any two) or
@@ -213,8 +141,8 @@ pub(crate) fn joint_line_sample<'py>(
     q_end: &Bound<'py, PyAny>,
     s: &Bound<'py, PyAny>,
 ) -> PyResult<Triple<'py>> {
-    let q0 = vec_arg(q_start, "q_start", 0)?;
-    let q1 = vec_arg(q_end, "q_end", q0.len())?;
+    let q0 = vector(q_start, "q_start", 0)?;
+    let q1 = vector(q_end, "q_end", q0.len())?;
     let line = tr::JointLine::new(&q0, &q1).or_raise()?;
     let (s, _) = times(s, "s")?;
     screwkit::ensure_finite("s", &s).or_raise()?;
@@ -239,10 +167,9 @@ pub(crate) fn via_points<'py>(
     accelerations: Option<&Bound<'py, PyAny>>,
     ends: &str,
 ) -> PyResult<Triple<'py>> {
-    let knots = vec_arg(times, "times", 0)?;
-    let (p, _, n) = matrix_arg(points, "points", knots.len(), 0)?;
-    let opt =
-        |x: Option<&Bound<'py, PyAny>>, what| x.map(|x| matrix_arg(x, what, knots.len(), n).map(|m| m.0)).transpose();
+    let knots = vector(times, "times", 0)?;
+    let (p, _, n) = matrix(points, "points", knots.len(), 0)?;
+    let opt = |x: Option<&Bound<'py, PyAny>>, what| x.map(|x| matrix(x, what, knots.len(), n).map(|m| m.0)).transpose();
     let (v, a) = (opt(velocities, "velocities")?, opt(accelerations, "accelerations")?);
     let ends = match ends {
         "natural" => SplineEnds::Natural,
@@ -280,7 +207,7 @@ pub(crate) fn waypoints_sample<'py>(
     points: &Bound<'py, PyAny>,
     s: &Bound<'py, PyAny>,
 ) -> PyResult<Triple<'py>> {
-    let (p, _, n) = matrix_arg(points, "qs", 0, 0)?;
+    let (p, _, n) = matrix(points, "qs", 0, 0)?;
     let path = tr::waypoints_path(&p, n).or_raise()?;
     let (s, _) = times(s, "s")?;
     screwkit::ensure_finite("s", &s).or_raise()?;
@@ -351,10 +278,10 @@ fn sampled_path(
     dtheta: &Bound<'_, PyAny>,
     ddtheta: &Bound<'_, PyAny>,
 ) -> PyResult<SampledPath> {
-    let s = vec_arg(s, "s", 0)?;
-    let (q, _, n) = matrix_arg(theta, "theta", s.len(), 0)?;
-    let (dq, _, _) = matrix_arg(dtheta, "dtheta", s.len(), n)?;
-    let (ddq, _, _) = matrix_arg(ddtheta, "ddtheta", s.len(), n)?;
+    let s = vector(s, "s", 0)?;
+    let (q, _, n) = matrix(theta, "theta", s.len(), 0)?;
+    let (dq, _, _) = matrix(dtheta, "dtheta", s.len(), n)?;
+    let (ddq, _, _) = matrix(ddtheta, "ddtheta", s.len(), n)?;
     SampledPath::new(n, s, q, dq, ddq).or_raise()
 }
 
@@ -373,7 +300,7 @@ pub(crate) fn path_dynamics<'py>(
     gravity: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Triple<'py>> {
     let path = sampled_path(s, theta, dtheta, ddtheta)?;
-    let g = self::gravity(gravity)?;
+    let g = convert::gravity(gravity)?;
     let r = &*robot.inner;
     let d = py.detach(|| tr::path_dynamics(r, &path, &g)).or_raise()?;
     let shape = [path.len(), path.n];
@@ -407,12 +334,12 @@ pub(crate) fn time_optimal<'py>(
     let n = robot.inner.dof();
     let path = sampled_path(s, theta, dtheta, ddtheta)?;
     let limits = Limits {
-        tau_min: vec_arg(tau_min, "tau_min", n)?,
-        tau_max: vec_arg(tau_max, "tau_max", n)?,
-        dq_max: dq_max.map(|x| vec_arg(x, "dq_max", n)).transpose()?,
-        ddq_max: ddq_max.map(|x| vec_arg(x, "ddq_max", n)).transpose()?,
+        tau_min: vector(tau_min, "tau_min", n)?,
+        tau_max: vector(tau_max, "tau_max", n)?,
+        dq_max: dq_max.map(|x| vector(x, "dq_max", n)).transpose()?,
+        ddq_max: ddq_max.map(|x| vector(x, "ddq_max", n)).transpose()?,
     };
-    let g = self::gravity(gravity)?;
+    let g = convert::gravity(gravity)?;
     let r = &*robot.inner;
     let out = py.detach(|| tr::time_optimal(r, &path, &limits, &g)).or_raise()?;
     let d = PyDict::new(py);
