@@ -3,6 +3,7 @@
 //! One file per core module, plus `errors` (the exception hierarchy) and `convert` (numpy in and
 //! out). No math lives here: every function extracts its inputs, calls the core, converts back.
 
+mod capstone;
 mod control;
 mod convert;
 mod dispatch;
@@ -34,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     control::register(m)?;
     mechanisms::register(m)?;
     mobile::register(m)?;
+    capstone::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
