@@ -9,8 +9,8 @@ use crate::model::PyRobot;
 use nalgebra::{Matrix6, Vector3, Vector6};
 use pyo3::prelude::*;
 use screwkit::dynamics::DEFAULT_GRAVITY;
-use screwkit::model::{Frame, Robot, RobotDescription};
-use screwkit::rigid::{Se3, Wrench};
+use screwkit::model::Robot;
+use screwkit::rigid::Wrench;
 use screwkit::Error;
 
 /// The tip wrench when none is given.
@@ -450,15 +450,7 @@ fn build_from_lists(s: &Input, m: &Input, g: &Input) -> PyResult<Robot> {
     let n = screws.len();
     let frames = link_frame_list(m, n + 1, crate::MR_TOLERANCE)?;
     let inertias = spatial_inertias(g, n)?;
-    let home = frames.iter().fold(Se3::identity(), |a, f| a * *f);
-    Robot::new(RobotDescription {
-        screws,
-        link_frames: Some(frames),
-        inertias: Some(inertias),
-        allow_unnormalized: true,
-        ..RobotDescription::new("book", home, Frame::Space)
-    })
-    .or_raise()
+    Robot::from_book_lists(frames, inertias, screws).or_raise()
 }
 
 /// euler_step(thetalist, dthetalist, ddthetalist, dt) -> (thetalist, dthetalist): one Euler step

@@ -1,7 +1,9 @@
 //! `screwkit._core`: the native module behind the `screwkit` Python package.
 //!
-//! One file per core module, plus `errors` (the exception hierarchy) and `convert` (numpy in and
-//! out). No math lives here: every function extracts its inputs, calls the core, converts back.
+//! One file per core module, plus `errors` (the exception hierarchy), `convert` (every argument
+//! converter, and the result arrays) and `dispatch` (one item or a batch: which core function
+//! runs, and when the GIL is released). No math lives here: every function converts its inputs,
+//! calls the core (a single call, its batch kernel, or row by row) and converts back.
 
 mod capstone;
 mod control;

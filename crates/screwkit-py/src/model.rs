@@ -337,9 +337,7 @@ impl PyRobot {
         let f = nalgebra::Vector6::from_column_slice(&finite_vector(wrench, "wrench", 6)?);
         let n = self.inner.dof();
         self.per_q(py, q, &[n], move |r, ws, q, out| {
-            let j = r.jacobian_into(ws, q, frame)?;
-            out.copy_from_slice((j.transpose() * f).as_slice());
-            Ok(())
+            r.joint_torques_into(ws, q, &f, frame, out)
         })
     }
 
