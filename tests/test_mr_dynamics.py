@@ -569,3 +569,15 @@ def test_lists_changed_in_place_are_never_served_from_the_cache():
     after = smr.InverseDynamics(q, q, q, g, f, Mlist, Glist, Slist)
     assert not np.allclose(after, before)
     assert np.allclose(after, mr.InverseDynamics(q, q, q, g, f, Mlist, Glist, Slist), rtol=1e-9)
+
+
+def test_lists_that_are_not_real_numbers_skip_the_cache():
+    # The cache compares the lists' dtype, shape and bytes: the same values as complex numbers, or
+    # a list that is no array at all, go to the core, which refuses them, even right after the real
+    # lists were cached.
+    smr.MassMatrix(THETA, MLIST, GLIST, SLIST)
+    with pytest.raises(screwkit.ScrewkitError, match="complex"):
+        smr.MassMatrix(THETA, MLIST, np.asarray(GLIST, dtype=complex), SLIST)
+    with pytest.raises(screwkit.ScrewkitError):
+        smr.MassMatrix(THETA, MLIST, [GLIST[0], GLIST[1][:3]], SLIST)
+    assert np.allclose(smr.MassMatrix(THETA, MLIST, GLIST, SLIST), mr.MassMatrix(THETA, MLIST, GLIST, SLIST))

@@ -418,8 +418,33 @@ def ad(V: Any) -> np.ndarray:
     return _core.se3_ad(V)
 
 
+# The book's dynamics functions take the robot as three lists and are called with the same lists
+# over and over (a simulation loop, an exercise). Validating the lists and building a Robot costs
+# more than the dynamics themselves (4.7 µs against 2 µs for the inverse dynamics of the book's
+# 3-link robot), so the last robot built is kept with the exact lists it was built from (dtype,
+# shape and bytes of each; about 1.8 µs to compare) and reused when the same lists come again.
+# Lists that numpy does not turn into an array of numbers skip the cache: the core then says
+# what is wrong.
+_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any] | None = None
+
+
 def _robot(Mlist: Any, Glist: Any, Slist: Any) -> Any:
-    return _core.robot_from_lists(Mlist, Glist, Slist)
+    global _last_robot
+    key = []
+    for x in (Mlist, Glist, Slist):
+        try:
+            a = np.asarray(x)
+        except (ValueError, TypeError):
+            return _core.robot_from_lists(Mlist, Glist, Slist)
+        if a.dtype.kind not in "biuf":
+            return _core.robot_from_lists(Mlist, Glist, Slist)
+        key.append((a.dtype, a.shape, a.tobytes()))
+    last, lists = _last_robot, tuple(key)
+    if last is not None and last[0] == lists:
+        return last[1]
+    robot = _core.robot_from_lists(Mlist, Glist, Slist)
+    _last_robot = (lists, robot)
+    return robot
 
 
 def _tip_wrenches(Ftipmat: Any) -> Any:

@@ -401,7 +401,8 @@ impl PyRobot {
 
 /// robot_from_lists(Mlist, Glist, Slist) -> Robot: the book's description (the link frames, the
 /// spatial inertias and the space screw axes as columns), with M = M_01⋯M_n,n+1; screws need not
-/// be normalised, as in the book's library.
+/// be normalised, as in the book's library. Every call builds a new robot (`screwkit.mr` keeps
+/// the last one it built, see `mr._robot`).
 #[pyfunction]
 #[allow(non_snake_case)]
 pub(crate) fn robot_from_lists(
@@ -414,36 +415,8 @@ pub(crate) fn robot_from_lists(
         Input::new(Mlist, "Mlist")?,
         Input::new(Glist, "Glist")?,
     );
-    // The book's functions pass the same lists on every call: the last robot built is kept with
-    // the exact values it was built from, and reused when they come again (validating and building
-    // a robot costs several times the dynamics themselves).
-    let key: Vec<f64> = [s.shape(), m.shape(), g.shape()]
-        .iter()
-        .flat_map(|shape| shape.iter().map(|&d| d as f64).chain(std::iter::once(-1.0)))
-        .chain(
-            s.values()
-                .iter()
-                .chain(m.values().iter())
-                .chain(g.values().iter())
-                .copied(),
-        )
-        .collect();
-    if let Ok(cache) = LAST_ROBOT.lock() {
-        if let Some((k, robot)) = cache.as_ref() {
-            if k.len() == key.len() && k.iter().zip(&key).all(|(a, b)| a.to_bits() == b.to_bits()) {
-                return Ok(PyRobot::of(robot.clone()));
-            }
-        }
-    }
-    let robot = std::sync::Arc::new(build_from_lists(&s, &m, &g)?);
-    if let Ok(mut cache) = LAST_ROBOT.lock() {
-        *cache = Some((key, robot.clone()));
-    }
-    Ok(PyRobot::of(robot))
+    Ok(PyRobot::of(std::sync::Arc::new(build_from_lists(&s, &m, &g)?)))
 }
-
-/// The last robot `robot_from_lists` built, with the values it was built from.
-static LAST_ROBOT: std::sync::Mutex<Option<(Vec<f64>, std::sync::Arc<Robot>)>> = std::sync::Mutex::new(None);
 
 fn build_from_lists(s: &Input, m: &Input, g: &Input) -> PyResult<Robot> {
     let screws = screw_columns(s)?;
