@@ -47,10 +47,12 @@ Dynamics (the functions after `chain`)
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+import screwkit
 from helpers import vw_to_wv
 
 
@@ -95,6 +97,7 @@ class PinChain:
     model: pin.Model
     base: str
     tip: str
+    warns: bool = False  # the chain loads with a ScrewkitWarning (a doubtful inertia that cannot matter)
     joint_names: tuple[str, ...]
 
     def __post_init__(self) -> None:
@@ -226,10 +229,10 @@ class Spec:
     tip: str
 
 
-# Arms from their root, then arm chains cut out of tree robots. Not here: TIAGo
-# (tiago_description/robots/tiago.urdf, torso_lift_link → arm_7_link), which screwkit rejects with
-# UrdfError for the whole file: base_antenna_left_link's inertia is not positive semi-definite
-# (eigenvalues -3.5e-8, 3.5e-8, 9.1e-8), a genuine defect of that URDF. Pinocchio accepts it.
+# Arms from their root, then arm chains cut out of tree robots. TIAGo's base_antenna_{left,right}_link
+# have inertias that are not positive semi-definite (eigenvalues -3.5e-8, 3.5e-8, 9.1e-8), a genuine
+# defect of that URDF; the antennas are fixed to the base, so they cannot change the arm's dynamics,
+# and screwkit loads the arm with a ScrewkitWarning (`warns`), as Pinocchio loads it.
 ARM_CHAINS = [
     Spec("ur3", "ur_description/urdf/ur3_robot.urdf", None, "tool0"),
     Spec("ur5", "ur_description/urdf/ur5_robot.urdf", None, "tool0"),
@@ -243,4 +246,15 @@ ARM_CHAINS = [
     Spec("baxter_right_arm", "baxter_description/urdf/baxter.urdf", "torso", "right_gripper"),
     Spec("romeo_left_arm", "romeo_description/urdf/romeo.urdf", "torso", "l_wrist"),
     Spec("pr2_right_arm", "pr2_description/urdf/pr2.urdf", "torso_lift_link", "r_gripper_tool_frame"),
+    Spec("tiago_arm", "tiago_description/robots/tiago.urdf", "torso_lift_link", "arm_7_link", warns=True),
 ]
+
+
+def load_chain(spec: Spec, path: str) -> screwkit.Robot:
+    """`Robot.from_urdf` of the spec's chain; it warns (ScrewkitWarning) exactly when `spec.warns`."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = screwkit.Robot.from_urdf(path, base=spec.base, tip=spec.tip)
+    assert all(issubclass(w.category, screwkit.ScrewkitWarning) for w in caught), [str(w) for w in caught]
+    assert bool(caught) == spec.warns, (spec.id, [str(w.message) for w in caught])
+    return robot

@@ -25,6 +25,7 @@ from pinocchio_helpers import (
     body_frame_id,
     chain,
     from_tangent,
+    load_chain,
     reduced_model,
     tip_external_forces,
     to_tangent,
@@ -75,7 +76,7 @@ class Case:
 def case(request) -> Case:
     spec: Spec = request.param
     path = urdf_path(spec.urdf)
-    robot = screwkit.Robot.from_urdf(path, base=spec.base, tip=spec.tip)
+    robot = load_chain(spec, path)
     model = reduced_model(pin.buildModelFromUrdf(path), robot.joint_names)
     pc = chain(model, spec.base, spec.tip, robot.joint_names)
     rng = np.random.default_rng(SEED)

@@ -23,6 +23,7 @@ from pinocchio_helpers import (
     body_frame_id,
     chain,
     inverse_transform,
+    load_chain,
 )
 
 N_CONFIGS = 200
@@ -81,7 +82,7 @@ def pin_kinematics(pc: PinChain, configs: np.ndarray):
 def case(request) -> Case:
     spec: Spec = request.param
     path = urdf_path(spec.urdf)
-    robot = screwkit.Robot.from_urdf(path, base=spec.base, tip=spec.tip)
+    robot = load_chain(spec, path)
     pc = chain(pin.buildModelFromUrdf(path), spec.base, spec.tip, robot.joint_names)
     q = sample_configurations(robot, N_CONFIGS, SEED)
     return Case(spec, robot, pc, q, *pin_kinematics(pc, q))

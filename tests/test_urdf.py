@@ -188,13 +188,26 @@ def test_negative_mass():
     assert_urdf_error(robot(massive_link("a", -1.0, i=0.1)), 'link "a" <mass>', "negative mass -1")
 
 
+BAD_INERTIA = '<inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/>'
+
+
 def test_inertia_not_positive_semi_definite():
-    # [[1, 2, 0], [2, 1, 0], [0, 0, 1]] has eigenvalues 1 + 2 = 3, 1 − 2 = −1 (on x ± y) and 1.
-    xml = robot(
-        '<link name="a"><inertial><mass value="1"/>'
-        '<inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>'
-    )
+    # [[1, 2, 0], [2, 1, 0], [0, 0, 1]] has eigenvalues 1 + 2 = 3, 1 − 2 = −1 (on x ± y) and 1. On a
+    # link that moves with its joint it would make the dynamics wrong: refused.
+    bad = f'<link name="a"><inertial><mass value="1"/>{BAD_INERTIA}</inertial></link>'
+    xml = robot(link("b") + bad + rev("j", "b", "a"))
     assert_urdf_error(xml, 'link "a" <inertia>', "not positive semi-definite")
+
+
+def test_inertia_not_positive_semi_definite_on_the_base_is_a_warning():
+    # The same matrix on the base link, which no joint moves, cannot enter the dynamics: the chain
+    # loads, with a ScrewkitWarning naming the link and its smallest principal moment.
+    bad = f'<link name="a"><inertial><mass value="1"/>{BAD_INERTIA}</inertial></link>'
+    xml = robot(bad + link("b") + rev("j", "a", "b"))
+    with pytest.warns(screwkit.ScrewkitWarning, match='"a"') as caught:
+        r = Robot.from_urdf(xml)
+    assert r.dof == 1
+    assert len(caught) == 1 and "-1" in str(caught[0].message)
 
 
 def test_inertial_without_inertia():

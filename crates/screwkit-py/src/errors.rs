@@ -4,7 +4,7 @@
 //! still catches everything that screwkit refuses.
 
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use screwkit::Error;
 
@@ -100,10 +100,35 @@ impl<T> OrRaise<T> for screwkit::Result<T> {
     }
 }
 
-/// Adds the exception classes to the module.
+create_exception!(
+    screwkit,
+    ScrewkitWarning,
+    PyUserWarning,
+    "Something was accepted although it is doubtful, e.g. a robot model whose inertia misses \
+     positive semi-definiteness by rounding, breaks the triangle inequality, or belongs to a link \
+     that does not move on the chain; the message says what, where and by how much."
+);
+
+/// One `ScrewkitWarning` for each of the robot's [`ModelWarning`](screwkit::model::ModelWarning)s.
+///
+/// # Errors
+/// Whatever Python's warning machinery raises (a warning filter set to "error" turns the warning
+/// into an exception).
+pub(crate) fn warn_model(py: Python<'_>, robot: &screwkit::model::Robot) -> PyResult<()> {
+    let category = py.get_type::<ScrewkitWarning>();
+    for w in robot.warnings() {
+        let text = std::ffi::CString::new(w.to_string().replace('\0', " "))
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        PyErr::warn(py, &category, &text, 1)?;
+    }
+    Ok(())
+}
+
+/// Adds the exception and warning classes to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ScrewkitError", py.get_type::<ScrewkitError>())?;
+    m.add("ScrewkitWarning", py.get_type::<ScrewkitWarning>())?;
     m.add("ShapeError", py.get_type::<ShapeError>())?;
     m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;
     m.add("NotARotationError", py.get_type::<NotARotationError>())?;

@@ -37,6 +37,12 @@ impl PyRobot {
         Self::of(Arc::new(r))
     }
 
+    /// The robot, after one `ScrewkitWarning` per doubt it was loaded with.
+    fn warned(py: Python<'_>, r: Robot) -> PyResult<Self> {
+        crate::errors::warn_model(py, &r)?;
+        Ok(Self::wrap(r))
+    }
+
     pub(crate) fn of(inner: Arc<Robot>) -> Self {
         PyRobot {
             inner,
@@ -72,6 +78,7 @@ impl PyRobot {
                         velocity_limits = None, effort_limits = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn from_screws(
+        py: Python<'_>,
         M: &Bound<'_, PyAny>,
         screws: &Bound<'_, PyAny>,
         frame: &str,
@@ -117,8 +124,8 @@ impl PyRobot {
             allow_unnormalized,
             ..RobotDescription::new(name, home, convert::frame(frame)?)
         })
-        .map(PyRobot::wrap)
         .or_raise()
+        .and_then(|r| PyRobot::warned(py, r))
     }
 
     /// Robot.from_urdf(urdf, base=None, tip=None)
@@ -129,7 +136,7 @@ impl PyRobot {
     /// Link frames sit at the links' centres of mass. Raises UrdfError naming the element at fault.
     #[staticmethod]
     #[pyo3(signature = (urdf, base = None, tip = None))]
-    fn from_urdf(urdf: &Bound<'_, PyAny>, base: Option<&str>, tip: Option<&str>) -> PyResult<Self> {
+    fn from_urdf(py: Python<'_>, urdf: &Bound<'_, PyAny>, base: Option<&str>, tip: Option<&str>) -> PyResult<Self> {
         let text: String = match urdf.extract::<String>() {
             Ok(s) if s.contains('<') => s,
             _ => {
@@ -146,7 +153,8 @@ impl PyRobot {
                 })?
             }
         };
-        Robot::from_urdf(&text, base, tip).map(PyRobot::wrap).or_raise()
+        let robot = Robot::from_urdf(&text, base, tip).or_raise()?;
+        PyRobot::warned(py, robot)
     }
 
     /// Robot.from_dh(table, convention="standard", joint_types=None, tool=None)
@@ -158,6 +166,7 @@ impl PyRobot {
     #[staticmethod]
     #[pyo3(signature = (table, convention = "standard", joint_types = None, tool = None))]
     fn from_dh(
+        py: Python<'_>,
         table: &Bound<'_, PyAny>,
         convention: &str,
         joint_types: Option<Vec<String>>,
@@ -186,8 +195,8 @@ impl PyRobot {
         let kinds = joint_kinds(joint_types, |s| format!("joint_types: unknown type {s:?}"))?;
         let tool = tool.map(|t| transform(t, "tool", DEFAULT_TOLERANCE)).transpose()?;
         Robot::from_dh(&rows, convention, kinds, tool)
-            .map(PyRobot::wrap)
             .or_raise()
+            .and_then(|r| PyRobot::warned(py, r))
     }
 
     /// The number of joints n.

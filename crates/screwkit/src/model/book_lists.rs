@@ -15,7 +15,10 @@ impl Robot {
     /// end-effector at θ = 0).
     ///
     /// The screw axes need not be normalised, as in the book's library (one of its examples has
-    /// ‖ω‖ = √2); the robot is named "book" and its joints take their kinds from the screws.
+    /// ‖ω‖ = √2), and the G_i need only be symmetric positive semi-definite, as that library takes
+    /// any Glist (`RobotDescription::allow_general_inertias`: a G not of rigid-body form runs the
+    /// book-form recursions). The robot is named "book" and its joints take their kinds from the
+    /// screws.
     ///
     /// # Errors
     /// As [`Robot::new`]: [`Error::Model`](crate::Error::Model) when there are not n + 1 link
@@ -46,6 +49,7 @@ impl Robot {
             link_frames: Some(link_frames),
             inertias: Some(inertias),
             allow_unnormalized: true,
+            allow_general_inertias: true,
             ..RobotDescription::new("book", home, Frame::Space)
         })
     }
