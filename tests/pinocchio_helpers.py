@@ -97,7 +97,6 @@ class PinChain:
     model: pin.Model
     base: str
     tip: str
-    warns: bool = False  # the chain loads with a ScrewkitWarning (a doubtful inertia that cannot matter)
     joint_names: tuple[str, ...]
 
     def __post_init__(self) -> None:
@@ -227,6 +226,7 @@ class Spec:
     urdf: str  # relative to example-robot-data's robots/ folder
     base: str | None  # None: the URDF root link
     tip: str
+    warns: bool = False  # the chain loads with a ScrewkitWarning (a doubtful inertia that cannot matter)
 
 
 # Arms from their root, then arm chains cut out of tree robots. TIAGo's base_antenna_{left,right}_link

@@ -18,9 +18,18 @@ DOC = ROOT / "docs" / "architecture.md"
 
 # Names the crate root re-exports from `error`.
 ROOT_REEXPORTS = {"ensure_finite": "error", "Error": "error", "Result": "error"}
-# Files that are compiled only for the tests.
-TEST_ONLY = {"kernels/tests.rs"}
 TEST_MODULE = re.compile(r"\s*(pub(\([^)]*\))?\s+)?mod\s+\w+\s*\{")
+TEST_MODULE_FILE = re.compile(r"#\[cfg\(test\)\]\s*(?:pub(?:\([^)]*\))?\s+)?mod\s+(\w+)\s*;")
+
+
+def files_compiled_for_tests_only(root: Path) -> set[Path]:
+    """Files compiled only for the tests: those declared as `#[cfg(test)] mod name;`."""
+    out = set()
+    for path in root.rglob("*.rs"):
+        folder = path.parent if path.name in ("mod.rs", "lib.rs") else path.with_suffix("")
+        for name in TEST_MODULE_FILE.findall(path.read_text(encoding="utf-8")):
+            out.update(p for p in (folder / f"{name}.rs", folder / name / "mod.rs") if p.exists())
+    return out
 
 
 def production_lines(path: Path) -> list[str]:
@@ -49,9 +58,10 @@ def production_lines(path: Path) -> list[str]:
 
 def code_edges() -> dict[str, set[str]]:
     edges: dict[str, set[str]] = {}
+    tests = files_compiled_for_tests_only(SRC)
     for path in sorted(SRC.rglob("*.rs")):
         rel = path.relative_to(SRC).as_posix()
-        if rel == "lib.rs" or rel in TEST_ONLY:
+        if rel == "lib.rs" or path in tests:
             continue
         top = rel.split("/")[0].removesuffix(".rs")
         names = re.findall(r"\bcrate::([A-Za-z_]+)", "\n".join(production_lines(path)))
@@ -99,6 +109,11 @@ def test_every_arrow_points_down_the_layers() -> None:
             )
 
 
+def test_the_test_only_files_are_found() -> None:
+    found = {p.relative_to(SRC).as_posix() for p in files_compiled_for_tests_only(SRC)}
+    assert {"kernels/tests.rs", "model/urdf/tests.rs"} <= found, found
+
+
 def test_the_checker_sees_a_use_and_skips_tests(tmp_path: Path) -> None:
     # The parser itself: a `crate::` path in code counts; in a comment or a test module it does not.
     source = tmp_path / "x.rs"
@@ -113,8 +128,9 @@ def test_the_checker_sees_a_use_and_skips_tests(tmp_path: Path) -> None:
 
 def test_no_source_file_is_over_700_lines_outside_its_tests() -> None:
     long = {}
+    tests = files_compiled_for_tests_only(ROOT / "crates")
     for path in (ROOT / "crates").rglob("*.rs"):
-        if "target" in path.parts:
+        if "target" in path.parts or path in tests:
             continue
         n = len(production_lines(path))
         if n > 700:

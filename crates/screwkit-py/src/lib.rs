@@ -5,6 +5,7 @@
 //! runs, and when the GIL is released). No math lives here: every function converts its inputs,
 //! calls the core (a single call, its batch kernel, or row by row) and converts back.
 
+mod callback;
 mod capstone;
 mod control;
 mod convert;
