@@ -20,6 +20,7 @@ from screwkit._ellipsoid import Ellipsoid
 
 __all__ = [
     "ScrewkitError",
+    "ScrewkitWarning",
     "ShapeError",
     "NonFiniteError",
     "NotARotationError",
