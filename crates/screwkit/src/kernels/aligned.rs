@@ -66,6 +66,7 @@ impl AlignedJoint {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernels::tests::rigid_matrix;
     use crate::rigid::{So3, Wrench};
     use nalgebra::{Matrix3, Vector3};
 
@@ -155,7 +156,7 @@ mod tests {
             // Z = [Ad_{N⁻¹}] A_i, and G Z and Fᵀ Z agree with the 6×6 forms.
             let z = n.inverse().transform_twist(&screws[i]);
             assert!((z.to_vector() - j.z.to_vector()).amax() < 1e-12);
-            let gz = j.g.to_matrix() * z.to_vector();
+            let gz = rigid_matrix(j.g) * z.to_vector();
             assert!((times(j, &j.g).to_vector() - gz).amax() < 1e-12);
             let f = Wrench::new(Vector3::new(0.3, -0.2, 0.5), Vector3::new(1.0, 0.4, -0.7));
             assert!((dot(j, &f) - f.power(&z)).abs() < 1e-12);

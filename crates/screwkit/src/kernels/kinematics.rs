@@ -32,17 +32,6 @@ impl Pose<f64> {
     }
 }
 
-#[cfg(test)]
-impl Pose<f64> {
-    pub(crate) fn to_se3(self) -> Se3 {
-        let r = self.r;
-        Se3::from_parts(
-            So3::from_matrix_unchecked(Matrix3::new(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])),
-            Vector3::new(self.p[0], self.p[1], self.p[2]),
-        )
-    }
-}
-
 /// T as an [`Se3`] from its columns.
 pub(crate) fn se3_of_columns(x: &Columns<f64>) -> Se3 {
     Se3::from_parts(

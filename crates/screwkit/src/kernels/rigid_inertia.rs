@@ -35,19 +35,6 @@ impl RigidInertia {
         SpatialInertia::from_matrix(g).ok().map(|s| RigidInertia::from(&s))
     }
 
-    /// G itself (for the tests that compare the 10-number forms with the 6×6 ones).
-    #[cfg(test)]
-    pub(crate) fn to_matrix(self) -> Matrix6<f64> {
-        let mut g = Matrix6::zeros();
-        let bx = crate::rigid::skew(&self.b);
-        g.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a);
-        g.fixed_view_mut::<3, 3>(0, 3).copy_from(&bx);
-        g.fixed_view_mut::<3, 3>(3, 0).copy_from(&bx.transpose());
-        g.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(Matrix3::identity() * self.m));
-        g
-    }
-
     /// [Ad_T]ᵀ G [Ad_T] for T = (R, p) (MR eq. 8.42). With P = [p]:
     /// b' = Rᵀ(b − m p) and A' = Rᵀ (A + p bᵀ + b pᵀ − 2(b·p) 1 + m((p·p) 1 − p pᵀ)) R, which is
     /// A + [b]P + Pᵀ[b]ᵀ + m PᵀP written with [x][y] = y xᵀ − (x·y) 1.
@@ -74,6 +61,7 @@ impl RigidInertia {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernels::tests::rigid_matrix;
     use crate::rigid::{So3, Twist, Wrench};
 
     /// The wrench G V = (A ω + b × v, ω × b + m v), from the 10 numbers.
@@ -93,7 +81,7 @@ mod tests {
     fn round_trips_and_refuses_other_forms() {
         let g = sample();
         let r = RigidInertia::from_matrix(&g).unwrap();
-        assert!((r.to_matrix() - g).amax() < 1e-15);
+        assert!((rigid_matrix(r) - g).amax() < 1e-15);
         let mut bad = g;
         bad[(3, 4)] = 0.1;
         bad[(4, 3)] = 0.1;
@@ -106,7 +94,7 @@ mod tests {
         let r = RigidInertia::from_matrix(&g).unwrap();
         let t = Se3::from_parts(So3::exp(&Vector3::new(-0.7, 0.1, 0.4)), Vector3::new(-0.3, 0.8, 0.05));
         let ad = t.adjoint();
-        assert!((r.congruence(&t).to_matrix() - ad.transpose() * g * ad).amax() < 1e-14);
+        assert!((rigid_matrix(r.congruence(&t)) - ad.transpose() * g * ad).amax() < 1e-14);
         let v = Twist::new(Vector3::new(0.1, -0.4, 0.7), Vector3::new(1.0, 0.3, -0.2));
         let f = times(&r, &v).to_vector();
         assert!((f - g * v.to_vector()).amax() < 1e-15);

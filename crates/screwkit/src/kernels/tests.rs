@@ -15,14 +15,15 @@
 #![allow(clippy::float_cmp)]
 
 use super::cpu;
-use super::kinematics::KinematicChain;
+use super::kinematics::{KinematicChain, Pose};
+use super::rigid_inertia::RigidInertia;
 use super::simd::crba_vector_len;
 use super::{build, Lanes};
 use crate::batch::BatchPlan;
 use crate::model::samples::{mixed_robot, random_chain, sliding_first_robot};
 use crate::model::{load, Frame, Robot};
-use crate::rigid::Wrench;
-use nalgebra::{Matrix6xX, Vector3};
+use crate::rigid::{Se3, So3, Wrench};
+use nalgebra::{Matrix3, Matrix6, Matrix6xX, Vector3};
 
 #[test]
 fn the_vector_path_runs_wherever_the_cpu_has_it() {
@@ -38,6 +39,26 @@ fn the_vector_path_runs_wherever_the_cpu_has_it() {
     // Where the vector path runs, say so in the test log: the bit-for-bit tests below then
     // compare two different codes.
     println!("vector path: {}", cpu::vector_path());
+}
+
+/// A pose of the kernels as an [`Se3`].
+pub(super) fn pose_to_se3(x: Pose<f64>) -> Se3 {
+    let r = x.r;
+    Se3::from_parts(
+        So3::from_matrix_unchecked(Matrix3::new(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])),
+        Vector3::new(x.p[0], x.p[1], x.p[2]),
+    )
+}
+
+/// G = [[A, [b]], [[b]ᵀ, m·1]] from the kernels' 10 numbers (m, b, A).
+pub(super) fn rigid_matrix(g: RigidInertia) -> Matrix6<f64> {
+    let mut out = Matrix6::zeros();
+    let bx = crate::rigid::skew(&g.b);
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&g.a);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&bx);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&bx.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * g.m));
+    out
 }
 
 // 1. Generic kernel = book form.
@@ -58,7 +79,7 @@ fn aligned_kinematics_equal_the_product_of_exponentials_to_1e12() {
                 .collect();
             // The book's forms: the product of exponentials and eqs. 5.11 and 5.18.
             let t = crate::fk::fk_space(&robot.home, &robot.screws_space, &q).to_matrix();
-            let fk = chain.fk(&q).to_se3().to_matrix();
+            let fk = pose_to_se3(chain.fk(&q)).to_matrix();
             assert!((fk - t).amax() <= 1e-12 * t.amax(), "{name} fk");
             let mut j = vec![0.0; 6 * n];
             for frame in [Frame::Space, Frame::Body] {
@@ -73,7 +94,7 @@ fn aligned_kinematics_equal_the_product_of_exponentials_to_1e12() {
                         chain.jacobian_body(&q, &mut vec![[0.0; 3]; n], &mut j)
                     }
                 };
-                assert!((tb.to_se3().to_matrix() - t).amax() <= 1e-12 * t.amax());
+                assert!((pose_to_se3(tb).to_matrix() - t).amax() <= 1e-12 * t.amax());
                 let got = Matrix6xX::from_column_slice(&j);
                 assert!(
                     (&got - &reference).amax() <= 1e-12 * reference.amax(),

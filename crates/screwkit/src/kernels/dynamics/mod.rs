@@ -178,7 +178,7 @@ mod tests {
         for r in rotations {
             let p = Vector3::new(0.3, -0.2, 0.7);
             let k = Pose::of(&Se3::from_parts(So3::from_matrix_unchecked(r), p));
-            let t = KTurns::of(&k);
+            let t = KTurns::of_angles(&k.p, super::z_x_z(&k.r), true);
             let za = turn(2, t.z_first.0, t.z_first.1);
             let xb = t.x.map_or(Matrix3::identity(), |(c, s)| turn(0, c, -s));
             let zc = t.z_last.map_or(Matrix3::identity(), |(c, s)| turn(2, c, -s));
@@ -201,7 +201,7 @@ mod tests {
                 let za = turn(2, t.z_first.0, t.z_first.1);
                 let xb = t.x.map_or(Matrix3::identity(), |(c, s)| turn(0, c, -s));
                 let zc = t.z_last.map_or(Matrix3::identity(), |(c, s)| turn(2, c, -s));
-                let k = j.k.to_se3();
+                let k = crate::kernels::tests::pose_to_se3(j.k);
                 assert!(
                     (za * xb * zc - k.rotation().matrix()).amax() < 1e-14,
                     "{} joint {i}",

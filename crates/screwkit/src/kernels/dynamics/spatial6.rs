@@ -481,9 +481,4 @@ impl KTurns {
             ..self
         }
     }
-
-    #[cfg(test)]
-    pub(super) fn of(k: &Pose<f64>) -> Self {
-        Self::of_angles(&k.p, z_x_z(&k.r), true)
-    }
 }
