@@ -10,6 +10,10 @@ use crate::rigid::{Frame, Wrench};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+/// A compiled batch of state rows: [`lanes::rnea`] or [`lanes::aba`].
+type StateKernel =
+    fn(&DynamicsChain, usize, lanes::States<'_>, [f64; 3], lanes::Six, &mut [f64], BatchPlan) -> Result<()>;
+
 /// Rows one at a time through `f` (a Robot method with its workspace), across threads as `plan`
 /// says: for robots the kernels do not cover (inertias without the rigid-body form).
 fn per_row(
@@ -130,14 +134,10 @@ impl Robot {
         out: &mut [f64],
         plan: BatchPlan,
     ) -> Result<()> {
-        let n = self.dof();
-        let Some((kernel, g, f)) = self.batch_dynamics(gravity, f_tip)? else {
-            lanes::check_rows([("q", q), ("dq", dq), ("ddq", ddq)], n, out, n)?;
-            return per_row(self, [q, dq, ddq], out, n, plan, |ws, x, o| {
-                self.inverse_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
-            });
-        };
-        lanes::rnea(kernel, n, [("q", q), ("dq", dq), ("ddq", ddq)], g, f, out, plan)
+        let states = [("q", q), ("dq", dq), ("ddq", ddq)];
+        self.state_batch(states, gravity, f_tip, out, plan, lanes::rnea, |ws, x, o| {
+            self.inverse_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
+        })
     }
 
     /// N mass matrices (n×n each) into `out`.
@@ -151,7 +151,7 @@ impl Robot {
     #[doc(hidden)]
     pub fn mass_matrix_batch_with_plan(&self, q: &[f64], out: &mut [f64], plan: BatchPlan) -> Result<()> {
         let n = self.dof();
-        let Some((kernel, _, _)) = self.batch_dynamics(&Vector3::zeros(), &Wrench::default())? else {
+        let Some(kernel) = &self.dynamics_model()?.kernel else {
             lanes::check_rows([("q", q); 3], n, out, n * n)?;
             return per_row(self, [q; 3], out, n * n, plan, |ws, x, o| {
                 self.mass_matrix_into(ws, x[0], o)
@@ -189,30 +189,34 @@ impl Robot {
         out: &mut [f64],
         plan: BatchPlan,
     ) -> Result<()> {
-        let n = self.dof();
-        let Some((kernel, g, f)) = self.batch_dynamics(gravity, f_tip)? else {
-            lanes::check_rows([("q", q), ("dq", dq), ("tau", tau)], n, out, n)?;
-            return per_row(self, [q, dq, tau], out, n, plan, |ws, x, o| {
-                self.forward_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
-            });
-        };
-        lanes::aba(kernel, n, [("q", q), ("dq", dq), ("tau", tau)], g, f, out, plan)
+        let states = [("q", q), ("dq", dq), ("tau", tau)];
+        self.state_batch(states, gravity, f_tip, out, plan, lanes::aba, |ws, x, o| {
+            self.forward_dynamics_into(ws, x[0], x[1], x[2], gravity, f_tip, o)
+        })
     }
 
-    /// The dynamics kernel with gravity and the tip wrench as numbers; `None` for a robot the
-    /// kernels do not cover (its rows then go one at a time through the general path).
-    #[allow(clippy::type_complexity)]
-    fn batch_dynamics(
+    /// N rows of three state vectors (n each) with one gravity and tip wrench for all, through
+    /// `kernel` (the compiled batch), or `row` by row for a robot the kernels do not cover.
+    #[allow(clippy::too_many_arguments)] // the batch, the shared inputs, and its two forms
+    fn state_batch(
         &self,
+        states: lanes::States<'_>,
         gravity: &Vector3<f64>,
         f_tip: &Wrench,
-    ) -> Result<Option<(&DynamicsChain, [f64; 3], lanes::Six)>> {
+        out: &mut [f64],
+        plan: BatchPlan,
+        kernel: StateKernel,
+        row: impl Fn(&mut Workspace, [&[f64]; 3], &mut [f64]) -> Result<()> + Sync,
+    ) -> Result<()> {
         ensure_finite("gravity", gravity.as_slice())?;
         ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
-        let d = self.dynamics_model()?;
-        Ok(d.kernel
-            .as_ref()
-            .map(|k| (k, [gravity.x, gravity.y, gravity.z], six_of(f_tip))))
+        let n = self.dof();
+        let Some(chain) = &self.dynamics_model()?.kernel else {
+            lanes::check_rows(states, n, out, n)?;
+            return per_row(self, states.map(|x| x.1), out, n, plan, row);
+        };
+        let g = [gravity.x, gravity.y, gravity.z];
+        kernel(chain, n, states, g, six_of(f_tip), out, plan)
     }
 }
 
