@@ -74,6 +74,17 @@ impl Robot {
     /// # Errors
     /// As [`Robot::fk`], and [`Error::Model`] if the robot has no link frames.
     pub fn link_poses(&self, q: &[f64]) -> Result<Vec<Se3>> {
+        let mut out = Vec::with_capacity(self.dof() + 1);
+        self.link_poses_each(q, |_, t| out.push(*t))?;
+        Ok(out)
+    }
+
+    /// Calls `f(i, T_{s,i+1})` for each link frame in turn, as [`Robot::link_poses`] lists them,
+    /// without allocating.
+    ///
+    /// # Errors
+    /// As [`Robot::link_poses`].
+    pub fn link_poses_each(&self, q: &[f64], mut f: impl FnMut(usize, &Se3)) -> Result<()> {
         self.check_joints("q", q)?;
         let Some(frames) = &self.link_frames else {
             return Err(Error::Model {
@@ -81,15 +92,14 @@ impl Robot {
                 reason: "link poses need the link frames M_{i-1,i}; build the robot with them".into(),
             });
         };
-        let mut out = Vec::with_capacity(frames.len());
         let (mut motion, mut m_i) = (Se3::identity(), Se3::identity());
-        for (i, f) in frames.iter().enumerate() {
-            m_i = m_i * *f;
+        for (i, frame) in frames.iter().enumerate() {
+            m_i = m_i * *frame;
             if let (Some(s), Some(&qi)) = (self.screws_space.get(i), q.get(i)) {
                 motion = motion * Se3::exp_screw(s, qi);
             }
-            out.push(motion * m_i);
+            f(i, &(motion * m_i));
         }
-        Ok(out)
+        Ok(())
     }
 }

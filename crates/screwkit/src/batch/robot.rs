@@ -195,6 +195,73 @@ impl Robot {
         })
     }
 
+    /// N gravity torques g(θ) (n each) into `out`, through the inverse-dynamics batch with
+    /// θ̇ = θ̈ = 0; item k equals [`Robot::gravity_forces_into`] on row k bit for bit.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_batch`].
+    pub fn gravity_forces_batch(&self, q: &[f64], gravity: &Vector3<f64>, out: &mut [f64]) -> Result<()> {
+        let zeros = vec![0.0; q.len()];
+        self.inverse_dynamics_batch(q, &zeros, &zeros, gravity, &Wrench::default(), out)
+    }
+
+    /// N velocity forces c(θ, θ̇) (n each) into `out`, through the inverse-dynamics batch with
+    /// θ̈ = 0 and no gravity.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_batch`].
+    pub fn velocity_forces_batch(&self, q: &[f64], dq: &[f64], out: &mut [f64]) -> Result<()> {
+        let zeros = vec![0.0; q.len()];
+        self.inverse_dynamics_batch(q, dq, &zeros, &Vector3::zeros(), &Wrench::default(), out)
+    }
+
+    /// N torques Jᵀ(θ) F_tip (n each) into `out` for one tip wrench, through the
+    /// inverse-dynamics batch with θ̇ = θ̈ = 0 and no gravity.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_batch`].
+    pub fn end_effector_forces_batch(&self, q: &[f64], f_tip: &Wrench, out: &mut [f64]) -> Result<()> {
+        let zeros = vec![0.0; q.len()];
+        self.inverse_dynamics_batch(q, &zeros, &zeros, &Vector3::zeros(), f_tip, out)
+    }
+
+    /// N kinetic energies ½ θ̇ᵀ M(θ) θ̇ into `out` (one value each), with M(θ) θ̇ from the
+    /// inverse-dynamics batch (θ̇ = 0, θ̈ = θ̇, no gravity); item k equals
+    /// [`Robot::kinetic_energy_into`] on row k bit for bit.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_batch`].
+    pub fn kinetic_energy_batch(&self, q: &[f64], dq: &[f64], out: &mut [f64]) -> Result<()> {
+        let n = self.dof();
+        for (what, x) in [("q", q), ("dq", dq)] {
+            if x.len() != out.len() * n {
+                return Err(Error::Shape {
+                    what,
+                    expected: format!("{} rows of {n} values", out.len()),
+                    got: format!("{} values", x.len()),
+                });
+            }
+        }
+        // θ̇ goes in as θ̈: checked here so that an error names it.
+        for (i, row) in dq.chunks_exact(n.max(1)).enumerate() {
+            ensure_finite("dq", row).map_err(|e| Error::InBatch {
+                index: i,
+                source: Box::new(e),
+            })?;
+        }
+        let zeros = vec![0.0; q.len()];
+        let mut m_dq = vec![0.0; q.len()];
+        self.inverse_dynamics_batch(q, &zeros, dq, &Vector3::zeros(), &Wrench::default(), &mut m_dq)?;
+        for ((k, x), v) in out
+            .iter_mut()
+            .zip(dq.chunks_exact(n.max(1)))
+            .zip(m_dq.chunks_exact(n.max(1)))
+        {
+            *k = 0.5 * x.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        }
+        Ok(())
+    }
+
     /// N rows of three state vectors (n each) with one gravity and tip wrench for all, through
     /// `kernel` (the compiled batch), or `row` by row for a robot the kernels do not cover.
     #[allow(clippy::too_many_arguments)] // the batch, the shared inputs, and its two forms
@@ -269,5 +336,54 @@ mod tests {
         let panda = load("panda").unwrap(); // no inertias
         let e = panda.mass_matrix_batch(&[0.0; 7], &mut [0.0; 49]).unwrap_err();
         assert!(matches!(e, Error::Model { .. }), "{e}");
+    }
+
+    #[test]
+    fn the_parts_of_the_inverse_dynamics_batch_equal_their_single_calls_bit_for_bit() {
+        let g = Vector3::new(0.3, -0.2, -9.7);
+        let f = Wrench::new(Vector3::new(0.5, -1.0, 0.2), Vector3::new(3.0, 1.0, -2.0));
+        for r in [load("ur5").unwrap(), crate::model::samples::mixed_robot()] {
+            let (n, count) = (r.dof(), 700); // above PARALLEL_MIN_ROWS: lanes and threads
+            let (q, dq) = (rows(n, count, 0.1), rows(n, count, 0.7));
+            let mut ws = r.workspace();
+            let (mut grav, mut vel, mut eef, mut ke) = (
+                vec![0.0; n * count],
+                vec![0.0; n * count],
+                vec![0.0; n * count],
+                vec![0.0; count],
+            );
+            r.gravity_forces_batch(&q, &g, &mut grav).unwrap();
+            r.velocity_forces_batch(&q, &dq, &mut vel).unwrap();
+            r.end_effector_forces_batch(&q, &f, &mut eef).unwrap();
+            r.kinetic_energy_batch(&q, &dq, &mut ke).unwrap();
+            let mut one = vec![0.0; n];
+            for k in [0, 1, 333, count - 1] {
+                let (qk, dqk) = (&q[k * n..(k + 1) * n], &dq[k * n..(k + 1) * n]);
+                r.gravity_forces_into(&mut ws, qk, &g, &mut one).unwrap();
+                assert_eq!(one, grav[k * n..(k + 1) * n]);
+                r.velocity_forces_into(&mut ws, qk, dqk, &mut one).unwrap();
+                assert_eq!(one, vel[k * n..(k + 1) * n]);
+                r.end_effector_forces_into(&mut ws, qk, &f, &mut one).unwrap();
+                assert_eq!(one, eef[k * n..(k + 1) * n]);
+                assert_eq!(
+                    r.kinetic_energy_into(&mut ws, qk, dqk).unwrap().to_bits(),
+                    ke[k].to_bits()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_bad_velocity_in_the_kinetic_energy_batch_is_named_dq() {
+        let r = load("ur5").unwrap();
+        let (q, mut dq) = (rows(6, 4, 0.0), rows(6, 4, 0.5));
+        dq[2 * 6 + 1] = f64::NAN;
+        let e = r.kinetic_energy_batch(&q, &dq, &mut [0.0; 4]).unwrap_err();
+        assert!(
+            matches!(&e, Error::InBatch { index: 2, source } if matches!(**source, Error::NonFinite { what: "dq", .. })),
+            "{e:?}"
+        );
+        let e = r.kinetic_energy_batch(&q, &dq[..18], &mut [0.0; 4]).unwrap_err();
+        assert!(matches!(e, Error::Shape { what: "dq", .. }), "{e:?}");
     }
 }

@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::model::robot::DynamicsModel;
 use crate::model::{Robot, Workspace};
 use crate::rigid::{Se3, Twist};
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX};
+use nalgebra::{DMatrix, Matrix6, Matrix6xX};
 
 /// # The mass matrix and the Coriolis terms (Chapter 8)
 impl Robot {
@@ -127,19 +127,6 @@ impl Robot {
             .map(|i| DMatrix::from_fn(n, n, |j, k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)])))
             .collect())
     }
-
-    /// The Coriolis matrix C(θ, θ̇) with C_ij = Σ_k Γ_ijk θ̇_k (MR eq. 8.14): c = C θ̇, and
-    /// Ṁ − 2C is skew-symmetric.
-    ///
-    /// # Errors
-    /// As [`Robot::inverse_dynamics_into`].
-    pub fn coriolis_matrix(&self, q: &[f64], dq: &[f64]) -> Result<DMatrix<f64>> {
-        self.check_vector("dq", dq)?;
-        let gamma = self.christoffel(q)?;
-        let n = self.dof();
-        let dq = DVector::from_column_slice(dq);
-        Ok(DMatrix::from_fn(n, n, |i, j| (gamma[i].row(j) * &dq)[0]))
-    }
 }
 
 #[cfg(test)]
@@ -181,21 +168,5 @@ mod tests {
             .zip(&d.g)
             .fold(DMatrix::zeros(6, 6), |acc, (j, g)| acc + j.transpose() * g * j);
         assert_relative_eq!(r.mass_matrix(&q).unwrap(), sum, epsilon = 1e-12);
-    }
-
-    #[test]
-    fn coriolis_matrix_gives_the_velocity_forces_and_mdot_minus_2c_is_skew() {
-        let r = load("ur5").unwrap();
-        let (q, dq, _) = state(6, 0.9);
-        let c = r.coriolis_matrix(&q, &dq).unwrap();
-        let dqv = DVector::from_column_slice(&dq);
-        assert_relative_eq!(&c * &dqv, r.velocity_forces(&q, &dq).unwrap(), epsilon = 1e-11);
-        // Ṁ by central differences along θ̇
-        let h = 1e-6;
-        let qp: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + h * b).collect();
-        let qm: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a - h * b).collect();
-        let mdot = (r.mass_matrix(&qp).unwrap() - r.mass_matrix(&qm).unwrap()) / (2.0 * h);
-        let s = &mdot - &c * 2.0;
-        assert_relative_eq!(&s + s.transpose(), DMatrix::zeros(6, 6), epsilon = 1e-7);
     }
 }

@@ -1,28 +1,30 @@
 //! Kinetic and potential energy of an open chain (MR §8.1.1: K = ½ θ̇ᵀ M θ̇, P = −Σ m_i gᵀ p_i).
 
 use crate::error::{ensure_finite, Result};
-use crate::model::Robot;
+use crate::model::{Robot, Workspace};
 use nalgebra::Vector3;
 
 /// # Energies (Chapter 8)
 impl Robot {
-    /// The kinetic energy ½ θ̇ᵀ M(θ) θ̇ = Σ_i ½ V_iᵀ G_i V_i (MR eq. 8.59).
+    /// The kinetic energy ½ θ̇ᵀ M(θ) θ̇ (MR eq. 8.59), with M(θ) θ̇ from one Newton-Euler pass
+    /// (inverse dynamics with θ̇ = 0 and θ̈ = θ̇), so without forming M.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn kinetic_energy_into(&self, ws: &mut Workspace, q: &[f64], dq: &[f64]) -> Result<f64> {
+        let mut m_dq = std::mem::take(&mut ws.joint_vector);
+        let done = self.mass_times_into(ws, q, dq, &mut m_dq);
+        let k = 0.5 * dq.iter().zip(&m_dq).map(|(a, b)| a * b).sum::<f64>();
+        ws.joint_vector = m_dq;
+        done.map(|()| k)
+    }
+
+    /// The kinetic energy (see [`Robot::kinetic_energy_into`]).
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn kinetic_energy(&self, q: &[f64], dq: &[f64]) -> Result<f64> {
-        let d = self.dynamics_model()?;
-        self.check_vector("q", q)?;
-        self.check_vector("dq", dq)?;
-        let mut ws = self.workspace();
-        let zeros = vec![0.0; self.dof()];
-        Self::forward_twists_accels(d, &mut ws, q, dq, &zeros, &Vector3::zeros());
-        Ok(ws
-            .v
-            .iter()
-            .zip(&d.g)
-            .map(|(v, g)| 0.5 * v.to_vector().dot(&(g * v.to_vector())))
-            .sum())
+        self.kinetic_energy_into(&mut self.workspace(), q, dq)
     }
 
     /// The potential energy in a uniform gravity field: P(θ) = −Σ_i m_i gᵀ r_i, with r_i the
@@ -34,22 +36,19 @@ impl Robot {
     pub fn potential_energy(&self, q: &[f64], gravity: &Vector3<f64>) -> Result<f64> {
         let d = self.dynamics_model()?;
         ensure_finite("gravity", gravity.as_slice())?;
-        let poses = self.link_poses(q)?;
-        Ok(d.g
-            .iter()
-            .zip(&poses)
-            .map(|(g, t)| {
-                let m = g[(3, 3)];
-                if m == 0.0 {
-                    return 0.0;
-                }
+        let mut p = 0.0;
+        self.link_poses_each(q, |i, t| {
+            let Some(g) = d.g.get(i) else { return };
+            let m = g[(3, 3)];
+            if m != 0.0 {
                 // In a frame whose origin is not at the centre of mass, G = [[I_c − m[r]², m[r]],
                 // [m[r]ᵀ, m·1]] (MR eq. 8.42 with T = (I, −r)), r the CoM in that frame.
                 let b = g.fixed_view::<3, 3>(0, 3);
                 let r = Vector3::new(b[(2, 1)], b[(0, 2)], b[(1, 0)]) / m;
-                -m * gravity.dot(&t.transform_point(&r))
-            })
-            .sum())
+                p -= m * gravity.dot(&t.transform_point(&r));
+            }
+        })?;
+        Ok(p)
     }
 }
 

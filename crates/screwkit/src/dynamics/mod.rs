@@ -8,7 +8,7 @@
 
 //!
 //! One file per algorithm, each holding its `impl Robot` block and its tests: `rnea` (inverse
-//! dynamics, c, g, Jᵀ F), `crba` (M, ∂M/∂θ, Christoffel symbols, Coriolis), `aba`
+//! dynamics, c, g, Jᵀ F), `crba` (M, ∂M/∂θ, Christoffel symbols), `coriolis` (C in O(n²)), `aba`
 //! (forward dynamics), `energy`, `task_space`, `constrained`, `simulate` (Euler steps), on the
 //! shared pieces of `common`. These book-form recursions are the reference: the compiled kernels
 //! (`crate::kernels`) equal them to 1e-12, and they serve the inertias that are not of
@@ -17,6 +17,7 @@
 mod aba;
 mod common;
 mod constrained;
+mod coriolis;
 mod crba;
 mod energy;
 pub mod inertia;

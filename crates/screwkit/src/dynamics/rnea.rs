@@ -123,33 +123,99 @@ impl Robot {
         Ok(tau)
     }
 
-    /// The velocity-product terms c(θ, θ̇) (MR eq. 8.58): inverse dynamics with θ̈ = 0, g = 0 and
-    /// no tip wrench (the book's `VelQuadraticForces`).
+    /// Inverse dynamics with θ̇ and θ̈ each given or zero (`None`), into `tau`: the shared body of
+    /// the parts of τ below, without allocating.
+    #[allow(clippy::too_many_arguments)] // the state, gravity, the tip wrench and the output
+    fn inverse_dynamics_parts(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: Option<&[f64]>,
+        ddq: Option<&[f64]>,
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        // A zero joint vector is the workspace's own: taken out for the call and put back.
+        let zeros = std::mem::take(&mut ws.zeros);
+        let (dq, ddq) = (dq.unwrap_or(&zeros), ddq.unwrap_or(&zeros));
+        let done = self.inverse_dynamics_into(ws, q, dq, ddq, gravity, f_tip, tau);
+        ws.zeros = zeros;
+        done
+    }
+
+    /// The velocity-product terms c(θ, θ̇) (MR eq. 8.58), written into `c` (n): inverse dynamics
+    /// with θ̈ = 0, g = 0 and no tip wrench (the book's `VelQuadraticForces`).
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn velocity_forces_into(&self, ws: &mut Workspace, q: &[f64], dq: &[f64], c: &mut [f64]) -> Result<()> {
+        self.inverse_dynamics_parts(ws, q, Some(dq), None, &Vector3::zeros(), &Wrench::default(), c)
+    }
+
+    /// The velocity-product terms c(θ, θ̇) (allocating; see [`Robot::velocity_forces_into`]).
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn velocity_forces(&self, q: &[f64], dq: &[f64]) -> Result<DVector<f64>> {
-        let zeros = vec![0.0; self.dof()];
-        self.inverse_dynamics(q, dq, &zeros, &Vector3::zeros(), &Wrench::default())
+        let mut c = DVector::zeros(self.dof());
+        self.velocity_forces_into(&mut self.workspace(), q, dq, c.as_mut_slice())?;
+        Ok(c)
     }
 
-    /// The gravity torques g(θ) (MR eq. 8.58): inverse dynamics with θ̇ = θ̈ = 0 (the book's
-    /// `GravityForces`).
+    /// The gravity torques g(θ) (MR eq. 8.58), written into `g` (n): inverse dynamics with
+    /// θ̇ = θ̈ = 0 (the book's `GravityForces`).
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn gravity_forces_into(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        gravity: &Vector3<f64>,
+        g: &mut [f64],
+    ) -> Result<()> {
+        self.inverse_dynamics_parts(ws, q, None, None, gravity, &Wrench::default(), g)
+    }
+
+    /// The gravity torques g(θ) (allocating; see [`Robot::gravity_forces_into`]).
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn gravity_forces(&self, q: &[f64], gravity: &Vector3<f64>) -> Result<DVector<f64>> {
-        let zeros = vec![0.0; self.dof()];
-        self.inverse_dynamics(q, &zeros, &zeros, gravity, &Wrench::default())
+        let mut g = DVector::zeros(self.dof());
+        self.gravity_forces_into(&mut self.workspace(), q, gravity, g.as_mut_slice())?;
+        Ok(g)
     }
 
     /// The joint torques Jᵀ(θ) F_tip that resist a tip wrench F_tip in {n+1} (the book's
-    /// `EndEffectorForces`).
+    /// `EndEffectorForces`), written into `tau` (n).
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn end_effector_forces_into(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        f_tip: &Wrench,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        self.inverse_dynamics_parts(ws, q, None, None, &Vector3::zeros(), f_tip, tau)
+    }
+
+    /// The joint torques Jᵀ(θ) F_tip (allocating; see [`Robot::end_effector_forces_into`]).
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn end_effector_forces(&self, q: &[f64], f_tip: &Wrench) -> Result<DVector<f64>> {
-        let zeros = vec![0.0; self.dof()];
-        self.inverse_dynamics(q, &zeros, &zeros, &Vector3::zeros(), f_tip)
+        let mut tau = DVector::zeros(self.dof());
+        self.end_effector_forces_into(&mut self.workspace(), q, f_tip, tau.as_mut_slice())?;
+        Ok(tau)
+    }
+
+    /// M(θ) x by one Newton-Euler pass: inverse dynamics with θ̇ = 0, θ̈ = x, no gravity and no
+    /// tip wrench, written into `out` (n).
+    pub(crate) fn mass_times_into(&self, ws: &mut Workspace, q: &[f64], x: &[f64], out: &mut [f64]) -> Result<()> {
+        self.inverse_dynamics_parts(ws, q, None, Some(x), &Vector3::zeros(), &Wrench::default(), out)
     }
 }

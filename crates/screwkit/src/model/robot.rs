@@ -594,6 +594,9 @@ impl Robot {
             crba: vec![[0.0; crate::kernels::dynamics::CRBA_SCRATCH]; n],
             crba_vector: vec![0.0; crate::kernels::simd::crba_vector_len(n)],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
+            zeros: vec![0.0; n],
+            joint_vector: vec![0.0; n],
+            coriolis: vec![CoriolisLink::default(); n],
         }
     }
 
@@ -630,6 +633,25 @@ pub struct Workspace {
     /// The vector mass matrix's poses and axes (see `crate::kernels::simd`).
     pub(crate) crba_vector: Vec<f64>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
+    /// n zeros (θ̇ = 0 or θ̈ = 0 for the parts of the inverse dynamics); always zero between calls.
+    pub(crate) zeros: Vec<f64>,
+    /// A joint vector of scratch (M θ̇ for the kinetic energy).
+    pub(crate) joint_vector: Vec<f64>,
+    /// The Coriolis matrix's per-link quantities (`crate::dynamics`).
+    pub(crate) coriolis: Vec<CoriolisLink>,
+}
+
+/// One link's quantities in {s} for the Coriolis matrix (`crate::dynamics`'s O(n²) form).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct CoriolisLink {
+    /// S_i, joint i's screw axis in {s}.
+    pub(crate) s: nalgebra::Vector6<f64>,
+    /// Ṡ_i = [ad_{V_i}] S_i.
+    pub(crate) s_dot: nalgebra::Vector6<f64>,
+    /// G_i in {s}.
+    pub(crate) g: Matrix6<f64>,
+    /// B_i.
+    pub(crate) b: Matrix6<f64>,
 }
 
 #[cfg(test)]
