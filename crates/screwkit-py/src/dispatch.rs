@@ -16,6 +16,7 @@ use crate::errors::{to_py, OrRaise};
 use crate::model::PyRobot;
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyList, PyTuple};
 use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
 use screwkit::model::{Robot, Workspace};
 use screwkit::Error;
@@ -152,6 +153,53 @@ const MAX_INPUTS: usize = 6;
 
 /// Results up to this many values are written on the stack in single calls.
 const STACK_RESULT: usize = 64;
+
+/// A single call's arguments, all together, up to this many values are read onto the stack.
+const FAST_VALUES: usize = 128;
+
+/// One row of numbers into `out` from a 1-D float64 or float32 array of its length (any
+/// strides), or a list or tuple of that many Python numbers; `None` for anything else.
+#[inline(always)]
+fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
+    if let Ok(x) = obj.cast::<PyArray1<f64>>() {
+        if PyUntypedArrayMethods::len(x) != out.len() {
+            return None;
+        }
+        match x.to_vec() {
+            Ok(v) => out.copy_from_slice(&v),
+            // strided: numpy's view in logical order
+            Err(_) => out.iter_mut().zip(x.to_owned_array()).for_each(|(o, v)| *o = v),
+        }
+        return Some(());
+    }
+    if let Ok(x) = obj.cast::<PyArray1<f32>>() {
+        if PyUntypedArrayMethods::len(x) != out.len() {
+            return None;
+        }
+        out.iter_mut()
+            .zip(x.to_owned_array())
+            .for_each(|(o, v)| *o = f64::from(v));
+        return Some(());
+    }
+    let items = if let Ok(l) = obj.cast::<PyList>() {
+        l.as_sequence().clone()
+    } else {
+        obj.cast::<PyTuple>().ok()?.as_sequence().clone()
+    };
+    if items.len().ok()? != out.len() {
+        return None;
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        let item = items.get_item(i).ok()?;
+        *o = match item.cast::<PyFloat>() {
+            Ok(f) => f.value(),
+            // ints, and numpy's scalars; not bools (numpy's conversion decides what those mean)
+            Err(_) if item.is_instance_of::<PyBool>() => return None,
+            Err(_) => item.extract::<f64>().ok()?,
+        };
+    }
+    Some(())
+}
 
 /// Where an argument's values come from.
 #[derive(Clone, Copy)]
@@ -309,8 +357,24 @@ impl PyRobot {
         args: [Arg<'_, 'py>; K],
         method: Method<R, B>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        if let Some(done) = self.one_row_fast(py, &args, &method) {
-            return done;
+        self.call_into(py, args, method, None)
+    }
+
+    /// [`PyRobot::call`] writing into `out` when given: a float64 array, C-contiguous and
+    /// writeable, of exactly the result's shape (else a ShapeError saying what was expected),
+    /// which is then returned. A loop of batches into one `out` so reuses its memory instead of
+    /// touching fresh pages each time.
+    pub(crate) fn call_into<'py, const K: usize, R: RowFn, B: BatchFn>(
+        &self,
+        py: Python<'py>,
+        args: [Arg<'_, 'py>; K],
+        method: Method<R, B>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if out.is_none() {
+            if let Some(done) = self.one_row_fast(py, &args, &method) {
+                return done;
+            }
         }
         let inputs = args.iter().map(Arg::input).collect::<PyResult<Vec<_>>>()?;
         let n = self.inner.dof();
@@ -331,31 +395,37 @@ impl PyRobot {
             leads.push(l);
         }
         let values: Vec<&[f64]> = inputs.iter().map(|x| x.slice()).collect();
-        if lead.is_empty() {
+        if lead.is_empty() && out.is_none() {
             return self.one_row(py, &values, &args, &method);
         }
-        let kernel_form = n > 0 && args.iter().zip(&leads).all(|(a, l)| l.is_empty() == a.shared);
+        let kernel_form = !lead.is_empty() && n > 0 && args.iter().zip(&leads).all(|(a, l)| l.is_empty() == a.shared);
         let shape = shape_of(&lead, method.item());
         let rows: usize = lead.iter().product();
-        let mut out = vec![0.0; rows * method.len];
+        let mut target = Target::new(out, &shape, rows * method.len)?;
+        let out = target.slice()?;
+        if lead.is_empty() {
+            self.one_row_into(&values, &args, &method, out)?;
+            return target.finish(py, &shape);
+        }
         let (robot, item_len) = (&*self.inner, method.len);
         let Method { row, batch, .. } = method;
         let result = match batch {
-            Some(kernel) if kernel_form => without_gil_from(py, rows, || kernel(robot, &values, &mut out)),
+            Some(kernel) if kernel_form => without_gil_from(py, rows, || kernel(robot, &values, out)),
             _ => {
                 let lens: Vec<usize> = args.iter().map(|a| a.len).collect();
                 let what = inputs.first().map_or("q", |x| x.what);
                 without_gil_from(py, rows, || {
-                    by_rows(robot, what, &values, &lens, rows, item_len, &mut out, &row)
+                    by_rows(robot, what, &values, &lens, rows, item_len, out, &row)
                 })
             }
         };
         result.or_raise()?;
-        to_array(py, out, &shape)
+        target.finish(py, &shape)
     }
 
-    /// One row of each argument, as a float64 vector or its default; `None` when an argument is
-    /// anything else (the general path then handles it, or reports what is wrong).
+    /// One row of each argument, read straight onto the stack from a 1-D float64 or float32
+    /// array (any strides), a list or a tuple of numbers, or its default; `None` when an argument
+    /// is anything else (the general path then handles it, or reports what is wrong).
     #[inline(always)]
     fn one_row_fast<'py, const K: usize, R: RowFn, B>(
         &self,
@@ -363,22 +433,26 @@ impl PyRobot {
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,
     ) -> Option<PyResult<Bound<'py, PyAny>>> {
-        let mut owned: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
-        for (v, a) in owned.iter_mut().zip(args) {
-            if let Source::Object(obj) = a.source {
-                let x = obj.cast::<PyArray1<f64>>().ok()?;
-                if PyUntypedArrayMethods::len(x) != a.len {
-                    return None;
+        let mut buffer = [0.0; FAST_VALUES];
+        let mut starts = [0; K];
+        let mut used = 0;
+        for (start, a) in starts.iter_mut().zip(args) {
+            match a.source {
+                Source::Object(obj) => {
+                    let row = buffer.get_mut(used..used + a.len)?;
+                    read_row(obj, row)?;
+                    *start = used;
+                    used += a.len;
                 }
-                *v = x.to_vec().ok()?;
+                Source::Converted(x) if x.shape() != [a.len] => return None,
+                Source::Converted(_) | Source::Default(_) => {}
             }
         }
         let mut values: [&[f64]; K] = [&[]; K];
-        for ((value, v), a) in values.iter_mut().zip(&owned).zip(args) {
+        for ((value, start), a) in values.iter_mut().zip(starts).zip(args) {
             *value = match a.source {
-                Source::Object(_) => v,
-                Source::Converted(x) if x.shape() == [a.len] => x.slice(),
-                Source::Converted(_) => return None,
+                Source::Object(_) => &buffer[start..start + a.len],
+                Source::Converted(x) => x.slice(),
                 Source::Default(d) => d,
             };
         }
@@ -386,7 +460,7 @@ impl PyRobot {
     }
 
     /// One row of each argument: checked finite in order (the defaults are), then the row form
-    /// with the kept workspace.
+    /// with the kept workspace, into a new array.
     #[inline(always)]
     fn one_row<'py, R: RowFn, B>(
         &self,
@@ -395,11 +469,6 @@ impl PyRobot {
         args: &[Arg<'_, 'py>],
         method: &Method<R, B>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        for (v, a) in values.iter().zip(args) {
-            if !matches!(a.source, Source::Default(_)) {
-                screwkit::ensure_finite(a.what, v).or_raise()?;
-            }
-        }
         let len = method.len;
         let (mut stack, mut heap) = ([0.0; STACK_RESULT], Vec::new());
         let out: &mut [f64] = if len <= STACK_RESULT {
@@ -408,10 +477,27 @@ impl PyRobot {
             heap.resize(len, 0.0);
             &mut heap
         };
+        self.one_row_into(values, args, method, out)?;
+        slice_to_array(py, out, method.item())
+    }
+
+    /// [`PyRobot::one_row`] into `out` (the result's values).
+    #[inline(always)]
+    fn one_row_into<R: RowFn, B>(
+        &self,
+        values: &[&[f64]],
+        args: &[Arg<'_, '_>],
+        method: &Method<R, B>,
+        out: &mut [f64],
+    ) -> PyResult<()> {
+        for (v, a) in values.iter().zip(args) {
+            if !matches!(a.source, Source::Default(_)) {
+                screwkit::ensure_finite(a.what, v).or_raise()?;
+            }
+        }
         let robot = &*self.inner;
         self.with_workspace(|ws| (method.row)(robot, ws, values, out))
-            .or_raise()?;
-        slice_to_array(py, out, method.item())
+            .or_raise()
     }
 
     /// A method of the joint values alone: `f(robot, workspace, q, result)` on each row of `q`.
@@ -428,6 +514,67 @@ impl PyRobot {
             [Arg::rows(q, "q", n)],
             Method::new(item, move |r, ws, x, out| f(r, ws, x[0], out)),
         )
+    }
+}
+
+/// Where a result goes: a new array, or the caller's `out=`.
+enum Target<'py> {
+    New(Vec<f64>),
+    Out(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, f64>),
+}
+
+impl<'py> Target<'py> {
+    fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize], len: usize) -> PyResult<Self> {
+        let Some(obj) = out else {
+            return Ok(Target::New(vec![0.0; len]));
+        };
+        let wrong = |got: String| {
+            to_py(&Error::Shape {
+                what: "out",
+                expected: format!("{shape:?} (a C-contiguous, writeable float64 array)"),
+                got,
+            })
+        };
+        let array = obj.cast::<numpy::PyArrayDyn<f64>>().map_err(|_| {
+            wrong(match obj.cast::<numpy::PyUntypedArray>() {
+                Ok(a) => format!("a {} array of shape {:?}", a.dtype(), a.shape()),
+                Err(_) => format!(
+                    "a {}",
+                    obj.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string())
+                ),
+            })
+        })?;
+        if array.shape() != shape || !array.is_c_contiguous() {
+            let order = if array.is_c_contiguous() {
+                ""
+            } else {
+                ", not C-contiguous"
+            };
+            return Err(wrong(format!("shape {:?}{order}", array.shape())));
+        }
+        let rw = array
+            .try_readwrite()
+            .map_err(|e| wrong(format!("an array that cannot be written ({e})")))?;
+        Ok(Target::Out(obj.clone(), rw))
+    }
+
+    fn slice(&mut self) -> PyResult<&mut [f64]> {
+        match self {
+            Target::New(v) => Ok(v),
+            Target::Out(_, rw) => rw
+                .as_slice_mut()
+                .map_err(|e| crate::errors::ScrewkitError::new_err(format!("out: {e}"))),
+        }
+    }
+
+    fn finish(self, py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Target::New(v) => to_array(py, v, shape),
+            Target::Out(obj, rw) => {
+                drop(rw);
+                Ok(obj)
+            }
+        }
     }
 }
 

@@ -49,8 +49,10 @@ fn split<'py>(
 impl PyRobot {
     /// inverse_dynamics(q, dq, ddq, gravity=(0, 0, -9.81), f_tip=None) -> (..., n): joint torques
     /// τ = M(θ)θ̈ + c(θ, θ̇) + g(θ) + Jᵀ F_tip by the Newton-Euler algorithm (MR §8.3.2); F_tip is
-    /// the wrench the end-effector applies, in the end-effector frame.
-    #[pyo3(signature = (q, dq, ddq, gravity = None, f_tip = None))]
+    /// the wrench the end-effector applies, in the end-effector frame. `out=`: an array of the
+    /// result's shape to write into (returned), as on every array-valued method.
+    #[pyo3(signature = (q, dq, ddq, gravity = None, f_tip = None, *, out = None))]
+    #[allow(clippy::too_many_arguments)]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -59,6 +61,7 @@ impl PyRobot {
         ddq: &Bound<'py, PyAny>,
         gravity: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let args = [
@@ -72,94 +75,88 @@ impl PyRobot {
             r.inverse_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
         })
         .batch(|r, x, out| r.inverse_dynamics_batch(x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out));
-        self.call(py, args, method)
+        self.call_into(py, args, method, out)
     }
 
     /// mass_matrix(q) -> (..., n, n): M(θ) (MR eq. 8.57), by the composite-rigid-body algorithm.
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (q, *, out = None))]
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let method = Method::new(&[n, n], |r, ws, x, out| r.mass_matrix_into(ws, x[0], out))
             .batch(|r, x, out| r.mass_matrix_batch(x[0], out));
-        self.call(py, [Arg::rows(q, "q", n)], method)
+        self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
     /// velocity_forces(q, dq) -> (..., n): the Coriolis and centripetal terms c(θ, θ̇).
+    #[pyo3(signature = (q, dq, *, out = None))]
     fn velocity_forces<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         dq: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let args = [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)];
-        self.call(
-            py,
-            args,
-            Method::new(&[n], |r, _, x, out| {
-                out.copy_from_slice(r.velocity_forces(x[0], x[1])?.as_slice());
-                Ok(())
-            }),
-        )
+        let method = Method::new(&[n], |r, ws, x, out| r.velocity_forces_into(ws, x[0], x[1], out))
+            .batch(|r, x, out| r.velocity_forces_batch(x[0], x[1], out));
+        self.call_into(py, args, method, out)
     }
 
     /// gravity_forces(q, gravity=(0, 0, -9.81)) -> (..., n): the gravity torques g(θ).
-    #[pyo3(signature = (q, gravity = None))]
+    #[pyo3(signature = (q, gravity = None, *, out = None))]
     fn gravity_forces<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         gravity: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let args = [Arg::rows(q, "q", n), Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY)];
-        self.call(
-            py,
-            args,
-            Method::new(&[n], |r, _, x, out| {
-                out.copy_from_slice(r.gravity_forces(x[0], &g3(x[1]))?.as_slice());
-                Ok(())
-            }),
-        )
+        let method = Method::new(&[n], |r, ws, x, out| r.gravity_forces_into(ws, x[0], &g3(x[1]), out))
+            .batch(|r, x, out| r.gravity_forces_batch(x[0], &g3(x[1]), out));
+        self.call_into(py, args, method, out)
     }
 
     /// end_effector_forces(q, f_tip) -> (..., n): Jᵀ(θ) F_tip, the torques that resist a tip wrench
     /// F_tip given in the end-effector frame.
+    #[pyo3(signature = (q, f_tip, *, out = None))]
     fn end_effector_forces<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         f_tip: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
-        let args = [Arg::rows(q, "q", n), Arg::rows(f_tip, "f_tip", 6)];
-        self.call(
-            py,
-            args,
-            Method::new(&[n], |r, _, x, out| {
-                out.copy_from_slice(r.end_effector_forces(x[0], &wrench(x[1]))?.as_slice());
-                Ok(())
-            }),
-        )
+        let args = [Arg::rows(q, "q", n), Arg::shared(Some(f_tip), "f_tip", &NO_WRENCH)];
+        let method = Method::new(&[n], |r, ws, x, out| {
+            r.end_effector_forces_into(ws, x[0], &wrench(x[1]), out)
+        })
+        .batch(|r, x, out| r.end_effector_forces_batch(x[0], &wrench(x[1]), out));
+        self.call_into(py, args, method, out)
     }
 
     /// coriolis_matrix(q, dq) -> (..., n, n): C(θ, θ̇) from the Christoffel symbols (MR eq. 8.14),
     /// with c = C θ̇ and Ṁ − 2C skew-symmetric.
+    #[pyo3(signature = (q, dq, *, out = None))]
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         dq: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let args = [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)];
-        self.call(
-            py,
-            args,
-            Method::new(&[n, n], |r, _, x, out| {
-                write_rows(&r.coriolis_matrix(x[0], x[1])?, out);
-                Ok(())
-            }),
-        )
+        let method = Method::new(&[n, n], |r, ws, x, out| r.coriolis_matrix_into(ws, x[0], x[1], out));
+        self.call_into(py, args, method, out)
     }
 
     /// christoffel(q) -> (..., n, n, n): the Christoffel symbols Γ[i, j, k] of the first kind
@@ -176,7 +173,8 @@ impl PyRobot {
 
     /// forward_dynamics(q, dq, tau, gravity=(0, 0, -9.81), f_tip=None) -> (..., n): θ̈ by the
     /// articulated-body algorithm, O(n).
-    #[pyo3(signature = (q, dq, tau, gravity = None, f_tip = None))]
+    #[pyo3(signature = (q, dq, tau, gravity = None, f_tip = None, *, out = None))]
+    #[allow(clippy::too_many_arguments)]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -185,6 +183,7 @@ impl PyRobot {
         tau: &Bound<'py, PyAny>,
         gravity: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.inner.dof();
         let args = [
@@ -198,7 +197,7 @@ impl PyRobot {
             r.forward_dynamics_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out)
         })
         .batch(|r, x, out| r.forward_dynamics_batch(x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), out));
-        self.call(py, args, method)
+        self.call_into(py, args, method, out)
     }
 
     /// kinetic_energy(q, dq) -> float (or (...)): ½ θ̇ᵀ M(θ) θ̇.
@@ -213,10 +212,11 @@ impl PyRobot {
         self.call(
             py,
             args,
-            Method::new(&[], |r, _, x, out| {
-                out[0] = r.kinetic_energy(x[0], x[1])?;
+            Method::new(&[], |r, ws, x, out| {
+                out[0] = r.kinetic_energy_into(ws, x[0], x[1])?;
                 Ok(())
-            }),
+            })
+            .batch(|r, x, out| r.kinetic_energy_batch(x[0], x[1], out)),
         )
     }
 

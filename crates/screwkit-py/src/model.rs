@@ -291,8 +291,14 @@ impl PyRobot {
 
     /// fk(q, frame="space") -> (..., 4, 4): the end-effector pose T_sb (MR eq. 4.14 or, with
     /// frame="body", eq. 4.16; the two agree to rounding).
-    #[pyo3(signature = (q, frame = "space"))]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (q, frame = "space", *, out = None))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (frame, n) = (convert::frame(frame)?, self.inner.dof());
         let fk = move |r: &Robot, _: &mut Workspace, x: &[&[f64]], out: &mut [f64]| -> screwkit::Result<()> {
             let t = match frame {
@@ -304,32 +310,42 @@ impl PyRobot {
         };
         // The batch kernel computes the space form (the body form agrees only to rounding).
         let method = Method::new(&[4, 4], fk).batch_if(frame == Frame::Space, |r, x, out| r.fk_batch(x[0], out));
-        self.call(py, [Arg::rows(q, "q", n)], method)
+        self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
     /// link_poses(q) -> (..., n + 1, 4, 4): the poses of the link frames {1}, …, {n+1} (the last
     /// is the end-effector; for a URDF robot the frames sit at the links' centres of mass).
-    fn link_poses<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let count = self.inner.dof() + 1;
-        self.per_q(py, q, &[count, 4, 4], |r, _, q, out| {
-            for (t, o) in r.link_poses(q)?.iter().zip(out.chunks_exact_mut(16)) {
-                write_se3(t, o);
-            }
-            Ok(())
-        })
+    #[pyo3(signature = (q, *, out = None))]
+    fn link_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.inner.dof();
+        let method = Method::new(&[n + 1, 4, 4], |r, _, x, out| {
+            r.link_poses_each(x[0], |i, t| write_se3(t, &mut out[16 * i..16 * (i + 1)]))
+        });
+        self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
     /// jacobian(q, frame="space") -> (..., 6, n): the space Jacobian J_s (MR eq. 5.11) or the
     /// body Jacobian J_b (eq. 5.18); rows are (ω, v).
-    #[pyo3(signature = (q, frame = "space"))]
-    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (q, frame = "space", *, out = None))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (frame, n) = (convert::frame(frame)?, self.inner.dof());
         let method = Method::new(&[6, n], move |r, ws, x, out| {
             write_rows(r.jacobian_into(ws, x[0], frame)?, out);
             Ok(())
         })
         .batch(move |r, x, out| r.jacobian_batch(x[0], frame, out));
-        self.call(py, [Arg::rows(q, "q", n)], method)
+        self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
     /// joint_torques(q, wrench, frame="space") -> (..., n): τ = Jᵀ F (MR eq. 5.26), the torques
