@@ -92,6 +92,11 @@ impl Robot {
                 reason: "link poses need the link frames M_{i-1,i}; build the robot with them".into(),
             });
         };
+        // On the chain in joint-aligned frames when it has the link frames (crate::kernels).
+        if let Some(chain) = self.kinematic_chain.as_ref().filter(|c| c.has_links()) {
+            chain.link_poses(q, f);
+            return Ok(());
+        }
         let (mut motion, mut m_i) = (Se3::identity(), Se3::identity());
         for (i, frame) in frames.iter().enumerate() {
             m_i = m_i * *frame;
@@ -101,5 +106,45 @@ impl Robot {
             f(i, &(motion * m_i));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::samples::{mixed_robot, random_chain, sliding_first_robot};
+    use crate::model::{load, Robot};
+    use crate::rigid::Se3;
+
+    /// The book's product for T_{s,i} (MR §8.3.1), the reference for the chain's walk.
+    fn book_form(r: &Robot, q: &[f64]) -> Vec<Se3> {
+        let frames = r.link_frames().unwrap();
+        let (mut motion, mut m_i, mut out) = (Se3::identity(), Se3::identity(), Vec::new());
+        for (i, f) in frames.iter().enumerate() {
+            m_i = m_i * *f;
+            if let (Some(s), Some(&qi)) = (r.screws_space().get(i), q.get(i)) {
+                motion = motion * Se3::exp_screw(s, qi);
+            }
+            out.push(motion * m_i);
+        }
+        out
+    }
+
+    #[test]
+    fn link_poses_on_the_aligned_chain_are_the_books_product() {
+        let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"]
+            .iter()
+            .map(|n| load(n).unwrap())
+            .collect();
+        robots.extend([mixed_robot(), sliding_first_robot(), random_chain(1), random_chain(9)]);
+        for r in robots {
+            let q: Vec<f64> = (0..r.dof()).map(|k| (0.9 * k as f64 + 0.3).sin() * 1.7).collect();
+            let got = r.link_poses(&q).unwrap();
+            let want = book_form(&r, &q);
+            assert_eq!(got.len(), r.dof() + 1);
+            for (i, (a, b)) in got.iter().zip(&want).enumerate() {
+                let err = (a.to_matrix() - b.to_matrix()).amax();
+                assert!(err < 1e-12, "{} link {i}: {err:e}", r.name());
+            }
+        }
     }
 }

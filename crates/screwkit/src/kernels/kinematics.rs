@@ -177,6 +177,9 @@ pub(crate) struct KinematicChain {
     pub(super) c: Vec<Affine<f64>>,
     /// E_i(θ) = (R_z(a_iθ), d_iθ ẑ).
     pub(super) motions: MotionScales,
+    /// L_i = N_i⁻¹ M_i, the link frame {i} in joint i's aligned frame, when the robot has link
+    /// frames (empty otherwise).
+    pub(super) links: Vec<Affine<f64>>,
 }
 
 /// A frame at `origin` whose z-axis is the unit vector `u`.
@@ -238,7 +241,55 @@ impl KinematicChain {
             axes,
             c,
             motions,
+            links: Vec::new(),
         })
+    }
+
+    /// The chain with the link frames M_{i−1,i} (n + 1 of them) for [`KinematicChain::link_poses`].
+    pub(crate) fn of_links(screws_space: &[Twist], home: &Se3, link_frames: Option<&[Se3]>) -> Option<Self> {
+        let mut chain = Self::of(screws_space, home)?;
+        if let Some(frames) = link_frames {
+            // L_{n+1} = N_n⁻¹ M_{n+1}: the tip {n+1} rides on the last joint too.
+            let last = screws_space.len().saturating_sub(1);
+            let mut m_i = Se3::identity();
+            chain.links = frames
+                .iter()
+                .enumerate()
+                .map(|(i, f)| {
+                    m_i = m_i * *f;
+                    let s = &screws_space[i.min(last)];
+                    let (n_i, _) = align_screw(s).unwrap_or_else(|| unreachable!("`of` refuses zero screws"));
+                    affine_of(&Pose::of(&(n_i.inverse() * m_i)))
+                })
+                .collect();
+        }
+        Some(chain)
+    }
+
+    /// Whether [`KinematicChain::link_poses`] can run (the chain was built with link frames).
+    pub(crate) fn has_links(&self) -> bool {
+        !self.links.is_empty()
+    }
+
+    /// T_{s,i}(θ) = e^{[S_1]θ_1} ⋯ e^{[S_i]θ_i} M_i for the links i = 1, …, n + 1 (the last is
+    /// the tip {n+1}, M_{n+1} the product of every link frame), each given to `f` as `f(i − 1,
+    /// T)`: one walk down the chain, the link frame being x E_i L_i where the walk goes on with
+    /// x E_i C_i.
+    pub(crate) fn link_poses(&self, q: &[f64], mut f: impl FnMut(usize, &Se3)) {
+        let mut x: Columns<f64> = columns_of(&self.base);
+        let n = self.axes.len();
+        for chunk in 0..MotionScales::chunks(n) {
+            let ms = self.motions.chunk(q, chunk);
+            let start = chunk * CHUNK;
+            for (k, m) in ms.iter().enumerate().take(n - start) {
+                let i = start + k;
+                f(i, &se3_of_columns(&columns_times_joint(&x, &self.links[i], m)));
+                if i + 1 == n {
+                    f(n, &se3_of_columns(&columns_times_joint(&x, &self.links[n], m)));
+                }
+                x = columns_times_joint(&x, &self.c[i], m);
+            }
+        }
     }
 
     /// T_sb(θ), as columns.

@@ -308,7 +308,11 @@ impl Robot {
         };
         Ok(Robot {
             dynamics,
-            kinematic_chain: crate::kernels::kinematics::KinematicChain::of(&screws_space, &d.home),
+            kinematic_chain: crate::kernels::kinematics::KinematicChain::of_links(
+                &screws_space,
+                &d.home,
+                d.link_frames.as_deref(),
+            ),
             name: d.name,
             joint_names,
             joint_kinds,
