@@ -16,10 +16,10 @@
 //!
 //!   C_jk = S_jᵀ (Ĝ_k Ṡ_k + B̂_k S_k) for j ≤ k,   C_jk = (Ĝ_j S_j)ᵀ Ṡ_k + (B̂_jᵀ S_j)ᵀ S_k for j > k.
 
-use super::common::congruence;
+use super::common::{ad_v_transpose, congruence};
 use crate::error::{Error, Result};
 use crate::model::{Robot, Workspace};
-use crate::rigid::{skew, Se3, Twist};
+use crate::rigid::{skew, Se3, Twist, Wrench};
 use nalgebra::{DMatrix, Matrix6, Vector6};
 
 /// [F]˜ for F = (m, f): the 6×6 with [F]˜ V = −[ad_V]ᵀ F = [[−[m], −[f]], [−[f], 0]] V.
@@ -60,12 +60,18 @@ impl Robot {
             t_i0 = d.transform(i, q[i]) * t_i0;
             let s = t_i0.inverse().transform_twist(&d.axis(i)).to_vector();
             v += s * dq[i];
-            let ad_v = Twist::from_vector(&v).ad();
+            let twist = Twist::from_vector(&v);
             let g = congruence(&t_i0, &d.inertia(i));
             let gv = g * v;
-            let ad_t_g = ad_v.transpose() * g;
+            // [ad_V]ᵀ G column by column: each column of G is a wrench, moved by cross products
+            // (half the work of the 6×6 product).
+            let mut ad_t_g = Matrix6::zeros();
+            for (mut out, col) in ad_t_g.column_iter_mut().zip(g.column_iter()) {
+                let w = Wrench::new(col.fixed_rows::<3>(0).into_owned(), col.fixed_rows::<3>(3).into_owned());
+                out.copy_from(&ad_v_transpose(&twist, &w).to_vector());
+            }
             link.s = s;
-            link.s_dot = ad_v * s;
+            link.s_dot = twist.bracket(&Twist::from_vector(&s)).to_vector();
             link.b = 0.5 * (wrench_cross(&gv) - ad_t_g - ad_t_g.transpose());
             link.g = g;
         }
