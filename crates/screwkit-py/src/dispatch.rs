@@ -13,7 +13,7 @@
 
 use crate::convert::{slice_to_array, to_array, Input};
 use crate::errors::{to_py, OrRaise};
-use crate::model::PyRobot;
+use crate::model::{Kept, PyRobot};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyList, PyTuple};
@@ -151,25 +151,11 @@ pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
 /// The most inputs a robot method takes per row (q, dq, τ, gravity, a tip wrench, Ȧθ̇).
 const MAX_INPUTS: usize = 6;
 
-/// Results up to this many values are written on the stack in single calls.
-const STACK_RESULT: usize = 64;
-
-/// A single call's arguments, all together, up to this many values are read onto the stack.
-const FAST_VALUES: usize = 128;
-
 /// One row of numbers into `out` from a 1-D float64 or float32 array of its length (any
 /// strides), or a list or tuple of that many Python numbers; `None` for anything else.
 #[inline(always)]
 fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
-    if let Ok(x) = obj.cast::<PyArray1<f64>>() {
-        if PyUntypedArrayMethods::len(x) != out.len() {
-            return None;
-        }
-        match x.to_vec() {
-            Ok(v) => out.copy_from_slice(&v),
-            // strided: numpy's view in logical order
-            Err(_) => out.iter_mut().zip(x.to_owned_array()).for_each(|(o, v)| *o = v),
-        }
+    if crate::fast::row_f64(obj, out).is_some() {
         return Some(());
     }
     if let Ok(x) = obj.cast::<PyArray1<f32>>() {
@@ -423,9 +409,9 @@ impl PyRobot {
         target.finish(py, &shape)
     }
 
-    /// One row of each argument, read straight onto the stack from a 1-D float64 or float32
-    /// array (any strides), a list or a tuple of numbers, or its default; `None` when an argument
-    /// is anything else (the general path then handles it, or reports what is wrong).
+    /// One row of each argument, read straight into the kept buffer from a 1-D float64 or
+    /// float32 array (any strides), a list or a tuple of numbers, or its default; `None` when an
+    /// argument is anything else (the general path then handles it, or reports what is wrong).
     #[inline(always)]
     fn one_row_fast<'py, const K: usize, R: RowFn, B>(
         &self,
@@ -433,30 +419,50 @@ impl PyRobot {
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,
     ) -> Option<PyResult<Bound<'py, PyAny>>> {
-        let mut buffer = [0.0; FAST_VALUES];
-        let mut starts = [0; K];
-        let mut used = 0;
-        for (start, a) in starts.iter_mut().zip(args) {
-            match a.source {
-                Source::Object(obj) => {
-                    let row = buffer.get_mut(used..used + a.len)?;
-                    read_row(obj, row)?;
-                    *start = used;
-                    used += a.len;
-                }
-                Source::Converted(x) if x.shape() != [a.len] => return None,
-                Source::Converted(_) | Source::Default(_) => {}
+        self.with_kept(|kept| {
+            let Kept {
+                ws,
+                values: buffer,
+                result,
+            } = kept;
+            let total: usize = args
+                .iter()
+                .filter(|a| matches!(a.source, Source::Object(_)))
+                .map(|a| a.len)
+                .sum();
+            if buffer.len() < total {
+                buffer.resize(total, 0.0);
             }
-        }
-        let mut values: [&[f64]; K] = [&[]; K];
-        for ((value, start), a) in values.iter_mut().zip(starts).zip(args) {
-            *value = match a.source {
-                Source::Object(_) => &buffer[start..start + a.len],
-                Source::Converted(x) => x.slice(),
-                Source::Default(d) => d,
-            };
-        }
-        Some(self.one_row(py, &values, args, method))
+            let mut starts = [0; K];
+            let mut used = 0;
+            for (start, a) in starts.iter_mut().zip(args) {
+                match a.source {
+                    Source::Object(obj) => {
+                        read_row(obj, &mut buffer[used..used + a.len])?;
+                        *start = used;
+                        used += a.len;
+                    }
+                    Source::Converted(x) if x.shape() != [a.len] => return None,
+                    Source::Converted(_) | Source::Default(_) => {}
+                }
+            }
+            let mut values: [&[f64]; K] = [&[]; K];
+            for ((value, start), a) in values.iter_mut().zip(starts).zip(args) {
+                *value = match a.source {
+                    Source::Object(_) => &buffer[start..start + a.len],
+                    Source::Converted(x) => x.slice(),
+                    Source::Default(d) => d,
+                };
+            }
+            if result.len() < method.len {
+                result.resize(method.len, 0.0);
+            }
+            let out = &mut result[..method.len];
+            Some(
+                self.row_with(ws, &values, args, method, out)
+                    .and_then(|()| slice_to_array(py, out, method.item())),
+            )
+        })
     }
 
     /// One row of each argument: checked finite in order (the defaults are), then the row form
@@ -469,16 +475,9 @@ impl PyRobot {
         args: &[Arg<'_, 'py>],
         method: &Method<R, B>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let len = method.len;
-        let (mut stack, mut heap) = ([0.0; STACK_RESULT], Vec::new());
-        let out: &mut [f64] = if len <= STACK_RESULT {
-            &mut stack[..len]
-        } else {
-            heap.resize(len, 0.0);
-            &mut heap
-        };
-        self.one_row_into(values, args, method, out)?;
-        slice_to_array(py, out, method.item())
+        let mut out = vec![0.0; method.len];
+        self.one_row_into(values, args, method, &mut out)?;
+        slice_to_array(py, &out, method.item())
     }
 
     /// [`PyRobot::one_row`] into `out` (the result's values).
@@ -490,14 +489,25 @@ impl PyRobot {
         method: &Method<R, B>,
         out: &mut [f64],
     ) -> PyResult<()> {
+        self.with_kept(|kept| self.row_with(&mut kept.ws, values, args, method, out))
+    }
+
+    /// The row form with workspace `ws`, after checking each argument's values finite in order.
+    #[inline(always)]
+    fn row_with<R: RowFn, B>(
+        &self,
+        ws: &mut Workspace,
+        values: &[&[f64]],
+        args: &[Arg<'_, '_>],
+        method: &Method<R, B>,
+        out: &mut [f64],
+    ) -> PyResult<()> {
         for (v, a) in values.iter().zip(args) {
             if !matches!(a.source, Source::Default(_)) {
                 screwkit::ensure_finite(a.what, v).or_raise()?;
             }
         }
-        let robot = &*self.inner;
-        self.with_workspace(|ws| (method.row)(robot, ws, values, out))
-            .or_raise()
+        (method.row)(&self.inner, ws, values, out).or_raise()
     }
 
     /// A method of the joint values alone: `f(robot, workspace, q, result)` on each row of `q`.

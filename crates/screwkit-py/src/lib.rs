@@ -12,6 +12,7 @@ mod convert;
 mod dispatch;
 mod dynamics;
 mod errors;
+mod fast;
 mod ik;
 mod inertia;
 mod mechanisms;

@@ -28,8 +28,9 @@ use std::sync::Arc;
 #[pyclass(name = "Robot", module = "screwkit", frozen)]
 pub(crate) struct PyRobot {
     pub(crate) inner: Arc<Robot>,
-    /// A workspace kept for single calls (building one costs more than a small robot's dynamics).
-    scratch: std::sync::Mutex<Option<Workspace>>,
+    /// A workspace and buffers kept for single calls (building a workspace costs more than a
+    /// small robot's dynamics; zeroing or allocating fresh buffers, a tenth of it).
+    scratch: std::sync::Mutex<Option<Kept>>,
 }
 
 impl PyRobot {
@@ -50,12 +51,32 @@ impl PyRobot {
         }
     }
 
-    /// Runs `f` with the kept workspace, or a fresh one while another thread holds it.
+    /// Runs `f` with the kept workspace and buffers (the arguments' values, the result's), or
+    /// fresh ones while another thread, or a call re-entered from Python, holds them.
     #[inline]
-    pub(crate) fn with_workspace<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
+    pub(crate) fn with_kept<T>(&self, f: impl FnOnce(&mut Kept) -> T) -> T {
         match self.scratch.try_lock() {
-            Ok(mut kept) => f(kept.get_or_insert_with(|| self.inner.workspace())),
-            Err(_) => f(&mut self.inner.workspace()),
+            Ok(mut kept) => f(kept.get_or_insert_with(|| Kept::new(&self.inner))),
+            Err(_) => f(&mut Kept::new(&self.inner)),
+        }
+    }
+}
+
+/// What a robot keeps between single calls.
+pub(crate) struct Kept {
+    pub(crate) ws: Workspace,
+    /// The arguments' values, side by side.
+    pub(crate) values: Vec<f64>,
+    /// The result's values.
+    pub(crate) result: Vec<f64>,
+}
+
+impl Kept {
+    fn new(robot: &Robot) -> Self {
+        Kept {
+            ws: robot.workspace(),
+            values: Vec::new(),
+            result: Vec::new(),
         }
     }
 }
