@@ -17,6 +17,11 @@ from helpers import urdf_path
 from screwkit import Robot
 
 G = np.array([0.1, -0.2, -9.7])
+
+
+class Sub(np.ndarray):
+    """An ndarray subclass, as np.memmap and others are."""
+
 F_TIP = np.array([0.3, -0.5, 0.2, 4.0, -1.0, 2.5])
 
 
@@ -85,6 +90,10 @@ def test_every_argument_form_gives_the_float64_answer_bit_for_bit(key: str) -> N
             "row of a Fortran array (strided)": [np.asfortranarray(np.stack(rows))[k] for k in range(3)],
             "every other entry": [np.repeat(r, 2)[::2] for r in rows],
             "read-only": [np.frombuffer(r.tobytes()) for r in rows],
+            "reversed view": [r[::-1].copy()[::-1] for r in rows],
+            "big-endian": [r.astype(">f8") for r in rows],
+            "unaligned": [np.frombuffer(b"\0" + r.tobytes(), dtype=np.float64, offset=1) for r in rows],
+            "ndarray subclass": [r.view(Sub) for r in rows],
         }
         for form, given in forms.items():
             assert same(call(robot, key, given), expected), (robot.name, key, form)
