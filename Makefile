@@ -99,6 +99,7 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(MAKE) -j2 bench-harness bench-criterion-build
 	rm -rf target/bench
 	$(BIN)/python benches/compare.py --fragment target/bench/compare.json
+	$(BIN)/python benches/methods.py --fragment target/bench/methods.json
 	$(BIN)/python benches/ik.py --fragment target/bench/ik.json
 	$(BIN)/python benches/native.py --fragment target/bench/native.json
 	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6

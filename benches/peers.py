@@ -135,9 +135,10 @@ class Screwkit(Peer):
         self.calls = {
             "fk": lambda q, dq, x: r.fk(q),
             "jacobian": lambda q, dq, x: r.jacobian(q, frame="body"),
-            "inverse_dynamics": lambda q, dq, x: r.inverse_dynamics(q, dq, x),
+            # as the README writes them: gravity passed
+            "inverse_dynamics": lambda q, dq, x: r.inverse_dynamics(q, dq, x, gravity=G_BOOK),
             "mass_matrix": lambda q, dq, x: r.mass_matrix(q),
-            "forward_dynamics": lambda q, dq, x: r.forward_dynamics(q, dq, x),
+            "forward_dynamics": lambda q, dq, x: r.forward_dynamics(q, dq, x, gravity=G_BOOK),
         }
         self.batch = self.calls
 
@@ -416,9 +417,9 @@ def peers_section(root: str, quick: bool) -> tuple[dict, list[dict]]:
         b_speedups = [cells["Pinocchio"][0][0] / cells["screwkit"][0][0] for _, _, cells in batch]
         goals.append(goal("peers", "single calls from Python: at most 0.7x Pinocchio's time",
                           f"{min(s_ratios):.2f}-{max(s_ratios):.2f}x", max(s_ratios) <= 0.7))
-        goals.append(goal("peers", f"batches of {BATCH:,} from Python: at least 10x faster per item than a "
-                          "Python loop over Pinocchio", f"{min(b_speedups):.2f}-{max(b_speedups):.1f}x",
-                          min(b_speedups) >= 10))
+        goals.append(goal("peers", f"batches of {BATCH:,} from Python, gravity passed: at least 20x faster per item "
+                          "than a Python loop over Pinocchio", f"{min(b_speedups):.2f}-{max(b_speedups):.1f}x",
+                          min(b_speedups) >= 20))
     else:
         goals.append(goal("peers", "single calls and batches against Pinocchio from Python", "Pinocchio not installed",
                           False))

@@ -12,8 +12,11 @@ use std::hint::black_box;
 use std::time::Instant;
 
 fn time_op(name: &str, calls: usize, repeats: usize, mut f: impl FnMut()) {
-    // An optional fifth argument times that operation only (for profiling).
-    if std::env::args().nth(5).is_some_and(|only| only != name) {
+    // An optional fifth argument times that operation only (for profiling); `methods` times them all.
+    if std::env::args()
+        .nth(5)
+        .is_some_and(|only| only != name && only != "methods")
+    {
         return;
     }
     for _ in 0..calls {
@@ -67,6 +70,10 @@ fn main() {
     }
     if args.get(5).is_some_and(|op| op == "batch") {
         batches(&robot, calls, repeats, &mut uniform);
+        return;
+    }
+    if args.get(5).is_some_and(|op| op == "methods") {
+        methods(&robot, calls, repeats, (&q, &dq, &ddq));
         return;
     }
     time_op("fk", calls, repeats, || {
@@ -164,4 +171,86 @@ fn batches(robot: &Robot, count: usize, repeats: usize, uniform: &mut impl FnMut
         });
         black_box((&pose, &jac, &tau, &mm));
     }
+}
+
+/// The native time of each public `Robot` method as the Python bindings call it (the `_into` form
+/// with a kept workspace), on one state, the gravity and tip wrench given: what a Python call of
+/// the same method costs beyond this is the binding's overhead (benches/methods.py).
+fn methods(robot: &Robot, calls: usize, repeats: usize, (q, dq, ddq): (&[f64], &[f64], &[f64])) {
+    let n = robot.dof();
+    let g = Vector3::new(0.1, -0.2, -9.7);
+    let f_tip = Wrench::new(Vector3::new(0.3, -0.5, 0.2), Vector3::new(4.0, -1.0, 2.5));
+    let mut ws = robot.workspace();
+    let (mut v, mut m) = (vec![0.0; n], vec![0.0; n * n]);
+    time_op("m_fk", calls, repeats, || {
+        black_box(robot.fk(black_box(q)).unwrap());
+    });
+    time_op("m_fk_body", calls, repeats, || {
+        black_box(robot.fk_body(black_box(q)).unwrap());
+    });
+    time_op("m_link_poses", calls, repeats, || {
+        robot
+            .link_poses_each(black_box(q), |i, t| {
+                black_box((i, t));
+            })
+            .unwrap();
+    });
+    time_op("m_jacobian_space", calls, repeats, || {
+        black_box(robot.jacobian_into(&mut ws, black_box(q), Frame::Space).unwrap());
+    });
+    time_op("m_jacobian_body", calls, repeats, || {
+        black_box(robot.jacobian_into(&mut ws, black_box(q), Frame::Body).unwrap());
+    });
+    time_op("m_inverse_dynamics", calls, repeats, || {
+        robot
+            .inverse_dynamics_into(&mut ws, black_box(q), dq, ddq, &g, &Wrench::default(), &mut v)
+            .unwrap();
+        black_box(&v);
+    });
+    time_op("m_inverse_dynamics_f_tip", calls, repeats, || {
+        robot
+            .inverse_dynamics_into(&mut ws, black_box(q), dq, ddq, &g, &f_tip, &mut v)
+            .unwrap();
+        black_box(&v);
+    });
+    time_op("m_mass_matrix", calls, repeats, || {
+        robot.mass_matrix_into(&mut ws, black_box(q), &mut m).unwrap();
+        black_box(&m);
+    });
+    time_op("m_gravity_forces", calls, repeats, || {
+        robot.gravity_forces_into(&mut ws, black_box(q), &g, &mut v).unwrap();
+        black_box(&v);
+    });
+    time_op("m_velocity_forces", calls, repeats, || {
+        robot.velocity_forces_into(&mut ws, black_box(q), dq, &mut v).unwrap();
+        black_box(&v);
+    });
+    time_op("m_end_effector_forces", calls, repeats, || {
+        robot
+            .end_effector_forces_into(&mut ws, black_box(q), &f_tip, &mut v)
+            .unwrap();
+        black_box(&v);
+    });
+    time_op("m_coriolis_matrix", calls, repeats, || {
+        robot.coriolis_matrix_into(&mut ws, black_box(q), dq, &mut m).unwrap();
+        black_box(&m);
+    });
+    time_op("m_forward_dynamics", calls, repeats, || {
+        robot
+            .forward_dynamics_into(&mut ws, black_box(q), dq, ddq, &g, &Wrench::default(), &mut v)
+            .unwrap();
+        black_box(&v);
+    });
+    time_op("m_forward_dynamics_f_tip", calls, repeats, || {
+        robot
+            .forward_dynamics_into(&mut ws, black_box(q), dq, ddq, &g, &f_tip, &mut v)
+            .unwrap();
+        black_box(&v);
+    });
+    time_op("m_kinetic_energy", calls, repeats, || {
+        black_box(robot.kinetic_energy_into(&mut ws, black_box(q), dq).unwrap());
+    });
+    time_op("m_potential_energy", calls, repeats, || {
+        black_box(robot.potential_energy(black_box(q), &g).unwrap());
+    });
 }

@@ -1,0 +1,229 @@
+"""Every public Robot method from Python, as users call it, against Pinocchio's Python equivalent.
+
+Run with `make bench` (or `python benches/methods.py [--quick] [--fragment PATH]`). For the UR5 (to
+`tool0`) and the Panda (to `panda_link8`), each method is timed as a single call in the forms users
+write: the optional arguments left out, given (gravity, a tip wrench, a frame), and the joint
+vectors as Python lists. Beside it: Pinocchio's Python call that computes the same thing, on the
+same URDF, checked equal before it is timed; the native time of the same operation in screwkit's
+Rust core (`native_timing ... methods`, the `_into` form with a kept workspace, the same state);
+and the binding's overhead, the Python call's time minus the native time. All the calls of one
+method are timed together, round by round (`peers.timed_together`), so their ratios hold while the
+machine drifts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from peers import peer_urdf, timed_together
+from screwkit import Robot
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+from helpers import urdf_path, vw_to_wv  # noqa: E402
+
+ROBOTS = [("UR5", "ur_description/urdf/ur5_robot.urdf", "tool0"), ("Panda", "panda_description/urdf/panda.urdf",
+                                                                     "panda_link8")]
+G = np.array([0.0, 0.0, -9.81])
+F_TIP = np.array([0.3, -0.5, 0.2, 4.0, -1.0, 2.5])  # (m, f) the tip applies, in the tip frame
+DYNAMICS_GOAL, KINEMATICS_GOAL, OVERHEAD_GOAL = 0.5, 0.7, 200e-9
+KINEMATICS = ("fk", "link_poses", "jacobian")
+
+
+class Case:
+    """One method: screwkit's forms (label -> call), Pinocchio's call, the native op, and a check."""
+
+    def __init__(self, method: str, forms: dict[str, Callable[[], object]], pinocchio: Callable[[], object],
+                 native: str, check: Callable[[], float]) -> None:
+        self.method, self.forms, self.pinocchio, self.native, self.check = method, forms, pinocchio, native, check
+
+
+def native_times(urdf: str, tip: str, quick: bool) -> dict[str, float]:
+    """Median ns per call of each method in the Rust core (benches/native/native_timing.rs)."""
+    from native import build_screwkit
+
+    binary = build_screwkit()
+    calls, repeats = ("2000", "5") if quick else ("20000", "9")
+    out = subprocess.run([str(binary), urdf, tip, calls, repeats, "methods"], capture_output=True, text=True,
+                         check=True).stdout
+    return {p[0][2:]: float(p[1]) * 1e-9 for p in (line.split() for line in out.splitlines()) if p[0].startswith("m_")}
+
+
+def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
+    m = pin.buildModelFromUrdf(urdf_copy)
+    m.gravity = pin.Motion(np.r_[G, 0.0, 0.0, 0.0])
+    m0 = m.copy()
+    m0.gravity = pin.Motion.Zero()
+    d, d0, fid = m.createData(), m0.createData(), m.getFrameId(tip)
+    local, world = pin.ReferenceFrame.LOCAL, pin.ReferenceFrame.WORLD
+    # The tip wrench as Pinocchio's external force on the last joint's body, in that joint's frame, (f, m):
+    # the environment pushes back on the tip with -F_tip.
+    placement = m.frames[fid].placement
+    last = m.frames[fid].parentJoint
+    f_on_tip = pin.Force(-F_TIP[3:], -F_TIP[:3])
+    fext = pin.StdVec_Force()
+    for j in range(m.njoints):
+        fext.append(placement.act(f_on_tip) if j == last else pin.Force.Zero())
+    r, ql, dql, xl = robot, q.tolist(), dq.tolist(), x.tolist()
+    tau = r.inverse_dynamics(q, dq, x, gravity=G)
+
+    def fk():
+        pin.forwardKinematics(m, d, q)
+        return pin.updateFramePlacement(m, d, fid).homogeneous
+
+    def link_poses():
+        pin.forwardKinematics(m, d, q)
+        pin.updateFramePlacements(m, d)
+
+    def full(a):
+        return np.triu(a) + np.triu(a, 1).T
+
+    def diff(a, b) -> float:
+        return float(np.max(np.abs(np.asarray(a) - np.asarray(b))))
+
+    return [
+        Case("fk", {"default": lambda: r.fk(q), "frame=\"body\"": lambda: r.fk(q, frame="body"),
+                    "lists": lambda: r.fk(ql)}, fk, "fk", lambda: diff(fk(), r.fk(q))),
+        Case("link_poses", {"default": lambda: r.link_poses(q), "lists": lambda: r.link_poses(ql)}, link_poses,
+             "link_poses", lambda: 0.0),
+        Case("jacobian (body)", {"frame=\"body\"": lambda: r.jacobian(q, frame="body"),
+                                 "lists": lambda: r.jacobian(ql, frame="body")},
+             lambda: pin.computeFrameJacobian(m, d, q, fid, local), "jacobian_body",
+             lambda: diff(vw_to_wv(pin.computeFrameJacobian(m, d, q, fid, local)), r.jacobian(q, frame="body"))),
+        Case("jacobian (space)", {"default": lambda: r.jacobian(q), "lists": lambda: r.jacobian(ql)},
+             lambda: pin.computeFrameJacobian(m, d, q, fid, world), "jacobian_space",
+             lambda: diff(vw_to_wv(pin.computeFrameJacobian(m, d, q, fid, world)), r.jacobian(q))),
+        Case("inverse_dynamics", {"default": lambda: r.inverse_dynamics(q, dq, x),
+                                  "gravity=": lambda: r.inverse_dynamics(q, dq, x, gravity=G),
+                                  "lists, gravity=": lambda: r.inverse_dynamics(ql, dql, xl, gravity=G)},
+             lambda: pin.rnea(m, d, q, dq, x), "inverse_dynamics",
+             lambda: diff(pin.rnea(m, d, q, dq, x), r.inverse_dynamics(q, dq, x, gravity=G))),
+        Case("inverse_dynamics (f_tip)", {"gravity=, f_tip=": lambda: r.inverse_dynamics(q, dq, x, gravity=G,
+                                                                                            f_tip=F_TIP)},
+             lambda: pin.rnea(m, d, q, dq, x, fext), "inverse_dynamics_f_tip",
+             lambda: diff(pin.rnea(m, d, q, dq, x, fext), r.inverse_dynamics(q, dq, x, gravity=G, f_tip=F_TIP))),
+        Case("mass_matrix", {"default": lambda: r.mass_matrix(q), "lists": lambda: r.mass_matrix(ql)},
+             lambda: pin.crba(m, d, q), "mass_matrix", lambda: diff(full(pin.crba(m, d, q)), r.mass_matrix(q))),
+        Case("gravity_forces", {"default": lambda: r.gravity_forces(q),
+                                "gravity=": lambda: r.gravity_forces(q, gravity=G)},
+             lambda: pin.computeGeneralizedGravity(m, d, q), "gravity_forces",
+             lambda: diff(pin.computeGeneralizedGravity(m, d, q), r.gravity_forces(q, gravity=G))),
+        Case("velocity_forces", {"default": lambda: r.velocity_forces(q, dq),
+                                 "lists": lambda: r.velocity_forces(ql, dql)},
+             lambda: pin.nonLinearEffects(m0, d0, q, dq), "velocity_forces",
+             lambda: diff(pin.nonLinearEffects(m0, d0, q, dq), r.velocity_forces(q, dq))),
+        Case("coriolis_matrix", {"default": lambda: r.coriolis_matrix(q, dq)},
+             lambda: pin.computeCoriolisMatrix(m, d, q, dq), "coriolis_matrix",
+             lambda: diff(pin.computeCoriolisMatrix(m, d, q, dq), r.coriolis_matrix(q, dq))),
+        Case("forward_dynamics", {"default": lambda: r.forward_dynamics(q, dq, tau),
+                                  "gravity=": lambda: r.forward_dynamics(q, dq, tau, gravity=G),
+                                  "lists, gravity=": lambda: r.forward_dynamics(ql, dql, tau.tolist(), gravity=G)},
+             lambda: pin.aba(m, d, q, dq, tau), "forward_dynamics",
+             lambda: diff(pin.aba(m, d, q, dq, tau), r.forward_dynamics(q, dq, tau, gravity=G))),
+        Case("forward_dynamics (f_tip)", {"gravity=, f_tip=": lambda: r.forward_dynamics(q, dq, tau, gravity=G,
+                                                                                            f_tip=F_TIP)},
+             lambda: pin.aba(m, d, q, dq, tau, fext), "forward_dynamics_f_tip",
+             lambda: diff(pin.aba(m, d, q, dq, tau, fext), r.forward_dynamics(q, dq, tau, gravity=G, f_tip=F_TIP))),
+        Case("kinetic_energy", {"default": lambda: r.kinetic_energy(q, dq)},
+             lambda: pin.computeKineticEnergy(m, d, q, dq), "kinetic_energy",
+             lambda: abs(pin.computeKineticEnergy(m, d, q, dq) - r.kinetic_energy(q, dq))),
+        Case("potential_energy", {"default": lambda: r.potential_energy(q),
+                                  "gravity=": lambda: r.potential_energy(q, gravity=G)},
+             lambda: pin.computePotentialEnergy(m, d, q), "potential_energy",
+             # Pinocchio's zero of height is its base origin, screwkit's too: the same number
+             lambda: abs(pin.computePotentialEnergy(m, d, q) - r.potential_energy(q, gravity=G))),
+        Case("end_effector_forces", {"f_tip": lambda: r.end_effector_forces(q, F_TIP)},
+             lambda: pin.rnea(m0, d0, q, 0 * q, 0 * q, fext), "end_effector_forces",
+             lambda: diff(pin.rnea(m0, d0, q, 0 * q, 0 * q, fext), r.end_effector_forces(q, F_TIP))),
+    ]
+
+
+def fmt(t: float) -> str:
+    return f"{t * 1e9:.0f} ns" if abs(t) < 1e-6 else f"{t * 1e6:.2f} µs"
+
+
+def methods_section(quick: bool) -> tuple[dict, list[dict]]:
+    from report import goal, section
+
+    budget = 0.002 if quick else 0.02
+    lines = [
+        "Every `Robot` method from Python, one call, in the forms users write, against Pinocchio's Python call that "
+        "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
+        "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
+        "(the `_into` form, kept workspace); *overhead* the Python call minus the native time. Medians of "
+        f"{7} rounds, every call of a method timed in each round.",
+        "",
+        "| robot | method | form | screwkit | Pinocchio | ratio | native | overhead | max diff |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    worst_dyn, worst_kin, worst_overhead, checks = 0.0, 0.0, 0.0, []
+    with tempfile.TemporaryDirectory() as folder:
+        for label, path, tip in ROBOTS:
+            urdf = str(urdf_path(path))
+            robot = Robot.from_urdf(urdf, tip=tip)
+            copy = peer_urdf(urdf, set(robot.joint_names), folder)
+            native = native_times(urdf, tip, quick)
+            rng = np.random.default_rng(7)
+            q = rng.uniform(np.maximum(robot.lower, -np.pi), np.minimum(robot.upper, np.pi))
+            dq, x = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
+            for case in cases(robot, copy, tip, q, dq, x):
+                error = case.check()
+                checks.append(error)
+                fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio}
+                t = timed_together(fs, budget)
+                t_pin, t_native = t["pin"][0], native[case.native]
+                for form in case.forms:
+                    t_sk = t[f"sk {form}"][0]
+                    ratio, overhead = t_sk / t_pin, t_sk - t_native
+                    if case.method.startswith(KINEMATICS):
+                        worst_kin = max(worst_kin, ratio)
+                    else:
+                        worst_dyn = max(worst_dyn, ratio)
+                    if "lists" not in form:
+                        worst_overhead = max(worst_overhead, overhead)
+                    lines.append(f"| {label} | `{case.method}` | {form} | {fmt(t_sk)} | {fmt(t_pin)} | {ratio:.2f} | "
+                                 f"{fmt(t_native)} | {fmt(overhead)} | {error:.1e} |")
+    lines += [
+        "",
+        "Pinocchio's equivalents: `forwardKinematics` + `updateFramePlacement` (fk), + `updateFramePlacements` "
+        "(link_poses), `computeFrameJacobian` in LOCAL (body) and WORLD (space), `rnea` (with `fext` for the tip "
+        "wrench), `crba`, `computeGeneralizedGravity`, `nonLinearEffects` on a copy of the model without gravity "
+        "(velocity_forces), `computeCoriolisMatrix`, `aba` (with `fext`), `computeKineticEnergy`, "
+        "`computePotentialEnergy`, and `rnea` at rest without gravity with `fext` (end_effector_forces). Its "
+        "gravity is set on its model once, as its users do; screwkit's is passed where the form says so. The "
+        "overhead goal is checked on array arguments; a list costs its conversion on top.",
+    ]
+    goals = [
+        goal("methods", f"every dynamics method from Python, every form: at most {DYNAMICS_GOAL}x Pinocchio's time",
+             f"worst {worst_dyn:.2f}x", worst_dyn <= DYNAMICS_GOAL),
+        goal("methods", f"fk, link_poses and the Jacobians from Python: at most {KINEMATICS_GOAL}x Pinocchio's time",
+             f"worst {worst_kin:.2f}x", worst_kin <= KINEMATICS_GOAL),
+        goal("methods", "binding overhead (Python call minus native time), array arguments: at most 200 ns",
+             f"worst {fmt(worst_overhead)}", worst_overhead <= OVERHEAD_GOAL),
+    ]
+    print("\n".join(lines))
+    print(f"largest difference from Pinocchio: {max(checks):.1e}")
+    return section("methods", "From Python: every method, as users call it", lines), goals
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="shorter timings (a smoke run)")
+    parser.add_argument("--fragment", metavar="PATH", help="also write the section as JSON for benches/report.py")
+    args = parser.parse_args()
+    section, goals = methods_section(args.quick)
+    if args.fragment:
+        from report import write_fragment
+
+        write_fragment(args.fragment, "benches/methods.py", [section], goals, {"pin": pin.__version__}, args.quick)
+
+
+if __name__ == "__main__":
+    main()
