@@ -63,6 +63,11 @@ def fragments(tmp_path: Path) -> Path:
                           {"modern-robotics": "1.1.1"})
     ik_sections, ik_goals = ik_fragment()
     report.write_fragment(folder / "ik.json", "benches/ik.py", ik_sections, ik_goals)
+    methods = [report.section("methods", "From Python: every method, as users call it",
+                              ["| robot | method | form | screwkit | Pinocchio | ratio |", "|---|---|---|---|---|---|",
+                               "| UR5 | `mass_matrix` | default | 400 ns | 1.70 µs | 0.24 |"])]
+    report.write_fragment(folder / "methods.json", "benches/methods.py", methods,
+                          [report.goal("methods", "every dynamics method: at most 0.5x", "worst 0.24x", True)])
     return folder
 
 
@@ -91,6 +96,7 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     assert len(lines) <= 200
     headings = [line[3:] for line in lines if line.startswith("## ")]
     assert headings == ["The run", "Goals", "Native: the Rust core against Pinocchio's C++", "Native batches",
+                        "From Python: every method, as users call it",
                         "From Python: the book's library (`modern_robotics`)", "Inverse kinematics (Chapter 6)"]
     run = dict(re.findall(r"^\| (command|date|commit|machine|versions) \| (.*) \|$", page, flags=re.M))
     assert run["command"] == "`make bench`"
@@ -99,12 +105,13 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     assert report.cpu_name() in run["machine"]
     for name in ("Python", "numpy", "pin", "screwkit", "modern-robotics", "g++"):
         assert re.search(rf"(^|, ){re.escape(name)} \S", run["versions"]), (name, run["versions"])
-    # The goals: native (met at 0.3x), the book's single calls (InverseDynamics missed) and batches, IK.
+    # The goals: native (met at 0.3x), the methods, the book's single calls (InverseDynamics missed) and
+    # batches, IK.
     goals = next(t for t in tables(page) if t[0] == "| goal | measured | status |")[2:]
-    assert len(goals) == 4
-    assert sum(row.endswith("| met |") for row in goals) == 3
+    assert len(goals) == 5
+    assert sum(row.endswith("| met |") for row in goals) == 4
     assert sum(row.endswith("| **missed** |") for row in goals) == 1
-    assert "3 of 4 met." in page
+    assert "4 of 5 met." in page
     assert "at most 0.30x by the median of per-round ratios" in page
     assert "`InverseDynamics (UR5)` 300x (goal 1000x)" in page
     # Every table is well formed: a header, a separator, and rows of the header's width.
