@@ -7,6 +7,7 @@ derives from BaseException, so it would fail here, as would a TypeError from dee
 """
 
 import inspect
+import warnings
 
 import numpy as np
 import pytest
@@ -71,7 +72,8 @@ CH2_13_FUNCS = ["mechanisms_joint", "mechanisms_dof", "mechanisms_pfaffian", "mo
                 "capstone_feedback_control", "capstone_simulate"]
 OVERRIDES.update({(f, p): v for f in CH2_13_FUNCS for p, v in CH2_13.items()})
 VALID.update({k: v for k, v in CH2_13.items() if k not in VALID})
-MR_OVERRIDES = {("VecTose3", "V"): V, ("ProjectToSE3", "mat"): T, ("DistanceToSE3", "mat"): T, ("TestIfSE3", "mat"): T}
+MR_OVERRIDES = {("VecTose3", "V"): V, ("ScrewToAxis", "s"): V[:3] / np.linalg.norm(V[:3]), ("ProjectToSE3", "mat"): T,
+                ("DistanceToSE3", "mat"): T, ("TestIfSE3", "mat"): T}
 
 # Chapters 9 and 11: the native functions on a UR5, and the book's trajectory and control functions.
 UR5 = screwkit.robots.load("ur5")
@@ -168,7 +170,13 @@ def test_every_mr_function_refuses_garbage_cleanly(name):
         for g in GARBAGE:
             if pname in ("h", "dt", "intRes", "eomg", "ev") and not isinstance(g, float):
                 continue
-            call_with(func, args[:i] + [g] + args[i + 1 :])
+            # screwkit.mr takes what the book library takes: a matrix that is no rotation (the
+            # zeros, -I, 1e300·I here), or a method other than 3 and 5, gets the book's answer
+            # with a ScrewkitWarning (NotARotationWarning), not an error; anything else still
+            # raises a ScrewkitError or answers
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", screwkit.ScrewkitWarning)
+                call_with(func, args[:i] + [g] + args[i + 1 :])
 
 
 Z6 = np.zeros(6)

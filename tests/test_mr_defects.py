@@ -344,43 +344,43 @@ def test_exp_log_roundtrip_1000_rotations():
 R_GOOD = rodrigues(AXES[0], 1.0)
 
 
+# Matrices that are not rotations: the package computes its formula on them (a number, or NaN);
+# screwkit.mr gives the same number with a NotARotationWarning (see test_mr_course.py for the
+# printed matrices of the book and the course), and a ScrewkitError where the package's is NaN.
+
+
 @pytest.mark.parametrize("m", [
     2.0 * np.eye(3),
     np.diag([1.0, 1.0, -1.0]),  # orthogonal, det = -1
-    -np.eye(3),  # orthogonal, det = -1
     R_GOOD * (1.0 + 2e-3),  # ||M^T M - I||_F = 6.9e-3
     R_GOOD * (1.0 + 3.5e-4),  # ||M^T M - I||_F = 1.21e-3, just above the package's 1e-3
-    np.zeros((3, 3)),
-])
-def test_log3_of_non_rotation_raises(m):
-    with pytest.raises(screwkit.NotARotationError):
-        smr.MatrixLog3(m)
-    assert not mr.TestIfSO3(m)  # the package agrees that these are not rotations
-
-
-@pytest.mark.parametrize("m", [
+    R_GOOD * (1.0 + 1e-4),  # ||M^T M - I||_F = 3.5e-4
     np.array([[0.6790, 0.1489, 0.7189],  # the ProjectToSO3 docstring output, to 4 decimals:
               [0.3732, 0.7732, -0.5127],  # ||M^T M - I||_F = 9.6e-5
               [-0.6322, 0.6164, 0.4694]]),
-    R_GOOD * (1.0 + 1e-4),  # ||M^T M - I||_F = 3.5e-4
-    R_GOOD * (1.0 + 2.3e-4),  # ||M^T M - I||_F = 8.0e-4, just below the package's 1e-3
+    np.zeros((3, 3)),
 ])
-def test_log3_accepts_what_the_package_calls_a_rotation(m):
-    assert mr.TestIfSO3(m)
-    ours = smr.MatrixLog3(m)
-    # for a matrix off SO(3) by d <= 1e-3, any sensible log lands within O(d) of the package's
-    assert np.linalg.norm(ours - mr.MatrixLog3(m)) < 2e-3
-    assert np.linalg.norm(exp3(np.array([ours[2, 1], ours[0, 2], ours[1, 0]])) - m) < 2e-3
+def test_log3_of_non_rotation_warns_and_gives_the_packages_number(m):
+    with pytest.warns(screwkit.NotARotationWarning, match="MatrixLog3: R is not a rotation"):
+        ours = smr.MatrixLog3(m)
+    np.testing.assert_allclose(ours, pkg(mr.MatrixLog3, m), rtol=1e-12, atol=1e-15)
 
 
-def test_log6_of_non_rigid_transform_raises():
+def test_log3_where_the_packages_formula_is_nan_raises():
+    # -I: (tr R - 1)/2 = -2, and every 1 + R_kk is 0: the package divides 0 by 0
+    assert np.any(np.isnan(pkg(mr.MatrixLog3, -np.eye(3))))
+    with pytest.warns(screwkit.NotARotationWarning), pytest.raises(screwkit.NotARotationError, match="NaN"):
+        smr.MatrixLog3(-np.eye(3))
+
+
+def test_log6_of_non_rigid_transform_warns_and_gives_the_packages_number():
     t = np.eye(4)
-    t[:3, :3] = 2.0 * np.eye(3)
-    with pytest.raises(screwkit.ScrewkitError):
-        smr.MatrixLog6(t)
-    t[:3, :3] = np.diag([1.0, 1.0, -1.0])
-    with pytest.raises(screwkit.ScrewkitError):
-        smr.MatrixLog6(t)
+    t[:3, 3] = P
+    for r in (2.0 * np.eye(3), np.diag([1.0, 1.0, -1.0]), R_GOOD * (1.0 + 1e-4)):
+        t[:3, :3] = r
+        with pytest.warns(screwkit.NotARotationWarning, match="MatrixLog6: T is not a rigid transformation"):
+            ours = smr.MatrixLog6(t)
+        np.testing.assert_allclose(ours, pkg(mr.MatrixLog6, t), rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.parametrize("name, arg", [
@@ -436,21 +436,21 @@ def test_non_finite_input_raises(name, arg):
 
 
 # ---------------------------------------------------------------------------------------------
-# 7. ScrewToAxis normalises s
+# 7. ScrewToAxis with s off unit length: the book's formula, with a warning
 # ---------------------------------------------------------------------------------------------
 
-def test_screw_to_axis_normalises_direction():
+def test_screw_to_axis_with_a_direction_off_unit_length():
+    """The book's (s, q × s + h s) as given, with a NotARotationWarning: the package scales the
+    whole axis by |s|, and so does screwkit.mr (a unit s gives the normalized screw axis)."""
     q, h = np.array([3.0, 0.0, 0.0]), 2.0
-    # s = (0, 0, 2) names the same screw axis as (0, 0, 1): S = (s, q x s + h s) with |s| = 1
-    assert np.linalg.norm(smr.ScrewToAxis(q, np.array([0.0, 0.0, 2.0]), h)
-                          - smr.ScrewToAxis(q, np.array([0.0, 0.0, 1.0]), h)) < 1e-15
-    assert np.linalg.norm(smr.ScrewToAxis(q, np.array([0.0, 0.0, 2.0]), h)
-                          - np.array([0.0, 0.0, 1.0, 0.0, -3.0, 2.0])) < 1e-15
-    # a generic direction of length 3: s/|s| = (1, 2, 2)/3
+    with pytest.warns(screwkit.NotARotationWarning, match="s is not a unit vector"):
+        ours = smr.ScrewToAxis(q, np.array([0.0, 0.0, 2.0]), h)
+    assert np.array_equal(ours, [0.0, 0.0, 2.0, 0.0, -6.0, 4.0])
+    assert np.array_equal(mr.ScrewToAxis(q, np.array([0, 0, 2]), h), ours)
     q2, s2, h2 = np.array([0.5, -1.0, 2.0]), np.array([1.0, 2.0, 2.0]), -0.7
+    with pytest.warns(screwkit.NotARotationWarning):
+        ours = smr.ScrewToAxis(q2, s2, h2)
+    np.testing.assert_allclose(ours, mr.ScrewToAxis(q2, s2, h2), rtol=1e-15)
     s_hat = s2 / 3.0
-    expected = np.r_[s_hat, np.cross(q2, s_hat) + h2 * s_hat]
-    assert np.linalg.norm(smr.ScrewToAxis(q2, s2, h2) - expected) < 1e-14
-    # the package scales the whole axis by |s|
-    assert np.linalg.norm(mr.ScrewToAxis(q, np.array([0, 0, 2]), h) - np.array([0, 0, 2, 0, -6, 4])) == 0.0
-    assert np.linalg.norm(mr.ScrewToAxis(q2, s2, h2) - 3.0 * expected) < 1e-14
+    np.testing.assert_allclose(smr.ScrewToAxis(q2, s_hat, h2), np.r_[s_hat, np.cross(q2, s_hat) + h2 * s_hat],
+                               rtol=1e-14)

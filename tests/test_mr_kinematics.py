@@ -77,7 +77,10 @@ def test_bad_input_is_refused():
         smr.FKinSpace(FK_M, FK_SLIST, [0.1, 0.2])  # three screws, two angles
     with pytest.raises(screwkit.ShapeError, match=r"\(6, n\)"):
         smr.JacobianSpace(FK_SLIST.T, FK_THETA)  # rows instead of columns
-    with pytest.raises(screwkit.NotARotationError):
-        smr.FKinSpace(np.diag([2.0, 2.0, 2.0, 1.0]), FK_SLIST, FK_THETA)
+    # not a refusal: an M that is not a transformation gets the book's product, with a warning
+    with pytest.warns(screwkit.NotARotationWarning, match="FKinSpace: M is not a rigid transformation"):
+        T = smr.FKinSpace(np.diag([2.0, 2.0, 2.0, 1.0]), FK_SLIST, FK_THETA)
+    np.testing.assert_allclose(T, mr.FKinSpace(np.diag([2.0, 2.0, 2.0, 1.0]), FK_SLIST, FK_THETA), rtol=1e-12,
+                               atol=1e-14)
     with pytest.raises(screwkit.NonFiniteError):
         smr.JacobianBody(J_LIST, [0.2, np.nan, 0.1, 1.2])

@@ -62,11 +62,15 @@ def test_trajectories_match_the_book_on_random_inputs(seed):
 
 
 def test_fewer_than_two_points_and_unknown_methods_are_clear_errors():
-    for N in (0, 1, 2.5, "abc"):
-        with pytest.raises(screwkit.ScrewkitError, match="N: expected a (whole|real) number"):
+    for N in (0, 1, 1.5, "abc"):
+        with pytest.raises(screwkit.ScrewkitError, match="N: expected a (real )?number"):
             mr.JointTrajectory([0.0], [1.0], 1.0, N, 3)
-    with pytest.raises(screwkit.ScrewkitError, match="method"):
-        mr.ScrewTrajectory(XSTART, XEND, 1.0, 5, 4)
+    # as the book: N is truncated (int(N)), and a method other than 3 is quintic (with a warning)
+    np.testing.assert_array_equal(mr.JointTrajectory([0.0], [1.0], 1.0, 2.5, 3), [[0.0], [1.0]])
+    with pytest.warns(screwkit.ScrewkitWarning, match="method 4 is neither 3"):
+        Xs = mr.ScrewTrajectory(XSTART, XEND, 1.0, 5, 4)
+    for ours, theirs in zip(Xs, book.ScrewTrajectory(XSTART, XEND, 1.0, 5, 4), strict=True):
+        np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-14)
     with pytest.raises(ZeroDivisionError):
         book.JointTrajectory(np.zeros(1), np.ones(1), 1.0, 1, 3)  # the book divides by zero
 

@@ -43,6 +43,7 @@ from screwkit._core import (
     __version__,
 )
 from screwkit._ellipsoid import Ellipsoid
+from screwkit._warnings import NotARotationWarning
 from screwkit.mobile import lie_bracket
 
 __all__ = [
@@ -52,6 +53,7 @@ __all__ = [
     "ModelError",
     "NonFiniteError",
     "NotARotationError",
+    "NotARotationWarning",
     "NotATransformError",
     "NotAUnitQuaternionError",
     "NotSkewSymmetricError",
@@ -81,9 +83,13 @@ __all__ += ["control", "simulate", "time_optimal", "trajectory"]
 
 
 def __getattr__(name: str) -> object:
-    # `screwkit.mr` loads on first use, so `import screwkit` stays cheap.
-    if name == "mr":
+    # Submodules and subpackages not imported above (`screwkit.mr`, the optional extras) load on
+    # first use, so that `import screwkit` stays cheap and an extra's dependencies are imported
+    # only by those who use it.
+    if not name.startswith("_"):
         import importlib
+        import importlib.util
 
-        return importlib.import_module("screwkit.mr")
+        if importlib.util.find_spec(f"screwkit.{name}") is not None:
+            return importlib.import_module(f"screwkit.{name}")
     raise AttributeError(f"module 'screwkit' has no attribute {name!r}")

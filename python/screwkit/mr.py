@@ -2,17 +2,45 @@
 ``import modern_robotics as mr``.
 
 Names, argument order, defaults, return types and shapes are those of ``modern-robotics`` 1.1.1.
-The computation runs in screwkit's core, with these deliberate differences, each tested:
+Every call that the book library answers with finite numbers gets the same numbers here (to 1e-9
+relative or better), except where the book's answer is wrong. No input that the book library
+takes is refused: a matrix further than 1e-6 from a rotation, a transformation, so(3) or se(3)
+(a matrix printed with three or four decimals, say), or an axis off unit length, gets what the
+book's formula computes on it, with a :class:`screwkit.NotARotationWarning` (once per line of
+your code). Where the book crashes or returns NaN, a :class:`screwkit.ScrewkitError` says what
+is wrong. The computation runs in screwkit's core wherever the input is what the function expects.
 
-- Results are right where the book's library is not: logarithms of rotations by π or within 1e-6
-  of π, rotations under 1e-6 rad (not rounded to the identity), the nearest rotation of a matrix
-  with det < 0, and zero vectors (``Normalize``, ``AxisAng3``, ``AxisAng6``), which raise
-  :class:`screwkit.ZeroVectorError` instead of returning NaN.
-- Bad input raises a :class:`screwkit.ScrewkitError`: wrong shapes, NaN, and matrices that must be
-  rotations (or transformations, or skew-symmetric) but are not. "Is a rotation" uses the book
-  library's own ``TestIfSO3`` threshold, ``MR_TOLERANCE`` = 1e-3 on ‖RᵀR − I‖_F.
-- ``ScrewToAxis`` normalises ``s``.
-- Arrays are always float64 (the book's returns int arrays for int input).
+Where the answers differ (the full table, with the numbers, is ``docs/mr-differences.md``):
+
+=========================================  ================================  ==========================
+input                                      book library                      ``screwkit.mr``
+=========================================  ================================  ==========================
+``MatrixLog3/6`` of a rotation by θ,       inaccurate (relative error        the logarithm to 1e-12
+π − θ < 1e-3, or exactly π                 ~4e-16/(π − θ)²), a wrong sign
+                                           or NaN at π
+``MatrixLog3/6``, θ < ~1.5e-8 rad          zero                              θω̂
+``MatrixExp3/6``, ‖ω‖θ < 1e-6              no rotation (identity)            the exponential
+``ScrewTrajectory``/``CartesianTrajectory``  the logarithms above              exact; ends at X_end
+near π or under 1e-6 rad
+``ProjectToSO3/SE3``, det < 0              a farther rotation (third         the nearest rotation;
+                                           column flipped)                   ties (−I) as the book
+``Normalize``, ``AxisAng3/6`` of zero      NaN                               ZeroVectorError
+NaN or infinity in the input               NaN                               NonFiniteError
+a non-rotation whose formula is NaN        NaN                               NotARotationError
+(``MatrixLog3(-I)``)
+a wrong shape (``VecToso3`` of 4 numbers)  ignores entries, or IndexError    ShapeError
+``Ftipmat = 0`` (its docstrings' advice)   IndexError                        zero tip wrenches
+N < 2 points; Tf ≤ 0                       ZeroDivisionError, empty, or a    ScrewkitError
+                                           number for Tf < 0
+``intRes`` a whole float (8.0)             TypeError                         8 steps
+``SimulateControl``                        opens a plot window               no window
+integer input                              integer arrays (same values)      float64 arrays
+=========================================  ================================  ==========================
+
+Same numbers with a warning: every function on a matrix more than 1e-6 off its group or
+algebra (NotARotationWarning), ``ScrewToAxis`` with ‖s‖ ≠ 1 (the book's axis, scaled by ‖s‖),
+a ``method`` other than 3 or 5 (quintic, with a ScrewkitWarning). Between 1e-12 and 1e-6 off
+(a rotation printed with 8 decimals) the book's formulas run, without a warning.
 
 Each docstring names the modern function it wraps.
 
@@ -25,15 +53,25 @@ Each docstring names the modern function it wraps.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
 
 from screwkit import _core
+from screwkit import _mr_book as _book
+from screwkit._core import ScrewkitWarning
+from screwkit._mr_book import OFF_GROUP_TOLERANCE
+from screwkit._mr_book_dynamics import BookChain
+from screwkit._mr_book_dynamics import simulate_control as _book_simulate_control
 
-#: Tolerance on ‖RᵀR − I‖_F (and on skew-symmetry) for matrices that must be rotations: the
-#: threshold of the book library's own ``TestIfSO3``.
+#: The tolerance handed to the core's checks (‖RᵀR − I‖_F, skew-symmetry): the threshold of the
+#: book library's own ``TestIfSO3``. What reaches the core is within ``OFF_GROUP_TOLERANCE``
+#: (1e-6) of its group; what is further takes the book's formulas (``screwkit._mr_book``).
 MR_TOLERANCE = 1e-3
+
+#: Singular values σ2, σ3 closer than this (relative to σ1) are a tie in ``ProjectToSO3``.
+_TIE = 1e-12
 
 #: What the book's ``DistanceToSO3``/``DistanceToSE3`` return when det R ≤ 0.
 _LARGE_DISTANCE = 1e9
@@ -111,7 +149,11 @@ def RotInv(R: Any) -> np.ndarray:
     >>> RotInv([[0, 0, 1], [1, 0, 0], [0, 1, 0]]).tolist()
     [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
     """
-    return _core.so3_inverse(R, tol=MR_TOLERANCE)
+    m = _book.finite(R, (3, 3), "R")
+    if _book.is_rotation(m):
+        return _core.so3_inverse(m, tol=MR_TOLERANCE)
+    _book.warn("RotInv", "R is not a rotation")
+    return m.T.copy()
 
 
 def VecToso3(omg: Any) -> np.ndarray:
@@ -129,7 +171,11 @@ def so3ToVec(so3mat: Any) -> np.ndarray:
     >>> so3ToVec([[0, -3, 2], [3, 0, -1], [-2, 1, 0]]).tolist()
     [1.0, 2.0, 3.0]
     """
-    return _core.so3_unskew(so3mat, tol=MR_TOLERANCE)
+    m = _book.finite(so3mat, (3, 3), "so3mat")
+    if _book.is_skew(m):
+        return _core.so3_unskew(m, tol=MR_TOLERANCE)
+    _book.warn("so3ToVec", "so3mat is not skew-symmetric")
+    return _book.unskew(m)
 
 
 def AxisAng3(expc3: Any) -> tuple[np.ndarray, float | np.ndarray]:
@@ -149,7 +195,10 @@ def MatrixExp3(so3mat: Any) -> np.ndarray:
     >>> MatrixExp3([[0, -3, 2], [3, 0, -1], [-2, 1, 0]]).round(8).tolist()[0]
     [-0.69492056, 0.71352099, 0.08929286]
     """
-    return _core.so3_exp_hat(so3mat, tol=MR_TOLERANCE)
+    m = _book.finite(so3mat, (3, 3), "so3mat")
+    if not _book.is_skew(m):
+        _book.warn("MatrixExp3", "so3mat is not skew-symmetric")
+    return _book.result(_book.exp3_as_mr(m), "MatrixExp3")
 
 
 def MatrixLog3(R: Any) -> np.ndarray:
@@ -158,7 +207,10 @@ def MatrixLog3(R: Any) -> np.ndarray:
     >>> MatrixLog3([[0, 0, 1], [1, 0, 0], [0, 1, 0]]).round(8).tolist()[0]
     [0.0, -1.20919958, 1.20919958]
     """
-    return _core.so3_log_hat(R, tol=MR_TOLERANCE)
+    m = _book.finite(R, (3, 3), "R")
+    if not _book.is_rotation(m):
+        _book.warn("MatrixLog3", "R is not a rotation")
+    return _book.result(_book.log3_as_mr(m), "MatrixLog3")
 
 
 def RpToTrans(R: Any, p: Any) -> np.ndarray:
@@ -168,7 +220,11 @@ def RpToTrans(R: Any, p: Any) -> np.ndarray:
     >>> RpToTrans([[1, 0, 0], [0, 0, -1], [0, 1, 0]], [1, 2, 5])[:, 3].tolist()
     [1.0, 2.0, 5.0, 1.0]
     """
-    return _core.se3_from_rp(R, p, tol=MR_TOLERANCE)
+    m = _book.finite(R, (3, 3), "R")
+    if _book.is_rotation(m):
+        return _core.se3_from_rp(m, p, tol=MR_TOLERANCE)
+    _book.warn("RpToTrans", "R is not a rotation")
+    return _book.transform(m, _book.finite(p, (3,), "p"))
 
 
 def TransToRp(T: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -178,7 +234,11 @@ def TransToRp(T: Any) -> tuple[np.ndarray, np.ndarray]:
     >>> p.tolist()
     [0.0, 0.0, 3.0]
     """
-    return _core.se3_to_rp(T, tol=MR_TOLERANCE)
+    m = _book.finite(T, (4, 4), "T")
+    if _book.is_transform(m):
+        return _core.se3_to_rp(m, tol=MR_TOLERANCE)
+    _book.warn("TransToRp", "T is not a rigid transformation")
+    return m[:3, :3].copy(), m[:3, 3].copy()
 
 
 def TransInv(T: Any) -> np.ndarray:
@@ -187,7 +247,11 @@ def TransInv(T: Any) -> np.ndarray:
     >>> (TransInv([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])[:3, 3] + 0.0).tolist()
     [0.0, -3.0, 0.0]
     """
-    return _core.se3_inverse(T, tol=MR_TOLERANCE)
+    m = _book.finite(T, (4, 4), "T")
+    if _book.is_transform(m):
+        return _core.se3_inverse(m, tol=MR_TOLERANCE)
+    _book.warn("TransInv", "T is not a rigid transformation")
+    return _book.result(_book.trans_inv(m), "TransInv")
 
 
 def VecTose3(V: Any) -> np.ndarray:
@@ -205,7 +269,11 @@ def se3ToVec(se3mat: Any) -> np.ndarray:
     >>> se3ToVec([[0, -3, 2, 4], [3, 0, -1, 5], [-2, 1, 0, 6], [0, 0, 0, 0]]).tolist()
     [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
     """
-    return _core.se3_vee(se3mat, tol=MR_TOLERANCE)
+    m = _book.finite(se3mat, (4, 4), "se3mat")
+    if _book.is_twist_matrix(m):
+        return _core.se3_vee(m, tol=MR_TOLERANCE)
+    _book.warn("se3ToVec", "se3mat is not in se(3)")
+    return np.r_[_book.unskew(m[:3, :3]), m[:3, 3]]
 
 
 def Adjoint(T: Any) -> np.ndarray:
@@ -214,17 +282,29 @@ def Adjoint(T: Any) -> np.ndarray:
     >>> Adjoint([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])[4].tolist()
     [3.0, 0.0, 0.0, 0.0, 0.0, -1.0]
     """
-    return _core.se3_adjoint(T, tol=MR_TOLERANCE)
+    m = _book.finite(T, (4, 4), "T")
+    if _book.is_transform(m):
+        return _core.se3_adjoint(m, tol=MR_TOLERANCE)
+    _book.warn("Adjoint", "T is not a rigid transformation")
+    return _book.result(_book.adjoint(m), "Adjoint")
 
 
 def ScrewToAxis(q: Any, s: Any, h: float) -> np.ndarray:
-    """Converts a point q, a direction s (normalised here) and a pitch h into a normalized screw
-    axis (:func:`screwkit.se3.screw_axis`).
+    """Converts a point q, a unit direction s and a pitch h into a normalized screw axis
+    (:func:`screwkit.se3.screw_axis`). An ``s`` off unit length by more than 1e-6 gets the book's
+    (s, q × s + h s) as given, with a NotARotationWarning.
 
     >>> ScrewToAxis([3, 0, 0], [0, 0, 1], 2).tolist()
     [0.0, 0.0, 1.0, 0.0, -3.0, 2.0]
     """
-    return _core.se3_screw_axis(q, s, float(h))
+    direction = _book.finite(s, (3,), "s")
+    if abs(float(np.linalg.norm(direction)) - 1.0) <= OFF_GROUP_TOLERANCE:
+        return _core.se3_screw_axis(q, direction, float(h))
+    _book.warn("ScrewToAxis", "s is not a unit vector")
+    point = _book.finite(q, (3,), "q")
+    pitch = _number(h, "h")
+    with np.errstate(all="ignore"):
+        return _book.result(np.r_[direction, np.cross(point, direction) + pitch * direction], "ScrewToAxis")
 
 
 def AxisAng6(expc6: Any) -> tuple[np.ndarray, float | np.ndarray]:
@@ -245,7 +325,10 @@ def MatrixExp6(se3mat: Any) -> np.ndarray:
     >>> MatrixExp6(se3mat).round(6).tolist()[2]
     [0.0, 1.0, 0.0, 3.0]
     """
-    return _core.se3_exp_hat(se3mat, tol=MR_TOLERANCE)
+    m = _book.finite(se3mat, (4, 4), "se3mat")
+    if not _book.is_twist_matrix(m):
+        _book.warn("MatrixExp6", "se3mat is not in se(3)")
+    return _book.result(_book.exp6_as_mr(m), "MatrixExp6")
 
 
 def MatrixLog6(T: Any) -> np.ndarray:
@@ -254,17 +337,35 @@ def MatrixLog6(T: Any) -> np.ndarray:
     >>> MatrixLog6([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]]).round(8).tolist()[1]
     [0.0, 0.0, -1.57079633, 2.35619449]
     """
-    return _core.se3_log_hat(T, tol=MR_TOLERANCE)
+    m = _book.finite(T, (4, 4), "T")
+    if not _book.is_transform(m):
+        _book.warn("MatrixLog6", "T is not a rigid transformation")
+    return _book.result(_book.log6_as_mr(m), "MatrixLog6")
 
 
 def ProjectToSO3(mat: Any) -> np.ndarray:
     """Returns the nearest rotation to mat, also when det(mat) < 0 (:func:`screwkit.so3.project`).
+    Where several rotations are equally near (det < 0 and the two smallest singular values
+    equal, as for −I), the book's choice: flip the third column of U Vᵀ.
 
     >>> mat = [[0.675, 0.150, 0.720], [0.370, 0.771, -0.511], [-0.630, 0.619, 0.472]]
     >>> ProjectToSO3(mat).round(8).tolist()[0]
     [0.67901136, 0.14894516, 0.71885945]
+    >>> (ProjectToSO3(-np.eye(3)) + 0.0).tolist()
+    [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
     """
-    return _core.so3_project(mat)
+    tie = _book_tie(_book.finite(mat, (3, 3), "mat"))
+    return _core.so3_project(mat) if tie is None else tie
+
+
+def _book_tie(m: np.ndarray) -> np.ndarray | None:
+    """The book's nearest rotation where the nearest is not unique (det < 0, σ2 = σ3), else None."""
+    U, sigma, Vt = np.linalg.svd(m)
+    R = U @ Vt
+    if np.linalg.det(R) >= 0.0 or sigma[1] - sigma[2] > _TIE * sigma[0]:
+        return None
+    R[:, 2] = -R[:, 2]
+    return R
 
 
 def ProjectToSE3(mat: Any) -> np.ndarray:
@@ -275,7 +376,9 @@ def ProjectToSE3(mat: Any) -> np.ndarray:
     >>> ProjectToSE3(mat).round(8).tolist()[3]
     [0.0, 0.0, 0.0, 1.0]
     """
-    return _core.se3_project(mat)
+    m = _book.finite(mat, (4, 4), "mat")
+    tie = _book_tie(m[:3, :3])
+    return _core.se3_project(m) if tie is None else _book.transform(tie, m[:3, 3])
 
 
 def DistanceToSO3(mat: Any) -> float:
@@ -331,7 +434,7 @@ def FKinBody(M: Any, Blist: Any, thetalist: Any) -> np.ndarray:
     >>> (FKinBody(M, Blist, [np.pi / 2.0, 3, np.pi]).round(8)[:3] + 0.0).tolist()
     [[0.0, 1.0, 0.0, -5.0], [1.0, 0.0, 0.0, 4.0], [0.0, 0.0, -1.0, 1.68584073]]
     """
-    return _core.fk_screws(M, Blist, thetalist, "body", tol=MR_TOLERANCE)
+    return _fk(M, Blist, thetalist, "body", "FKinBody")
 
 
 def FKinSpace(M: Any, Slist: Any, thetalist: Any) -> np.ndarray:
@@ -343,7 +446,17 @@ def FKinSpace(M: Any, Slist: Any, thetalist: Any) -> np.ndarray:
     >>> (FKinSpace(M, Slist, [np.pi / 2.0, 3, np.pi]).round(8)[:3] + 0.0).tolist()
     [[0.0, 1.0, 0.0, -5.0], [1.0, 0.0, 0.0, 4.0], [0.0, 0.0, -1.0, 1.68584073]]
     """
-    return _core.fk_screws(M, Slist, thetalist, "space", tol=MR_TOLERANCE)
+    return _fk(M, Slist, thetalist, "space", "FKinSpace")
+
+
+def _fk(M: Any, screws: Any, thetalist: Any, frame: str, name: str) -> np.ndarray:
+    m = _book.finite(M, (4, 4), "M")
+    if _book.is_transform(m):
+        return _core.fk_screws(m, screws, thetalist, frame, tol=MR_TOLERANCE)
+    _book.warn(name, "M is not a rigid transformation", stacklevel=4)
+    product = _core.fk_screws(np.eye(4), screws, thetalist, frame, tol=MR_TOLERANCE)
+    with np.errstate(all="ignore"):
+        return _book.result(product @ m if frame == "space" else m @ product, name)
 
 
 # ----------------------------------------------------------------- Chapter 5
@@ -387,8 +500,7 @@ def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float
     >>> thetalist.round(8).tolist(), success
     ([1.57073819, 2.999667, 3.14153913], True)
     """
-    q, converged, _, _, _ = _core.ik_newton(M, Blist, T, thetalist0, eomg, ev, "body")
-    return np.array(q), converged
+    return _ik(Blist, M, T, thetalist0, eomg, ev, "body", "IKinBody")
 
 
 def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float) -> tuple[np.ndarray, bool]:
@@ -402,8 +514,21 @@ def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: floa
     >>> thetalist.round(8).tolist(), success
     ([1.57073783, 2.99966384, 3.1415342], True)
     """
-    q, converged, _, _, _ = _core.ik_newton(M, Slist, T, thetalist0, eomg, ev, "space")
-    return np.array(q), converged
+    return _ik(Slist, M, T, thetalist0, eomg, ev, "space", "IKinSpace")
+
+
+def _ik(screws: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float, frame: str,
+        name: str) -> tuple[np.ndarray, bool]:
+    m, t = _book.finite(M, (4, 4), "M"), _book.finite(T, (4, 4), "T")
+    if max(_book.transform_distance(m), _book.transform_distance(t)) <= _book.EXACT_TOLERANCE:
+        q, converged, _, _, _ = _core.ik_newton(m, screws, t, thetalist0, eomg, ev, frame)
+        return np.array(q), converged
+    if not (_book.is_transform(m) and _book.is_transform(t)):
+        _book.warn(name, "M or T is not a rigid transformation", stacklevel=4)
+    _core.jacobian_screws(screws, thetalist0, frame)  # checks the screws and the angles' length
+    q0 = np.asarray(thetalist0, dtype=float).reshape(-1)
+    return _book.result(_book.ik(np.asarray(screws, dtype=float).reshape(6, -1), m, t, q0, float(eomg), float(ev),
+                                 frame), name)
 
 
 # ----------------------------------------------------------------- Chapter 8
@@ -425,10 +550,13 @@ def ad(V: Any) -> np.ndarray:
 # shape and bytes of each; about 1.8 µs to compare) and reused when the same lists come again.
 # Lists that numpy does not turn into an array of numbers skip the cache: the core then says
 # what is wrong.
-_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any] | None = None
+# Link frames M_{i-1,i} that are not transformations to rounding (printed with a few decimals) get
+# the book's own Newton-Euler arithmetic (`_mr_book_dynamics.BookChain`), which the core's Robot
+# cannot represent; beyond 1e-6 with a NotARotationWarning. The cache keeps that distance too.
+_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any, float] | None = None
 
 
-def _robot(Mlist: Any, Glist: Any, Slist: Any) -> Any:
+def _robot(Mlist: Any, Glist: Any, Slist: Any, name: str) -> Any:
     global _last_robot
     key = []
     for x in (Mlist, Glist, Slist):
@@ -441,10 +569,23 @@ def _robot(Mlist: Any, Glist: Any, Slist: Any) -> Any:
         key.append((a.dtype, a.shape, a.tobytes()))
     last, lists = _last_robot, tuple(key)
     if last is not None and last[0] == lists:
-        return last[1]
-    robot = _core.robot_from_lists(Mlist, Glist, Slist)
-    _last_robot = (lists, robot)
+        robot, off = last[1], last[2]
+    else:
+        off = _frames_off_group(Mlist)
+        robot = _core.robot_from_lists(Mlist, Glist, Slist) if off <= _book.EXACT_TOLERANCE else \
+            BookChain(Mlist, Glist, Slist)
+        _last_robot = (lists, robot, off)
+    if off > OFF_GROUP_TOLERANCE:
+        _book.warn(name, "an Mlist entry is not a rigid transformation", stacklevel=4)
     return robot
+
+
+def _frames_off_group(Mlist: Any) -> float:
+    """The largest distance of an Mlist entry to SE(3); 0 for lists the core will refuse anyway."""
+    a = np.asarray(Mlist)
+    if a.ndim != 3 or a.shape[1:] != (4, 4) or a.shape[0] < 2 or not np.all(np.isfinite(a)):
+        return 0.0
+    return max(_book.transform_distance(m.astype(float)) for m in a)
 
 
 def _tip_wrenches(Ftipmat: Any) -> Any:
@@ -468,7 +609,8 @@ def InverseDynamics(thetalist: Any, dthetalist: Any, ddthetalist: Any, g: Any, F
     ...                 Mlist, Glist, Slist).round(8).tolist()
     [74.69616155, -33.06766016, -3.23057314]
     """
-    return _robot(Mlist, Glist, Slist).inverse_dynamics(thetalist, dthetalist, ddthetalist, gravity=g, f_tip=Ftip)
+    robot = _robot(Mlist, Glist, Slist, "InverseDynamics")
+    return robot.inverse_dynamics(thetalist, dthetalist, ddthetalist, gravity=g, f_tip=Ftip)
 
 
 def MassMatrix(thetalist: Any, Mlist: Any, Glist: Any, Slist: Any) -> np.ndarray:
@@ -479,7 +621,7 @@ def MassMatrix(thetalist: Any, Mlist: Any, Glist: Any, Slist: Any) -> np.ndarray
     >>> MassMatrix([0.1, 0.1, 0.1], *_three_link()).round(6)[0].tolist()
     [22.543338, -0.307147, -0.007184]
     """
-    return _robot(Mlist, Glist, Slist).mass_matrix(thetalist)
+    return _robot(Mlist, Glist, Slist, "MassMatrix").mass_matrix(thetalist)
 
 
 def VelQuadraticForces(thetalist: Any, dthetalist: Any, Mlist: Any, Glist: Any, Slist: Any) -> np.ndarray:
@@ -489,7 +631,7 @@ def VelQuadraticForces(thetalist: Any, dthetalist: Any, Mlist: Any, Glist: Any, 
     >>> VelQuadraticForces([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], *_three_link()).round(8).tolist()
     [0.26453118, -0.05505157, -0.00689132]
     """
-    return _robot(Mlist, Glist, Slist).velocity_forces(thetalist, dthetalist)
+    return _robot(Mlist, Glist, Slist, "VelQuadraticForces").velocity_forces(thetalist, dthetalist)
 
 
 def GravityForces(thetalist: Any, g: Any, Mlist: Any, Glist: Any, Slist: Any) -> np.ndarray:
@@ -499,7 +641,7 @@ def GravityForces(thetalist: Any, g: Any, Mlist: Any, Glist: Any, Slist: Any) ->
     >>> GravityForces([0.1, 0.1, 0.1], [0, 0, -9.8], *_three_link()).round(8).tolist()
     [28.40331262, -37.64094817, -5.4415892]
     """
-    return _robot(Mlist, Glist, Slist).gravity_forces(thetalist, gravity=g)
+    return _robot(Mlist, Glist, Slist, "GravityForces").gravity_forces(thetalist, gravity=g)
 
 
 def EndEffectorForces(thetalist: Any, Ftip: Any, Mlist: Any, Glist: Any, Slist: Any) -> np.ndarray:
@@ -510,7 +652,7 @@ def EndEffectorForces(thetalist: Any, Ftip: Any, Mlist: Any, Glist: Any, Slist: 
     >>> EndEffectorForces([0.1, 0.1, 0.1], [1, 1, 1, 1, 1, 1], *_three_link()).round(8).tolist()
     [1.40954608, 1.85771497, 1.392409]
     """
-    return _robot(Mlist, Glist, Slist).end_effector_forces(thetalist, Ftip)
+    return _robot(Mlist, Glist, Slist, "EndEffectorForces").end_effector_forces(thetalist, Ftip)
 
 
 def ForwardDynamics(thetalist: Any, dthetalist: Any, taulist: Any, g: Any, Ftip: Any, Mlist: Any, Glist: Any,
@@ -523,7 +665,8 @@ def ForwardDynamics(thetalist: Any, dthetalist: Any, taulist: Any, g: Any, Ftip:
     ...                 *_three_link()).round(8).tolist()
     [-0.97392907, 25.58466784, -32.91499212]
     """
-    return _robot(Mlist, Glist, Slist).forward_dynamics(thetalist, dthetalist, taulist, gravity=g, f_tip=Ftip)
+    robot = _robot(Mlist, Glist, Slist, "ForwardDynamics")
+    return robot.forward_dynamics(thetalist, dthetalist, taulist, gravity=g, f_tip=Ftip)
 
 
 def EulerStep(thetalist: Any, dthetalist: Any, ddthetalist: Any, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -547,7 +690,7 @@ def InverseDynamicsTrajectory(thetamat: Any, dthetamat: Any, ddthetamat: Any, g:
     >>> bool(np.allclose(taus[0], GravityForces(q[0], [0, 0, -9.8], *_three_link())))
     True
     """
-    robot = _robot(Mlist, Glist, Slist)
+    robot = _robot(Mlist, Glist, Slist, "InverseDynamicsTrajectory")
     return robot.inverse_dynamics(thetamat, dthetamat, ddthetamat, gravity=g, f_tip=_tip_wrenches(Ftipmat))
 
 
@@ -567,7 +710,7 @@ def ForwardDynamicsTrajectory(thetalist: Any, dthetalist: Any, taumat: Any, g: A
     substeps = float(intRes)
     if not (1 <= substeps <= 2**32 and substeps.is_integer()):
         raise _core.ScrewkitError(f"intRes: expected a whole number of Euler steps from 1 to 2**32, got {intRes!r}")
-    robot = _robot(Mlist, Glist, Slist)
+    robot = _robot(Mlist, Glist, Slist, "ForwardDynamicsTrajectory")
     return robot.simulate(thetalist, dthetalist, taumat, float(dt), gravity=g, f_tips=_tip_wrenches(Ftipmat),
                           substeps=int(substeps))
 
@@ -596,11 +739,12 @@ def _number(x: Any, what: str) -> float:
 def _times(Tf: Any, N: Any, method: Any) -> tuple[Any, np.ndarray]:
     """The time scaling of a `method` (3: cubic, 5: quintic) and its s at N evenly spaced times."""
     count = _number(N, "N")
-    if not (2 <= count <= 2**32 and count.is_integer()):
-        raise _core.ScrewkitError(f"N: expected a whole number of points ≥ 2 (the first and the last), got {N!r}")
+    if not 2 <= count < 2**32 + 1:  # the book truncates N (int(N)) and divides by N - 1
+        raise _core.ScrewkitError(f"N: expected a number of points ≥ 2 (the first and the last), got {N!r}")
     m = _number(method, "method")
     if m not in (3.0, 5.0):
-        raise _core.ScrewkitError(f"method: expected 3 (cubic) or 5 (quintic), got {method!r}")
+        warnings.warn(f"screwkit.mr: method {method!r} is neither 3 (cubic) nor 5 (quintic); taken as quintic, "
+                      "as the book library does", ScrewkitWarning, stacklevel=3)
     T = _number(Tf, "Tf")
     scaling = _core.TimeScaling.cubic(T) if m == 3.0 else _core.TimeScaling.quintic(T)
     n = int(count)
@@ -614,7 +758,7 @@ def CubicTimeScaling(Tf: Any, t: Any) -> Any:
     >>> round(CubicTimeScaling(2, 0.6), 12)
     0.216
     """
-    return _core.TimeScaling.cubic(_number(Tf, "Tf"))(t)[0]
+    return _scaling(_core.TimeScaling.cubic, Tf, t, lambda x: 3.0 * x**2 - 2.0 * x**3)
 
 
 def QuinticTimeScaling(Tf: Any, t: Any) -> Any:
@@ -624,7 +768,21 @@ def QuinticTimeScaling(Tf: Any, t: Any) -> Any:
     >>> round(QuinticTimeScaling(2, 0.6), 12)
     0.16308
     """
-    return _core.TimeScaling.quintic(_number(Tf, "Tf"))(t)[0]
+    return _scaling(_core.TimeScaling.quintic, Tf, t, lambda x: 10.0 * x**3 - 15.0 * x**4 + 6.0 * x**5)
+
+
+def _scaling(kind: Any, Tf: Any, t: Any, polynomial: Any) -> Any:
+    """The core's time scaling on [0, Tf]; outside, the book's polynomial runs on (the core holds
+    s at 0 and 1 there)."""
+    T = _number(Tf, "Tf")
+    s = kind(T)(t)[0]
+    x = np.asarray(t, dtype=float) / T
+    outside = (x < 0.0) | (x > 1.0)
+    if not np.any(outside):
+        return s
+    with np.errstate(all="ignore"):
+        beyond = _book.result(polynomial(x), "TimeScaling (the book's polynomial beyond [0, Tf])")
+    return float(beyond) if np.ndim(s) == 0 else np.where(outside, beyond, s)
 
 
 def JointTrajectory(thetastart: Any, thetaend: Any, Tf: Any, N: Any, method: Any) -> np.ndarray:
@@ -651,7 +809,14 @@ def ScrewTrajectory(Xstart: Any, Xend: Any, Tf: Any, N: Any, method: Any) -> lis
     [[0.904, -0.25, 0.346, 0.441], [0.346, 0.904, -0.25, 0.529], [-0.25, 0.346, 0.904, 1.601]]
     """
     _, s = _times(Tf, N, method)
-    return list(_core.screw_path(Xstart, Xend, s, tol=MR_TOLERANCE))
+    start, end = _book.finite(Xstart, (4, 4), "Xstart"), _book.finite(Xend, (4, 4), "Xend")
+    if max(_book.transform_distance(start), _book.transform_distance(end)) <= _book.EXACT_TOLERANCE:
+        return list(_core.screw_path(start, end, s, tol=MR_TOLERANCE))
+    if not (_book.is_transform(start) and _book.is_transform(end)):
+        _book.warn("ScrewTrajectory", "Xstart or Xend is not a rigid transformation")
+    log = _book.result(_book.log6_as_mr(_book.trans_inv(start) @ end), "ScrewTrajectory")
+    with np.errstate(all="ignore"):
+        return [_book.result(start @ _book.exp6_as_mr(log * si), "ScrewTrajectory") for si in s]
 
 
 def CartesianTrajectory(Xstart: Any, Xend: Any, Tf: Any, N: Any, method: Any) -> list[np.ndarray]:
@@ -664,7 +829,16 @@ def CartesianTrajectory(Xstart: Any, Xend: Any, Tf: Any, N: Any, method: Any) ->
     [[0.937, -0.214, 0.277, 0.811], [0.277, 0.937, -0.214, 0.0], [-0.214, 0.277, 0.937, 1.651]]
     """
     _, s = _times(Tf, N, method)
-    return list(_core.cartesian_path(Xstart, Xend, s, tol=MR_TOLERANCE))
+    start, end = _book.finite(Xstart, (4, 4), "Xstart"), _book.finite(Xend, (4, 4), "Xend")
+    if max(_book.transform_distance(start), _book.transform_distance(end)) <= _book.EXACT_TOLERANCE:
+        return list(_core.cartesian_path(start, end, s, tol=MR_TOLERANCE))
+    if not (_book.is_transform(start) and _book.is_transform(end)):
+        _book.warn("CartesianTrajectory", "Xstart or Xend is not a rigid transformation")
+    R0, p0, p1 = start[:3, :3], start[:3, 3], end[:3, 3]
+    log = _book.result(_book.log3_as_mr(R0.T @ end[:3, :3]), "CartesianTrajectory")
+    with np.errstate(all="ignore"):
+        return [_book.result(_book.transform(R0 @ _book.exp3_as_mr(log * si), si * p1 + (1.0 - si) * p0),
+                             "CartesianTrajectory") for si in s]
 
 
 def ComputedTorque(thetalist: Any, dthetalist: Any, eint: Any, g: Any, Mlist: Any, Glist: Any, Slist: Any,
@@ -678,7 +852,10 @@ def ComputedTorque(thetalist: Any, dthetalist: Any, eint: Any, g: Any, Mlist: An
     [133.00525246, -29.94223324, -3.03276856]
     """
     gains = [_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd"))]
-    return _core.computed_torque(_robot(Mlist, Glist, Slist), thetalist, dthetalist, eint, g, thetalistd,
+    robot = _robot(Mlist, Glist, Slist, "ComputedTorque")
+    if isinstance(robot, BookChain):
+        return robot.computed_torque(thetalist, dthetalist, eint, g, thetalistd, dthetalistd, ddthetalistd, *gains)
+    return _core.computed_torque(robot, thetalist, dthetalist, eint, g, thetalistd,
                                  dthetalistd, ddthetalistd, *gains, book_integral=True)
 
 
@@ -702,7 +879,10 @@ def SimulateControl(thetalist: Any, dthetalist: Any, g: Any, Ftipmat: Any, Mlist
     if not (1 <= steps <= 2**32 and steps.is_integer()):
         raise _core.ScrewkitError(f"intRes: expected a whole number of Euler steps from 1 to 2**32, got {intRes!r}")
     kp, ki, kd = (_number(k, name) for k, name in ((Kp, "Kp"), (Ki, "Ki"), (Kd, "Kd")))
-    robot = _robot(Mlist, Glist, Slist)
-    model = _robot(Mtildelist, Gtildelist, Slist)
+    robot = _robot(Mlist, Glist, Slist, "SimulateControl")
+    model = _robot(Mtildelist, Gtildelist, Slist, "SimulateControl")
+    if isinstance(robot, BookChain) or isinstance(model, BookChain):
+        return _book_simulate_control(robot, model, thetalist, dthetalist, g, gtilde, _tip_wrenches(Ftipmat),
+                                      thetamatd, dthetamatd, ddthetamatd, kp, ki, kd, float(dt), int(steps))
     return _core.simulate_control_book(robot, model, thetalist, dthetalist, g, gtilde, _tip_wrenches(Ftipmat),
                                        thetamatd, dthetamatd, ddthetamatd, kp, ki, kd, float(dt), int(steps))
