@@ -148,3 +148,12 @@ def lie_algebra_rank(
     """
     rank, n, by_depth, vectors = _core.mobile_lie_algebra_rank(fields, q, depth=depth, tol=tol)
     return LieRank(rank, n, list(by_depth), vectors)
+
+
+def __getattr__(name: str) -> object:
+    # `screwkit.mobile.capstone` loads on first use (after a bare `import screwkit`).
+    if name == "capstone":
+        import importlib
+
+        return importlib.import_module("screwkit.mobile.capstone")
+    raise AttributeError(f"module 'screwkit.mobile' has no attribute {name!r}")

@@ -8,7 +8,13 @@ CSV: r11, r12, r13, r21, r22, r23, r31, r32, r33, px, py, pz, gripper) and :func
 writes its CSV for the course's CoppeliaSim scene.
 
 Configurations have 12 values: chassis (φ, x, y), arm θ1…θ5, wheels 1…4; speeds 9: wheels u1…u4,
-then θ̇1…θ̇5. Joint limits and self-collision are not modelled.
+then θ̇1…θ̇5. :func:`feedback_control` also takes the 8 values (φ, x, y, θ1…θ5) of the course's
+Milestone 3 test (the wheel angles do not enter J_e). Joint limits and self-collision are not
+modelled.
+
+Matrices may be given as the course prints them, with three or four decimals: one that is further
+than 1e-6 from a rigid transformation is replaced by the nearest one (:func:`screwkit.se3.project`)
+with a :class:`screwkit.NotARotationWarning`.
 
 >>> import numpy as np
 >>> from screwkit.mobile import capstone
@@ -22,6 +28,7 @@ then θ̇1…θ̇5. Joint limits and self-collision are not modelled.
 from __future__ import annotations
 
 import os
+import warnings
 from typing import NamedTuple
 
 import numpy as np
@@ -29,6 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from screwkit import _core
 from screwkit._core import CAPSTONE_PINV_TOLERANCE, TRAJECTORY_DT, MobileManipulator
+from screwkit._mr_book import finite, is_transform
+from screwkit._warnings import NotARotationWarning
 
 __all__ = [
     "CAPSTONE_PINV_TOLERANCE",
@@ -73,6 +82,30 @@ TCE_GRASP = _pose(_rot_y(3 * np.pi / 4), [0.0, 0.0, 0.0])
 TCE_STANDOFF = _pose(_rot_y(3 * np.pi / 4), [0.0, 0.0, 0.1])
 #: The robot's start: 30° and 0.2 m (or more) away from the reference's first pose.
 CONFIG_INITIAL = np.array([np.pi / 6, -0.1, 0.1, 0.0, 0.0, 0.2, -1.6, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def _transform(T: ArrayLike, what: str, function: str) -> NDArray[np.float64]:
+    """T, or the nearest rigid transformation with a NotARotationWarning when T is off by > 1e-6
+    (a matrix printed with a few decimals)."""
+    m = finite(T, (4, 4), what)
+    if is_transform(m):
+        return m
+    warnings.warn(
+        f"screwkit.mobile.capstone.{function}: {what} is not a rigid transformation (as printed with a few "
+        "decimals); using the nearest one, screwkit.se3.project(" + what + ")",
+        NotARotationWarning,
+        stacklevel=3,
+    )
+    return np.asarray(_core.se3_project(m), dtype=float)
+
+
+def _arm_config(config: ArrayLike, robot: MobileManipulator | None) -> ArrayLike:
+    """The course's 8-number configuration (chassis and arm, no wheels) padded with zero wheel
+    angles, which J_e does not depend on; any other length goes to the core as given."""
+    c = np.asarray(config)
+    if robot is None and c.shape == (8,):
+        return np.r_[c.astype(float), np.zeros(4)]
+    return config
 
 
 def _robot(robot: MobileManipulator | None) -> MobileManipulator:
@@ -124,8 +157,11 @@ def trajectory_generator(
     angle/``angular_speed``) rounded up to 0.01 s; the gripper ``gripper_time`` (the course's
     needs 0.625 s). ``k`` rows per 0.01 s. The first row is ``Tse_initial``, gripper open (0).
     """
+    name = "trajectory_generator"
     return _core.capstone_trajectory_generator(
-        Tse_initial, Tsc_initial, Tsc_final, Tce_grasp, Tce_standoff, k,
+        _transform(Tse_initial, "Tse_initial", name), _transform(Tsc_initial, "Tsc_initial", name),
+        _transform(Tsc_final, "Tsc_final", name), _transform(Tce_grasp, "Tce_grasp", name),
+        _transform(Tce_standoff, "Tce_standoff", name), k,
         linear_speed=linear_speed, angular_speed=angular_speed, min_move_time=min_move_time,
         gripper_time=gripper_time,
     )
@@ -159,13 +195,16 @@ def feedback_control(
 ) -> Control:
     """FeedbackControl: V = [Ad_{X⁻¹X_d}] V_d + K_p X_err + K_i ∫X_err dt (MR eq. 11.16), and J_e⁺ V.
 
-    V_d = log(X_d⁻¹ X_d,next)∨/Δt; X_err = log(X⁻¹X_d)∨. ``config`` (12,) gives the arm angles for
-    J_e (MR §13.5); gains are scalars, 6-vectors (diagonals) or (6, 6); ``integral`` is the
-    running ∫X_err dt (zero if None). Singular values of J_e below ``pinv_tol`` are cut in the
-    pseudo-inverse.
+    V_d = log(X_d⁻¹ X_d,next)∨/Δt; X_err = log(X⁻¹X_d)∨. ``config`` (12,), or the course's (8,)
+    without the wheels, gives the arm angles for J_e (MR §13.5); gains are scalars, 6-vectors
+    (diagonals) or (6, 6); ``integral`` is the running ∫X_err dt (zero if None). Singular values
+    of J_e below ``pinv_tol`` are cut in the pseudo-inverse. X, X_d and X_d,next may be as the
+    course prints them (see the module's docstring).
     """
     V, speeds, X_err, new_integral = _core.capstone_feedback_control(
-        _robot(robot), config, X, Xd, Xd_next, _gain(Kp, "Kp"), _gain(Ki, "Ki"), dt,
+        _robot(robot), _arm_config(config, robot), _transform(X, "X", "feedback_control"),
+        _transform(Xd, "Xd", "feedback_control"), _transform(Xd_next, "Xd_next", "feedback_control"),
+        _gain(Kp, "Kp"), _gain(Ki, "Ki"), dt,
         integral=integral, pinv_tol=pinv_tol,
     )
     return Control(V, speeds, X_err, new_integral)
