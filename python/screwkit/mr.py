@@ -70,6 +70,11 @@ from screwkit._mr_book_dynamics import simulate_control as _book_simulate_contro
 #: (1e-6) of its group; what is further takes the book's formulas (``screwkit._mr_book``).
 MR_TOLERANCE = 1e-3
 
+#: A rotation to rounding: within this of its group a matrix goes straight to the core (see
+#: ``screwkit._mr_book.EXACT_TOLERANCE``); the others take the slower checks of ``_mr_book``.
+_EXACT = _book.EXACT_TOLERANCE
+_OFF_GROUP = (_core.NotARotationError, _core.NotATransformError, _core.NotSkewSymmetricError)
+
 #: Singular values σ2, σ3 closer than this (relative to σ1) are a tie in ``ProjectToSO3``.
 _TIE = 1e-12
 
@@ -149,6 +154,10 @@ def RotInv(R: Any) -> np.ndarray:
     >>> RotInv([[0, 0, 1], [1, 0, 0], [0, 1, 0]]).tolist()
     [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.so3_inverse(R, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(R, (3, 3), "R")
     if _book.is_rotation(m):
         return _core.so3_inverse(m, tol=MR_TOLERANCE)
@@ -171,6 +180,10 @@ def so3ToVec(so3mat: Any) -> np.ndarray:
     >>> so3ToVec([[0, -3, 2], [3, 0, -1], [-2, 1, 0]]).tolist()
     [1.0, 2.0, 3.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.so3_unskew(so3mat, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(so3mat, (3, 3), "so3mat")
     if _book.is_skew(m):
         return _core.so3_unskew(m, tol=MR_TOLERANCE)
@@ -195,6 +208,10 @@ def MatrixExp3(so3mat: Any) -> np.ndarray:
     >>> MatrixExp3([[0, -3, 2], [3, 0, -1], [-2, 1, 0]]).round(8).tolist()[0]
     [-0.69492056, 0.71352099, 0.08929286]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.so3_exp_hat(so3mat, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(so3mat, (3, 3), "so3mat")
     if not _book.is_skew(m):
         _book.warn("MatrixExp3", "so3mat is not skew-symmetric")
@@ -207,6 +224,10 @@ def MatrixLog3(R: Any) -> np.ndarray:
     >>> MatrixLog3([[0, 0, 1], [1, 0, 0], [0, 1, 0]]).round(8).tolist()[0]
     [0.0, -1.20919958, 1.20919958]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.so3_log_hat(R, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(R, (3, 3), "R")
     if not _book.is_rotation(m):
         _book.warn("MatrixLog3", "R is not a rotation")
@@ -220,6 +241,10 @@ def RpToTrans(R: Any, p: Any) -> np.ndarray:
     >>> RpToTrans([[1, 0, 0], [0, 0, -1], [0, 1, 0]], [1, 2, 5])[:, 3].tolist()
     [1.0, 2.0, 5.0, 1.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_from_rp(R, p, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(R, (3, 3), "R")
     if _book.is_rotation(m):
         return _core.se3_from_rp(m, p, tol=MR_TOLERANCE)
@@ -234,6 +259,10 @@ def TransToRp(T: Any) -> tuple[np.ndarray, np.ndarray]:
     >>> p.tolist()
     [0.0, 0.0, 3.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_to_rp(T, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(T, (4, 4), "T")
     if _book.is_transform(m):
         return _core.se3_to_rp(m, tol=MR_TOLERANCE)
@@ -247,6 +276,10 @@ def TransInv(T: Any) -> np.ndarray:
     >>> (TransInv([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])[:3, 3] + 0.0).tolist()
     [0.0, -3.0, 0.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_inverse(T, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(T, (4, 4), "T")
     if _book.is_transform(m):
         return _core.se3_inverse(m, tol=MR_TOLERANCE)
@@ -269,6 +302,10 @@ def se3ToVec(se3mat: Any) -> np.ndarray:
     >>> se3ToVec([[0, -3, 2, 4], [3, 0, -1, 5], [-2, 1, 0, 6], [0, 0, 0, 0]]).tolist()
     [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_vee(se3mat, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(se3mat, (4, 4), "se3mat")
     if _book.is_twist_matrix(m):
         return _core.se3_vee(m, tol=MR_TOLERANCE)
@@ -282,6 +319,10 @@ def Adjoint(T: Any) -> np.ndarray:
     >>> Adjoint([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])[4].tolist()
     [3.0, 0.0, 0.0, 0.0, 0.0, -1.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_adjoint(T, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(T, (4, 4), "T")
     if _book.is_transform(m):
         return _core.se3_adjoint(m, tol=MR_TOLERANCE)
@@ -325,6 +366,10 @@ def MatrixExp6(se3mat: Any) -> np.ndarray:
     >>> MatrixExp6(se3mat).round(6).tolist()[2]
     [0.0, 1.0, 0.0, 3.0]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_exp_hat(se3mat, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(se3mat, (4, 4), "se3mat")
     if not _book.is_twist_matrix(m):
         _book.warn("MatrixExp6", "se3mat is not in se(3)")
@@ -337,6 +382,10 @@ def MatrixLog6(T: Any) -> np.ndarray:
     >>> MatrixLog6([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]]).round(8).tolist()[1]
     [0.0, 0.0, -1.57079633, 2.35619449]
     """
+    try:  # on its group to rounding: straight to the core
+        return _core.se3_log_hat(T, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(T, (4, 4), "T")
     if not _book.is_transform(m):
         _book.warn("MatrixLog6", "T is not a rigid transformation")
@@ -354,8 +403,11 @@ def ProjectToSO3(mat: Any) -> np.ndarray:
     >>> (ProjectToSO3(-np.eye(3)) + 0.0).tolist()
     [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
     """
+    R = _core.so3_project(mat)
+    if _core.so3_orthogonality(mat)[1] >= 0.0:
+        return R
     tie = _book_tie(_book.finite(mat, (3, 3), "mat"))
-    return _core.so3_project(mat) if tie is None else tie
+    return R if tie is None else tie
 
 
 def _book_tie(m: np.ndarray) -> np.ndarray | None:
@@ -376,9 +428,12 @@ def ProjectToSE3(mat: Any) -> np.ndarray:
     >>> ProjectToSE3(mat).round(8).tolist()[3]
     [0.0, 0.0, 0.0, 1.0]
     """
+    T = _core.se3_project(mat)
     m = _book.finite(mat, (4, 4), "mat")
+    if _core.so3_orthogonality(m[:3, :3])[1] >= 0.0:
+        return T
     tie = _book_tie(m[:3, :3])
-    return _core.se3_project(m) if tie is None else _book.transform(tie, m[:3, 3])
+    return T if tie is None else _book.transform(tie, m[:3, 3])
 
 
 def DistanceToSO3(mat: Any) -> float:
@@ -450,6 +505,10 @@ def FKinSpace(M: Any, Slist: Any, thetalist: Any) -> np.ndarray:
 
 
 def _fk(M: Any, screws: Any, thetalist: Any, frame: str, name: str) -> np.ndarray:
+    try:
+        return _core.fk_screws(M, screws, thetalist, frame, tol=_EXACT)
+    except _OFF_GROUP:
+        pass
     m = _book.finite(M, (4, 4), "M")
     if _book.is_transform(m):
         return _core.fk_screws(m, screws, thetalist, frame, tol=MR_TOLERANCE)
@@ -519,10 +578,12 @@ def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: floa
 
 def _ik(screws: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float, frame: str,
         name: str) -> tuple[np.ndarray, bool]:
-    m, t = _book.finite(M, (4, 4), "M"), _book.finite(T, (4, 4), "T")
-    if max(_book.transform_distance(m), _book.transform_distance(t)) <= _book.EXACT_TOLERANCE:
-        q, converged, _, _, _ = _core.ik_newton(m, screws, t, thetalist0, eomg, ev, frame)
+    # (the distances computed in the core: the common case stays fast)
+    exact = all(error <= _EXACT and det > 0.0 for error, det in map(_core.se3_orthogonality, (M, T)))
+    if exact:
+        q, converged, _, _, _ = _core.ik_newton(M, screws, T, thetalist0, eomg, ev, frame)
         return np.array(q), converged
+    m, t = _book.finite(M, (4, 4), "M"), _book.finite(T, (4, 4), "T")
     if not (_book.is_transform(m) and _book.is_transform(t)):
         _book.warn(name, "M or T is not a rigid transformation", stacklevel=4)
     _core.jacobian_screws(screws, thetalist0, frame)  # checks the screws and the angles' length
