@@ -241,17 +241,20 @@ impl PyRobot {
         )
     }
 
-    /// task_space_dynamics(q, dq, gravity=(0, 0, -9.81)) -> (Lambda (..., 6, 6), eta (..., 6)):
-    /// F = Λ V̇ + η in the end-effector frame (MR eq. 8.90-8.91), for a 6-joint robot; a singular
-    /// Jacobian raises ScrewkitError saying so.
-    #[pyo3(signature = (q, dq, gravity = None))]
+    /// task_space_dynamics(q, dq, gravity=(0, 0, -9.81), frame="body") -> (Lambda (..., 6, 6),
+    /// eta (..., 6)): F = Λ V̇ + η with F, V and J in the end-effector ("body") or the space
+    /// ("space") frame (MR eq. 8.90-8.91), for a 6-joint robot; a singular Jacobian raises
+    /// ScrewkitError saying so.
+    #[pyo3(signature = (q, dq, gravity = None, frame = "body"))]
     fn task_space_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         dq: &Bound<'py, PyAny>,
         gravity: Option<&Bound<'py, PyAny>>,
+        frame: &str,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let frame = crate::convert::frame(frame)?;
         let n = self.inner.dof();
         let args = [
             Arg::rows(q, "q", n),
@@ -259,7 +262,7 @@ impl PyRobot {
             Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
         ];
         let method = Method::new(&[42], |r, _, x, out| {
-            let t = r.task_space_dynamics(x[0], x[1], &g3(x[2]))?;
+            let t = r.task_space_dynamics_in(x[0], x[1], &g3(x[2]), frame)?;
             let lambda: Matrix6<f64> = t.lambda.transpose(); // row-major
             out[..36].copy_from_slice(lambda.as_slice());
             out[36..].copy_from_slice(t.eta.as_slice());
