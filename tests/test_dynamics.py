@@ -581,13 +581,15 @@ def _dynamics_calls(robot, n):
 
 @pytest.mark.parametrize("method", sorted(_dynamics_calls(None, 7)))
 def test_a_robot_without_inertias_says_so(method):
+    # the panda's kinematics with its link frames but no inertias
     panda = robots.load("panda")
-    assert panda.inertias is None
-    # (the panda has 7 joints: task_space_dynamics refuses it for that first; the 6-joint robot
+    kinematic = screwkit.Robot.from_screws(panda.home, panda.screws_space, link_frames=panda.link_frames)
+    assert kinematic.inertias is None
+    # (it has 7 joints: task_space_dynamics refuses it for that first; the 6-joint robot
     # below, the UR5's kinematics without its inertias, reaches the missing-inertia error)
     if method != "task_space_dynamics":
         with pytest.raises(screwkit.ScrewkitError, match=r"has no inertias \(the book.s Glist\)"):
-            _dynamics_calls(panda, 7)[method]()
+            _dynamics_calls(kinematic, 7)[method]()
     ur5 = robots.load("ur5")
     bare = screwkit.Robot.from_screws(ur5.home, ur5.screws_space)
     assert bare.inertias is None and bare.link_frames is None

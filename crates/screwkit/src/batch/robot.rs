@@ -333,7 +333,7 @@ mod tests {
         assert!(matches!(e, Error::InBatch { index: 13, .. }), "{e}");
         let e = r.fk_batch(&q[..10], &mut out).unwrap_err();
         assert!(matches!(e, Error::Shape { .. }), "{e}");
-        let panda = load("panda").unwrap(); // no inertias
+        let panda = crate::model::samples::kinematics_only(&load("panda").unwrap()); // no inertias
         let e = panda.mass_matrix_batch(&[0.0; 7], &mut [0.0; 49]).unwrap_err();
         assert!(matches!(e, Error::Model { .. }), "{e}");
     }

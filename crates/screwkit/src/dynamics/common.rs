@@ -163,7 +163,7 @@ mod tests {
 
     #[test]
     fn robots_without_inertias_say_so() {
-        let r = load("panda").unwrap();
+        let r = crate::model::samples::kinematics_only(&load("panda").unwrap());
         assert!(matches!(r.mass_matrix(&[0.0; 7]), Err(Error::Model { .. })));
     }
 }

@@ -233,7 +233,7 @@ fn vector_motions_equal_the_generic_ones_bit_for_bit() {
 fn the_vector_mass_matrix_equals_the_generic_kernel_bit_for_bit() {
     let mut checked = 0;
     for robot in &robots() {
-        // The built-in Panda has no inertias, so no dynamics.
+        // (every robot here has inertias; the guard is for one that had none)
         let Some(chain) = robot.dynamics.as_ref().and_then(|d| d.kernel.as_ref()) else {
             continue;
         };
@@ -250,7 +250,7 @@ fn the_vector_mass_matrix_equals_the_generic_kernel_bit_for_bit() {
             assert_eq!(a, b, "{} mass matrix", robot.name());
         }
     }
-    assert_eq!(checked, 8);
+    assert_eq!(checked, 9);
 }
 
 // 3. Lanes = single call.

@@ -7,8 +7,8 @@
 
 use super::{DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription};
 use crate::error::{Error, Result};
-use crate::rigid::{Se3, So3, Twist};
-use nalgebra::{Matrix4, Matrix6, Vector3, Vector6};
+use crate::rigid::{Se3, So3, SpatialInertia, Twist};
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The names [`load`] knows.
@@ -141,11 +141,26 @@ fn ur5() -> Result<Robot> {
     })
 }
 
-/// The Franka Emika Panda arm (kinematics only), from the modified DH parameters and joint limits
+/// A link's `<inertial>` as a URDF prints it, in the link's own frame: mass, centre of mass and
+/// (ixx, ixy, ixz, iyy, iyz, izz) about the centre of mass, as the spatial inertia G_i in that
+/// frame (MR eq. 8.42: the centre of mass is off the frame's origin).
+fn urdf_inertial(mass: f64, com: [f64; 3], i: [f64; 6]) -> Matrix6<f64> {
+    let i_c = Matrix3::new(i[0], i[1], i[2], i[1], i[3], i[4], i[2], i[4], i[5]);
+    SpatialInertia {
+        mass,
+        com: Vector3::from(com),
+        i_c,
+    }
+    .matrix()
+}
+
+/// The Franka Emika Panda arm, without a hand, from the modified DH parameters and joint limits
 /// of Franka's published robot description: a = (0, 0, 0, 0.0825, −0.0825, 0, 0.088) m,
 /// d = (0.333, 0, 0.316, 0, 0.384, 0, 0) m, α = (0, −π/2, π/2, π/2, −π/2, π/2, π/2), and the
-/// flange 0.107 m along z of frame 7 (the end-effector, URDF link `panda_link8`). Its inertias
-/// come with the dynamics (a later release); load the URDF for them now.
+/// flange 0.107 m along z of frame 7 (the end-effector, URDF link `panda_link8`). The DH frames
+/// are the URDF's link frames, so each G_i is the `<inertial>` of `panda_link{i}` in
+/// example-robot-data's `panda_description/urdf/panda.urdf` (masses, centres of mass and
+/// inertias digit for digit; `panda_link8` is massless), in frame i.
 fn panda() -> Result<Robot> {
     let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
     let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
@@ -163,6 +178,43 @@ fn panda() -> Result<Robot> {
     Robot::new(RobotDescription {
         screws: r.screws_space().to_vec(),
         link_frames: r.link_frames().map(<[Se3]>::to_vec),
+        inertias: Some(vec![
+            urdf_inertial(
+                4.970684,
+                [0.003875, 0.002081, -0.04762],
+                [0.70337, -0.000139, 0.006772, 0.70661, 0.019169, 0.009117],
+            ),
+            urdf_inertial(
+                0.646926,
+                [-0.003141, -0.02872, 0.003495],
+                [0.007962, -0.003925, 0.010254, 0.02811, 0.000704, 0.025995],
+            ),
+            urdf_inertial(
+                3.228604,
+                [2.7518e-02, 3.9252e-02, -6.6502e-02],
+                [0.037242, -0.004761, -0.011396, 0.036155, -0.012805, 0.01083],
+            ),
+            urdf_inertial(
+                3.587895,
+                [-5.317e-02, 1.04419e-01, 2.7454e-02],
+                [0.025853, 0.007796, -0.001332, 0.019552, 0.008641, 0.028323],
+            ),
+            urdf_inertial(
+                1.225946,
+                [-1.1953e-02, 4.1065e-02, -3.8437e-02],
+                [0.035549, -0.002117, -0.004037, 0.029474, 0.000229, 0.008627],
+            ),
+            urdf_inertial(
+                1.666555,
+                [6.0149e-02, -1.4117e-02, -1.0517e-02],
+                [0.001964, 0.000109, -0.001158, 0.004354, 0.000341, 0.005433],
+            ),
+            urdf_inertial(
+                0.735522,
+                [1.0517e-02, -4.252e-03, 6.1597e-02],
+                [0.012516, -0.000428, -0.001196, 0.010027, -0.000741, 0.004815],
+            ),
+        ]),
         lower: Some(vec![-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]),
         upper: Some(vec![2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]),
         // Franka's published joint speed and torque limits.

@@ -104,3 +104,25 @@ fn chain_of(screws: Vec<Twist>) -> Robot {
     })
     .unwrap_or_else(|e| unreachable!("a sample robot is valid: {e}"))
 }
+
+/// The kinematics alone of `robot` (its screw axes in {s}, joint kinds and home pose; no link
+/// frames, no inertias), for the errors of the dynamics on a robot without inertias.
+///
+/// ```
+/// use screwkit::model::{load, samples};
+/// let bare = samples::kinematics_only(&load("panda").unwrap());
+/// assert!(bare.mass_matrix(&[0.0; 7]).is_err());
+/// ```
+///
+/// # Panics
+/// Never for a robot that was itself valid.
+#[must_use]
+pub fn kinematics_only(robot: &Robot) -> Robot {
+    Robot::new(RobotDescription {
+        screws: robot.screws_space().to_vec(),
+        joint_kinds: Some(robot.joint_kinds().to_vec()),
+        allow_unnormalized: true,
+        ..RobotDescription::new(robot.name(), *robot.home(), Frame::Space)
+    })
+    .expect("the screw axes of a valid robot make a valid robot")
+}

@@ -576,7 +576,7 @@ mod tests {
                 }
             }
         }
-        let panda = load("panda").unwrap(); // no inertias: the error says so
+        let panda = crate::model::samples::kinematics_only(&load("panda").unwrap()); // no inertias: the error says so
         let p = JointLine::new(&[0.0; 7], &[1.0; 7])
             .unwrap()
             .sample(&uniform_grid(3))
