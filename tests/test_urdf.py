@@ -146,8 +146,34 @@ def test_unknown_joint_type_on_the_chain():
 
 
 def test_mimic_joint_on_the_chain():
+    # j2 follows j1, which is on the chain too: one coordinate for two joints of a serial chain
     xml = three(rev("j2", "b", "c", '<mimic joint="j1" multiplier="2" offset="0"/>'))
-    assert_urdf_error(xml, 'joint "j2"', "<mimic> joint on the chain is not an independent degree of freedom")
+    assert_urdf_error(xml, 'joint "j2" <mimic>', 'the joint it follows, "j1", is on the chain too')
+    # the joint it follows must exist
+    xml = three(rev("j2", "b", "c", '<mimic joint="nowhere"/>'))
+    assert_urdf_error(xml, 'joint "j2" <mimic>', 'the joint it follows, "nowhere", does not exist')
+
+
+def test_the_pandas_right_finger_follows_the_left_as_pinocchio_says():
+    """panda_finger_joint2 mimics panda_finger_joint1 (multiplier 1, offset 0): with the right
+    finger as the tip, the chain's last coordinate is panda_finger_joint1's. Pinocchio (which
+    loads the mimic as an independent joint) with finger_joint2 = q agrees."""
+    import pinocchio as pin
+    from pinocchio_helpers import chain as pin_chain
+
+    path = urdf_path("panda_description/urdf/panda.urdf")
+    r = Robot.from_urdf(path, tip="panda_rightfinger")
+    assert r.joint_names == [*(f"panda_joint{i}" for i in range(1, 8)), "panda_finger_joint1"]
+    assert r.link_names[-1] == "panda_rightfinger"
+    model = pin.buildModelFromUrdf(path)
+    data = model.createData()
+    pc = pin_chain(model, None, "panda_rightfinger", [*r.joint_names[:7], "panda_finger_joint2"])
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q = np.r_[rng.uniform(-1.5, 1.5, 7), rng.uniform(0.0, 0.04)]
+        T, J_s, _ = pc.kinematics(q, data)
+        np.testing.assert_allclose(r.fk(q), T, atol=1e-12)
+        np.testing.assert_allclose(r.jacobian(q), J_s, atol=1e-12)
 
 
 def test_malformed_number():
@@ -267,6 +293,20 @@ def test_nonexistent_path_raises_os_error(tmp_path):
         Robot.from_urdf(str(missing))
     with pytest.raises(OSError):
         Robot.from_urdf(missing)
+
+
+def test_a_string_without_angle_brackets_is_read_as_a_path_and_says_so(tmp_path):
+    # A string that holds no '<' cannot be URDF XML: it is taken as a path, and a mistyped XML
+    # string then gets a FileNotFoundError that says how it was read.
+    with pytest.raises(FileNotFoundError, match="holds no '<', so it was read as a path") as info:
+        Robot.from_urdf("robot name=arm")
+    assert info.value.errno == errno.ENOENT
+    # a file that exists but is not XML is a UrdfError that says so and shows how it begins
+    path = tmp_path / "notes.urdf"
+    path.write_text("this is not a robot description\n")
+    with pytest.raises(screwkit.UrdfError, match=r"URDF document: is not well-formed XML \(.*\); it begins "
+                                                 r'"this is not a robot description"'):
+        Robot.from_urdf(path)
 
 
 def test_nonexistent_path_is_file_not_found(tmp_path):

@@ -165,7 +165,15 @@ impl PyRobot {
                 std::fs::read_to_string(&path).map_err(|e| {
                     // errno, message and file name, so that Python picks the OSError subclass
                     // (FileNotFoundError, PermissionError, ...) as open() would.
-                    let message = format!("cannot read URDF: {e}");
+                    // A string reaches here only because it holds no '<', so it says so: a
+                    // mistyped XML string then does not read as a missing file only.
+                    let message = match urdf.extract::<String>() {
+                        Ok(_) => format!(
+                            "cannot read URDF: {e} (the string holds no '<', so it was read as a path to a \
+                             URDF file, not as URDF XML text)"
+                        ),
+                        Err(_) => format!("cannot read URDF: {e}"),
+                    };
                     pyo3::exceptions::PyOSError::new_err((
                         e.raw_os_error().unwrap_or(0),
                         message,

@@ -6,12 +6,12 @@ use std::collections::HashMap;
 use nalgebra::Matrix3;
 
 use super::tree::Tree;
-use super::xml::{urdf_error, JointType, Model};
+use super::xml::{urdf_error, Joint, JointType, Model};
 use super::{ChainJoint, UrdfChain};
 use crate::error::Result;
-use crate::model::{LoadedBecause, ModelWarning};
+use crate::model::{JointKind, LoadedBecause, ModelWarning};
 use crate::rigid::inertia::Verdict;
-use crate::rigid::{Se3, SpatialInertia};
+use crate::rigid::{Se3, So3, SpatialInertia};
 
 pub(super) fn extract_chain(
     model: &Model,
@@ -21,19 +21,18 @@ pub(super) fn extract_chain(
     tip: usize,
     path: &[usize],
 ) -> Result<UrdfChain> {
-    // The moving joints of the path, each with its index in the chain.
+    // The moving joints of the path, each with its index in the chain; a <mimic> joint's
+    // coordinate is that of the joint it follows (which must exist, off the chain).
     let mut chain_index: HashMap<usize, usize> = HashMap::new();
+    let mut followed: HashMap<usize, usize> = HashMap::new();
     for &j in path {
         let joint = &model.joints[j];
         let element = format!("joint {:?}", joint.name);
         match &joint.kind {
             JointType::Fixed => {}
-            JointType::Moving(_) if joint.mimic => {
-                return Err(urdf_error(
-                    element,
-                    "a <mimic> joint on the chain is not an independent degree of freedom; a \
-                     serial chain cannot represent it",
-                ))
+            JointType::Moving(_) if joint.mimic.is_some() => {
+                followed.insert(j, mimic_target(model, path, j)?);
+                chain_index.insert(j, chain_index.len());
             }
             JointType::Moving(_) => {
                 chain_index.insert(j, chain_index.len());
@@ -62,7 +61,12 @@ pub(super) fn extract_chain(
         for &j in &tree.child_joints[l] {
             let joint = &model.joints[j];
             let c = joint.child;
-            pose_in_base[c] = pose_in_base[l] * joint.origin;
+            let origin = if chain_index.contains_key(&j) {
+                home_origin(joint)
+            } else {
+                joint.origin
+            };
+            pose_in_base[c] = pose_in_base[l] * origin;
             if let Some(&k) = chain_index.get(&j) {
                 body_of[c] = k + 1;
                 pose_in_body[c] = Se3::identity();
@@ -93,16 +97,24 @@ pub(super) fn extract_chain(
             let JointType::Moving(kind) = joint.kind else {
                 unreachable!("only moving joints are in the chain")
             };
+            // A mimic joint moves by multiplier · q, q the followed joint's coordinate, whose
+            // name and limits the chain joint takes.
+            let (coordinate, multiplier) = match (followed.get(&j), &joint.mimic) {
+                (Some(&t), Some(m)) => (&model.joints[t], m.multiplier),
+                _ => (joint, 1.0),
+            };
             ChainJoint {
-                name: joint.name.clone(),
+                name: coordinate.name.clone(),
                 kind,
                 child_link: model.links[joint.child].name.clone(),
                 pose_home: pose_in_base[joint.child],
                 axis: joint.axis,
-                lower: joint.lower,
-                upper: joint.upper,
-                velocity_limit: joint.velocity,
-                effort_limit: joint.effort,
+                multiplier,
+                mimics: followed.contains_key(&j).then(|| joint.name.clone()),
+                lower: coordinate.lower,
+                upper: coordinate.upper,
+                velocity_limit: coordinate.velocity,
+                effort_limit: coordinate.effort,
                 body,
             }
         })
@@ -117,6 +129,55 @@ pub(super) fn extract_chain(
         base_body,
         warnings,
     })
+}
+
+/// The joint that the `<mimic>` joint `j` on the chain follows: it must exist, be a moving joint
+/// without `<mimic>` of its own, and be off the chain (two chain joints driven by one coordinate
+/// are not a serial chain of independent joints); the multiplier must not be zero.
+fn mimic_target(model: &Model, path: &[usize], j: usize) -> Result<usize> {
+    let joint = &model.joints[j];
+    let Some(mimic) = &joint.mimic else {
+        unreachable!("called for <mimic> joints")
+    };
+    let element = format!("joint {:?} <mimic>", joint.name);
+    let Some(t) = model.joints.iter().position(|o| o.name == mimic.joint) else {
+        return Err(urdf_error(
+            element,
+            format!("the joint it follows, {:?}, does not exist", mimic.joint),
+        ));
+    };
+    let target = &model.joints[t];
+    let reason = if !matches!(target.kind, JointType::Moving(_)) {
+        Some("is not a moving joint".to_owned())
+    } else if target.mimic.is_some() {
+        Some("is itself a <mimic> joint".to_owned())
+    } else if path.contains(&t) {
+        Some("is on the chain too: one coordinate would drive two joints of the chain, which a serial chain of independent joints cannot represent".to_owned())
+    } else if mimic.multiplier == 0.0 {
+        Some("is followed with multiplier 0: the joint would not move".to_owned())
+    } else {
+        None
+    };
+    match reason {
+        Some(r) => Err(urdf_error(
+            element,
+            format!("the joint it follows, {:?}, {r}", mimic.joint),
+        )),
+        None => Ok(t),
+    }
+}
+
+/// The joint's `<origin>`, and for a `<mimic>` joint its motion by the offset after it: at the
+/// followed joint's zero the mimic joint stands at its offset.
+fn home_origin(joint: &Joint) -> Se3 {
+    let (Some(mimic), JointType::Moving(kind)) = (&joint.mimic, &joint.kind) else {
+        return joint.origin;
+    };
+    let at_offset = match kind {
+        JointKind::Prismatic => Se3::from_parts(So3::identity(), joint.axis * mimic.offset),
+        _ => Se3::from_parts(So3::exp(&(joint.axis * mimic.offset)), nalgebra::Vector3::zeros()),
+    };
+    joint.origin * at_offset
 }
 
 /// Every link's `<inertia>` under the policy on [`SpatialInertia`]: a link that moves with a chain

@@ -53,6 +53,13 @@ pub struct ChainJoint {
     pub pose_home: Se3,
     /// Unit axis in the joint frame (URDF `<axis xyz>`, (1, 0, 0) when absent, normalised).
     pub axis: Vector3<f64>,
+    /// The joint moves by `multiplier` times its coordinate: 1, except for a `<mimic>` joint,
+    /// which moves by multiplier · q + offset with q the coordinate of the joint it follows (the
+    /// offset is in `pose_home`).
+    pub multiplier: f64,
+    /// For a `<mimic>` joint, its own name (`name` is then the followed joint's, whose
+    /// coordinate and limits it takes); `None` otherwise.
+    pub mimics: Option<String>,
     /// Lower joint limit from `<limit lower>` (rad or m; 0 when the attribute is absent);
     /// −∞ for a continuous joint.
     pub lower: f64,
@@ -135,8 +142,13 @@ pub struct UrdfChain {
 /// - a `base` or `tip` that does not exist, a tip that is not below the base, several leaves
 ///   below the base and no `tip`;
 /// - on the chain, a `floating`, `planar` or unknown joint type (not representable in a serial
-///   chain of one-degree-of-freedom joints), or a joint with `<mimic>` (not an independent
-///   degree of freedom).
+///   chain of one-degree-of-freedom joints); a joint with `<mimic>` whose followed joint does
+///   not exist, is not a moving joint, is itself a mimic, or is on the chain too (one coordinate
+///   for two chain joints), or whose multiplier is 0.
+///
+/// A `<mimic>` joint on the chain (a gripper finger as the tip) moves by multiplier · q + offset:
+/// its chain joint takes the followed joint's name, coordinate q and limits, its screw axis is
+/// scaled by the multiplier and its home pose is at the offset.
 ///
 /// # Example
 /// ```
@@ -162,7 +174,10 @@ pub struct UrdfChain {
 ///
 /// [`Error::Urdf`]: crate::Error::Urdf
 pub fn parse_chain(xml: &str, base: Option<&str>, tip: Option<&str>) -> Result<UrdfChain> {
-    let doc = Document::parse(xml).map_err(|e| urdf_error("document", e.to_string()))?;
+    let doc = Document::parse(xml).map_err(|e| {
+        let start: String = xml.trim().chars().take(40).collect();
+        urdf_error("document", format!("is not well-formed XML ({e}); it begins {start:?}"))
+    })?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(urdf_error(

@@ -4,6 +4,7 @@
 use super::*;
 use crate::error::Error;
 use crate::model::Robot;
+use crate::rigid::So3;
 use approx::assert_relative_eq;
 use nalgebra::Matrix3;
 
@@ -467,9 +468,47 @@ fn unknown_joint_type_on_the_chain() {
 }
 
 #[test]
-fn mimic_joint_on_the_chain() {
+fn mimic_joint_following_a_joint_on_the_chain() {
     let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<mimic joint="j1"/>"#)));
-    assert_urdf_err(&xml, None, None, r#"joint "j2""#, "mimic");
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <mimic>"#, "on the chain too");
+}
+
+#[test]
+fn mimic_joint_following_a_joint_that_does_not_exist() {
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<mimic joint="j9"/>"#)));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <mimic>"#, r#""j9", does not exist"#);
+    let xml = three(Some(&joint("j2", "revolute", "b", "c", "<mimic/>")));
+    assert_urdf_err(&xml, None, None, r#"joint "j2" <mimic>"#, "missing attribute joint");
+}
+
+#[test]
+fn mimic_joint_as_the_tip_follows_its_multiplier_and_offset() {
+    // The right arm follows the left with multiplier −1; with an offset of 0.25 rad too.
+    let xml = tree().replace(r#"multiplier="-1" offset="0""#, r#"multiplier="-1" offset="0.25""#);
+    let chain = parse_chain(&xml, None, Some("right_arm")).unwrap();
+    let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["j1", "left"],
+        "the mimic joint takes the coordinate of the one it follows"
+    );
+    let right = &chain.joints[1];
+    assert_eq!((right.multiplier, right.mimics.as_deref()), (-1.0, Some("right")));
+    assert_eq!((right.lower, right.upper), (-1.0, 1.0));
+    // At q = 0 the right arm stands at its offset: Rz(π)·Rx(0.25) (the default axis is x).
+    let expected = So3::exp(&Vector3::new(0.0, 0.0, std::f64::consts::PI)).matrix()
+        * So3::exp(&Vector3::new(0.25, 0.0, 0.0)).matrix();
+    assert_relative_eq!(*right.pose_home.rotation().matrix(), expected, epsilon = 1e-15);
+    // Its screw axis is −1 times the joint's: θ_right = −q + 0.25
+    let r = crate::model::Robot::from_chain(&chain).unwrap();
+    let axis = right.pose_home.rotation().matrix() * Vector3::x();
+    assert_relative_eq!(r.screws_space()[1].w, -axis, epsilon = 1e-15);
+    for q in [-0.7, 0.0, 0.4] {
+        // the tip turned by q about the joint axis: the right arm at −q (+ the offset)
+        let t = r.fk(&[0.0, q]).unwrap();
+        let turned = right.pose_home.rotation().matrix() * So3::exp(&Vector3::new(-q, 0.0, 0.0)).matrix();
+        assert_relative_eq!(*t.rotation().matrix(), turned, epsilon = 1e-14);
+    }
 }
 
 #[test]

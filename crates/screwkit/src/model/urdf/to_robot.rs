@@ -44,10 +44,12 @@ impl Robot {
         for j in &chain.joints {
             let axis = j.pose_home.rotation().matrix() * j.axis;
             let p = j.pose_home.translation();
-            screws.push(match j.kind {
+            let unit = match j.kind {
                 JointKind::Prismatic => Twist::new(nalgebra::Vector3::zeros(), axis),
                 _ => Twist::new(axis, -axis.cross(p)),
-            });
+            };
+            // A <mimic> joint moves by its multiplier times the followed joint's coordinate.
+            screws.push(unit * j.multiplier);
             let com = j.pose_home * Se3::from_parts(So3::identity(), j.body.com);
             frames.push(previous.inverse() * com);
             previous = com;
@@ -84,6 +86,8 @@ impl Robot {
                     .chain(std::iter::once(chain.tip.clone()))
                     .collect(),
             ),
+            // a mimic joint's multiplier other than ±1 scales its screw axis
+            allow_unnormalized: chain.joints.iter().any(|j| (j.multiplier.abs() - 1.0).abs() > 0.0),
             ..RobotDescription::new(&chain.robot_name, chain.tip_pose_home, Frame::Space)
         })?;
         robot.warnings.splice(0..0, chain.warnings.iter().cloned());

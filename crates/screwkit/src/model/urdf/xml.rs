@@ -48,7 +48,14 @@ pub(super) struct Joint {
     pub(super) upper: f64,
     pub(super) velocity: f64,
     pub(super) effort: f64,
-    pub(super) mimic: bool,
+    pub(super) mimic: Option<Mimic>,
+}
+
+/// A joint's `<mimic joint multiplier offset>`: its position is multiplier · q_joint + offset.
+pub(super) struct Mimic {
+    pub(super) joint: String,
+    pub(super) multiplier: f64,
+    pub(super) offset: f64,
 }
 
 pub(super) struct Model {
@@ -169,11 +176,16 @@ fn parse_joint(name: &str, node: Node, link_index: &HashMap<String, usize>) -> R
     let mimic = match child(node, "mimic") {
         Some(n) => {
             let sub = format!("{element} <mimic>");
-            parse_f64(&sub, n, "multiplier")?;
-            parse_f64(&sub, n, "offset")?;
-            true
+            let joint = n
+                .attribute("joint")
+                .ok_or_else(|| urdf_error(&sub, "missing attribute joint (the joint it follows)"))?;
+            Some(Mimic {
+                joint: joint.to_owned(),
+                multiplier: parse_f64(&sub, n, "multiplier")?.unwrap_or(1.0),
+                offset: parse_f64(&sub, n, "offset")?.unwrap_or(0.0),
+            })
         }
-        None => false,
+        None => None,
     };
     Ok(Joint {
         name: name.to_owned(),
