@@ -432,3 +432,22 @@ def test_simulate_control_with_a_printed_model(monkeypatch):
         ours = mr.SimulateControl(*args)
     same(ours, book.SimulateControl(*args), rtol=1e-9)
     plt.close("all")
+
+
+def test_the_dynamics_functions_with_lists_that_are_no_inertias():
+    """A negative mass, a non-symmetric G: the core refuses such a G as a spatial inertia; the
+    book library computes with it, and so does screwkit.mr, with a ScrewkitWarning."""
+    Mlist, Glist, Slist = (np.array(x, dtype=float) for x in mr._three_link())
+    q, g = [0.1, 0.2, 0.3], [0, 0, -9.8]
+    negative = Glist.copy()
+    negative[0] = np.diag([0.01, 0.01, 0.006, -3.7, -3.7, -3.7])
+    skewed = Glist.copy()
+    skewed[1] = skewed[1] + 0.01 * np.triu(np.ones((6, 6)), 1)
+    for G in (negative, skewed):
+        with pytest.raises(screwkit.ModelError, match="inertia"):
+            screwkit._core.robot_from_lists(Mlist, G, Slist)
+        with pytest.warns(screwkit.ScrewkitWarning, match="InverseDynamics: a Glist entry is not a symmetric"):
+            ours = mr.InverseDynamics(q, q, q, g, np.ones(6), Mlist, G, Slist)
+        same(ours, book.InverseDynamics(q, q, q, g, np.ones(6), Mlist, G, Slist), rtol=1e-10)
+        with pytest.warns(screwkit.ScrewkitWarning):
+            same(mr.MassMatrix(q, Mlist, G, Slist), book.MassMatrix(q, Mlist, G, Slist), rtol=1e-10)

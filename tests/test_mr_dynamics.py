@@ -549,10 +549,15 @@ def test_bad_input_is_refused():
         smr.InverseDynamicsTrajectory(np.zeros((3, 3)), np.zeros((4, 3)), np.zeros((3, 3)), G_DOC, 0, *ROBOT3)
     with pytest.raises(screwkit.ShapeError):
         smr.ForwardDynamicsTrajectory(THETA, DTHETA, np.zeros((3, 2)), G_DOC, 0, *ROBOT3, 0.1, 1)
+    # a negative mass is no spatial inertia: the core refuses it, but the book computes with it,
+    # and so does screwkit.mr, with a warning (test_mr_course.py)
     bad_g = GLIST.copy()
-    bad_g[1, 3, 3] = -1.0   # a negative mass
+    bad_g[1, 3, 3] = -1.0
     with pytest.raises(screwkit.ModelError):
-        smr.MassMatrix(THETA, MLIST, bad_g, SLIST)
+        screwkit._core.robot_from_lists(MLIST, bad_g, SLIST)
+    with pytest.warns(screwkit.ScrewkitWarning, match="Glist entry is not a symmetric positive semi-definite"):
+        ours = smr.MassMatrix(THETA, MLIST, bad_g, SLIST)
+    np.testing.assert_allclose(ours, mr.MassMatrix(THETA, MLIST, bad_g, SLIST), rtol=1e-10, atol=1e-12)
 
 
 def test_lists_changed_in_place_are_never_served_from_the_cache():

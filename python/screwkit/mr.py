@@ -38,7 +38,8 @@ integer input                              integer arrays (same values)      flo
 =========================================  ================================  ==========================
 
 Same numbers with a warning: every function on a matrix more than 1e-6 off its group or
-algebra (NotARotationWarning), ``ScrewToAxis`` with ‖s‖ ≠ 1 (the book's axis, scaled by ‖s‖),
+algebra (NotARotationWarning), a Glist entry that is no spatial inertia (a ScrewkitWarning),
+``ScrewToAxis`` with ‖s‖ ≠ 1 (the book's axis, scaled by ‖s‖),
 a ``method`` other than 3 or 5 (quintic, with a ScrewkitWarning). Between 1e-12 and 1e-6 off
 (a rotation printed with 8 decimals) the book's formulas run, without a warning.
 
@@ -614,7 +615,9 @@ def ad(V: Any) -> np.ndarray:
 # Link frames M_{i-1,i} that are not transformations to rounding (printed with a few decimals) get
 # the book's own Newton-Euler arithmetic (`_mr_book_dynamics.BookChain`), which the core's Robot
 # cannot represent; beyond 1e-6 with a NotARotationWarning. The cache keeps that distance too.
-_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any, float] | None = None
+# Likewise a Glist entry that is not a symmetric positive semi-definite matrix (which the core
+# refuses as a spatial inertia), with a ScrewkitWarning.
+_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any, float, bool] | None = None
 
 
 def _robot(Mlist: Any, Glist: Any, Slist: Any, name: str) -> Any:
@@ -630,23 +633,47 @@ def _robot(Mlist: Any, Glist: Any, Slist: Any, name: str) -> Any:
         key.append((a.dtype, a.shape, a.tobytes()))
     last, lists = _last_robot, tuple(key)
     if last is not None and last[0] == lists:
-        robot, off = last[1], last[2]
+        robot, off, not_inertias = last[1], last[2], last[3]
     else:
-        off = _frames_off_group(Mlist)
-        robot = _core.robot_from_lists(Mlist, Glist, Slist) if off <= _book.EXACT_TOLERANCE else \
-            BookChain(Mlist, Glist, Slist)
-        _last_robot = (lists, robot, off)
+        off, not_inertias = _frames_off_group(Mlist), _not_inertias(Glist)
+        book = off > _book.EXACT_TOLERANCE or not_inertias
+        robot = BookChain(Mlist, Glist, Slist) if book else _core.robot_from_lists(Mlist, Glist, Slist)
+        _last_robot = (lists, robot, off, not_inertias)
     if off > OFF_GROUP_TOLERANCE:
         _book.warn(name, "an Mlist entry is not a rigid transformation", stacklevel=4)
+    if not_inertias:
+        warnings.warn(f"screwkit.mr.{name}: a Glist entry is not a symmetric positive semi-definite matrix (no "
+                      "spatial inertia); computing what the book library's formula gives for it", ScrewkitWarning,
+                      stacklevel=3)
     return robot
+
+
+def _not_inertias(Glist: Any) -> bool:
+    """Whether a Glist entry is clearly no spatial inertia: not symmetric, or an eigenvalue below
+    −1e-9 times its largest entry (the core refuses those; the book computes with them)."""
+    a = np.asarray(Glist)
+    if a.ndim != 3 or a.shape[1:] != (6, 6) or a.dtype.kind not in "biuf" or not np.all(np.isfinite(a)):
+        return False  # the core says what is wrong
+    g = a.astype(float)
+    scale = np.abs(g).max(axis=(1, 2))
+    if np.any(np.abs(g - g.transpose(0, 2, 1)).max(axis=(1, 2)) > 1e-12 * scale):
+        return True
+    return bool(np.any(np.linalg.eigvalsh(g).min(axis=1) < -1e-9 * scale))
 
 
 def _frames_off_group(Mlist: Any) -> float:
     """The largest distance of an Mlist entry to SE(3); 0 for lists the core will refuse anyway."""
     a = np.asarray(Mlist)
-    if a.ndim != 3 or a.shape[1:] != (4, 4) or a.shape[0] < 2 or not np.all(np.isfinite(a)):
+    if a.ndim != 3 or a.shape[1:] != (4, 4) or a.shape[0] < 2 or a.dtype.kind not in "biuf" or \
+            not np.all(np.isfinite(a)):
         return 0.0
-    return max(_book.transform_distance(m.astype(float)) for m in a)
+    with np.errstate(all="ignore"):
+        R = a[:, :3, :3].astype(float)
+        if np.any(np.linalg.det(R) <= 0.0):
+            return float("inf")
+        orthogonality = np.linalg.norm(R.transpose(0, 2, 1) @ R - np.eye(3), axis=(1, 2))
+        bottom = np.linalg.norm(a[:, 3] - np.array([0.0, 0.0, 0.0, 1.0]), axis=1)
+    return float(max(orthogonality.max(), bottom.max()))
 
 
 def _tip_wrenches(Ftipmat: Any) -> Any:
