@@ -12,30 +12,30 @@ is wrong. The computation runs in screwkit's core wherever the input is what the
 
 Where the answers differ (the full table, with the numbers, is ``docs/mr-differences.md``):
 
-=========================================  ================================  ==========================
-input                                      book library                      ``screwkit.mr``
-=========================================  ================================  ==========================
-``MatrixLog3/6`` of a rotation by θ,       inaccurate (relative error        the logarithm to 1e-12
-π − θ < 1e-3, or exactly π                 ~4e-16/(π − θ)²), a wrong sign
-                                           or NaN at π
-``MatrixLog3/6``, θ < ~1.5e-8 rad          zero                              θω̂
-``MatrixExp3/6``, ‖ω‖θ < 1e-6              no rotation (identity)            the exponential
-``ScrewTrajectory``/``CartesianTrajectory``  the logarithms above              exact; ends at X_end
+============================================  ==============================  ======================
+input                                         book library                    ``screwkit.mr``
+============================================  ==============================  ======================
+``MatrixLog3/6`` of a rotation by θ,          inaccurate (relative error      the logarithm to 1e-12
+π − θ < 1e-3, or exactly π                    ~4e-16/(π − θ)²), a wrong sign
+                                              or NaN at π
+``MatrixLog3/6``, θ < ~1.5e-8 rad             zero                            θω̂
+``MatrixExp3/6``, ‖ω‖θ < 1e-6                 no rotation (identity)          the exponential
+``ScrewTrajectory``, ``CartesianTrajectory``  the logarithms above            exact; ends at X_end
 near π or under 1e-6 rad
-``ProjectToSO3/SE3``, det < 0              a farther rotation (third         the nearest rotation;
-                                           column flipped)                   ties (−I) as the book
-``Normalize``, ``AxisAng3/6`` of zero      NaN                               ZeroVectorError
-NaN or infinity in the input               NaN                               NonFiniteError
-a non-rotation whose formula is NaN        NaN                               NotARotationError
+``ProjectToSO3/SE3``, det < 0                 a farther rotation (third       the nearest rotation;
+                                              column flipped)                 ties (−I) as the book
+``Normalize``, ``AxisAng3/6`` of zero         NaN                             ZeroVectorError
+NaN or infinity in the input                  NaN                             NonFiniteError
+a non-rotation whose formula is NaN           NaN                             NotARotationError
 (``MatrixLog3(-I)``)
-a wrong shape (``VecToso3`` of 4 numbers)  ignores entries, or IndexError    ShapeError
-``Ftipmat = 0`` (its docstrings' advice)   IndexError                        zero tip wrenches
-N < 2 points; Tf ≤ 0                       ZeroDivisionError, empty, or a    ScrewkitError
-                                           number for Tf < 0
-``intRes`` a whole float (8.0)             TypeError                         8 steps
-``SimulateControl``                        opens a plot window               no window
-integer input                              integer arrays (same values)      float64 arrays
-=========================================  ================================  ==========================
+a wrong shape (``VecToso3`` of 4 numbers)     ignores entries, or IndexError  ShapeError
+``Ftipmat = 0`` (its docstrings' advice)      IndexError                      zero tip wrenches
+N < 2 points; Tf ≤ 0                          ZeroDivisionError, empty, or a  ScrewkitError
+                                              number for Tf < 0
+``intRes`` a whole float (8.0)                TypeError                       8 steps
+``SimulateControl``                           opens a plot window             no window
+integer input                                 integer arrays (same values)    float64 arrays
+============================================  ==============================  ======================
 
 Same numbers with a warning: every function on a matrix more than 1e-6 off its group or
 algebra (NotARotationWarning), a Glist entry that is no spatial inertia (a ScrewkitWarning),
