@@ -451,3 +451,24 @@ def test_the_dynamics_functions_with_lists_that_are_no_inertias():
         same(ours, book.InverseDynamics(q, q, q, g, np.ones(6), Mlist, G, Slist), rtol=1e-10)
         with pytest.warns(screwkit.ScrewkitWarning):
             same(mr.MassMatrix(q, Mlist, G, Slist), book.MassMatrix(q, Mlist, G, Slist), rtol=1e-10)
+
+
+def test_matrices_a_hair_off_their_group_give_the_books_numbers_without_a_warning():
+    """Off by 1e-9 (printed with 9 decimals, or perturbed): no warning, and the book's numbers to
+    1e-9, where the core's algorithms would differ by about 20 times the distance."""
+    rng = np.random.default_rng(9)
+    R = book.MatrixExp3(book.VecToso3([0.4, -1.1, 0.7]))
+    T = book.RpToTrans(R, [0.3, -0.2, 0.5])
+    A = book.VecToso3([0.4, -1.1, 0.7])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for _ in range(20):
+            dR = R + 1e-9 * rng.normal(size=(3, 3))
+            dT = book.RpToTrans(dR, T[:3, 3])
+            dA = A + 1e-9 * rng.normal(size=(3, 3))
+            for name, x in (("MatrixLog3", dR), ("RotInv", dR), ("MatrixLog6", dT), ("TransInv", dT),
+                            ("Adjoint", dT), ("MatrixExp3", dA), ("so3ToVec", dA)):
+                same(getattr(mr, name)(x), getattr(book, name)(x))
+            dB = np.r_[np.c_[dA, [1.0, 2.0, 3.0]], np.zeros((1, 4))]
+            for name in ("MatrixExp6", "se3ToVec"):
+                same(getattr(mr, name)(dB), getattr(book, name)(dB))

@@ -185,10 +185,9 @@ def so3ToVec(so3mat: Any) -> np.ndarray:
         return _core.so3_unskew(so3mat, tol=_EXACT)
     except _OFF_GROUP:
         pass
-    m = _book.finite(so3mat, (3, 3), "so3mat")
-    if _book.is_skew(m):
-        return _core.so3_unskew(m, tol=MR_TOLERANCE)
-    _book.warn("so3ToVec", "so3mat is not skew-symmetric")
+    m = _book.finite(so3mat, (3, 3), "so3mat")  # the book's entries (the core averages A and −Aᵀ)
+    if not _book.is_skew(m):
+        _book.warn("so3ToVec", "so3mat is not skew-symmetric")
     return _book.unskew(m)
 
 
@@ -307,10 +306,9 @@ def se3ToVec(se3mat: Any) -> np.ndarray:
         return _core.se3_vee(se3mat, tol=_EXACT)
     except _OFF_GROUP:
         pass
-    m = _book.finite(se3mat, (4, 4), "se3mat")
-    if _book.is_twist_matrix(m):
-        return _core.se3_vee(m, tol=MR_TOLERANCE)
-    _book.warn("se3ToVec", "se3mat is not in se(3)")
+    m = _book.finite(se3mat, (4, 4), "se3mat")  # the book's entries (the core averages A and −Aᵀ)
+    if not _book.is_twist_matrix(m):
+        _book.warn("se3ToVec", "se3mat is not in se(3)")
     return np.r_[_book.unskew(m[:3, :3]), m[:3, 3]]
 
 
