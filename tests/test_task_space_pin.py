@@ -66,3 +66,15 @@ def test_the_two_frames_are_one_wrench_and_one_twist(ur5):
         np.testing.assert_allclose(J.T @ (lam @ vdot + eta), tau, rtol=1e-6, atol=1e-6)
     with pytest.raises(screwkit.ScrewkitError, match="frame"):
         robot.task_space_dynamics(q, dq, frame="world")
+
+
+def test_a_batch_in_the_space_frame_is_its_single_calls(ur5):
+    robot = ur5[0]
+    rng = np.random.default_rng(12)
+    q, dq = rng.uniform(-1.0, 1.0, (4, 6)) + np.array([0, -1.0, 1.2, -0.5, 0.8, 0.3]), rng.normal(size=(4, 6))
+    lam, eta = robot.task_space_dynamics(q, dq, frame="space")
+    assert lam.shape == (4, 6, 6) and eta.shape == (4, 6)
+    for k in range(4):
+        one = robot.task_space_dynamics(q[k], dq[k], frame="space")
+        np.testing.assert_array_equal(lam[k], one[0])
+        np.testing.assert_array_equal(eta[k], one[1])
