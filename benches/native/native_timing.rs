@@ -72,7 +72,7 @@ fn main() {
         batches(&robot, calls, repeats, &mut uniform);
         return;
     }
-    if args.get(5).is_some_and(|op| op == "methods") {
+    if args.get(5).is_some_and(|op| op == "methods" || op.starts_with("m_")) {
         methods(&robot, calls, repeats, (&q, &dq, &ddq));
         return;
     }
