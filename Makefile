@@ -35,6 +35,15 @@ $(VENV)/.bench-deps: pyproject.toml | $(VENV)/.deps
 .PHONY: install
 install: $(VENV)/.deps  ## create .venv and install the test dependencies
 
+# The headless browser of tests/test_view.py: Debian's chromium, driven by Playwright's Python
+# package (no browser download of Playwright's own). CI and the developers run as root.
+$(VENV)/.browser: | $(BIN)/python
+	command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)
+	touch $@
+
+.PHONY: browser
+browser: $(VENV)/.browser  ## install the headless browser the viewer's tests look through (chromium)
+
 .PHONY: build
 build: install  ## build the native module (release, tuned for this CPU) and install it into .venv, editable
 	RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=target/native/cargo $(BIN)/maturin develop --release --quiet
@@ -55,7 +64,7 @@ test-rs-portable:  ## the core's unit tests with SCREWKIT_PORTABLE=1 (kernels wi
 	SCREWKIT_PORTABLE=1 cargo test -p screwkit --lib --quiet
 
 .PHONY: test-py
-test-py: build  ## Python tests (and the docstring examples)
+test-py: build $(VENV)/.browser  ## Python tests (and the docstring examples)
 	$(BIN)/python -m pytest -q
 
 # A cold release build in a fresh environment (several minutes): CI runs it (.ci/run), `make test`
