@@ -182,8 +182,9 @@ def test_the_cli_writes_the_courses_csv(tmp_path):
     assert np.loadtxt(err, delimiter=",").shape == (len(rows) - 1, 6)
 
 
-def test_the_demo_shows_chapters_2_and_13():
-    out = subprocess.run([sys.executable, "-m", "screwkit", "demo"], capture_output=True, text=True, check=True).stdout
+def test_the_demo_shows_chapters_2_and_13(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "screwkit", "demo", "--figures", str(tmp_path)], capture_output=True,
+                         text=True, check=True).stdout
     assert "Stewart-Gough" in out and "dof = 6" in out and "mecanum" in out
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 IMPORT_BUDGET_US = 30_000  # import screwkit may cost at most 30 ms more than import numpy
+DOC_IMAGES = ROOT / "docs" / "images"
 
 
 def readme_blocks(lang):
@@ -53,6 +54,24 @@ def test_import_loads_neither_plotting_nor_the_mr_layer():
     assert out.stdout.strip() == "[]"
 
 
-def test_cli_demo_runs():
-    out = subprocess.run([sys.executable, "-m", "screwkit", "demo"], capture_output=True, text=True, check=True)
+def test_cli_demo_runs_and_writes_its_figures_into_the_docs():
+    # The demo's figures in docs/images are the ones this run writes.
+    out = subprocess.run([sys.executable, "-m", "screwkit", "demo", "--figures", str(DOC_IMAGES)], capture_output=True,
+                         text=True, check=True, timeout=120)
     assert "exp([S]θ)" in out.stdout and "round trip" in out.stdout
+    assert f"in {DOC_IMAGES}/" in out.stdout and "screwkit view" in out.stdout
+    for name in ("trajectory", "phase_plane", "tracking_error", "ellipsoids", "base_path", "capstone_error"):
+        assert (DOC_IMAGES / f"{name}.png").stat().st_size > 10_000
+
+
+def test_cli_view_plays_the_capstone_csv_and_exits(tmp_path):
+    csv = tmp_path / "youbot.csv"
+    subprocess.run([sys.executable, "-m", "screwkit", "capstone", str(csv)], capture_output=True, check=True)
+    out = subprocess.run([sys.executable, "-m", "screwkit", "view", "--capstone", str(csv), "--once", "--speed", "500"],
+                         capture_output=True, text=True, check=True, timeout=60)
+    assert "screwkit viewer at http://127.0.0.1:" in out.stdout
+    bad = tmp_path / "bad.csv"
+    bad.write_text("1,2,3\n")
+    fail = subprocess.run([sys.executable, "-m", "screwkit", "view", "--capstone", str(bad), "--once"],
+                          capture_output=True, text=True, timeout=60)
+    assert fail.returncode != 0 and "rows of 13" in fail.stderr

@@ -1,9 +1,12 @@
-"""The screwkit command line: ``python -m screwkit demo`` (also ``screwkit demo``)."""
+"""The screwkit command line: ``python -m screwkit demo`` (also ``screwkit demo``), ``screwkit capstone``
+and ``screwkit view``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -104,7 +107,7 @@ def demo_dynamics() -> None:
           f"θ̇ = {np.round(dq + dt * ddq, 4).tolist()}")
 
 
-def demo_trajectory() -> None:
+def demo_trajectory() -> tuple[Any, Any, Any, np.ndarray]:
     """Chapters 9 and 11 on the UR5: a time-optimal move, tracked by computed-torque control."""
     import screwkit
     from screwkit import control, robots, trajectory
@@ -141,6 +144,7 @@ def demo_trajectory() -> None:
     print(f"  {'simulated':<28}{len(t) - 1} RK4 steps of 1 ms, model inertias 10% too large")
     _show("max tracking error (rad)", err.max(axis=0))
     print(f"  {'‖θ − θ_end‖ 0.2 s after':<28}{np.linalg.norm(run.q[-1] - q_end):.2e} rad")
+    return ur5, best, run, ref[0]
 
 
 def demo_mobile() -> None:
@@ -170,6 +174,80 @@ def demo_mobile() -> None:
     _show("  the arc: (π/2, 2/π, 2/π)", [np.pi / 2, 2 / np.pi, 2 / np.pi])
 
 
+def demo_figures(folder: Path, ur5: Any, best: Any, run: Any, reference: np.ndarray) -> list[Path]:
+    """The demo's figures as PNG files in ``folder``: the time-optimal move, its phase plane, the
+    tracking error of computed torque, the UR5's and a planar arm's ellipsoids, the capstone's base
+    path and X_err."""
+    from screwkit import plot, robots
+    from screwkit.mobile import capstone
+
+    folder.mkdir(parents=True, exist_ok=True)
+    pick = capstone.pick_and_place()
+    q = np.array([0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0])
+    figures = {
+        "trajectory": plot.trajectory(best, robot=ur5),
+        "phase_plane": plot.phase_plane(best),
+        "tracking_error": plot.tracking_error(run, reference),
+        "ellipsoids": plot.ellipsoids(ur5, q, scale=0.3),
+        "ellipsoids_planar": plot.ellipsoids(robots.load("planar_3r"), [0.4, 0.9, -0.6], scale=0.5),
+        "base_path": plot.base_path(pick.configs),
+        "capstone_error": plot.capstone_error(pick),
+    }
+    paths = []
+    for name, fig in figures.items():
+        paths.append(folder / f"{name}.png")
+        fig.savefig(paths[-1], dpi=90)
+    return paths
+
+
+def demo_outputs(folder: Path, results: tuple[Any, Any, Any, np.ndarray]) -> None:
+    """Writes the figures (when matplotlib is there) and says how to open the viewer."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        print("\nFigures: pip install screwkit[plot] to have the demo draw them.")
+    else:
+        paths = demo_figures(folder, *results)
+        print(f"\nFigures: {len(paths)} PNG files in {folder.resolve()}/ ({', '.join(p.name for p in paths)})")
+    print("The robot in your browser (pip install screwkit[view]): screwkit view ur5, screwkit view path/to.urdf,\n"
+          "or screwkit capstone youbot.csv && screwkit view --capstone youbot.csv")
+
+
+def view_cli(args: argparse.Namespace) -> None:
+    """Opens the viewer on a built-in robot, a URDF or the capstone's CSV, and plays or waits."""
+    import time
+
+    from screwkit import robots, view
+
+    if args.capstone:
+        from screwkit.mobile import youbot
+        from screwkit.mobile.capstone import TRAJECTORY_DT
+
+        rows = np.loadtxt(args.capstone, delimiter=",", ndmin=2)
+        if rows.shape[1] not in (12, 13):
+            raise SystemExit(f"{args.capstone}: expected the capstone's rows of 13 (or 12) values, got {rows.shape[1]}")
+        target: Any = youbot()
+        motion: np.ndarray | None = rows
+        times: np.ndarray | None = np.arange(len(rows)) * TRAJECTORY_DT
+    else:
+        name = args.robot or "ur5"
+        target = robots.load(name) if name in robots.names() else name
+        motion, times = None, None
+    with view.Viewer(target, host=args.host, port=args.port, tip=args.tip) as v:
+        print(f"screwkit viewer at {v.url} (Ctrl-C to stop)", flush=True)
+        if args.frames:
+            v.show_frames()
+        if motion is not None:
+            v.show_path(motion[:: max(1, len(motion) // 400)])
+        try:
+            if motion is not None and times is not None:
+                v.play(times, motion, speed=args.speed, loop=not args.once)
+            while not args.once:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            pass
+
+
 def capstone_cli(args: argparse.Namespace) -> None:
     """Runs the course's default pick and place and writes its CSV files."""
     from screwkit.mobile import capstone
@@ -185,26 +263,45 @@ def capstone_cli(args: argparse.Namespace) -> None:
           f"to {args.csv}; ‖X_err‖ first {e[0]:.3f}, last {e[-1]:.1e}")
 
 
+def _robot_names() -> list[str]:
+    from screwkit import robots
+
+    return robots.names()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="screwkit", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("demo", help="a short tour of what screwkit computes")
+    dm = sub.add_parser("demo", help="a short tour of what screwkit computes, and its figures")
+    dm.add_argument("--figures", default="screwkit-demo", help="the folder for the figures (default ./screwkit-demo)")
     cap = sub.add_parser("capstone", help="the youBot pick and place of the course's capstone, as its CSV")
     cap.add_argument("csv", help="where to write the configurations (N rows of 13)")
     cap.add_argument("--trajectory", help="also write the reference end-effector trajectory (N rows of 13)")
     cap.add_argument("--errors", help="also write X_err (N - 1 rows of 6)")
     cap.add_argument("--kp", type=float, default=2.0, help="proportional gain (default 2)")
     cap.add_argument("--ki", type=float, default=0.0, help="integral gain (default 0)")
+    vw = sub.add_parser("view", help="the robot in your browser (needs screwkit[view])")
+    vw.add_argument("robot", nargs="?", help=f"a built-in robot ({', '.join(_robot_names())}) or a URDF file")
+    vw.add_argument("--capstone", metavar="CSV", help="animate the youBot through the capstone's CSV (rows of 13)")
+    vw.add_argument("--tip", help="the URDF's tip link, if it has several leaves")
+    vw.add_argument("--frames", action="store_true", help="draw {s}, {b} and the link frames")
+    vw.add_argument("--speed", type=float, default=1.0, help="playback speed (default 1: real time)")
+    vw.add_argument("--once", action="store_true", help="play once and exit (default: loop until Ctrl-C)")
+    vw.add_argument("--host", default="127.0.0.1", help="the address to serve on (default 127.0.0.1)")
+    vw.add_argument("--port", type=int, default=None, help="the port (default: a free one)")
     args = parser.parse_args(argv)
     if args.command == "demo":
         demo()
         demo_robot()
         demo_ik()
         demo_dynamics()
-        demo_trajectory()
+        results = demo_trajectory()
         demo_mobile()
+        demo_outputs(Path(args.figures), results)
     elif args.command == "capstone":
         capstone_cli(args)
+    elif args.command == "view":
+        view_cli(args)
     return 0
 
 
