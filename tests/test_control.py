@@ -50,10 +50,17 @@ def test_every_torque_source_gives_the_same_motion():
 
 
 def test_a_long_run_shows_progress(capfd):
+    # A tqdm bar, fed from inside the core's loop (GIL released between reports).
     screwkit.simulate(UR5, Q0, np.zeros(6), np.zeros(6), 1e-3, 200, progress=True)
-    assert "simulate: 200/200 steps (100%)" in capfd.readouterr().err
+    err = capfd.readouterr().err
+    assert "simulate: 100%" in err and "200/200" in err
+    pid = control.PID(kp=10.0, ki=1.0, kd=1.0, q_d=Q0)
+    quiet = screwkit.simulate(UR5, Q0, np.zeros(6), pid, 1e-3, 1000, progress=False)
+    loud = screwkit.simulate(UR5, Q0, np.zeros(6), pid, 1e-3, 1000, progress=True)
+    assert "1000/1000" in capfd.readouterr().err
+    np.testing.assert_array_equal(quiet.q, loud.q)  # reporting changes nothing
     screwkit.simulate(UR5, Q0, np.zeros(6), lambda t, q, dq: np.zeros(6), 1e-3, 20, progress=True)
-    assert "simulate: 20/20 steps" in capfd.readouterr().err
+    assert "20/20" in capfd.readouterr().err
     screwkit.simulate(UR5, Q0, np.zeros(6), np.zeros(6), 1e-3, 200)  # not a terminal: quiet
     assert capfd.readouterr().err == ""
 

@@ -375,3 +375,21 @@ def test_every_closed_form_solution_reaches_the_pose(u):
     for s in sols:
         ew, ev = pose_errors(ur5.fk(s), T)
         assert ew <= 1e-9 and ev <= 1e-9
+
+
+def test_a_batch_with_a_progress_bar_gives_the_same_answers(capfd):
+    # The bar advances between chunks of the batch; each target's solve depends only on its own
+    # target and start, so the answers are bit for bit those of the whole batch.
+    ur5 = robots.load("ur5")
+    qs = np.random.default_rng(3).uniform(-2.0, 2.0, size=(3000, 6))
+    T = ur5.fk(qs)
+    for q0 in (None, qs + 0.05):
+        quiet = ur5.ik(T, q0, progress=False)
+        loud = ur5.ik(T, q0, progress=True)
+        assert "ik: 100%" in capfd.readouterr().err
+        np.testing.assert_array_equal(quiet.q, loud.q)
+        np.testing.assert_array_equal(quiet.converged, loud.converged)
+    ur5.ik(T)  # not a terminal: quiet
+    assert capfd.readouterr().err == ""
+    with pytest.raises(screwkit.ShapeError):  # an error still names the item in the whole batch
+        ur5.ik(T, np.zeros((2999, 6)), progress=True)

@@ -152,3 +152,13 @@ def test_torque_limits_default_to_the_robots_effort_limits():
     assert by_default.duration == explicit.duration
     with pytest.raises(screwkit.ScrewkitError, match="effort limits"):
         screwkit.time_optimal(robots.load("three_link"), trajectory.joint_line([0.0] * 3, [0.5] * 3))
+
+
+def test_a_fine_grid_shows_progress_and_the_same_answer(capfd):
+    ur5 = robots.load("ur5")
+    path = trajectory.joint_line([0.0, -1.0, 1.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.5, 0.5, 0.5, 0.5])
+    quiet = screwkit.time_optimal(ur5, path, grid=12_001)
+    assert capfd.readouterr().err == ""
+    loud = screwkit.time_optimal(ur5, path, grid=12_001, progress=True)
+    assert "time_optimal: sampling the path: 100%" in capfd.readouterr().err
+    np.testing.assert_array_equal(quiet.t, loud.t)

@@ -251,6 +251,7 @@ class Robot:
         seed: int = 0,
         rest: ArrayLike | None = None,
         rest_gain: float = ...,
+        progress: bool | None = None,
     ) -> IkResult: ...
     def ik_all(
         self, T_sd: ArrayLike, *, respect_limits: bool = True, tol: float = ...
@@ -463,7 +464,7 @@ def simulate_torques(
     steps: int,
     integrator: str = "rk4",
     gravity: ArrayLike | None = None,
-    progress: bool = False,
+    progress: Callable[[int], object] | None = None,
 ) -> _Sim: ...
 def simulate_controlled(
     robot: Robot,
@@ -482,7 +483,7 @@ def simulate_controlled(
     gravity: ArrayLike | None = None,
     model: Robot | None = None,
     model_gravity: ArrayLike | None = None,
-    progress: bool = False,
+    progress: Callable[[int], object] | None = None,
 ) -> _Sim: ...
 def computed_torque(
     model: Robot,

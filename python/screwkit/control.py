@@ -19,7 +19,6 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -27,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from screwkit import _core
+from screwkit._progress import bar, wanted
 
 __all__ = ["PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque", "simulate"]
 
@@ -111,39 +111,35 @@ class SimulationResult:
     tau: np.ndarray
 
 
-def _show_progress(progress: bool | None, steps: int) -> bool:
-    if progress is not None:
-        return bool(progress)
-    isatty = getattr(sys.stderr, "isatty", None)
-    return steps >= PROGRESS_MIN_STEPS and bool(isatty and isatty())
-
-
 def simulate(robot: _core.Robot, q0: Any, dq0: Any, controller_or_torques: Any, dt: float, steps: int,
              integrator: str = "rk4", *, gravity: Any = None, progress: bool | None = None) -> SimulationResult:
     """Simulates ``steps`` steps of ``dt`` from (q0, dq0) under ``controller_or_torques``: a
     torque vector (n,) held throughout, a table (steps, n) with one row per step, a
     :class:`PID` or :class:`ComputedTorque` (the whole loop runs in the core), or a callable
     ``f(t, q, dq) -> tau`` called at the start of each step. ``integrator`` is "euler",
-    "semi-implicit-euler" or "rk4". A long run (≥ ``PROGRESS_MIN_STEPS``) shows its progress on
-    stderr when that is a terminal; ``progress`` forces it on or off."""
-    show = _show_progress(progress, int(steps))
+    "semi-implicit-euler" or "rk4". A long run (≥ ``PROGRESS_MIN_STEPS``) shows a tqdm bar on
+    stderr when that is a terminal; ``progress`` forces it on or off. The loop still runs in the
+    core with the GIL released; the core reports its steps to the bar about 200 times a run."""
+    show = wanted(progress, int(steps), PROGRESS_MIN_STEPS)
     c = controller_or_torques
-    if isinstance(c, (PID, ComputedTorque)):
-        kind = "pid" if isinstance(c, PID) else "computed_torque"
-        ddq_d = c.ddq_d if isinstance(c, ComputedTorque) else None
-        t, q, dq, tau = _core.simulate_controlled(
-            robot, q0, dq0, kind, c.kp, c.ki, c.kd, c.q_d, c.dq_d, ddq_d, float(dt), int(steps), integrator,
-            gravity=gravity, model=c.model, model_gravity=c.model_gravity, progress=show)
-    elif callable(c):
-        t, q, dq, tau = _simulate_callable(robot, q0, dq0, c, float(dt), int(steps), integrator, gravity, show)
-    else:
-        t, q, dq, tau = _core.simulate_torques(robot, q0, dq0, c, float(dt), int(steps), integrator,
-                                               gravity=gravity, progress=show)
+    with bar(show, int(steps), "simulate", "step") as b:
+        report = b.set if show else None
+        if isinstance(c, (PID, ComputedTorque)):
+            kind = "pid" if isinstance(c, PID) else "computed_torque"
+            ddq_d = c.ddq_d if isinstance(c, ComputedTorque) else None
+            t, q, dq, tau = _core.simulate_controlled(
+                robot, q0, dq0, kind, c.kp, c.ki, c.kd, c.q_d, c.dq_d, ddq_d, float(dt), int(steps), integrator,
+                gravity=gravity, model=c.model, model_gravity=c.model_gravity, progress=report)
+        elif callable(c):
+            t, q, dq, tau = _simulate_callable(robot, q0, dq0, c, float(dt), int(steps), integrator, gravity, b.update)
+        else:
+            t, q, dq, tau = _core.simulate_torques(robot, q0, dq0, c, float(dt), int(steps), integrator,
+                                                   gravity=gravity, progress=report)
     return SimulationResult(t=t, q=q, dq=dq, tau=tau)
 
 
 def _simulate_callable(robot: _core.Robot, q0: Any, dq0: Any, f: Callable[..., Any], dt: float, steps: int,
-                       integrator: str, gravity: Any, show: bool) -> tuple[np.ndarray, ...]:
+                       integrator: str, gravity: Any, advance: Callable[[int], None]) -> tuple[np.ndarray, ...]:
     if steps < 1:
         raise _core.ScrewkitError(f"steps: simulate at least one step, got {steps}")
     n = robot.dof
@@ -151,12 +147,8 @@ def _simulate_callable(robot: _core.Robot, q0: Any, dq0: Any, f: Callable[..., A
     dq = np.zeros((steps + 1, n))
     tau = np.zeros((steps, n))
     q[0], dq[0] = np.asarray(q0, dtype=float), np.asarray(dq0, dtype=float)
-    every = max(steps // 100, 1)
     for k in range(steps):
         tau[k] = np.asarray(f(k * dt, q[k].copy(), dq[k].copy()), dtype=float)
         q[k + 1], dq[k + 1] = _core.integrate_step(robot, q[k], dq[k], tau[k], dt, integrator, gravity=gravity)
-        if show and ((k + 1) % every == 0 or k + 1 == steps):
-            print(f"\rsimulate: {k + 1}/{steps} steps ({100 * (k + 1) // steps}%)", end="", file=sys.stderr)
-    if show:
-        print(file=sys.stderr)
+        advance(1)
     return np.arange(steps + 1) * dt, q, dq, tau

@@ -31,6 +31,7 @@ import numpy as np
 
 from screwkit import _core
 from screwkit._core import TimeScaling
+from screwkit._progress import bar, wanted
 
 __all__ = [
     "JointPath",
@@ -51,6 +52,10 @@ __all__ = [
 
 #: Samples of s on which :func:`time_optimal` works when no grid is given.
 DEFAULT_GRID = 1001
+#: Grids of at least this many samples show a progress bar (on a terminal) while the path is sampled.
+PROGRESS_MIN_SAMPLES = 50_000
+#: The path is sampled this many values of s at a time when a bar is shown.
+PROGRESS_CHUNK = 5000
 
 
 def cubic(T: float) -> TimeScaling:
@@ -229,7 +234,7 @@ class TimeOptimalResult:
 
 def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_max: Any = None, *,
                  dq_max: Any = None, ddq_max: Any = None, gravity: Any = None,
-                 grid: Any = DEFAULT_GRID) -> TimeOptimalResult:
+                 grid: Any = DEFAULT_GRID, progress: bool | None = None) -> TimeOptimalResult:
     """The minimum-time, rest-to-rest motion along ``path`` with τ_min ≤ τ ≤ τ_max (and, if
     given, |θ̇| ≤ dq_max and |θ̈| ≤ θ̈_max), by the path dynamics m(s)s̈ + c(s)ṡ² + g(s) = τ,
     the velocity-limit curve and the bang-bang switching structure (MR §9.4), computed on
@@ -239,6 +244,11 @@ def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_m
     ``<limit effort>``, or the built-in robot's ratings); a robot without them needs both given.
     A path on which the robot cannot hold still (a static torque limit violated) raises
     :class:`screwkit.ScrewkitError` saying at which s and for which joint.
+
+    On a fine grid (≥ ``PROGRESS_MIN_SAMPLES``) a tqdm bar on stderr, when that is a terminal,
+    follows the sampling of the path (the slow part for a :func:`from_callable` path, whose
+    callables run in Python); the scaling itself is one call to the core (about 0.6 s for 10⁵
+    samples of a UR5 path). ``progress`` forces the bar on or off.
 
     >>> from screwkit import robots
     >>> ur5 = robots.load("ur5")
@@ -258,7 +268,16 @@ def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_m
         tau_min = -effort if tau_min is None else tau_min
         tau_max = effort if tau_max is None else tau_max
     s = np.linspace(0.0, 1.0, int(grid)) if np.ndim(grid) == 0 else np.asarray(grid, dtype=float)
-    theta, dtheta, ddtheta = path.sample(s)
+    show = wanted(progress, len(s), PROGRESS_MIN_SAMPLES)
+    if show:
+        parts = []
+        with bar(True, len(s), "time_optimal: sampling the path", "s") as b:
+            for k in range(0, len(s), PROGRESS_CHUNK):
+                parts.append(path.sample(s[k:k + PROGRESS_CHUNK]))
+                b.update(len(parts[-1][0]))
+        theta, dtheta, ddtheta = (np.concatenate([p[i] for p in parts]) for i in range(3))
+    else:
+        theta, dtheta, ddtheta = path.sample(s)
     out = _core.time_optimal(robot, s, theta, dtheta, ddtheta, tau_min, tau_max, dq_max=dq_max, ddq_max=ddq_max,
                              gravity=gravity)
     return TimeOptimalResult(**out)

@@ -69,15 +69,16 @@ fn reference(
     Reference::new(n, q, dq, ddq).or_raise()
 }
 
-/// Prints "simulate: k/steps" to stderr about a hundred times in a run.
-fn progress_printer(steps: usize) -> impl FnMut(usize) + Send {
-    let every = (steps / 100).max(1);
+/// Reports to `callback(k)` (a Python callable: `screwkit.simulate` passes a tqdm bar's) about
+/// two hundred times in a run, taking the GIL back only for those calls. An exception the
+/// callback raises is dropped: reporting never stops a simulation.
+fn progress_reporter(steps: usize, callback: Py<PyAny>) -> impl FnMut(usize) + Send {
+    let every = (steps / 200).max(1);
     move |k| {
         if k % every == 0 || k == steps {
-            eprint!("\rsimulate: {k}/{steps} steps ({}%)", 100 * k / steps);
-            if k == steps {
-                eprintln!();
-            }
+            Python::attach(|py| {
+                let _ = callback.call1(py, (k,));
+            });
         }
     }
 }
@@ -91,12 +92,12 @@ fn run<'py>(
     torques: Torques<'_>,
     (dt, steps, integ): (f64, usize, Integrator),
     g: &nalgebra::Vector3<f64>,
-    progress: bool,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let r = &*robot.inner;
-    let mut printer = progress_printer(steps);
-    let p: Option<&mut (dyn FnMut(usize) + Send)> = if progress { Some(&mut printer) } else { None };
+    let mut reporter = progress.map(|cb| progress_reporter(steps, cb));
+    let p = reporter.as_mut().map(|f| f as &mut (dyn FnMut(usize) + Send));
     let sim = py
         .detach(|| ctl::simulate(r, q0, dq0, torques, dt, steps, integ, g, p))
         .or_raise()?;
@@ -109,10 +110,11 @@ fn run<'py>(
 }
 
 /// simulate_torques(robot, q0, dq0, tau, dt, steps, integrator="rk4", gravity=(0, 0, -9.81),
-/// progress=False) -> (t (steps+1,), q (steps+1, n), dq (steps+1, n), tau (steps, n)): the
-/// motion under constant torques tau (n,) or one row per step (steps, n).
+/// progress=None) -> (t (steps+1,), q (steps+1, n), dq (steps+1, n), tau (steps, n)): the
+/// motion under constant torques tau (n,) or one row per step (steps, n); `progress(k)`, if
+/// given, is called with the steps done, about 200 times.
 #[pyfunction]
-#[pyo3(signature = (robot, q0, dq0, tau, dt, steps, integrator = "rk4", gravity = None, progress = false))]
+#[pyo3(signature = (robot, q0, dq0, tau, dt, steps, integrator = "rk4", gravity = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate_torques<'py>(
     py: Python<'py>,
@@ -124,7 +126,7 @@ pub(crate) fn simulate_torques<'py>(
     steps: usize,
     integrator: &str,
     gravity: Option<&Bound<'py, PyAny>>,
-    progress: bool,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let (q0, dq0) = (vector(q0, "q0", n)?, vector(dq0, "dq0", n)?);
@@ -140,13 +142,13 @@ pub(crate) fn simulate_torques<'py>(
 }
 
 /// simulate_controlled(robot, q0, dq0, kind, kp, ki, kd, q_d, dq_d, ddq_d, dt, steps,
-/// integrator="rk4", gravity=(0, 0, -9.81), model=None, model_gravity=None, progress=False)
+/// integrator="rk4", gravity=(0, 0, -9.81), model=None, model_gravity=None, progress=None)
 /// -> (t, q, dq, tau) as simulate_torques: the closed loop under "pid" (with gravity
 /// compensation from `model` if given) or "computed_torque" (with `model`, default the robot).
 /// The reference rows (steps, n) or a set point (n,); dq_d and ddq_d default to zero.
 #[pyfunction]
 #[pyo3(signature = (robot, q0, dq0, kind, kp, ki, kd, q_d, dq_d, ddq_d, dt, steps, integrator = "rk4",
-                    gravity = None, model = None, model_gravity = None, progress = false))]
+                    gravity = None, model = None, model_gravity = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate_controlled<'py>(
     py: Python<'py>,
@@ -166,7 +168,7 @@ pub(crate) fn simulate_controlled<'py>(
     gravity: Option<&Bound<'py, PyAny>>,
     model: Option<&PyRobot>,
     model_gravity: Option<&Bound<'py, PyAny>>,
-    progress: bool,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let (q0, dq0) = (vector(q0, "q0", n)?, vector(dq0, "dq0", n)?);

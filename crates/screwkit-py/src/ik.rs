@@ -103,7 +103,7 @@ impl PyIkResult {
 #[pymethods]
 impl PyRobot {
     /// ik(T_sd, q0=None, *, tol_omega=1e-6, tol_v=1e-6, respect_limits=True, max_iterations=100,
-    /// restarts=50, seed=0, rest=None, rest_gain=0.5) -> IkResult
+    /// restarts=50, seed=0, rest=None, rest_gain=0.5, progress=None) -> IkResult
     ///
     /// Inverse kinematics (MR §6.2): joint values q with T_sb(q) = T_sd, by damped least squares
     /// (Levenberg-Marquardt with damping that vanishes at the target), revolute angles wrapped,
@@ -114,10 +114,13 @@ impl PyRobot {
     ///
     /// A target it cannot reach is not an exception: the result has `converged=False` and the
     /// best guess with its errors; `result.check()` raises then. T_sd of shape (N, 4, 4) solves
-    /// the N targets in parallel (q0 is then (n,) or (N, n)).
+    /// the N targets in parallel (q0 is then (n,) or (N, n)). A batch of at least
+    /// `IK_PROGRESS_MIN_TARGETS` shows a tqdm bar on stderr when that is a terminal; `progress`
+    /// forces it on or off. The bar advances between chunks of the batch, each solved in
+    /// parallel with the GIL released; the answers are the same with or without it.
     #[pyo3(signature = (T_sd, q0 = None, *, tol_omega = DEFAULT_IK_TOLERANCE, tol_v = DEFAULT_IK_TOLERANCE,
         respect_limits = true, max_iterations = DEFAULT_MAX_ITERATIONS as i64, restarts = DEFAULT_RESTARTS as i64,
-        seed = 0, rest = None, rest_gain = DEFAULT_REST_GAIN))]
+        seed = 0, rest = None, rest_gain = DEFAULT_REST_GAIN, progress = None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -132,6 +135,7 @@ impl PyRobot {
         seed: u64,
         rest: Option<&Bound<'_, PyAny>>,
         rest_gain: f64,
+        progress: Option<bool>,
     ) -> PyResult<PyIkResult> {
         let n = self.inner.dof();
         let rest = rest.map(|r| finite_vector(r, "thetalist", n)).transpose()?;
@@ -167,7 +171,7 @@ impl PyRobot {
                 .ik(&items[0], starts.first().map(Vec::as_slice), &opts)
                 .or_raise()?]
         } else {
-            py.detach(|| robot.ik_batch(&items, &starts, &opts)).or_raise()?
+            batch_with_progress(py, robot, &items, &starts, &opts, progress)?
         };
         result(py, solutions, &lead, n, (tol_omega, tol_v))
     }
@@ -204,6 +208,63 @@ impl PyRobot {
             Ok(PyList::new(py, arrays)?.into_any())
         }
     }
+}
+
+/// Batches at least this long show a progress bar when stderr is a terminal.
+const IK_PROGRESS_MIN_TARGETS: usize = 20_000;
+/// With a bar, the batch is solved in chunks of this many targets or 1/50 of it, whichever is
+/// more (each chunk parallel, the GIL released), the bar advancing between them.
+const IK_PROGRESS_CHUNK: usize = 1024;
+
+/// `Robot::ik_batch`, whole when no bar is wanted, else chunk by chunk with a tqdm bar from
+/// `screwkit._progress` (which decides, as for `simulate`, whether to show one). Each target's
+/// solve depends only on its target, start and the options, so chunks change no answer.
+fn batch_with_progress(
+    py: Python<'_>,
+    robot: &screwkit::model::Robot,
+    items: &[screwkit::rigid::Se3],
+    starts: &[Vec<f64>],
+    opts: &IkOptions,
+    progress: Option<bool>,
+) -> PyResult<Vec<IkSolution>> {
+    let helpers = py.import("screwkit._progress")?;
+    let show: bool = helpers
+        .call_method1("wanted", (progress, items.len(), IK_PROGRESS_MIN_TARGETS))?
+        .extract()?;
+    if !show {
+        return py.detach(|| robot.ik_batch(items, starts, opts)).or_raise();
+    }
+    let bar = helpers.call_method1("bar", (true, items.len(), "ik", "target"))?;
+    let chunk = IK_PROGRESS_CHUNK.max(items.len() / 50);
+    let mut out = Vec::with_capacity(items.len());
+    for (k, targets) in items.chunks(chunk).enumerate() {
+        let first = k * chunk;
+        let starts = if starts.len() > 1 {
+            &starts[first..first + targets.len()]
+        } else {
+            starts
+        };
+        let solved = py.detach(|| robot.ik_batch(targets, starts, opts));
+        let solved = match solved {
+            Ok(s) => s,
+            Err(Error::InBatch { index, source }) => {
+                bar.call_method0("close")?;
+                return Err(Error::InBatch {
+                    index: index + first,
+                    source,
+                })
+                .or_raise();
+            }
+            Err(e) => {
+                bar.call_method0("close")?;
+                return Err(e).or_raise();
+            }
+        };
+        out.extend(solved);
+        bar.call_method1("update", (targets.len(),))?;
+    }
+    bar.call_method0("close")?;
+    Ok(out)
 }
 
 fn result(
