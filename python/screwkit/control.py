@@ -26,7 +26,6 @@ from typing import Any
 import numpy as np
 
 from screwkit import _core
-from screwkit._progress import bar, wanted
 
 __all__ = ["PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque", "simulate"]
 
@@ -120,6 +119,8 @@ def simulate(robot: _core.Robot, q0: Any, dq0: Any, controller_or_torques: Any, 
     "semi-implicit-euler" or "rk4". A long run (≥ ``PROGRESS_MIN_STEPS``) shows a tqdm bar on
     stderr when that is a terminal; ``progress`` forces it on or off. The loop still runs in the
     core with the GIL released; the core reports its steps to the bar about 200 times a run."""
+    from screwkit._progress import bar, wanted  # on first use: import screwkit stays cheap
+
     show = wanted(progress, int(steps), PROGRESS_MIN_STEPS)
     c = controller_or_torques
     with bar(show, int(steps), "simulate", "step") as b:

@@ -31,7 +31,6 @@ import numpy as np
 
 from screwkit import _core
 from screwkit._core import TimeScaling
-from screwkit._progress import bar, wanted
 
 __all__ = [
     "JointPath",
@@ -268,6 +267,8 @@ def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_m
         tau_min = -effort if tau_min is None else tau_min
         tau_max = effort if tau_max is None else tau_max
     s = np.linspace(0.0, 1.0, int(grid)) if np.ndim(grid) == 0 else np.asarray(grid, dtype=float)
+    from screwkit._progress import bar, wanted  # on first use: import screwkit stays cheap
+
     show = wanted(progress, len(s), PROGRESS_MIN_SAMPLES)
     if show:
         parts = []
