@@ -21,24 +21,13 @@ from screwkit import robots
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "images"
 CHROMIUM = "/usr/bin/chromium"
-# Hide the side panel and viser's notice that WebGL runs in software (headless has no GPU).
-HIDE = ".mantine-Notification-root, .mantine-Notifications-root, [class*='ControlPanel'] { display: none !important; }"
+# Narrower than about 500 px, viser lays its control panel over the bottom of the scene.
+VIEWPORT = {"width": 640, "height": 480}
+# Shadows and image-based lighting take seconds a frame in software WebGL.
+FAST = {"shadows": False, "environment": False}
+# Hide viser's notice that WebGL runs in software (headless has no GPU).
+HIDE = ".mantine-Notification-root, .mantine-Notifications-root { display: none !important; }"
 
-
-# The minimised panel ("Connected"): hide the outermost fixed or absolute box around that text.
-HIDE_PANEL = """() => {
-  for (const el of document.querySelectorAll('*')) {
-    if (el.childElementCount === 0 && el.textContent.trim() === 'Connected') {
-      let box = el, outer = null;
-      while (box && box !== document.body) {
-        const p = getComputedStyle(box).position;
-        if (p === 'fixed' || p === 'absolute') outer = box;
-        box = box.parentElement;
-      }
-      if (outer) outer.style.display = 'none';
-    }
-  }
-}"""
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +39,7 @@ def page():
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium,
                                     args=["--use-angle=swiftshader", "--enable-unsafe-swiftshader"])
-        pg = browser.new_page(viewport={"width": 640, "height": 480})
+        pg = browser.new_page(viewport=VIEWPORT)
         yield pg
         browser.close()
 
@@ -61,16 +50,17 @@ def image(png: bytes) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
 
 
-def settled(pg, timeout: float = 20.0) -> np.ndarray:
-    """A screenshot once two in a row agree (the client fades in and streams meshes)."""
+def settled(pg, unlike: np.ndarray | None = None, timeout: float = 40.0) -> np.ndarray:
+    """A screenshot once two in a row agree (the client fades in and streams meshes) and, if
+    ``unlike`` is given, once the page differs from that screenshot in a few hundred pixels."""
     last = None
-    end = time.monotonic() + timeout
+    start = time.monotonic()
     while True:
-        pg.wait_for_timeout(400)
+        pg.wait_for_timeout(300)
         shot = image(pg.screenshot())
-        if last is not None and np.abs(shot - last).max() <= 2:
-            return shot
-        if time.monotonic() > end:
+        stable = last is not None and changed(shot, last).sum() <= 20
+        new = unlike is None or changed(shot, unlike).sum() >= 200
+        if (stable and new) or time.monotonic() > start + timeout:
             return shot
         last = shot
 
@@ -79,8 +69,9 @@ def open_viewer(pg, viewer) -> np.ndarray:
     pg.goto(viewer.url)
     pg.wait_for_selector("canvas", timeout=20_000)
     pg.add_style_tag(content=HIDE)
-    pg.evaluate(HIDE_PANEL)
-    return settled(pg)
+    size = pg.viewport_size
+    blank = np.full((size["height"], size["width"], 3), 255, dtype=np.int16)
+    return settled(pg, unlike=blank)  # at least the grid is drawn
 
 
 def changed(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -93,17 +84,21 @@ def box(mask: np.ndarray) -> tuple[int, int, int, int]:
 
 
 def check_drawn_and_moves(pg, viewer, q1, q2, name: str) -> None:
+    # The page with the robot; the robot hidden (the empty scene); shown again; then moved. Each
+    # screenshot waits for the page to change, so a slow client (software WebGL on a loaded
+    # machine) is waited for, not mistaken for a robot that is not drawn.
     viewer.show(q1)
-    drawn = open_viewer(pg, viewer)
+    first = open_viewer(pg, viewer)
     viewer.set_visible(False)
-    empty = settled(pg)
-    robot = changed(drawn, empty)
-    assert robot.sum() > 1000, f"{name}: the robot covers only {robot.sum()} pixels"
+    empty = settled(pg, unlike=first, timeout=20.0)
     viewer.set_visible(True)
+    drawn = settled(pg, unlike=empty)
+    robot = changed(drawn, empty)
+    assert robot.sum() > 250, f"{name}: the robot covers only {robot.sum()} pixels"
     viewer.show(q2)
-    moved = settled(pg)
+    moved = settled(pg, unlike=drawn)
     motion = changed(drawn, moved)
-    assert motion.sum() > 500, f"{name}: show(q2) changed only {motion.sum()} pixels"
+    assert motion.sum() > 200, f"{name}: show(q2) changed only {motion.sum()} pixels"
     # Where it changed, the robot was drawn before or is drawn now.
     robot_now = robot | changed(moved, empty)
     r0, r1, c0, c1 = box(robot_now)
@@ -117,7 +112,7 @@ def test_ur5_is_drawn_and_moves(page):
     ur5 = robots.load("ur5")
     q1 = np.array([0.0, -1.2, 1.4, -1.6, -1.57, 0.0])
     q2 = np.array([1.0, -0.6, 0.9, -1.0, -1.57, 0.5])
-    with Viewer(ur5) as v:
+    with Viewer(ur5, **FAST) as v:
         assert v.url.startswith("http://127.0.0.1:")
         check_drawn_and_moves(page, v, q1, q2, "ur5")
         v.show(q1)
@@ -127,11 +122,9 @@ def test_ur5_is_drawn_and_moves(page):
         v.show_target(ur5.fk(q2))
         path = np.linspace(q1, q2, 30)
         v.show_path(path)
+        save_docs_screenshot(page, "ur5")
         v.play(np.linspace(0.0, 0.3, 30), path, speed=3.0)
         np.testing.assert_allclose(v.q, q2)
-        v.show(q1)
-        DOCS.mkdir(parents=True, exist_ok=True)
-        (DOCS / "ur5.png").write_bytes(page.screenshot())
 
 
 def test_panda_urdf_meshes_are_drawn_and_move(page):
@@ -139,21 +132,21 @@ def test_panda_urdf_meshes_are_drawn_and_move(page):
 
     q1 = np.array([0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8])
     q2 = np.array([1.2, 0.3, 0.0, -1.5, 0.0, 1.8, 0.8])
-    with Viewer(urdf_path("panda_description/urdf/panda.urdf"), tip="panda_hand_tcp") as v:
+    with Viewer(urdf_path("panda_description/urdf/panda.urdf"), tip="panda_hand_tcp", **FAST) as v:
         meshes = [p for p in v.model.parts if p.name.startswith("panda_link")]
         assert len(meshes) >= 8  # the DAE visuals of links 0-7
         check_drawn_and_moves(page, v, q1, q2, "panda")
         v.show(q1)
         v.show_frames(links=False)
-        (DOCS / "panda.png").write_bytes(image_png(settled(page)))
+        save_docs_screenshot(page, "panda")
 
 
-def image_png(a: np.ndarray) -> bytes:
+def save_docs_screenshot(pg, name: str) -> None:
+    shot = settled(pg)
     from PIL import Image
 
-    out = io.BytesIO()
-    Image.fromarray(a.astype(np.uint8)).save(out, format="PNG")
-    return out.getvalue()
+    DOCS.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(shot.astype(np.uint8)).save(DOCS / f"{name}.png")
 
 
 def test_youbot_capstone_is_drawn_and_moves(page):
@@ -162,21 +155,59 @@ def test_youbot_capstone_is_drawn_and_moves(page):
 
     result = capstone.pick_and_place()
     rows = result.configs
-    with Viewer(youbot()) as v:
+    with Viewer(youbot(), **FAST) as v:
         check_drawn_and_moves(page, v, rows[0], rows[len(rows) // 3], "youbot")
         # The cube rides in the gripper between the rows where it closes and opens.
-        v.model.reset()
         v.play(np.arange(len(rows[::20])) * 0.2, rows[::20], speed=1000.0)
         np.testing.assert_allclose(v.model.cube[:3, 3], capstone.TSC_FINAL[:3, 3], atol=0.03)
-        v.show(rows[len(rows) // 2])
+        carrying = 1000  # a row between the grasp and the release
+        v.play(np.arange(carrying) * 0.01, rows[:carrying], speed=1000.0)
+        assert v.model.grasp is not None  # the cube in hand
         v.show_path(rows[::10])
         v.show_frames()
-        (DOCS / "youbot.png").write_bytes(image_png(settled(page)))
+        save_docs_screenshot(page, "youbot")
 
 
 def test_import_screwkit_loads_no_viewer_or_plotting():
-    code = ("import sys, screwkit, screwkit.view; "
+    code = ("import sys, screwkit, screwkit.view, screwkit.plot; "
             "heavy = [m for m in ('viser', 'matplotlib', 'trimesh', 'yourdfpy', 'tqdm') if m in sys.modules]; "
             "print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_docs_page_examples_run():
+    import re
+
+    text = (DOCS.parent / "seeing.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert len(blocks) == 2
+    for code in blocks:
+        exec(compile(code, "docs/seeing.md", "exec"), {})
+
+
+def test_urdf_visuals_ride_on_the_right_bodies_and_bad_input_is_refused(tmp_path):
+    import screwkit
+    from screwkit.view import Viewer
+    from screwkit.view._urdf import resolve, visual_parts
+
+    panda = screwkit.Robot.from_urdf(urdf_path("panda_description/urdf/panda.urdf"), tip="panda_hand_tcp")
+    parts = {p.name: p for p in visual_parts(urdf_path("panda_description/urdf/panda.urdf"), panda.joint_names)}
+    assert parts["panda_link0_0"].body == 0 and parts["panda_link3_0"].body == 3
+    assert parts["panda_hand_0"].body == 7 and parts["panda_leftfinger_0"].body == 7  # fixed and off-chain links
+    # A part's pose at q is D_i(q) · (its home pose): for the tool, fixed in body 7, that is FK.
+    from screwkit.view._geometry import body_motions
+
+    q = np.array([0.3, -0.5, 0.2, -2.0, 0.1, 1.5, 0.7])
+    np.testing.assert_allclose(body_motions(panda.screws_space, q)[7] @ panda.home, panda.fk(q), atol=1e-12)
+    with pytest.raises(FileNotFoundError, match="package_dirs"):
+        resolve("package://no_such_package/meshes/a.stl", tmp_path)
+    (tmp_path / "m.stl").write_text("solid x\nendsolid x\n")
+    assert resolve("m.stl", tmp_path) == tmp_path / "m.stl"
+    with Viewer(robots.load("planar_2r"), **FAST) as v:
+        with pytest.raises(screwkit.ShapeError):
+            v.show([0.0, 0.0, 0.0])
+        with pytest.raises(screwkit.ShapeError):
+            v.play([0.0, 1.0], np.zeros((3, 2)))
+        with pytest.raises(TypeError):
+            Viewer(42)

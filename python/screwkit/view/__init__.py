@@ -20,6 +20,8 @@ True
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import socket
 import threading
@@ -54,12 +56,15 @@ class Viewer:
     tip)``), or a :class:`screwkit.mobile.MobileManipulator` (the youBot: configurations of 12 or
     13 values, the course's CSV rows). ``urdf`` gives the URDF a ``Robot`` was made from, so its
     visuals are drawn; ``package_dirs`` where ``package://`` names resolve. ``port=None`` takes a
-    free port. Use it as a context manager, or call :meth:`close`.
+    free port. ``shadows`` and ``environment`` (image-based lighting) cost most of a frame; turn
+    them off where WebGL runs in software (headless browsers, remote desktops). Use it as a
+    context manager, or call :meth:`close`.
     """
 
     def __init__(self, robot: Any, host: str = "127.0.0.1", port: int | None = None, *,
                  urdf: str | os.PathLike[str] | None = None, base: str | None = None, tip: str | None = None,
-                 package_dirs: Sequence[str | os.PathLike[str]] = (), cube: Any = None) -> None:
+                 package_dirs: Sequence[str | os.PathLike[str]] = (), cube: Any = None, shadows: bool = True,
+                 environment: bool = True) -> None:
         if isinstance(robot, (str, Path)):
             urdf, robot = robot, _core.Robot.from_urdf(robot, base, tip)
         if isinstance(robot, _core.MobileManipulator):
@@ -76,23 +81,27 @@ class Viewer:
 
         self.host = host
         self.port = free_port(host) if port is None else int(port)
-        self._server = viser.ViserServer(host=host, port=self.port, verbose=False)
+        with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner whatever `verbose` says
+            self._server = viser.ViserServer(host=host, port=self.port, verbose=False)
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._player: threading.Thread | None = None
         self._ellipsoids: dict[str, Any] = {}
         self._ellipsoid_part = "linear"
         self._tool_frame: Any = None
-        self._build_scene()
+        self._build_scene(shadows, environment)
         self.q = self.model.initial()
         self.show(self.q)
 
     # -- the scene ------------------------------------------------------------------------------
 
-    def _build_scene(self) -> None:
+    def _build_scene(self, shadows: bool, environment: bool) -> None:
         self._server.gui.configure_theme(show_logo=False, show_share_button=False)
         self._server.gui.main_panel.minimize()
         scene = self._server.scene
+        scene.configure_default_lights(True, cast_shadow=shadows)
+        if not environment:
+            scene.configure_environment_map(None)
         scene.set_up_direction("+z")
         size = float(self.model.size)
         scene.add_grid("/grid", width=4 * size, height=4 * size, cell_size=size / 8, section_size=size / 2)
@@ -138,7 +147,8 @@ class Viewer:
     def play(self, t: Any, q: Any, speed: float = 1.0, loop: bool = False, *, wait: bool | None = None) -> None:
         """Animates the joint trajectory q (N, n) at the times t (N,) in seconds, ``speed`` times
         real time, once or in a ``loop``. It waits until the motion ends unless ``loop`` (then
-        it plays in the background until :meth:`stop`, :meth:`close` or the next play)."""
+        it plays in the background until :meth:`stop`, :meth:`close` or the next play); ``wait``
+        overrides that. For the youBot, each pass starts with the cube where it first lay."""
         t = np.asarray(t, dtype=float).reshape(-1)
         qs = np.asarray(q, dtype=float)
         if qs.ndim != 2 or len(qs) != len(t):
@@ -156,6 +166,8 @@ class Viewer:
 
     def _run(self, t: np.ndarray, qs: np.ndarray, speed: float, loop: bool) -> None:
         while True:
+            if hasattr(self.model, "reset"):  # the youBot's cube back where it lay, out of the gripper
+                self.model.reset()
             start = time.perf_counter()
             for tk, qk in zip(t, qs, strict=True):
                 delay = tk / speed - (time.perf_counter() - start)
@@ -175,7 +187,8 @@ class Viewer:
     def close(self) -> None:
         """Stops playing and shuts the server down."""
         self.stop()
-        self._server.stop()
+        with contextlib.redirect_stdout(io.StringIO()):  # and "Server stopped"
+            self._server.stop()
 
     def __enter__(self) -> Viewer:
         return self

@@ -51,8 +51,8 @@ class YoubotModel:
         self.dof = 12
         self.n_bodies = 13
         self.size = 0.9
-        self.look_at = (0.3, -0.3, 0.2)
-        self.camera = (1.4, -1.7, 1.0)
+        self.look_at = (0.45, -0.4, 0.15)
+        self.camera = (1.4, -1.5, 0.8)
         self.T_b0 = np.asarray(robot.T_b0, dtype=float)
         self.M = np.asarray(robot.M_0e, dtype=float)
         self.screws = screws_from_body(self.M, robot.B_list)  # in {0}
