@@ -114,8 +114,9 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
 	$(BIN)/python benches/report.py target/bench --out docs/benchmarks.md
 
-# Compiled side by side before anything is timed: the C++ harness (one long g++ on one core) and
-# the criterion benches (cargo on the other).
+# Compiled side by side before anything is timed: the C++ harnesses (two long g++ runs one after
+# the other on one core; the code-generation one takes some 8 GB and a quarter of an hour on the
+# 2-core machine) and the criterion benches (cargo on the other).
 .PHONY: bench-harness bench-criterion-build
 bench-harness:
 	$(BIN)/python benches/native.py --build-only
