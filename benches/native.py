@@ -18,6 +18,11 @@ other. Each figure is the median over ROUNDS rounds of each program's own median
 timings; a second table gives the ratio taken within each round, its median and range over the
 rounds, and a third the ratio of the fastest timings over all rounds.
 
+The strongest native anchor: Pinocchio's code-generated RNEA, CRBA and ABA
+(benches/native/pinocchio_codegen.cpp: Pinocchio's CodeGen* generators on CppADCodeGen, the C
+compiled at run time with -O3 -march=native), for the UR5 and Panda, timed in the same rounds, against
+screwkit's single call. Optional: if it cannot be built, its section says what failed.
+
 Run with `make bench` or `python benches/native.py [--quick] [--fragment PATH]`; `--fragment` also
 writes the user page's sections (the per-call tables and the batches) as JSON for benches/report.py.
 """
@@ -25,6 +30,8 @@ writes the user page's sections (the per-call tables and the batches) as JSON fo
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
 import os
 import shutil
 import statistics
@@ -41,8 +48,12 @@ from helpers import example_robot_data_dir, urdf_path  # noqa: E402
 
 OUT = ROOT / "target" / "native"
 CPP = ROOT / "benches" / "native" / "pinocchio_bench.cpp"
+MODEL_HPP = ROOT / "benches" / "native" / "pinocchio_model.hpp"
 PIN_BIN = OUT / "pinocchio_bench"
+CG_CPP = ROOT / "benches" / "native" / "pinocchio_codegen.cpp"
+CG_BIN = OUT / "pinocchio_codegen"
 OPS = ["fk", "jacobian", "rnea", "crba", "aba"]
+CG_OPS = ["rnea", "crba", "aba"]
 # Pinocchio's compile definitions, as its CMake package exports them.
 PIN_DEFINES = ["BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30",
                "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "BOOST_FUSION_INVOKE_MAX_ARITY=12"]
@@ -52,16 +63,94 @@ def cmeel_include() -> Path:
     return example_robot_data_dir().parents[2] / "include"
 
 
+def up_to_date(binary: Path, *sources: Path) -> bool:
+    return binary.exists() and all(binary.stat().st_mtime > src.stat().st_mtime for src in sources)
+
+
+def harness_command(source: Path, binary: Path, *includes: Path) -> list[str]:
+    return ["g++", "-std=c++17", "-O3", "-march=native", "-DNDEBUG", *(f"-D{d}" for d in PIN_DEFINES),
+            "-I/usr/include/eigen3", *(f"-I{i}" for i in includes), str(source), "-o", str(binary)]
+
+
 def build_pinocchio() -> None:
-    if PIN_BIN.exists() and PIN_BIN.stat().st_mtime > CPP.stat().st_mtime:
+    if up_to_date(PIN_BIN, CPP, MODEL_HPP):
         return
     if not Path("/usr/include/eigen3/Eigen").is_dir():
         sys.exit("Eigen headers missing: apt-get install libeigen3-dev (make bench does)")
     OUT.mkdir(parents=True, exist_ok=True)
-    cmd = ["g++", "-std=c++17", "-O3", "-march=native", "-DNDEBUG", *(f"-D{d}" for d in PIN_DEFINES),
-           "-I/usr/include/eigen3", f"-I{cmeel_include()}", str(CPP), "-o", str(PIN_BIN)]
+    cmd = harness_command(CPP, PIN_BIN, cmeel_include())
     print("compiling the Pinocchio harness (a few minutes):", " ".join(cmd[:6]), "...", flush=True)
     subprocess.run(cmd, check=True)
+
+
+def cppadcg_include() -> Path | None:
+    """The include folder of the installed cmeel-cppadcodegen (and cmeel-cppad) headers, if any."""
+    from importlib import metadata
+
+    try:
+        dists = [metadata.distribution(name) for name in ("cmeel-cppad", "cmeel-cppadcodegen")]
+    except metadata.PackageNotFoundError:
+        return None
+    folders = {Path(dist.locate_file("cmeel.prefix/include")) for dist in dists}
+    found = [f for f in folders if (f / "cppad" / "cg.hpp").is_file()]
+    return found[0] if found and all((f / "cppad" / "cppad.hpp").is_file() for f in folders) else None
+
+
+def build_codegen() -> str | None:
+    """Compile the code-generation harness; None if it is ready, else what failed (for the page)."""
+    if up_to_date(CG_BIN, CG_CPP, MODEL_HPP):
+        return None
+    include = cppadcg_include()
+    if include is None:
+        return "the CppAD/CppADCodeGen headers are not installed (pip install cmeel-cppad cmeel-cppadcodegen)"
+    includes = [cmeel_include()] + ([include] if include != cmeel_include() else [])
+    cmd = harness_command(CG_CPP, CG_BIN, *includes) + ["-ldl"]
+    print("compiling the Pinocchio code-generation harness (a few minutes):", " ".join(cmd[:6]), "...",
+          flush=True)
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        CG_BIN.unlink(missing_ok=True)
+        return f"`{' '.join(cmd)}` failed (exit {out.returncode}):\n\n" + excerpt(out.stderr)
+    return None
+
+
+def excerpt(text: str, lines: int = 12) -> str:
+    """The first error lines of a compiler's or program's output, as a code block."""
+    kept = text.splitlines()
+    errors = [i for i, line in enumerate(kept) if "error" in line.lower()]
+    start = max(0, errors[0] - 2) if errors else 0
+    body = "\n".join(line[:300] for line in kept[start:start + lines])
+    return "```\n" + (body or "(no output)") + "\n```"
+
+
+def run_codegen(model_path: Path) -> tuple[dict, str | None]:
+    """Generate (or reuse) and check the libraries for one model: {name: value}, or what failed.
+    The compile times of a generation are kept beside the libraries, for the runs that reuse them."""
+    out = subprocess.run([str(CG_BIN), str(model_path), "1", "1", "none"], capture_output=True, text=True)
+    if out.returncode != 0:
+        return {}, f"`{CG_BIN.name} {model_path.name}` failed (exit {out.returncode}):\n\n" + excerpt(
+            out.stderr + out.stdout)
+    info = {}
+    for line in out.stdout.splitlines():
+        parts = line.split()
+        if parts[0].startswith("cg_gen_"):
+            info[parts[0]] = tuple(float(p) for p in parts[1:])
+        elif parts[0].startswith("cg_check_"):
+            info[parts[0]] = float(parts[1])
+    record = OUT / "codegen" / (model_path.name + ".times.json")
+    key = hashlib.sha256(model_path.read_bytes()).hexdigest()
+    gen = {op: info[f"cg_gen_{op}"] for op in CG_OPS if f"cg_gen_{op}" in info}
+    if gen and not any(cached for _, _, cached in gen.values()):
+        record.write_text(json.dumps({"model": key, "times": gen}))
+    elif record.exists() and json.loads(record.read_text())["model"] == key:
+        for op, (tape, compile_s, _) in json.loads(record.read_text())["times"].items():
+            if gen.get(op, (0, 0, 0))[2]:
+                info[f"cg_gen_{op}"] = (tape, compile_s, 1.0)
+    bad = [op for op in CG_OPS if not info.get(f"cg_check_{op}", 1.0) < 1e-9]
+    if bad:
+        return info, f"the generated {', '.join(bad)} differ from the plain algorithms: " + ", ".join(
+            f"{op} {info.get(f'cg_check_{op}', float('nan')):.3g}" for op in bad)
+    return info, None
 
 
 def build_screwkit() -> Path:
@@ -148,6 +237,8 @@ def run(cmd: list[str]) -> dict[str, float]:
             res[parts[0]] = float(parts[1])
         if parts[0] in OPS:
             res[f"{parts[0]}_min"] = float(parts[2])
+        if parts[0] in (f"cg_{op}" for op in CG_OPS):  # the generated code's, named as the plain op
+            res[parts[0][3:]] = float(parts[1])
     return res
 
 
@@ -165,6 +256,9 @@ def main() -> None:
     if shutil.which("g++") is None:
         sys.exit("g++ is needed for the Pinocchio harness")
     build_pinocchio()
+    cg_failed = build_codegen()
+    if cg_failed:
+        print("the code-generation harness is skipped:", cg_failed, file=sys.stderr)
     ours_bin = build_screwkit()
     if args.build_only:
         return
@@ -176,23 +270,46 @@ def main() -> None:
         path.write_text(random_chain_urdf(n, seed=n))
         robots.append((f"random chain n={n}", str(path), "tip"))
     results, round_ratios, fastest = {}, {}, {}
-    for label, urdf, tip in robots:
+    codegen = {"failed": cg_failed, "robots": {}}
+    for index, (label, urdf, tip) in enumerate(robots):
         model_path = OUT / (label.replace(" ", "_").replace("=", "") + ".pin.txt")
         nv = export_pinocchio(urdf, tip, model_path)
         # Fewer calls for long chains (the mass matrix grows as n²), at least 200 per timing.
         k = str(max(200, int(calls / max(1.0, nv / 6) ** 2)))
+        # Pinocchio's generated code, for the UR5 and Panda: generated (or reused) and checked first.
+        with_cg = index < 2 and not codegen["failed"]
+        if with_cg:
+            info, codegen["failed"] = run_codegen(model_path)
+            with_cg = not codegen["failed"]
+            if with_cg:
+                codegen["robots"][label] = {"info": info, "runs": []}
         pin_runs, our_runs = [], []
         for r in range(rounds):
-            # Operation by operation, back to back, the order alternating between rounds: the two
+            # Operation by operation, back to back, the order alternating between rounds: the
             # programs see the machine within milliseconds of each other.
-            pin_round, our_round = {}, {}
+            pin_round, our_round, cg_round = {}, {}, {}
             for op in OPS:
-                pair = [(pin_round, [str(PIN_BIN), str(model_path), k, str(repeats), op]),
-                        (our_round, [str(ours_bin), urdf, tip, k, str(repeats), op])]
-                for into, cmd in pair if r % 2 == 0 else pair[::-1]:
-                    into.update(run(cmd))
+                group = [(pin_round, [str(PIN_BIN), str(model_path), k, str(repeats), op]),
+                         (our_round, [str(ours_bin), urdf, tip, k, str(repeats), op])]
+                if with_cg and op in CG_OPS:
+                    group.append((cg_round, [str(CG_BIN), str(model_path), k, str(repeats), op]))
+                for into, cmd in group if r % 2 == 0 else group[::-1]:
+                    if into is not cg_round:
+                        into.update(run(cmd))
+                        continue
+                    try:  # optional: a failure drops the generated code, not the run
+                        into.update(run(cmd))
+                    except subprocess.CalledProcessError as e:
+                        codegen["failed"] = f"`{' '.join(Path(c).name for c in cmd)}` failed (exit " \
+                                            f"{e.returncode}):\n\n" + excerpt(e.stderr or "")
+                        codegen["robots"].pop(label)
+                        with_cg = False
             pin_runs.append(pin_round)
             our_runs.append(our_round)
+            if with_cg:
+                codegen["robots"][label]["runs"].append(cg_round)
+        if with_cg:
+            codegen["robots"][label].update(ours=our_runs, plain=pin_runs)
         results[label] = {op: (statistics.median(r[op] for r in our_runs), statistics.median(r[op] for r in pin_runs),
                                min(r[op] for r in our_runs), max(r[op] for r in our_runs)) for op in OPS}
         fastest[label] = {op: (min(r[f"{op}_min"] for r in our_runs), min(r[f"{op}_min"] for r in pin_runs))
@@ -216,13 +333,16 @@ def main() -> None:
         batches[label] = {(plan, op): statistics.median(r[f"batch_{op}_{plan}"] for r in runs)
                           for plan, _ in PLANS for op in OPS}
     tables = render(results, round_ratios, fastest, counts, batches, rounds, batch_count)
-    for title, lines in tables.values():
+    cg_table = render_codegen(codegen, rounds)
+    for title, lines in [*tables.values(), cg_table[:2]]:
         print(f"\n### {title}\n")
         print("\n".join(lines))
     if args.fragment:
         from report import write_fragment
 
         sections, goals = publish(tables, results, round_ratios)
+        sections.append(cg_table[2])
+        goals.append(cg_table[3])
         write_fragment(args.fragment, "benches/native.py", sections, goals,
                        {"g++": gxx_version(), "rustc": rustc_version()}, quick=args.quick)
 
@@ -257,6 +377,71 @@ def render(results: dict, round_ratios: dict, fastest: dict, counts: dict, batch
     tables["batches"] = (f"Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "
                          "in brackets, Pinocchio's single call / this", lines)
     return tables
+
+
+CG_GOAL = ("screwkit single call no slower than Pinocchio's generated code for RNEA, CRBA and ABA on the "
+           "UR5 and Panda")
+
+
+def render_codegen(codegen: dict, rounds: int) -> tuple[str, list[str], dict, dict]:
+    """Pinocchio's generated code against screwkit's single call: (title, table lines, the page's
+    section, the goal). Without the generated code, the section says what failed."""
+    from report import goal, section
+
+    title = "Native: screwkit (Rust) / Pinocchio's generated code (CppADCodeGen), median ns per call"
+    what = [
+        "Pinocchio's code-generated RNEA, CRBA and ABA (`benches/native/pinocchio_codegen.cpp`): Pinocchio's "
+        "own `CodeGenRNEA`, `CodeGenCRBA` and `CodeGenABA` tape the algorithm on `CppAD::AD<CppAD::cg::CG<double>>` "
+        "scalars, CppADCodeGen writes it out as straight-line C, which is compiled at run time (`gcc -O3 "
+        "-march=native`, no fast-math) into a shared library and called through CppADCodeGen's `ForwardZero` (CRBA: "
+        "including unpacking the upper triangle into the full matrix). The strongest native reference: the "
+        "algorithm unrolled for one robot, every constant folded in."]
+    if not codegen["robots"]:
+        failed = codegen["failed"] or "no robot was run"
+        lines = ["Not measured: " + failed]
+        return (title, lines, section("native-codegen", "Native: Pinocchio's generated code", what + [""] + lines),
+                goal("native-codegen", CG_GOAL, "not measured: the generated code could not be built (see the "
+                     "section)", False))
+    head = ["| robot | " + " | ".join(CG_OPS) + " |", "|---|" + "---|" * len(CG_OPS)]
+    lines, worst = list(head), (0.0, "", "")
+    details = ["| robot | op | generated ns | plain Pinocchio ns | plain / generated | tape ms | C compile s | "
+               "max abs diff |", "|---|---|---|---|---|---|---|---|"]
+    for label, res in codegen["robots"].items():
+        cells = []
+        for op in CG_OPS:
+            ours = statistics.median(r[op] for r in res["ours"])
+            cg = statistics.median(r[op] for r in res["runs"])
+            plain = statistics.median(r[op] for r in res["plain"])
+            ratios = sorted(o[op] / c[op] for o, c in zip(res["ours"], res["runs"], strict=True))
+            ratio = statistics.median(ratios)
+            worst = max(worst, (ratio, op, label))
+            cells.append(f"{ours:.0f} / {cg:.0f} = **{ratio:.2f}x** ({ratios[0]:.2f}-{ratios[-1]:.2f})")
+            tape, compile_s, cached = res["info"][f"cg_gen_{op}"]
+            details.append(f"| {label} | {op} | {cg:.0f} | {plain:.0f} | {plain / cg:.1f}x | {1e3 * tape:.1f} | "
+                           + (f"{compile_s:.1f}" if compile_s else "?") + (" (cached)" if cached else "")
+                           + f" | {res['info'][f'cg_check_{op}']:.1e} |")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    body = what + [
+        "",
+        f"Each cell: screwkit's ns / the generated code's ns per call (each the median over {rounds} rounds) "
+        "= the median of the ratios taken within each round (min-max); below 1, screwkit is faster.",
+        "",
+        *lines,
+        "",
+        "The generated code against plain Pinocchio (the same rounds), the time to tape each algorithm and "
+        "to generate and compile its C (cached: the library of an earlier run of the same model was reused; the "
+        "time is that run's), and the largest "
+        "difference to the plain algorithm over three seeded states:",
+        "",
+        *details,
+    ]
+    ratio, op, label = worst
+    measured = f"at worst {ratio:.2f}x ({op}, {label}), by the median of per-round ratios"
+    if codegen["failed"]:  # some robot is missing
+        body += ["", "Not measured for the other robots: " + codegen["failed"]]
+        measured += f"; only {', '.join(codegen['robots'])} measured"
+    return (title, lines + [""] + details, section("native-codegen", "Native: Pinocchio's generated code", body),
+            goal("native-codegen", CG_GOAL, measured, ratio <= 1.0 and not codegen["failed"]))
 
 
 def publish(tables: dict, results: dict, round_ratios: dict) -> tuple[list[dict], list[dict]]:

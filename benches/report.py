@@ -34,7 +34,7 @@ PAGE = ROOT / "docs" / "benchmarks.md"
 # The scripts whose fragments make the page; a missing one is an error (a partial run is not published).
 EXPECTED = ("compare", "methods", "ik", "native")
 # Sections in the order a user reads them; keys not listed come after, in fragment order.
-ORDER = ("native", "native-batches", "methods", "peers", "book", "ik", "trajectory")
+ORDER = ("native", "native-batches", "native-codegen", "methods", "peers", "book", "ik", "trajectory")
 HEADER_VERSIONS = {"Python": None, "numpy": "numpy", "pin": "pin", "screwkit": "screwkit"}
 
 INTRO = """\

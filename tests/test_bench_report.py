@@ -145,3 +145,27 @@ def test_a_missing_fragment_is_an_error(fragments, tmp_path):
     (fragments / "native.json").unlink()
     with pytest.raises(SystemExit, match="no fragment for native"):
         assemble(fragments, tmp_path)
+
+
+def codegen_runs(ours: float, generated: float) -> dict:
+    """Made-up rounds of Pinocchio's generated code for the UR5 and Panda (native.py's `codegen`)."""
+    info = {**{f"cg_gen_{op}": (0.001, 1.5, 0.0) for op in native.CG_OPS},
+            **{f"cg_check_{op}": 1e-14 for op in native.CG_OPS}}
+    rounds = [{op: 1.0 + 0.1 * r for op in native.CG_OPS} for r in range(3)]
+    scaled = lambda t: [{op: t * x for op, x in r.items()} for r in rounds]  # noqa: E731
+    return {"failed": None, "robots": {label: {"info": info, "runs": scaled(generated), "ours": scaled(ours),
+                                               "plain": scaled(2 * generated)} for label in ROBOTS[:2]}}
+
+
+def test_codegen_section_and_goal():
+    title, lines, section, goal = native.render_codegen(codegen_runs(150.0, 200.0), rounds=3)
+    assert section["key"] == goal["section"] == "native-codegen"
+    assert goal["met"] and "at worst 0.75x" in goal["measured"]
+    assert "| UR5 | 165 / 220 = **0.75x** (0.75-0.75) |" in section["body"]  # medians of 3 rounds
+    for table in tables(section["body"]):
+        assert all(row.count("|") == table[0].count("|") for row in table), table
+    assert not native.render_codegen(codegen_runs(250.0, 200.0), rounds=3)[3]["met"]
+    failed = {"failed": "`g++ x.cpp` failed:\n\n```\nx.cpp:1: error: no\n```", "robots": {}}
+    _, _, section, goal = native.render_codegen(failed, rounds=3)
+    assert not goal["met"] and "not measured" in goal["measured"]
+    assert "x.cpp:1: error: no" in section["body"]
