@@ -120,11 +120,14 @@ def demo_trajectory() -> tuple[Any, Any, Any, np.ndarray]:
     q_start = ur5.ik(T_start).check().q
     q_end = ur5.ik(T_end, q_start).check().q
     limits = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])  # the UR5's rated joint torques (N·m)
-    best = screwkit.time_optimal(ur5, trajectory.joint_line(q_start, q_end), -limits, limits)
+    # and the joint speeds within the UR5's rated 3.15 rad/s, which the figure draws as its limits
+    best = screwkit.time_optimal(ur5, trajectory.joint_line(q_start, q_end), -limits, limits,
+                                 dq_max=ur5.velocity_limits)
     print("\nChapters 9 and 11: a time-optimal UR5 move along the joint-space line, tracked by computed torque")
     _show("from θ = ik(T_start)", q_start)
     _show("to θ = ik(T_end)", q_end)
-    print(f"  {'time-optimal duration':<28}{best.duration:.4f} s under |τ| ≤ {limits.tolist()} N·m")
+    print(f"  {'time-optimal duration':<28}{best.duration:.4f} s under |τ| ≤ {limits.tolist()} N·m, "
+          f"|θ̇| ≤ {ur5.velocity_limits[0]} rad/s")
     _show("peak |τ| / limit", np.abs(best.tau).max(axis=0) / limits)
     # The motion resampled at the 1 ms control rate (and held at the goal for 0.2 s after), then tracked
     # with a model 10% heavier than the robot.
