@@ -14,6 +14,7 @@ machine drifts.
 from __future__ import annotations
 
 import argparse
+import functools
 import subprocess
 import sys
 import tempfile
@@ -45,15 +46,19 @@ class Case:
         self.method, self.forms, self.pinocchio, self.native, self.check = method, forms, pinocchio, native, check
 
 
-def native_times(urdf: str, tip: str, quick: bool) -> dict[str, float]:
-    """Median ns per call of each method in the Rust core (benches/native/native_timing.rs)."""
+@functools.cache
+def native_binary() -> str:
     from native import build_screwkit
 
-    binary = build_screwkit()
+    return str(build_screwkit())
+
+
+def native_time(urdf: str, tip: str, op: str, quick: bool) -> float:
+    """Median seconds per call of one method in the Rust core (benches/native/native_timing.rs)."""
     calls, repeats = ("2000", "5") if quick else ("20000", "9")
-    out = subprocess.run([str(binary), urdf, tip, calls, repeats, "methods"], capture_output=True, text=True,
+    out = subprocess.run([native_binary(), urdf, tip, calls, repeats, f"m_{op}"], capture_output=True, text=True,
                          check=True).stdout
-    return {p[0][2:]: float(p[1]) * 1e-9 for p in (line.split() for line in out.splitlines()) if p[0].startswith("m_")}
+    return next(float(p[1]) * 1e-9 for p in (line.split() for line in out.splitlines()) if p[0] == f"m_{op}")
 
 
 def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
@@ -157,8 +162,9 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "Every `Robot` method from Python, one call, in the forms users write, against Pinocchio's Python call that "
         "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
-        "(the `_into` form, kept workspace); *overhead* the Python call minus the native time. Medians of "
-        f"{7} rounds, every call of a method timed in each round.",
+        "(the `_into` form, kept workspace; the lower of two medians, taken right before and after the method's "
+        "Python timings); *overhead* the Python call minus the native time. Medians of 7 rounds, every call of a "
+        "method timed in each round.",
         "",
         "| robot | method | form | screwkit | Pinocchio | ratio | native | overhead | max diff |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -169,7 +175,6 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
             urdf = str(urdf_path(path))
             robot = Robot.from_urdf(urdf, tip=tip)
             copy = peer_urdf(urdf, set(robot.joint_names), folder)
-            native = native_times(urdf, tip, quick)
             rng = np.random.default_rng(7)
             q = rng.uniform(np.maximum(robot.lower, -np.pi), np.minimum(robot.upper, np.pi))
             dq, x = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
@@ -177,8 +182,12 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
                 error = case.check()
                 checks.append(error)
                 fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio}
+                # The native time right before and right after the Python timings, so that the overhead is
+                # taken at the machine's speed of the moment (it drifts by up to 2x within minutes here).
+                before = native_time(urdf, tip, case.native, quick)
                 t = timed_together(fs, budget)
-                t_pin, t_native = t["pin"][0], native[case.native]
+                t_native = min(before, native_time(urdf, tip, case.native, quick))
+                t_pin = t["pin"][0]
                 for form in case.forms:
                     t_sk = t[f"sk {form}"][0]
                     ratio, overhead = t_sk / t_pin, t_sk - t_native
