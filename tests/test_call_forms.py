@@ -171,10 +171,15 @@ def test_the_parts_of_the_dynamics_are_the_inverse_dynamics_with_the_rest_zero()
     for robot in robots():
         q, dq, ddq = state(robot, 50, seed=9)
         zero = np.zeros_like(q)
-        assert same(robot.gravity_forces(q, gravity=G), robot.inverse_dynamics(q, zero, zero, gravity=G))
-        assert same(robot.velocity_forces(q, dq), robot.inverse_dynamics(q, dq, zero, gravity=np.zeros(3)))
-        assert same(robot.end_effector_forces(q, F_TIP),
-                    robot.inverse_dynamics(q, zero, zero, gravity=np.zeros(3), f_tip=F_TIP))
+        # Equal in value (the parts without θ̇ leave out terms that are exact zeros, so at most the
+        # sign of a zero differs), as single calls and as batches.
+        for k in (slice(None), 0):
+            assert np.array_equal(robot.gravity_forces(q[k], gravity=G),
+                                  robot.inverse_dynamics(q[k], zero[k], zero[k], gravity=G))
+            assert same(robot.velocity_forces(q[k], dq[k]),
+                        robot.inverse_dynamics(q[k], dq[k], zero[k], gravity=np.zeros(3)))
+            assert np.array_equal(robot.end_effector_forces(q[k], F_TIP),
+                                  robot.inverse_dynamics(q[k], zero[k], zero[k], gravity=np.zeros(3), f_tip=F_TIP))
         m = robot.mass_matrix(q)
         ke = 0.5 * np.einsum("ki,kij,kj->k", dq, m, dq)
         np.testing.assert_allclose(robot.kinetic_energy(q, dq), ke, rtol=1e-12)

@@ -195,14 +195,46 @@ impl Robot {
         })
     }
 
-    /// N gravity torques g(θ) (n each) into `out`, through the inverse-dynamics batch with
-    /// θ̇ = θ̈ = 0; item k equals [`Robot::gravity_forces_into`] on row k bit for bit.
+    /// N gravity torques g(θ) (n each) into `out`, by Newton-Euler at rest with θ̈ = 0; item k
+    /// equals [`Robot::gravity_forces_into`] on row k bit for bit.
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_batch`].
     pub fn gravity_forces_batch(&self, q: &[f64], gravity: &Vector3<f64>, out: &mut [f64]) -> Result<()> {
+        self.at_rest_batch(q, None, gravity, &Wrench::default(), out)
+    }
+
+    /// Inverse dynamics at rest (θ̇ = 0) for rows of θ and of θ̈ (`ddq`, named as given; zeros
+    /// when `None`), on the kernels' Newton-Euler at rest as the single calls of the parts of τ
+    /// run, else row by row.
+    fn at_rest_batch(
+        &self,
+        q: &[f64],
+        ddq: Option<(&'static str, &[f64])>,
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        out: &mut [f64],
+    ) -> Result<()> {
+        ensure_finite("gravity", gravity.as_slice())?;
+        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
         let zeros = vec![0.0; q.len()];
-        self.inverse_dynamics_batch(q, &zeros, &zeros, gravity, &Wrench::default(), out)
+        let ddq = ddq.unwrap_or(("ddq", &zeros));
+        match &self.dynamics_model()?.kernel {
+            Some(chain) => {
+                let g = [gravity.x, gravity.y, gravity.z];
+                lanes::rnea_at_rest(
+                    chain,
+                    self.dof(),
+                    ("q", q),
+                    ddq,
+                    g,
+                    six_of(f_tip),
+                    out,
+                    BatchPlan::default(),
+                )
+            }
+            None => self.inverse_dynamics_batch(q, &zeros, ddq.1, gravity, f_tip, out),
+        }
     }
 
     /// N velocity forces c(θ, θ̇) (n each) into `out`, through the inverse-dynamics batch with
@@ -215,18 +247,17 @@ impl Robot {
         self.inverse_dynamics_batch(q, dq, &zeros, &Vector3::zeros(), &Wrench::default(), out)
     }
 
-    /// N torques Jᵀ(θ) F_tip (n each) into `out` for one tip wrench, through the
-    /// inverse-dynamics batch with θ̇ = θ̈ = 0 and no gravity.
+    /// N torques Jᵀ(θ) F_tip (n each) into `out` for one tip wrench, by Newton-Euler at rest
+    /// with θ̈ = 0 and no gravity.
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_batch`].
     pub fn end_effector_forces_batch(&self, q: &[f64], f_tip: &Wrench, out: &mut [f64]) -> Result<()> {
-        let zeros = vec![0.0; q.len()];
-        self.inverse_dynamics_batch(q, &zeros, &zeros, &Vector3::zeros(), f_tip, out)
+        self.at_rest_batch(q, None, &Vector3::zeros(), f_tip, out)
     }
 
-    /// N kinetic energies ½ θ̇ᵀ M(θ) θ̇ into `out` (one value each), with M(θ) θ̇ from the
-    /// inverse-dynamics batch (θ̇ = 0, θ̈ = θ̇, no gravity); item k equals
+    /// N kinetic energies ½ θ̇ᵀ M(θ) θ̇ into `out` (one value each), with M(θ) θ̇ from
+    /// Newton-Euler at rest (θ̈ = θ̇, no gravity); item k equals
     /// [`Robot::kinetic_energy_into`] on row k bit for bit.
     ///
     /// # Errors
@@ -249,9 +280,8 @@ impl Robot {
                 source: Box::new(e),
             })?;
         }
-        let zeros = vec![0.0; q.len()];
         let mut m_dq = vec![0.0; q.len()];
-        self.inverse_dynamics_batch(q, &zeros, dq, &Vector3::zeros(), &Wrench::default(), &mut m_dq)?;
+        self.at_rest_batch(q, Some(("dq", dq)), &Vector3::zeros(), &Wrench::default(), &mut m_dq)?;
         for ((k, x), v) in out
             .iter_mut()
             .zip(dq.chunks_exact(n.max(1)))

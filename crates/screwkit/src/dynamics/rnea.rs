@@ -138,10 +138,35 @@ impl Robot {
     ) -> Result<()> {
         // A zero joint vector is the workspace's own: taken out for the call and put back.
         let zeros = std::mem::take(&mut ws.zeros);
-        let (dq, ddq) = (dq.unwrap_or(&zeros), ddq.unwrap_or(&zeros));
-        let done = self.inverse_dynamics_into(ws, q, dq, ddq, gravity, f_tip, tau);
+        let done = self.inverse_dynamics_parts_with(ws, q, dq, ddq.unwrap_or(&zeros), &zeros, gravity, f_tip, tau);
         ws.zeros = zeros;
         done
+    }
+
+    /// [`Robot::inverse_dynamics_parts`] with its zeros given: without θ̇, on the kernel's
+    /// Newton-Euler at rest (the velocity terms, exact zeros, left out).
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_dynamics_parts_with(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: Option<&[f64]>,
+        ddq: &[f64],
+        zeros: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        if dq.is_none() {
+            let d = self.check_state([("q", q), ("dq", zeros), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
+            if let Some(kernel) = &d.kernel {
+                let f = crate::kernels::dynamics::six_of(f_tip);
+                let g = [gravity.x, gravity.y, gravity.z];
+                kernel.rnea_at_rest(q, ddq, g, &f, &mut ws.motions, &mut ws.rnea, tau);
+                return Ok(());
+            }
+        }
+        self.inverse_dynamics_into(ws, q, dq.unwrap_or(zeros), ddq, gravity, f_tip, tau)
     }
 
     /// The velocity-product terms c(θ, θ̇) (MR eq. 8.58), written into `c` (n): inverse dynamics

@@ -243,7 +243,8 @@ fn splat_six(f: &Six) -> [[L; 3]; 2] {
     f.map(|v| splat_all(&v))
 }
 
-struct Rnea<'a>(&'a DynamicsChain, [f64; 3], Six, usize);
+/// RNEA over rows (θ, θ̇, θ̈); with `moving` false, at rest: θ̇ = 0 and its input is not read.
+struct Rnea<'a>(&'a DynamicsChain, [f64; 3], Six, usize, bool);
 
 impl Chunk for Rnea<'_> {
     fn item(&self) -> usize {
@@ -251,7 +252,7 @@ impl Chunk for Rnea<'_> {
     }
     #[inline(always)]
     fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
-        let n = self.3;
+        let (n, moving) = (self.3, self.4);
         let (g, f) = (splat_all(&self.1), splat_six(&self.2));
         let (mut motions, mut scratch, mut tau) = (
             vec![[L::splat(0.0); 3]; n],
@@ -262,9 +263,14 @@ impl Chunk for Rnea<'_> {
         for (k, o) in out.chunks_mut(LANES * n).enumerate() {
             let (r, count) = (first + k * LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);
-            rows.lanes(1, r, count, &mut dq);
             rows.lanes(2, r, count, &mut ddq);
-            self.0.rnea(&q, &dq, &ddq, g, &f, &mut motions, &mut scratch, &mut tau);
+            if moving {
+                rows.lanes(1, r, count, &mut dq);
+                self.0.rnea(&q, &dq, &ddq, g, &f, &mut motions, &mut scratch, &mut tau);
+            } else {
+                self.0
+                    .rnea_at_rest(&q, &ddq, g, &f, &mut motions, &mut scratch, &mut tau);
+            }
             scatter(&tau, o, n);
         }
         Ok(())
@@ -275,7 +281,12 @@ impl Chunk for Rnea<'_> {
         for (k, o) in out.chunks_mut(n).enumerate() {
             let r = first + k;
             let (q, dq, ddq) = (rows.row(0, r), rows.row(1, r), rows.row(2, r));
-            self.0.rnea(q, dq, ddq, self.1, &self.2, &mut motions, &mut scratch, o);
+            if self.4 {
+                self.0.rnea(q, dq, ddq, self.1, &self.2, &mut motions, &mut scratch, o);
+            } else {
+                self.0
+                    .rnea_at_rest(q, ddq, self.1, &self.2, &mut motions, &mut scratch, o);
+            }
         }
         Ok(())
     }
@@ -413,7 +424,23 @@ pub(crate) fn rnea(
     out: &mut [f64],
     plan: BatchPlan,
 ) -> Result<()> {
-    run(&Rnea(kernel, g, f, n), states, n, out, plan)
+    run(&Rnea(kernel, g, f, n, true), states, n, out, plan)
+}
+
+/// N inverse dynamics at rest (θ̇ = 0) of the rows (θ, θ̈) into `out`: the gravity torques, the
+/// tip's torques and M θ̈, each row equal to [`DynamicsChain::rnea_at_rest`] on it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rnea_at_rest(
+    kernel: &DynamicsChain,
+    n: usize,
+    q: (&'static str, &[f64]),
+    ddq: (&'static str, &[f64]),
+    g: [f64; 3],
+    f: Six,
+    out: &mut [f64],
+    plan: BatchPlan,
+) -> Result<()> {
+    run(&Rnea(kernel, g, f, n, false), [q, ddq, ddq], n, out, plan)
 }
 
 /// N mass matrices (n×n each) into `out`.

@@ -158,6 +158,39 @@ fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
             fast.forward_dynamics_into(&mut ws, &q, &dq, ta.as_slice(), &g, &f_tip, &mut into)
                 .unwrap();
             assert_eq!(into.as_slice(), fa.as_slice());
+            // Newton-Euler at rest (the parts of τ without θ̇) against the general path, and equal
+            // in value to the full kernel with θ̇ = 0: the terms it leaves out are exact zeros.
+            let (ga, gb) = (
+                fast.gravity_forces(&q, &g).unwrap(),
+                general.gravity_forces(&q, &g).unwrap(),
+            );
+            assert!(
+                (&ga - &gb).amax() <= 1e-12 * gb.amax(),
+                "{name}: g {}",
+                (&ga - &gb).amax()
+            );
+            let (ea, eb) = (
+                fast.end_effector_forces(&q, &f_tip).unwrap(),
+                general.end_effector_forces(&q, &f_tip).unwrap(),
+            );
+            assert!(
+                (&ea - &eb).amax() <= 1e-12 * eb.amax(),
+                "{name}: JᵀF {}",
+                (&ea - &eb).amax()
+            );
+            let (ka, kb) = (
+                fast.kinetic_energy(&q, &dq).unwrap(),
+                general.kinetic_energy(&q, &dq).unwrap(),
+            );
+            assert!((ka - kb).abs() <= 1e-12 * kb.abs(), "{name}: K {ka} {kb}");
+            let n = fast.dof();
+            let kernel = fast.dynamics.as_ref().unwrap().kernel.as_ref().unwrap();
+            let (mut motions, mut scratch) = (vec![[0.0; 3]; n], vec![[0.0; 6]; n]);
+            let (mut rest, mut full) = (vec![0.0; n], vec![0.0; n]);
+            let (gv, fv) = ([g.x, g.y, g.z], super::dynamics::six_of(&f_tip));
+            kernel.rnea_at_rest(&q, &ddq, gv, &fv, &mut motions, &mut scratch, &mut rest);
+            kernel.rnea(&q, &vec![0.0; n], &ddq, gv, &fv, &mut motions, &mut scratch, &mut full);
+            assert_eq!(rest, full, "{name}");
         }
     }
 }

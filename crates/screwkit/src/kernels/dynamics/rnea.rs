@@ -22,24 +22,67 @@ impl DynamicsChain {
         scratch: &mut [[S; 6]],
         tau: &mut [S],
     ) {
+        self.newton_euler::<true, S>(q, dq, ddq, gravity, f_tip, motions, scratch, tau);
+    }
+
+    /// Newton-Euler at rest (θ̇ = 0): every twist is zero, so the velocity terms drop out and
+    /// each link's wrench is G V̇. τ = M(θ)θ̈ + g(θ) + Jᵀ F_tip: the gravity torques, the tip's
+    /// torques, M θ̈. Equal in value to [`DynamicsChain::rnea`] with θ̇ = 0 (the terms left out
+    /// are exact zeros; only the sign of a zero may differ).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn rnea_at_rest<S: Real>(
+        &self,
+        q: &[S],
+        ddq: &[S],
+        gravity: V3<S>,
+        f_tip: &Six<S>,
+        motions: &mut [[S; 3]],
+        scratch: &mut [[S; 6]],
+        tau: &mut [S],
+    ) {
+        self.newton_euler::<false, S>(q, &[], ddq, gravity, f_tip, motions, scratch, tau);
+    }
+
+    /// The passes of [`DynamicsChain::rnea`]; with `MOVING` false, θ̇ is taken as zero (and `dq`
+    /// is not read).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn newton_euler<const MOVING: bool, S: Real>(
+        &self,
+        q: &[S],
+        dq: &[S],
+        ddq: &[S],
+        gravity: V3<S>,
+        f_tip: &Six<S>,
+        motions: &mut [[S; 3]],
+        scratch: &mut [[S; 6]],
+        tau: &mut [S],
+    ) {
         S::fill_motions(&self.motions, q, motions);
         let zero = S::splat(0.0);
         let mut v: Six<S> = [[zero; 3]; 2];
         let mut a: Six<S> = [[zero; 3], [-gravity[0], -gravity[1], -gravity[2]]];
         for (i, j) in self.joints.iter().enumerate() {
             let cs = &motions[i];
-            v = ad_joint(j, cs, &v);
-            add_axis(j.axis, &mut v, dq[i]);
             a = ad_joint(j, cs, &a);
-            let c = ad_v_axis(j.axis, &v, dq[i]);
-            a = [add3(a[0], c[0]), add3(a[1], c[1])];
+            if MOVING {
+                v = ad_joint(j, cs, &v);
+                add_axis(j.axis, &mut v, dq[i]);
+                let c = ad_v_axis(j.axis, &v, dq[i]);
+                a = [add3(a[0], c[0]), add3(a[1], c[1])];
+            }
             add_axis(j.axis, &mut a, ddq[i]);
-            // G V̇ − [ad_V]ᵀ G V, with −[ad_V]ᵀ H = (ω × h_m + v × h_f, ω × h_f).
-            let h = inertia_times(j, &v);
             let ga = inertia_times(j, &a);
-            let m = add3(add3(ga[0], cross(v[0], h[0])), cross(v[1], h[1]));
-            let f = add3(ga[1], cross(v[0], h[1]));
-            scratch[i] = [m[0], m[1], m[2], f[0], f[1], f[2]];
+            scratch[i] = if MOVING {
+                // G V̇ − [ad_V]ᵀ G V, with −[ad_V]ᵀ H = (ω × h_m + v × h_f, ω × h_f).
+                let h = inertia_times(j, &v);
+                let m = add3(add3(ga[0], cross(v[0], h[0])), cross(v[1], h[1]));
+                let f = add3(ga[1], cross(v[0], h[1]));
+                [m[0], m[1], m[2], f[0], f[1], f[2]]
+            } else {
+                [ga[0][0], ga[0][1], ga[0][2], ga[1][0], ga[1][1], ga[1][2]]
+            };
         }
         let mut f = ad_k_t(&self.tip, f_tip);
         for (i, j) in self.joints.iter().enumerate().rev() {
