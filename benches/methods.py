@@ -5,8 +5,9 @@ Run with `make bench` (or `python benches/methods.py [--quick] [--fragment PATH]
 write: the optional arguments left out, given (gravity, a tip wrench, a frame), and the joint
 vectors as Python lists. Beside it: Pinocchio's Python call that computes the same thing, on the
 same URDF, checked equal before it is timed; the native time of the same operation in screwkit's
-Rust core (`native_timing ... methods`, the `_into` form with a kept workspace, the same state);
-and the binding's overhead, the Python call's time minus the native time. All the calls of one
+Rust core, measured inside the same Python call (`screwkit._core._native_ns` repeats the core's
+`_into` call on the kept workspace), right after the Python timings; and the binding's overhead,
+the Python call's time minus the native time. All the calls of one
 method are timed together, round by round (`peers.timed_together`), so their ratios hold while the
 machine drifts.
 """
@@ -14,8 +15,6 @@ machine drifts.
 from __future__ import annotations
 
 import argparse
-import functools
-import subprocess
 import sys
 import tempfile
 from collections.abc import Callable
@@ -25,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 from peers import peer_urdf, timed_together
 from screwkit import Robot
+from screwkit._core import _native_ns
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
@@ -39,26 +39,18 @@ KINEMATICS = ("fk", "link_poses", "jacobian")
 
 
 class Case:
-    """One method: screwkit's forms (label -> call), Pinocchio's call, the native op, and a check."""
+    """One method: screwkit's forms (label -> call), Pinocchio's call, the op of `native_timing ... methods`
+    that computes the same (for counting its instructions under callgrind), and a check."""
 
     def __init__(self, method: str, forms: dict[str, Callable[[], object]], pinocchio: Callable[[], object],
                  native: str, check: Callable[[], float]) -> None:
         self.method, self.forms, self.pinocchio, self.native, self.check = method, forms, pinocchio, native, check
 
 
-@functools.cache
-def native_binary() -> str:
-    from native import build_screwkit
-
-    return str(build_screwkit())
-
-
-def native_time(urdf: str, tip: str, op: str, quick: bool) -> float:
-    """Median seconds per call of one method in the Rust core (benches/native/native_timing.rs)."""
-    calls, repeats = ("2000", "5") if quick else ("20000", "9")
-    out = subprocess.run([native_binary(), urdf, tip, calls, repeats, f"m_{op}"], capture_output=True, text=True,
-                         check=True).stdout
-    return next(float(p[1]) * 1e-9 for p in (line.split() for line in out.splitlines()) if p[0] == f"m_{op}")
+def native_time(call: Callable[[], object], quick: bool) -> float:
+    """Seconds per call of the core computation inside `call` (one single call of a Robot method):
+    `screwkit._core._native_ns` repeats the method's core call inside that very Python call."""
+    return _native_ns(call, repeat=2_000 if quick else 20_000) * 1e-9
 
 
 def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
@@ -162,8 +154,8 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "Every `Robot` method from Python, one call, in the forms users write, against Pinocchio's Python call that "
         "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
-        "(the `_into` form, kept workspace; the lower of two medians, taken right before and after the method's "
-        "Python timings); *overhead* the Python call minus the native time. Medians of 7 rounds, every call of a "
+        "(the `_into` call on the kept workspace, repeated inside the same Python call right after its timings); "
+        "*overhead* the Python call minus the native time. Medians of 7 rounds, every call of a "
         "method timed in each round.",
         "",
         "| robot | method | form | screwkit | Pinocchio | ratio | native | overhead | max diff |",
@@ -182,14 +174,12 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
                 error = case.check()
                 checks.append(error)
                 fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio}
-                # The native time right before and right after the Python timings, so that the overhead is
-                # taken at the machine's speed of the moment (it drifts by up to 2x within minutes here).
-                before = native_time(urdf, tip, case.native, quick)
                 t = timed_together(fs, budget)
-                t_native = min(before, native_time(urdf, tip, case.native, quick))
                 t_pin = t["pin"][0]
-                for form in case.forms:
-                    t_sk = t[f"sk {form}"][0]
+                for form, call in case.forms.items():
+                    # The core's time inside this very call, right after its Python timings: the machine
+                    # drifts by up to 2x within minutes here, so the overhead is taken at one moment.
+                    t_sk, t_native = t[f"sk {form}"][0], native_time(call, quick)
                     ratio, overhead = t_sk / t_pin, t_sk - t_native
                     if case.method.startswith(KINEMATICS):
                         worst_kin = max(worst_kin, ratio)

@@ -198,3 +198,18 @@ def test_a_list_that_is_not_numbers_still_gets_the_general_message() -> None:
         robot.gravity_forces(np.zeros(6, dtype=complex))
     # a bool list goes through numpy's conversion, as before
     assert same(robot.gravity_forces([True, False] * 3), robot.gravity_forces([1.0, 0.0] * 3))
+
+
+def test_the_native_timer_measures_the_core_inside_one_call_and_leaves_calls_alone() -> None:
+    from screwkit._core import _native_ns
+
+    robot = screwkit.robots.load("ur5")
+    q, dq, ddq = state(robot)
+    ns = _native_ns(robot.inverse_dynamics, q, dq, ddq, repeat=200, gravity=G)
+    assert np.isfinite(ns) and 0 < ns < 1e6
+    # a batch has no single-call row: nothing timed; and the next calls are not repeated
+    assert np.isnan(_native_ns(lambda: robot.inverse_dynamics(*state(robot, 10)), repeat=50))
+    assert same(robot.inverse_dynamics(q, dq, ddq, gravity=G), robot.inverse_dynamics(q, dq, ddq, gravity=G))
+    with pytest.raises(screwkit.ShapeError):
+        _native_ns(robot.fk, np.zeros(5), repeat=10)
+    assert np.isnan(_native_ns(lambda: None))

@@ -507,7 +507,7 @@ impl PyRobot {
                 screwkit::ensure_finite(a.what, v).or_raise()?;
             }
         }
-        (method.row)(&self.inner, ws, values, out).or_raise()
+        crate::timing::run_row(|| (method.row)(&self.inner, ws, values, out)).or_raise()
     }
 
     /// A method of the joint values alone: `f(robot, workspace, q, result)` on each row of `q`.

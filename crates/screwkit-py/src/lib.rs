@@ -19,6 +19,7 @@ mod mechanisms;
 mod mobile;
 mod model;
 mod rigid;
+mod timing;
 mod trajectory;
 
 use pyo3::prelude::*;
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     mechanisms::register(m)?;
     mobile::register(m)?;
     capstone::register(m)?;
+    timing::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
