@@ -101,6 +101,7 @@ impl SubAssign for Counted {
 }
 
 impl Real for Counted {
+    const COLUMN_ROWS: usize = 4;
     fn splat(x: f64) -> Self {
         Counted(x)
     }

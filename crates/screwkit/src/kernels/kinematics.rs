@@ -86,7 +86,7 @@ pub(crate) fn columns_times_const<S: Real>(x: &Columns<S>, c: &Affine<f64>) -> C
     build(|j| {
         let mut acc = if j == 3 { x[3] } else { [S::splat(0.0); 4] };
         for k in 0..3 {
-            for (a, xk) in acc.iter_mut().zip(&x[k]) {
+            for (a, xk) in acc.iter_mut().zip(&x[k]).take(S::COLUMN_ROWS) {
                 *a = xk.maddc(c[k][j], *a);
             }
         }
@@ -101,13 +101,13 @@ pub(crate) fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &
     let (c, s, t) = (m[0], m[1], m[2]);
     if axis.turn {
         let (a, b) = (x[0], x[1]);
-        for i in 0..4 {
+        for i in 0..S::COLUMN_ROWS {
             x[0][i] = a[i].madd(c, b[i] * s);
             x[1][i] = b[i].madd(c, -(a[i] * s));
         }
     }
     if !axis.turn || axis.pitch != 0.0 {
-        for i in 0..4 {
+        for i in 0..S::COLUMN_ROWS {
             x[3][i] = x[2][i].madd(t, x[3][i]);
         }
     }
@@ -121,18 +121,62 @@ pub(crate) fn columns_times_motion<S: Real>(axis: Axis, x: &mut Columns<S>, m: &
 /// that does not slide has dθ = 0: one form for every joint, without branches.
 #[inline(always)]
 pub(crate) fn columns_times_joint<S: Real>(x: &Columns<S>, c: &Affine<f64>, m: &[S; 3]) -> Columns<S> {
+    // Functions marked to inline, not `build` closures: on lanes of states the closure was too
+    // large for LLVM to inline, so it ran out of line without the caller's AVX2 (a call per
+    // column). (A loop over the columns with the last one's case inside unrolled worse.)
     let [cs, sn, t] = *m;
-    build(|j| {
-        let alpha = cs.maddc(c[0][j], -(sn * c[1][j]));
-        let beta = sn.maddc(c[0][j], cs * c[1][j]);
-        let acc: [S; 4] = if j == 3 {
-            let d = t + S::splat(c[2][3]);
-            build(|r| x[2][r].madd(d, x[3][r]))
-        } else {
-            build(|r| x[2][r] * c[2][j])
-        };
-        build(|r| x[0][r].madd(alpha, x[1][r].madd(beta, acc[r])))
-    })
+    let d = t + S::splat(c[2][3]);
+    let x2 = x[2];
+    [
+        joint_column(
+            x,
+            c,
+            cs,
+            sn,
+            0,
+            &[x2[0] * c[2][0], x2[1] * c[2][0], x2[2] * c[2][0], x2[3] * c[2][0]],
+        ),
+        joint_column(
+            x,
+            c,
+            cs,
+            sn,
+            1,
+            &[x2[0] * c[2][1], x2[1] * c[2][1], x2[2] * c[2][1], x2[3] * c[2][1]],
+        ),
+        joint_column(
+            x,
+            c,
+            cs,
+            sn,
+            2,
+            &[x2[0] * c[2][2], x2[1] * c[2][2], x2[2] * c[2][2], x2[3] * c[2][2]],
+        ),
+        joint_column(
+            x,
+            c,
+            cs,
+            sn,
+            3,
+            &[
+                x2[0].madd(d, x[3][0]),
+                x2[1].madd(d, x[3][1]),
+                x2[2].madd(d, x[3][2]),
+                x2[3].madd(d, x[3][3]),
+            ],
+        ),
+    ]
+}
+
+/// Column j of [`columns_times_joint`], given its last term `acc`: `S::COLUMN_ROWS` entries, the
+/// rest zero.
+#[inline(always)]
+fn joint_column<S: Real>(x: &Columns<S>, c: &Affine<f64>, cs: S, sn: S, j: usize, acc: &[S; 4]) -> [S; 4] {
+    let alpha = cs.maddc(c[0][j], -(sn * c[1][j]));
+    let beta = sn.maddc(c[0][j], cs * c[1][j]);
+    let entry = |r: usize| x[0][r].madd(alpha, x[1][r].madd(beta, acc[r]));
+    let last = if S::COLUMN_ROWS == 4 { entry(3) } else { S::splat(0.0) };
+    [entry(0), entry(1), entry(2), last]
 }
 
 /// C · E(θ) · y in one step on rows (the body Jacobian's form of [`columns_times_joint`]): row i
@@ -140,14 +184,19 @@ pub(crate) fn columns_times_joint<S: Real>(x: &Columns<S>, c: &Affine<f64>, m: &
 /// β_i = C_i1 cos − C_i0 sin.
 #[inline(always)]
 fn const_times_joint_rows<S: Real>(c: &Affine<f64>, y: &Affine<S>, m: &[S; 3]) -> Affine<S> {
+    // Plain loops, as in `columns_times_joint`.
     let [cs, sn, t] = *m;
-    build(|i| {
+    let z = S::splat(0.0);
+    let mut out: Affine<S> = [[z; 4]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
         let alpha = cs.maddc(c[i][0], sn * c[i][1]);
         let beta = cs.maddc(c[i][1], -(sn * c[i][0]));
-        let z = S::splat(0.0);
         let last = [z, z, z, t.maddc(c[i][2], S::splat(c[i][3]))];
-        build(|k| y[0][k].madd(alpha, y[1][k].madd(beta, y[2][k].maddc(c[i][2], last[k]))))
-    })
+        for (k, x) in row.iter_mut().enumerate() {
+            *x = y[0][k].madd(alpha, y[1][k].madd(beta, y[2][k].maddc(c[i][2], last[k])));
+        }
+    }
+    out
 }
 
 /// How a joint moves in its aligned frame: Z = s(ẑ, hẑ) (turn) or s(0, ẑ) (slide).

@@ -3,7 +3,7 @@
 //! closures inlined.
 
 use super::motions::MotionScales;
-use super::sincos::{sin_cos, sin_cos_reduced};
+use super::sincos::{sin_cos, sin_cos_reduced, sin_cos_reduced_lanes};
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// A number the kernels compute with: `f64`, or [`Lanes`] of them.
@@ -19,6 +19,10 @@ pub(crate) trait Real:
     + SubAssign
     + Mul<f64, Output = Self>
 {
+    /// How many of a column's four entries the kinematics kernels compute
+    /// ([`crate::kernels::kinematics::Columns`]): all four for one state, where the fourth (always
+    /// zero) lets a column be one vector; three on lanes of states, where each entry already is one.
+    const COLUMN_ROWS: usize;
     /// Every lane equal to `x`.
     fn splat(x: f64) -> Self;
     /// `self · a + b`, fused where the target has FMA.
@@ -42,6 +46,7 @@ pub(crate) trait Real:
 }
 
 impl Real for f64 {
+    const COLUMN_ROWS: usize = 4;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
@@ -174,6 +179,7 @@ impl<const N: usize> SubAssign for Lanes<N> {
 }
 
 impl<const N: usize> Real for Lanes<N> {
+    const COLUMN_ROWS: usize = 3;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Lanes([x; N])
@@ -197,10 +203,7 @@ impl<const N: usize> Real for Lanes<N> {
     }
     #[inline(always)]
     fn sin_cos_in_range(self) -> (Self, Self) {
-        let (mut s, mut c) = ([0.0; N], [0.0; N]);
-        for k in 0..N {
-            (s[k], c[k]) = sin_cos_reduced(self.0[k]);
-        }
+        let (s, c) = sin_cos_reduced_lanes(self.0);
         (Lanes(s), Lanes(c))
     }
     #[inline(always)]

@@ -92,6 +92,57 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     )
 }
 
+/// [`sin_cos_reduced`] on N lanes at once: the same operations on each lane (so equal bit for
+/// bit), written stage by stage as plain loops over the lanes, which the compiler turns into
+/// vector instructions (the scalar form called once per lane stayed scalar).
+#[inline(always)]
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::unreadable_literal,
+    clippy::needless_range_loop
+)]
+pub(crate) fn sin_cos_reduced_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut k, mut quadrant, mut r, mut z) = ([0.0; N], [0_u64; N], [0.0; N], [0.0; N]);
+    for l in 0..N {
+        let shifted = fused(x[l], std::f64::consts::FRAC_2_PI, ROUND_MAGIC);
+        quadrant[l] = shifted.to_bits();
+        k[l] = shifted - ROUND_MAGIC;
+    }
+    for l in 0..N {
+        let r2 = fused(k[l], -PIO2_2, fused(k[l], -PIO2_1, x[l]));
+        r[l] = fused(k[l], -PIO2_2T, r2);
+        z[l] = r2 * r2;
+    }
+    let (mut s, mut c) = ([0.0; N], [0.0; N]);
+    for l in 0..N {
+        let z = z[l];
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let pair = |(hi, lo): (f64, f64)| fused(hi, z, lo);
+        let sp = fused(
+            z4,
+            fused(z2, pair(SIN_PAIRS[0]), pair(SIN_PAIRS[1])),
+            fused(z2, pair(SIN_PAIRS[2]), pair(SIN_PAIRS[3])),
+        );
+        s[l] = fused(r[l] * z, sp, r[l]);
+        let cp = fused(
+            z4,
+            fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1])),
+            fused(z2, pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
+        );
+        c[l] = fused(-z, cp, 1.0);
+    }
+    let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+    for l in 0..N {
+        let q = quadrant[l];
+        let odd = q & 1 == 1;
+        let (a, b) = if odd { (c[l], s[l]) } else { (s[l], c[l]) };
+        sin[l] = f64::from_bits(a.to_bits() ^ ((q & 2) << 62));
+        cos[l] = f64::from_bits(b.to_bits() ^ ((q.wrapping_add(1) & 2) << 62));
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,6 +179,27 @@ mod tests {
         // Beyond the reduced range, and NaN, the standard library answers.
         assert_eq!(sin_cos(1e9), 1e9_f64.sin_cos());
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn the_lanes_form_equals_the_scalar_form_bit_for_bit() {
+        // Every quadrant, signed zeros, the ends of the range, and a sweep.
+        let mut xs = vec![0.0, -0.0, 1e-300, -1e-300, SIN_COS_REDUCED_MAX, -SIN_COS_REDUCED_MAX];
+        xs.extend((0..4000).map(|k| (f64::from(k) - 2000.0) * 0.0123 + (f64::from(k) * 0.7).sin()));
+        xs.extend((0..64).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_4));
+        for group in xs.chunks_exact(4) {
+            let x = [group[0], group[1], group[2], group[3]];
+            let (s, c) = sin_cos_reduced_lanes(x);
+            for l in 0..4 {
+                let (s1, c1) = sin_cos_reduced(x[l]);
+                assert_eq!(
+                    (s[l].to_bits(), c[l].to_bits()),
+                    (s1.to_bits(), c1.to_bits()),
+                    "x = {}",
+                    x[l]
+                );
+            }
+        }
     }
 
     #[test]
