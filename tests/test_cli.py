@@ -5,6 +5,8 @@ console script as subprocesses, as a user does. The failure modes are in test_cl
 """
 
 import json
+import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -181,6 +183,8 @@ def test_traj_is_the_time_optimal_motion(waypoints, tmp_path):
     assert np.array_equal(rows[:, 0], best.t) and np.array_equal(rows[:, header.index("tau2")], best.tau[:, 1])
     stdout_csv = run("traj", "--waypoints", waypoints, "--csv").stdout
     assert stdout_csv == out.read_text()
+    inline = run("traj", "--waypoints", "0,-1.57,1.57,-1.57,-1.57,0; 1.2,-1.0,1.9,-2.0,-1.2,0.8", "--csv").stdout
+    assert inline == stdout_csv
     slower = run_json("traj", "--waypoints", waypoints, "--torque-scale", "0.5")
     assert slower["duration"] > data["duration"]
 
@@ -232,6 +236,31 @@ def test_capstone_writes_the_csv_and_plot_draws_it(tmp_path):
     assert np.isclose(data["x_err_last"], np.linalg.norm(np.loadtxt(err, delimiter=",")[-1]), atol=1e-5)
     assert run_json("plot", out)["kind"] == "base"
     assert run_json("plot", err)["kind"] == "error"
+
+
+def docs_examples():
+    """The ```console examples of docs/cli.md: (command line, expected output) in order."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "cli.md").read_text()
+    examples = []
+    for block in re.findall(r"```console\n(.*?)```", text, flags=re.S):
+        for chunk in re.split(r"^\$ ", block, flags=re.M)[1:]:
+            command, _, output = chunk.partition("\n")
+            examples.append((command, output))
+    return examples
+
+
+def test_the_docs_examples_print_what_the_docs_say(tmp_path, monkeypatch):
+    # In-process, in one scratch folder, in order (a later example reads what an earlier one wrote).
+    monkeypatch.chdir(tmp_path)
+    examples = docs_examples()
+    assert len(examples) >= 25
+    commands = {shlex.split(c)[1] for c, _ in examples}
+    assert commands >= set(COMMANDS) - {"demo", "view"}  # those two print timings or serve until stopped
+    for command, expected in examples:
+        argv = shlex.split(command)
+        assert argv[0] == "screwkit"
+        result = CliRunner().invoke(app, argv[1:])
+        assert result.exit_code == 0 and result.output == expected, command
 
 
 # --- as a user runs it: subprocesses (each ~0.5 s), a representative handful -----------------------

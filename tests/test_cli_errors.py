@@ -79,6 +79,7 @@ def test_files_with_the_wrong_rows(tmp_path):
     assert "expected rows of 6 values, got 3" in one_line(fails("traj", "--waypoints", wp))
     wp.write_text("0,0,0,0,0,0\n")
     assert "give at least 2" in one_line(fails("traj", "--waypoints", wp))
+    assert "waypoint 2" in one_line(fails("traj", "--waypoints", "0,0,0,0,0,0;1,2"))
     wp.write_text("0,0,0,0,0,0\n1,a,0,0,0,0\n")
     assert "row 2" in one_line(fails("traj", "--waypoints", wp))
     cap = tmp_path / "cap.csv"

@@ -151,7 +151,8 @@ def sim(robot: RobotArg = None,
         base: BaseOpt = None, tip: TipOpt = None, as_json: JsonOpt = False, as_csv: CsvOpt = False) -> None:
     """A controller simulated on the robot (MR §11.4): computed torque or PID, RK4 at a fixed step.
 
-    The samples (t, q, dq, tau, and the reference qd) go to --out or, with --csv, to stdout.
+    The torques are not limited. The samples (t, q, dq, tau, and the reference qd) go to --out or, with
+    --csv, to stdout.
     """
     from screwkit import Robot, control
 

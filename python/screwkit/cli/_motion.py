@@ -16,8 +16,9 @@ from screwkit.cli._output import Block, CsvOpt, JsonOpt, Pairs, Report, Text, em
 PANEL = "Motion"
 
 
-def traj(waypoints: Annotated[Path, typer.Option("--waypoints", metavar="CSV", show_default=False,
-                                                 help="joint waypoints, one row of n values each (at least 2)")],
+def traj(waypoints: Annotated[str, typer.Option("--waypoints", metavar="CSV", show_default=False,
+                                                help="a CSV of joint waypoints, one row of n values each (at least "
+                                                     "2); or the rows inline, separated by ';'")],
          robot: RobotArg = None,
          grid: Annotated[int, typer.Option("--grid", help="samples of the path parameter s")] = 1001,
          velocity_limits: Annotated[bool, typer.Option("--velocity-limits/--no-velocity-limits",
@@ -40,9 +41,14 @@ def traj(waypoints: Annotated[Path, typer.Option("--waypoints", metavar="CSV", s
     r = _args.robot(robot, base, tip)
     if r.inertias is None:
         raise CliError(f"ROBOT: {r.name} has no inertias, so no torques to limit")
-    _, qs = _args.table_file(waypoints, "--waypoints", r.dof)
+    if ";" in waypoints:
+        rows = [p for p in waypoints.split(";") if p.strip()]
+        qs = np.array([_args.numbers(p, f"--waypoints (waypoint {k + 1})", r.dof, "joint values")
+                       for k, p in enumerate(rows)]).reshape(-1, r.dof)
+    else:
+        _, qs = _args.table_file(Path(waypoints), "--waypoints", r.dof)
     if len(qs) < 2:
-        raise CliError(f"--waypoints: {waypoints} holds {len(qs)} row; give at least 2")
+        raise CliError(f"--waypoints: {len(qs)} waypoint; give at least 2")
     if grid < 2:
         raise CliError(f"--grid: at least 2 samples, got {grid}")
     if not (0 < torque_scale and np.isfinite(torque_scale)):

@@ -116,7 +116,7 @@ def jsonable(x: Any) -> Any:
     if isinstance(x, (int, np.integer)):
         return int(x)
     if isinstance(x, (float, np.floating)):
-        return float(x) if np.isfinite(x) else None
+        return float(x) + 0.0 if np.isfinite(x) else None  # + 0.0: −0 as 0
     return x
 
 
@@ -126,7 +126,7 @@ def _csv_cell(x: Any) -> str:
     if isinstance(x, (int, np.integer)):
         return str(int(x))
     if isinstance(x, (float, np.floating)):
-        return repr(float(x))
+        return repr(float(x) + 0.0)
     return "" if x is None else str(x)
 
 
