@@ -12,8 +12,8 @@ Q = "0,-1.57,1.57,-1.57,-1.57,0"
 BAD_URDF = '<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="a"/>'
 
 
-def fails(*args, code=2, env=None):
-    result = CliRunner().invoke(app, [str(a) for a in args], env=env)
+def fails(*args, code=2, env=None, app_=app):
+    result = CliRunner().invoke(app_, [str(a) for a in args], env=env)
     assert result.exit_code == code, (result.exit_code, result.stdout, result.stderr)
     return result
 
@@ -118,3 +118,37 @@ def test_as_a_subprocess_too():
                          timeout=60)
     assert out.returncode == 2 and out.stdout == ""
     assert out.stderr == "screwkit fk: error: --q: expected 6 joint values (one per joint of ur5), got 2\n"
+
+
+SUB_APP = """
+import typer
+from screwkit.cli._args import CliError
+app = typer.Typer(help="a group of commands")
+
+
+@app.command()
+def reach(n: int = 3) -> None:
+    \"\"\"A command of the group.\"\"\"
+    if n < 0:
+        raise CliError(f"--n: must be at least 0, got {n}")
+    print(f"reach {n}")
+"""
+
+
+def test_a_sub_app_is_one_entry_and_shares_the_error_policy(tmp_path, monkeypatch):
+    import typer
+    from screwkit.cli._app import _Group, add_sub_apps
+
+    (tmp_path / "fake_study_cli.py").write_text(SUB_APP)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    root = typer.Typer(cls=_Group, add_completion=False)
+
+    @root.command()
+    def other() -> None:
+        pass
+
+    add_sub_apps(root, [("study", "fake_study_cli", "Studies")])
+    assert CliRunner().invoke(root, ["study", "reach", "--n", "2"]).stdout == "reach 2\n"
+    assert "Studies" in CliRunner().invoke(root, ["--help"]).stdout
+    line = one_line(fails("study", "reach", "--n", "-1", app_=root))
+    assert line == "screwkit study reach: error: --n: must be at least 0, got -1"

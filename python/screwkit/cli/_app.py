@@ -21,7 +21,7 @@ from typer.core import TyperGroup
 from screwkit.cli._args import CliError
 
 #: Sub-apps registered under a name: (name, module exposing ``app: typer.Typer``, help panel).
-#: Adding a group of commands is one line here.
+#: Adding a group of commands is one line here, e.g. ``("study", "screwkit.studies._cli", "Studies"),``.
 SUB_APPS: tuple[tuple[str, str, str], ...] = (
 )
 
@@ -41,16 +41,25 @@ class _Group(TyperGroup):
         return code
 
 
-def _where(argv: list[str]) -> str:
-    words = [a for a in argv if not a.startswith("-")][:1]
-    return "screwkit" + (f" {words[0]}" if words else "")
+def _where(group: Any, argv: list[str]) -> str:
+    """``screwkit`` and the (sub)command names that lead the command line."""
+    words, node = ["screwkit"], group
+    for a in argv:
+        if a.startswith("-"):
+            continue
+        commands = getattr(node, "commands", None)
+        if not commands or a not in commands:
+            break
+        words.append(a)
+        node = commands[a]
+    return " ".join(words)
 
 
-def _fail(argv: list[str], message: str, debug: bool) -> None:
+def _fail(where: str, message: str, debug: bool) -> None:
     sys.stdout.flush()
     if debug:
         traceback.print_exc()
-    sys.stderr.write(f"{_where(argv)}: error: {' '.join(str(message).split())}\n")
+    sys.stderr.write(f"{where}: error: {' '.join(str(message).split())}\n")
     sys.stderr.flush()
 
 
@@ -60,7 +69,7 @@ def _run(group: _Group, argv: list[str], prog_name: str, complete_var: str | Non
     try:
         rv = TyperGroup.main(group, argv, prog_name, complete_var, standalone_mode=False, **extra)
     except CliError as e:
-        _fail(argv, str(e), debug)
+        _fail(_where(group, argv), str(e), debug)
         return e.code
     except typer.TyperException as e:  # Click's usage errors (typer vendors Click)
         if type(e).__name__ == "NoArgsIsHelpError":  # `screwkit` or `screwkit GROUP` alone: the help
@@ -69,16 +78,17 @@ def _run(group: _Group, argv: list[str], prog_name: str, complete_var: str | Non
         ctx = getattr(e, "ctx", None)
         path = getattr(ctx, "command_path", "") or ""
         hint = f" (see {'screwkit ' + path.split(' ', 1)[1] if ' ' in path else 'screwkit'} --help)" if ctx else ""
-        _fail(argv, e.format_message() + hint, debug)
+        _fail(_where(group, argv), e.format_message() + hint, debug)
         return e.exit_code
     except ScrewkitError as e:
-        _fail(argv, str(e), debug)
+        _fail(_where(group, argv), str(e), debug)
         return 2
     except typer.Abort:
-        _fail(argv, "interrupted", debug)
+        _fail(_where(group, argv), "interrupted", debug)
         return 130
     except Exception as e:  # a bug of ours: still one line, the traceback with --debug
-        _fail(argv, f"internal error: {type(e).__name__}: {e} (run again with --debug for the traceback)", debug)
+        bug = f"internal error: {type(e).__name__}: {e} (run again with --debug for the traceback)"
+        _fail(_where(group, argv), bug, debug)
         return 1
     return rv if isinstance(rv, int) else 0
 
@@ -115,13 +125,18 @@ def _root(
     pass
 
 
+def add_sub_apps(target: typer.Typer, entries: Sequence[tuple[str, str, str]]) -> None:
+    """Registers each (name, module, panel): the module's ``app`` as ``screwkit NAME ...``."""
+    for name, module_name, panel in entries:
+        target.add_typer(importlib.import_module(module_name).app, name=name, rich_help_panel=panel)
+
+
 def _register() -> None:
     from screwkit.cli import _course, _dynamics, _kinematics, _motion, _robots
 
     for module in (_robots, _kinematics, _dynamics, _motion, _course):
         module.register(app)
-    for name, module_name, panel in SUB_APPS:
-        app.add_typer(importlib.import_module(module_name).app, name=name, rich_help_panel=panel)
+    add_sub_apps(app, SUB_APPS)
 
 
 _register()
