@@ -56,6 +56,8 @@ def test_robots_lists_the_builtins_and_the_example_urdfs():
     assert len(found) > 50 and all(p.is_file() and p.suffix == ".urdf" for p in found.values())
     table = run("robots", "--builtin").stdout
     assert "ur5" in table and "panda" in table and "example-robot-data" not in table
+    full = run("robots").stdout  # every name whole, files relative to the folder named once
+    assert all(f" {name} " in full for name in found) and " ur_description/urdf/ur5_robot.urdf" in full
 
 
 def test_info_matches_the_model():

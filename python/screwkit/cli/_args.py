@@ -98,6 +98,11 @@ def examples() -> list[Example] | None:
     return out
 
 
+def examples_root() -> Path:
+    """The folder of example-robot-data's robots (which must be installed)."""
+    return Path(str(importlib.metadata.distribution("example-robot-data").locate_file("/".join(EXAMPLES_SUBDIR))))
+
+
 def robot(spec: str | None, base: str | None = None, tip: str | None = None) -> Robot:
     """ROBOT: a built-in name, a URDF file (with ``base``/``tip``), or an example URDF's name."""
     from screwkit import Robot, ScrewkitError, robots

@@ -156,10 +156,10 @@ def _render(blocks: Sequence[Block], console: Any) -> None:
         if k:
             console.print()
         if isinstance(b, Text):
-            console.print(b.line, markup=False, highlight=False)
+            console.print(b.line, markup=False, highlight=False, soft_wrap=True)
             continue
         if b.title:
-            console.print(b.title, markup=False, highlight=False, style="bold")
+            console.print(b.title, markup=False, highlight=False, style="bold", soft_wrap=True)
         if isinstance(b, Pairs):
             t = Table(box=None, show_header=False, pad_edge=False, padding=(0, 2, 0, 2))
             t.add_column(style="cyan", no_wrap=True)
@@ -170,8 +170,9 @@ def _render(blocks: Sequence[Block], console: Any) -> None:
             header = any(b.columns)
             t = Table(box=box.SIMPLE_HEAD if header else None, show_header=header, pad_edge=header, show_edge=False)
             for j, c in enumerate(b.columns):
-                t.add_column(c, justify="left" if j == 0 or not _numeric_column(b, j) else "right",
-                             style="cyan" if j == 0 else None, no_wrap=True)
+                numeric = j > 0 and _numeric_column(b, j)  # numbers never wrap; text folds, never cut
+                t.add_column(c, justify="right" if numeric else "left", style="cyan" if j == 0 else None,
+                             no_wrap=numeric, overflow="ellipsis" if numeric else "fold")
             for row in b.rows:
                 t.add_row(*row)
         console.print(t)

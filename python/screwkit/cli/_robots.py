@@ -40,8 +40,9 @@ def robots(
             blocks.append(Text("example-robot-data is not installed (pip install example-robot-data): "
                                "its URDFs would be listed here."))
         else:
-            blocks.append(Grid(f"example-robot-data URDFs ({len(found)})", ["name", "path"],
-                               [[e.name, str(e.path)] for e in found]))
+            root = _args.examples_root()
+            blocks.append(Grid(f"example-robot-data URDFs ({len(found)}), in {root}/", ["name", "file"],
+                               [[e.name, str(e.path.relative_to(root))] for e in found]))
     emit(Report(data, blocks, ["name", "source", "joints", "path"], rows), how)
 
 
