@@ -187,6 +187,11 @@ def test_traj_is_the_time_optimal_motion(waypoints, tmp_path):
     assert stdout_csv == out.read_text()
     inline = run("traj", "--waypoints", "0,-1.57,1.57,-1.57,-1.57,0; 1.2,-1.0,1.9,-2.0,-1.2,0.8", "--csv").stdout
     assert inline == stdout_csv
+    arm = robots.load("planar_2r")  # no effort limits of its own
+    best_2r = trajectory.time_optimal(arm, trajectory.joint_line([0, 0], [1, 1]), -np.array([20.0, 10.0]),
+                                      np.array([20.0, 10.0]))
+    assert run_json("traj", "planar_2r", "--waypoints", "0,0;1,1", "--torque-limits", "20,10")["duration"] == \
+        best_2r.duration
     slower = run_json("traj", "--waypoints", waypoints, "--torque-scale", "0.5")
     assert slower["duration"] > data["duration"]
 

@@ -52,6 +52,8 @@ def one_line(result):
     (["dof", "--links", "4", "--joints", "RRXR"], ["--joints", "X"]),
     (["dof", "--links", "four", "--joints", "RRRR"], ["'--links'", "integer"]),
     (["traj", "--waypoints", "/no/such.csv"], ["--waypoints", "no such file"]),
+    (["traj", "planar_2r", "--waypoints", "0,0;1,1"], ["ROBOT", "no effort limit", "--torque-limits"]),
+    (["traj", "--waypoints", "0,0,0,0,0,0;1,1,1,1,1,1", "--torque-limits", "0"], ["--torque-limits", "positive"]),
     (["sim"], ["--goal, --reference", "give one"]),
     (["sim", "--goal", Q, "--dt", "0"], ["--dt", "positive"]),
     (["sim", "--goal", Q, "--kp", "1,2"], ["--kp", "1 or 6 gains"]),

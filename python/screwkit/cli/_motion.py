@@ -24,7 +24,10 @@ def traj(waypoints: Annotated[str, typer.Option("--waypoints", metavar="CSV", sh
          velocity_limits: Annotated[bool, typer.Option("--velocity-limits/--no-velocity-limits",
                                                        help="also keep |θ̇| within the robot's velocity limits")]
          = True,
-         torque_scale: Annotated[float, typer.Option("--torque-scale", help="use this fraction of the effort "
+         torque_limits: Annotated[str | None, typer.Option("--torque-limits", metavar="TAU",
+                                                           help="|τ| limits (N·m or N), one for all joints or one "
+                                                                "each (default: the robot's effort limits)")] = None,
+         torque_scale: Annotated[float, typer.Option("--torque-scale", help="use this fraction of the torque "
                                                                             "limits")] = 1.0,
          out: Annotated[Path | None, typer.Option("--out", metavar="CSV", help="write the samples here")] = None,
          base: BaseOpt = None, tip: TipOpt = None, as_json: JsonOpt = False, as_csv: CsvOpt = False) -> None:
@@ -53,9 +56,15 @@ def traj(waypoints: Annotated[str, typer.Option("--waypoints", metavar="CSV", sh
         raise CliError(f"--grid: at least 2 samples, got {grid}")
     if not (0 < torque_scale and np.isfinite(torque_scale)):
         raise CliError(f"--torque-scale: must be positive, got {torque_scale}")
-    effort = np.asarray(r.effort_limits) * torque_scale
-    if not np.all(np.isfinite(effort)):
-        raise CliError(f"ROBOT: {r.name} has no effort limits on every joint")
+    if torque_limits is not None:
+        effort = _args.gains(torque_limits, "--torque-limits", r.dof, 0.0)
+        if not np.all(effort > 0):
+            raise CliError(f"--torque-limits: every limit must be positive, got {torque_limits}")
+    else:
+        effort = np.asarray(r.effort_limits)
+        if not np.all(np.isfinite(effort)):
+            raise CliError(f"ROBOT: {r.name} has no effort limit on every joint; give --torque-limits")
+    effort = effort * torque_scale
     dq_max = np.asarray(r.velocity_limits) if velocity_limits else None
     if dq_max is not None and not np.all(np.isfinite(dq_max)):
         dq_max = np.where(np.isfinite(dq_max), dq_max, 1e9)
@@ -73,15 +82,18 @@ def traj(waypoints: Annotated[str, typer.Option("--waypoints", metavar="CSV", sh
     if out is not None:
         write_csv(out, header, rows)
     peak_tau = np.abs(best.tau).max(axis=0) / effort
-    peak_dq = np.abs(best.dq).max(axis=0) / np.asarray(r.velocity_limits)
+    vel = np.asarray(r.velocity_limits)
+    limited = np.isfinite(vel)
+    peak_dq = np.where(limited, np.abs(best.dq).max(axis=0) / np.where(limited, vel, 1.0), np.nan)
     data: dict[str, Any] = {"robot": r.name, "waypoints": qs, "duration": best.duration, "samples": len(best.t),
             "peak_tau_ratio": peak_tau, "peak_dq_ratio": peak_dq, "out": None if out is None else str(out)}
     blocks: list[Block] = [Text(f"{r.name}: time-optimal motion through {len(qs)} waypoints, {len(best.t)} samples"),
               Pairs(None, [("duration (s)", f"{best.duration:.4f}"), ("torque limits (N·m)", fmt_vector(effort, 1)),
-                           ("velocity limits", "on" if velocity_limits else "off")]
+                           ("velocity limits", "off" if not velocity_limits else "on" if limited.any()
+                            else "none (the robot has none)")]
                     + ([("samples written to", str(out))] if out is not None else [])),
-              matrix(None, np.column_stack([peak_tau, peak_dq]), corner="joint",
-                     columns=["peak |τ| / limit", "peak |θ̇| / limit"])]
+              matrix(None, np.column_stack([peak_tau, peak_dq]) if limited.any() else peak_tau[:, None],
+                     corner="joint", columns=["peak |τ| / limit", "peak |θ̇| / limit"][:2 if limited.any() else 1])]
     emit(Report(data, blocks, header, rows), how)
 
 
