@@ -63,7 +63,8 @@ def fk(robot: RobotArg = None, q: QOpt = None,
             "T": T, "position": T[:3, 3], "rpy": so3.to_rpy(T[:3, :3]), "quaternion": so3.to_quaternion(T[:3, :3])}
     what = f"link {link}" if link else "the tip"
     blocks: list[Block] = [Text(f"{r.name} at q = {fmt_vector(qv)}: the pose of {what} in {{s}}"),
-              matrix("T_sb", T, rows=["", "", "", ""], columns=["", "", "", ""]), *_pose_blocks(T)]
+              matrix("T_sb" if link is None else f"T_s,{link}", T, rows=["", "", "", ""], columns=["", "", "", ""]),
+              *_pose_blocks(T)]
     emit(Report(data, blocks, None, T.tolist()), how)
 
 
@@ -85,7 +86,7 @@ def jacobian(robot: RobotArg = None, q: QOpt = None,
     blocks: list[Block] = [Text(f"{r.name} at q = {fmt_vector(qv)}: the {frame.value} Jacobian {name}"),
               matrix(None, J, rows=TWIST, corner="joint", columns=[str(j + 1) for j in range(r.dof)]),
               Pairs(None, [("singular values", fmt_vector(sv)), ("rank", str(data["rank"])),
-                           ("singular (rank < 6 or < n)", fmt(singular))])]
+                           ("singular", fmt(singular))])]
     emit(Report(data, blocks, None, J.tolist()), how)
 
 
