@@ -32,6 +32,12 @@ $(VENV)/.bench-deps: pyproject.toml | $(VENV)/.deps
 	$(BIN)/python -m pip install --quiet -r $(VENV)/bench-requirements.txt
 	touch $@
 
+# The documentation's tools, read from pyproject.toml's `docs` extra.
+$(VENV)/.docs-deps: pyproject.toml | $(BIN)/python
+	$(BIN)/python -c "import tomllib; print('\n'.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['docs']))" > $(VENV)/docs-requirements.txt
+	$(BIN)/python -m pip install --quiet -r $(VENV)/docs-requirements.txt
+	touch $@
+
 .PHONY: install
 install: $(VENV)/.deps  ## create .venv and install the test dependencies
 
@@ -51,6 +57,14 @@ build: install  ## build the native module (release, tuned for this CPU) and ins
 .PHONY: demo
 demo: build  ## build, then run the tour (python -m screwkit demo)
 	$(BIN)/python -m screwkit demo
+
+# The tutorials' figures are drawn by running each page's code (docs/make_figures.py, in
+# docs/images/tutorials); the build is strict (a broken link or API reference fails it) and offline.
+.PHONY: docs
+docs: build $(VENV)/.docs-deps  ## the documentation site into site/ (MkDocs Material, offline), its figures redrawn
+	MPLBACKEND=Agg $(BIN)/python docs/make_figures.py
+	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --quiet
+	@echo "site/: $$(find site -name index.html | wc -l) pages"
 
 .PHONY: test-rs
 test-rs:  ## Rust unit, property and doc tests, then the core's unit tests on the portable path
@@ -126,4 +140,4 @@ bench-criterion-build:
 .PHONY: clean
 clean:  ## remove build products and the virtual environment
 	cargo clean
-	rm -rf $(VENV) python/screwkit/_core*.so
+	rm -rf $(VENV) python/screwkit/_core*.so site

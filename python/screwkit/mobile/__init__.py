@@ -100,7 +100,7 @@ def youbot() -> MobileManipulator:
 
 
 def lie_bracket(g1: VectorField, g2: VectorField, q: ArrayLike, *, step: float | None = None) -> NDArray[np.float64]:
-    """The Lie bracket [g1, g2](q) = (∂g2/∂q) g1 − (∂g1/∂q) g2 (MR §13.3.2) of two vector fields.
+    """The Lie bracket ``[g1, g2](q) = (∂g2/∂q) g1 − (∂g1/∂q) g2`` (MR §13.3.2) of two vector fields.
 
     ``g1``, ``g2`` map q (n,) to (n,). Derivatives are central finite differences along the other
     field (four evaluations in all), step ``step``·max(1, ‖q‖∞), by default ε^(1/3) ≈ 6e-6, which
