@@ -1,9 +1,9 @@
 """Run the documentation's code examples: the figures of the site, and the engine of the docs' tests.
 
 `python docs/make_figures.py` (run by `make docs`) executes each tutorial page's Python blocks in
-order, in one namespace per page, with the working directory `docs/images/tutorials`, so the
-figures that the pages save (`fig.savefig("ch09-time-optimal.png")`) land where the site shows
-them. `tests/test_docs.py` runs the same blocks in a temporary directory and checks their output.
+order, in one namespace per page, in a scratch working directory, and copies the figures that the
+page saves (`fig.savefig("ch09-time-optimal.png")`) to `docs/images/tutorials`, where the site
+shows them. `tests/test_docs.py` runs the same blocks in a temporary directory and checks their output.
 
 The conventions of a page:
 
@@ -26,6 +26,8 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ROOT / "docs" / "images" / "tutorials"
@@ -119,6 +121,7 @@ def run_page(page: Path, cwd: Path) -> int:
     namespace: dict[str, object] = {"__name__": "__docs__"}
     ran = 0
     old = Path.cwd()
+    printing = np.get_printoptions()  # a page's np.set_printoptions stays on the page
     os.chdir(cwd)
     try:
         for block in blocks(page.read_text(encoding="utf-8")):
@@ -135,6 +138,7 @@ def run_page(page: Path, cwd: Path) -> int:
                 ran += 1
     finally:
         os.chdir(old)
+        np.set_printoptions(**printing)
     return ran
 
 
@@ -143,13 +147,20 @@ def tutorial_pages() -> list[Path]:
 
 
 def main() -> None:
+    import shutil
+    import tempfile
+
     os.environ.setdefault("MPLBACKEND", "Agg")
     FIGURES.mkdir(parents=True, exist_ok=True)
     for page in tutorial_pages():
-        before = {p: p.stat().st_mtime_ns for p in FIGURES.iterdir()}
-        run_page(page, FIGURES)
-        made = sorted(p.name for p in FIGURES.iterdir() if before.get(p) != p.stat().st_mtime_ns)
-        print(f"{page.relative_to(ROOT)}: {', '.join(made) or 'no figure'}")
+        # Each page runs in a scratch directory, and only the figures it saved are kept (a page
+        # may also write a CSV, as Chapter 13's capstone does).
+        with tempfile.TemporaryDirectory() as scratch:
+            run_page(page, Path(scratch))
+            made = sorted(Path(scratch).glob("*.png"))
+            for figure in made:
+                shutil.copyfile(figure, FIGURES / figure.name)
+        print(f"{page.relative_to(ROOT)}: {', '.join(f.name for f in made) or 'no figure'}")
 
 
 if __name__ == "__main__":

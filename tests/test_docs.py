@@ -82,6 +82,17 @@ def test_runner_fails_a_wrong_page(page: str, message: str, tmp_path: Path, echo
         assert isinstance(caught.value, screwkit.ScrewkitError)
 
 
+def test_runner_leaves_numpy_printing_as_it_found_it(tmp_path: Path) -> None:
+    import numpy as np
+
+    page = tmp_path / "page.md"
+    code = "import numpy as np\nnp.set_printoptions(precision=2)\nprint(np.pi * np.ones(1))"
+    page.write_text(f"```python\n{code}\n```\n\n```text\n[3.14]\n```\n")
+    before = np.get_printoptions()
+    assert runner.run_page(page, tmp_path) == 1
+    assert np.get_printoptions() == before
+
+
 def test_runner_rejects_an_unclosed_block() -> None:
     with pytest.raises(runner.ExampleError, match="never closed"):
         runner.blocks("# t\n\n```python\nprint(1)\n")
