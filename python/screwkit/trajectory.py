@@ -103,6 +103,8 @@ class JointPath:
     dof: int
 
     def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(θ(s), dθ/ds, d²θ/ds²) at the values ``s`` (N,), each (N, n): with a time scaling,
+        θ̇ = θ' ṡ and θ̈ = θ' s̈ + θ'' ṡ² (MR §9.1)."""
         raise NotImplementedError
 
     def __call__(self, s: Any) -> np.ndarray:
