@@ -31,6 +31,9 @@ markdown_extensions:
 hooks:
   - docs/mathml.py
 
+extra_css:
+  - stylesheets/math.css
+
 plugins:
   - search
   - mkdocstrings:

@@ -27,7 +27,18 @@ def _to_mathml(match: re.Match[str]) -> str:
         mathml = convert(tex, display=display)
     except Exception as err:  # the converter raises several kinds; any of them is a broken formula
         raise ValueError(f"cannot convert the formula {tex!r}: {err!r}") from err
-    return f'<{tag} class="arithmatex">{mathml}</{tag}>'
+    return f'<{tag} class="arithmatex">{_stretch_brackets(mathml)}</{tag}>'
+
+
+def _stretch_brackets(mathml: str) -> str:
+    """A bmatrix's brackets as stretchy fences around their table: latex2mathml writes plain `<mo>`s,
+    which browsers draw at text height."""
+    for opening, closing in (("&#x0005B;", "&#x0005D;"), ("&#x00028;", "&#x00029;")):
+        mathml = mathml.replace(f"<mo>{opening}</mo><mtable",
+                                f'<mrow><mo stretchy="true" fence="true" form="prefix">{opening}</mo><mtable')
+        mathml = mathml.replace(f"</mtable><mo>{closing}</mo>",
+                                f'</mtable><mo stretchy="true" fence="true" form="postfix">{closing}</mo></mrow>')
+    return mathml
 
 
 def on_page_content(html_text: str, **kwargs: Any) -> str:
