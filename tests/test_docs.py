@@ -47,6 +47,9 @@ def test_every_tutorial_runs_and_has_a_figure() -> None:
         shown = re.findall(r"\]\(\.\./images/tutorials/([^)]+\.png)\)", text)
         assert saved and set(saved) == set(shown), page.name
         assert "plot." in text, f"{page.name}: its figure comes from screwkit.plot"
+        assert "$$" in text, f"{page.name}: the chapter's formulas"
+        assert "## Where screwkit differs from the book library" in text, page.name
+        assert re.search(r"```python\n.*?```\n\n```text\n", text, flags=re.DOTALL), f"{page.name}: an output shown"
         for name in shown:
             assert (runner.FIGURES / name).is_file(), f"{name}: run `make docs` (docs/make_figures.py)"
 
