@@ -41,6 +41,7 @@ def test_page_examples_run(page: Path, tmp_path: Path, monkeypatch: pytest.Monke
 def test_every_tutorial_runs_and_has_a_figure() -> None:
     pages = runner.tutorial_pages()
     assert [p.name[:4] for p in pages] == ["ch02", "ch03", "ch04", "ch05", "ch06", "ch08", "ch09", "ch11", "ch13"]
+    every = set()
     for page in pages:
         text = page.read_text("utf-8")
         saved = re.findall(r'savefig\("([^"]+\.png)"', text)
@@ -52,6 +53,8 @@ def test_every_tutorial_runs_and_has_a_figure() -> None:
         assert re.search(r"```python\n.*?```\n\n```text\n", text, flags=re.DOTALL), f"{page.name}: an output shown"
         for name in shown:
             assert (runner.FIGURES / name).is_file(), f"{name}: run `make docs` (docs/make_figures.py)"
+        every |= set(shown)
+    assert {p.name for p in runner.FIGURES.iterdir()} == every, "docs/images/tutorials holds the pages' figures only"
 
 
 # ---------------------------------------------------------------- the runner itself
