@@ -66,6 +66,10 @@ docs: build $(VENV)/.docs-deps  ## the documentation site into site/ (MkDocs Mat
 	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --quiet
 	@echo "site/: $$(find site -name index.html | wc -l) pages"
 
+.PHONY: screenshots
+screenshots: build $(VENV)/.browser  ## retake the viewer's screenshots in docs/images (tests/test_view.py)
+	SCREWKIT_DOCS_IMAGES=1 $(BIN)/python -m pytest -q tests/test_view.py
+
 .PHONY: test-rs
 test-rs:  ## Rust unit, property and doc tests, then the core's unit tests on the portable path
 	cargo test --workspace --quiet

@@ -1,16 +1,19 @@
 """screwkit.view as a person sees it: a real headless Chromium (Debian's `chromium`, driven by
 Playwright) opens the viewer's page; the robot must be drawn (pixels differ from the empty scene)
 and `show(q2)` must move it (the pixels that change lie where the robot is). The screenshots of the
-UR5, the Panda and the youBot in docs/images/ are written here.
+UR5, the Panda and the youBot are taken here: into docs/images/ with SCREWKIT_DOCS_IMAGES=1
+(`make screenshots`), else into a scratch folder, so a test run leaves the tracked files alone.
 
 A missing browser is a failure, not a skip: `make test` installs it (`make browser`)."""
 
 from __future__ import annotations
 
 import io
+import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -20,6 +23,7 @@ from helpers import urdf_path
 from screwkit import robots
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "images"
+SCRATCH = Path(tempfile.mkdtemp(prefix="screwkit-view-"))
 CHROMIUM = "/usr/bin/chromium"
 # Narrower than about 500 px, viser lays its control panel over the bottom of the scene.
 VIEWPORT = {"width": 640, "height": 480}
@@ -145,8 +149,9 @@ def save_docs_screenshot(pg, name: str) -> None:
     shot = settled(pg)
     from PIL import Image
 
-    DOCS.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(shot.astype(np.uint8)).save(DOCS / f"{name}.png")
+    folder = DOCS if os.environ.get("SCREWKIT_DOCS_IMAGES") == "1" else SCRATCH
+    folder.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(shot.astype(np.uint8)).save(folder / f"{name}.png")
 
 
 def test_youbot_capstone_is_drawn_and_moves(page):
