@@ -15,21 +15,16 @@
 //! from the tip as composite quantities Ĝ_k = Σ_{i≥k} G_i and B̂_k = Σ_{i≥k} B_i:
 //!
 //!   C_jk = S_jᵀ (Ĝ_k Ṡ_k + B̂_k S_k) for j ≤ k,   C_jk = (Ĝ_j S_j)ᵀ Ṡ_k + (B̂_jᵀ S_j)ᵀ S_k for j > k.
-
 //!
-//! For rigid bodies (every G_i of the rigid-body form, as the compiled kernels need too) nothing
-//! 6×6 is formed: G = [[A, [b]], [[b]ᵀ, m·1]] is kept as (m, b, A) and moved to {s} by
-//! [`RigidInertia::congruence`]; its rate is Ġ = [[Ȧ, [ḃ]], [[ḃ]ᵀ, 0]] with ḃ = ω × b + m v (the
-//! linear part of G V) and Ȧ = [ω]A − A[ω] + 2(b·v) 1 − v bᵀ − b vᵀ (points moving as ṗ = ω × p + v);
-//! and since [F]˜ is skew-symmetric, B̂ S = ½([Ĥ]˜ + Ġ) S and B̂ᵀ S = ½(Ġ − [Ĥ]˜) S with Ĥ the sum
-//! of the G_i V_i. The composites are then 25 numbers, and each product a few cross products.
+//! That is the book form, here with 6×6 matrices (for inertias of any form). For rigid bodies
+//! the compiled kernel (`kernels::dynamics`) computes the same sums with each inertia, its rate
+//! and the composites in their 10-number forms, in joint 0's frame.
 
 use super::common::{ad_v_transpose, congruence};
 use crate::error::{Error, Result};
-use crate::kernels::rigid_inertia::RigidInertia;
-use crate::model::{CoriolisLink, Robot, Workspace};
+use crate::model::{Robot, Workspace};
 use crate::rigid::{skew, Se3, Twist, Wrench};
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix6, Vector6};
 
 /// [F]˜ for F = (m, f): the 6×6 with [F]˜ V = −[ad_V]ᵀ F = [[−[m], −[f]], [−[f], 0]] V.
 fn wrench_cross(f: &Vector6<f64>) -> Matrix6<f64> {
@@ -40,86 +35,6 @@ fn wrench_cross(f: &Vector6<f64>) -> Matrix6<f64> {
     x.fixed_view_mut::<3, 3>(0, 3).copy_from(&-ff);
     x.fixed_view_mut::<3, 3>(3, 0).copy_from(&-ff);
     x
-}
-
-fn halves(x: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    (x.fixed_rows::<3>(0).into_owned(), x.fixed_rows::<3>(3).into_owned())
-}
-
-fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
-    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
-}
-
-/// G y = (A ω + b × v, ω × b + m v) for G = (m, b, A).
-fn rigid_times(g: &RigidInertia, y: &Vector6<f64>) -> Vector6<f64> {
-    let (w, v) = halves(y);
-    join(&(g.a * w + g.b.cross(&v)), &(w.cross(&g.b) + v * g.m))
-}
-
-/// The composites Ĝ_k = Σ_{i≥k} G_i and B̂_k = Σ_{i≥k} B_i, summed from the tip.
-trait Composite {
-    fn add(&mut self, link: &CoriolisLink);
-    /// (Ĝ Ṡ + B̂ S, Ĝ S, B̂ᵀ S).
-    fn products(&self, s: &Vector6<f64>, s_dot: &Vector6<f64>) -> [Vector6<f64>; 3];
-}
-
-/// Ĝ and B̂ as 6×6 matrices.
-#[derive(Default)]
-struct General {
-    g: Matrix6<f64>,
-    b: Matrix6<f64>,
-}
-
-impl Composite for General {
-    fn add(&mut self, link: &CoriolisLink) {
-        self.g += link.g;
-        self.b += link.b;
-    }
-    fn products(&self, s: &Vector6<f64>, s_dot: &Vector6<f64>) -> [Vector6<f64>; 3] {
-        [self.g * s_dot + self.b * s, self.g * s, self.b.tr_mul(s)]
-    }
-}
-
-/// Ĝ as (m, b, A), Ĥ = Σ G_i V_i, and Ȧ summed (ḃ summed is Ĥ's linear part).
-#[derive(Default)]
-struct Rigid {
-    g: RigidInertia,
-    h: Vector6<f64>,
-    a_dot: Matrix3<f64>,
-}
-
-impl Composite for Rigid {
-    fn add(&mut self, link: &CoriolisLink) {
-        self.g.m += link.rigid.m;
-        self.g.b += link.rigid.b;
-        self.g.a += link.rigid.a;
-        self.h += link.h;
-        self.a_dot += link.a_dot;
-    }
-    fn products(&self, s: &Vector6<f64>, s_dot: &Vector6<f64>) -> [Vector6<f64>; 3] {
-        let (w, v) = halves(s);
-        let (hm, hf) = halves(&self.h);
-        // ½ [Ĥ]˜ S = ½ (−m̂ × ω − f̂ × v, −f̂ × ω), and ½ Ġ S = ½ (Ȧ ω + ḃ × v, ω × ḃ), ḃ = f̂.
-        let p = join(&(-(hm.cross(&w) + hf.cross(&v))), &(-hf.cross(&w))) * 0.5;
-        let q = join(&(self.a_dot * w + hf.cross(&v)), &w.cross(&hf)) * 0.5;
-        [rigid_times(&self.g, s_dot) + p + q, rigid_times(&self.g, s), q - p]
-    }
-}
-
-/// C_jk = S_jᵀ (Ĝ_k Ṡ_k + B̂_k S_k) for j ≤ k, C_kj = (Ĝ_k S_k)ᵀ Ṡ_j + (B̂_kᵀ S_k)ᵀ S_j for j < k.
-fn fill<K: Composite + Default>(links: &[CoriolisLink], c: &mut [f64]) {
-    let n = links.len();
-    let mut composite = K::default();
-    for k in (0..n).rev() {
-        composite.add(&links[k]);
-        let [x, y, z] = composite.products(&links[k].s, &links[k].s_dot);
-        for j in 0..=k {
-            c[j * n + k] = links[j].s.dot(&x);
-        }
-        for j in 0..k {
-            c[k * n + j] = y.dot(&links[j].s_dot) + z.dot(&links[j].s);
-        }
-    }
 }
 
 /// # The Coriolis matrix (Chapter 8)
@@ -142,46 +57,46 @@ impl Robot {
                 got: format!("{} values", c.len()),
             });
         }
+        if let Some(kernel) = &d.kernel {
+            kernel.coriolis(q, dq, &mut ws.motions, &mut ws.coriolis_kernel, c);
+            return Ok(());
+        }
         let links = &mut ws.coriolis;
-        // Forward: T_{i,0}, S_i, V_i, Ṡ_i, and G_i with its rate (or B_i) in {s}.
+        // Forward: T_{i,0}, S_i, V_i, Ṡ_i, G_i and B_i in {s}.
         let (mut t_i0, mut v) = (Se3::identity(), Vector6::zeros());
         for (i, link) in links.iter_mut().enumerate() {
             t_i0 = d.transform(i, q[i]) * t_i0;
             let s = t_i0.inverse().transform_twist(&d.axis(i)).to_vector();
             v += s * dq[i];
             let twist = Twist::from_vector(&v);
+            let g = congruence(&t_i0, &d.inertia(i));
+            let gv = g * v;
+            // [ad_V]ᵀ G column by column: each column of G is a wrench, moved by cross products
+            // (half the work of the 6×6 product).
+            let mut ad_t_g = Matrix6::zeros();
+            for (mut out, col) in ad_t_g.column_iter_mut().zip(g.column_iter()) {
+                let w = Wrench::new(col.fixed_rows::<3>(0).into_owned(), col.fixed_rows::<3>(3).into_owned());
+                out.copy_from(&ad_v_transpose(&twist, &w).to_vector());
+            }
             link.s = s;
             link.s_dot = twist.bracket(&Twist::from_vector(&s)).to_vector();
-            if let Some(rigid) = &d.rigid {
-                let g = rigid[i].congruence(&t_i0);
-                let (w, lin) = (twist.w, twist.v);
-                let k = skew(&w) * g.a;
-                let mut a_dot = k + k.transpose() - lin * g.b.transpose() - g.b * lin.transpose();
-                let diag = 2.0 * g.b.dot(&lin);
-                a_dot[(0, 0)] += diag;
-                a_dot[(1, 1)] += diag;
-                a_dot[(2, 2)] += diag;
-                link.h = rigid_times(&g, &v);
-                link.a_dot = a_dot;
-                link.rigid = g;
-            } else {
-                let g = congruence(&t_i0, &d.inertia(i));
-                let gv = g * v;
-                // [ad_V]ᵀ G column by column: each column of G is a wrench, moved by cross
-                // products (half the work of the 6×6 product).
-                let mut ad_t_g = Matrix6::zeros();
-                for (mut out, col) in ad_t_g.column_iter_mut().zip(g.column_iter()) {
-                    let w = Wrench::new(col.fixed_rows::<3>(0).into_owned(), col.fixed_rows::<3>(3).into_owned());
-                    out.copy_from(&ad_v_transpose(&twist, &w).to_vector());
-                }
-                link.b = 0.5 * (wrench_cross(&gv) - ad_t_g - ad_t_g.transpose());
-                link.g = g;
-            }
+            link.b = 0.5 * (wrench_cross(&gv) - ad_t_g - ad_t_g.transpose());
+            link.g = g;
         }
-        if d.rigid.is_some() {
-            fill::<Rigid>(links, c);
-        } else {
-            fill::<General>(links, c);
+        // Backward: the composite Ĝ_k and B̂_k from the tip, then row k and column k of C.
+        let (mut g_hat, mut b_hat) = (Matrix6::zeros(), Matrix6::zeros());
+        for k in (0..n).rev() {
+            g_hat += links[k].g;
+            b_hat += links[k].b;
+            let (s_k, s_dot_k) = (links[k].s, links[k].s_dot);
+            let x = g_hat * s_dot_k + b_hat * s_k;
+            for j in 0..=k {
+                c[j * n + k] = links[j].s.dot(&x);
+            }
+            let (y, z) = (g_hat * s_k, b_hat.tr_mul(&s_k));
+            for j in 0..k {
+                c[k * n + j] = y.dot(&links[j].s_dot) + z.dot(&links[j].s);
+            }
         }
         Ok(())
     }
@@ -235,12 +150,12 @@ mod tests {
     }
 
     #[test]
-    fn the_rigid_form_equals_the_6x6_form_and_general_inertias_take_the_6x6_form() {
+    fn the_kernel_equals_the_book_form_and_general_inertias_take_the_book_form() {
         for r in [load("ur5").unwrap(), mixed_robot(), random_chain(7)] {
             let n = r.dof();
             let (q, dq, _) = state(n, 0.4);
             let mut general = r.clone();
-            general.dynamics.as_mut().unwrap().rigid = None;
+            general.dynamics.as_mut().unwrap().kernel = None;
             let (a, b) = (
                 r.coriolis_matrix(&q, &dq).unwrap(),
                 general.coriolis_matrix(&q, &dq).unwrap(),
@@ -259,7 +174,7 @@ mod tests {
         let r =
             crate::model::Robot::from_book_lists(ur5.link_frames().unwrap().to_vec(), g, ur5.screws_space().to_vec())
                 .unwrap();
-        assert!(r.dynamics.as_ref().unwrap().rigid.is_none());
+        assert!(r.dynamics.as_ref().unwrap().kernel.is_none());
         let (q, dq, _) = state(6, 0.8);
         let (c, reference) = (r.coriolis_matrix(&q, &dq).unwrap(), christoffel_form(&r, &q, &dq));
         assert!((&c - &reference).amax() <= 1e-12 * reference.amax().max(1.0));

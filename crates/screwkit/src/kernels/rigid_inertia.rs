@@ -10,7 +10,7 @@ use crate::rigid::{Se3, SpatialInertia};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// (m, b = m·c, A) of G = [[A, [b]], [[b]ᵀ, m·1]].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RigidInertia {
     pub(crate) m: f64,
     pub(crate) b: Vector3<f64>,

@@ -135,6 +135,15 @@ fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
                 "{name}: τ {}",
                 (&ta - &tb).amax()
             );
+            let (ca, cb) = (
+                fast.coriolis_matrix(&q, &dq).unwrap(),
+                general.coriolis_matrix(&q, &dq).unwrap(),
+            );
+            assert!(
+                (&ca - &cb).amax() <= 1e-12 * cb.amax().max(1.0),
+                "{name}: C {}",
+                (&ca - &cb).amax()
+            );
             let fa = fast.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
             let fb = general.forward_dynamics(&q, &dq, ta.as_slice(), &g, &f_tip).unwrap();
             // θ̈ is as exact as M's conditioning allows: on the short chains the two paths agree

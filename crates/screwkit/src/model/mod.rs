@@ -15,7 +15,6 @@ pub mod urdf;
 pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
-pub(crate) use robot::CoriolisLink;
 pub use robot::{Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, Workspace, MODEL_TOLERANCE};
 
 /// The kinds of joint a serial chain is made of (MR §2.2; one degree of freedom each).

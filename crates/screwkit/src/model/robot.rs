@@ -2,7 +2,6 @@
 
 use super::JointKind;
 use crate::error::{ensure_finite, Error, Result};
-use crate::kernels::rigid_inertia::RigidInertia;
 use crate::rigid::inertia::{assess, Verdict};
 pub use crate::rigid::Frame;
 use crate::rigid::{InertiaDefect, Se3, SpatialInertia, Twist, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
@@ -119,8 +118,6 @@ pub(crate) struct DynamicsModel {
     /// the rigid-body form: they do unless built from arbitrary 6×6 matrices, which then take the
     /// book-form recursions of `crate::dynamics`.
     pub(crate) kernel: Option<crate::kernels::dynamics::DynamicsChain>,
-    /// The G_i as (m, b, A), under the same condition (the Coriolis matrix's compact form).
-    pub(crate) rigid: Option<Vec<RigidInertia>>,
 }
 
 impl DynamicsModel {
@@ -137,13 +134,11 @@ impl DynamicsModel {
             .collect();
         let m_inv: Vec<Se3> = frames.iter().map(Se3::inverse).collect();
         let kernel = crate::kernels::dynamics::DynamicsChain::compile(&a, &m_inv, g);
-        let rigid = g.iter().map(RigidInertia::from_matrix).collect();
         DynamicsModel {
             a,
             m_inv,
             g: g.to_vec(),
             kernel,
-            rigid,
         }
     }
 }
@@ -606,6 +601,7 @@ impl Robot {
             zeros: vec![0.0; n],
             joint_vector: vec![0.0; n],
             coriolis: vec![CoriolisLink::default(); n],
+            coriolis_kernel: vec![[0.0; crate::kernels::dynamics::CORIOLIS_SCRATCH]; n],
         }
     }
 
@@ -646,8 +642,10 @@ pub struct Workspace {
     pub(crate) zeros: Vec<f64>,
     /// A joint vector of scratch (M θ̇ for the kinetic energy).
     pub(crate) joint_vector: Vec<f64>,
-    /// The Coriolis matrix's per-link quantities (`crate::dynamics`).
+    /// The Coriolis matrix's per-link quantities (`crate::dynamics`, book form).
     pub(crate) coriolis: Vec<CoriolisLink>,
+    /// The same for the Coriolis kernel.
+    pub(crate) coriolis_kernel: Vec<crate::kernels::dynamics::CoriolisScratch>,
 }
 
 /// One link's quantities in {s} for the Coriolis matrix (`crate::dynamics`'s O(n²) form).
@@ -657,13 +655,10 @@ pub(crate) struct CoriolisLink {
     pub(crate) s: nalgebra::Vector6<f64>,
     /// Ṡ_i = [ad_{V_i}] S_i.
     pub(crate) s_dot: nalgebra::Vector6<f64>,
-    /// G_i in {s} and B_i, as 6×6 matrices (for inertias not of the rigid-body form).
+    /// G_i in {s}.
     pub(crate) g: Matrix6<f64>,
+    /// B_i.
     pub(crate) b: Matrix6<f64>,
-    /// For rigid bodies: G_i in {s} as (m, b, A), G_i V_i, and Ġ_i as (ḃ, Ȧ) (ṁ = 0).
-    pub(crate) rigid: RigidInertia,
-    pub(crate) h: nalgebra::Vector6<f64>,
-    pub(crate) a_dot: Matrix3<f64>,
 }
 
 #[cfg(test)]

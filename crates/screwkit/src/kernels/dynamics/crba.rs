@@ -58,33 +58,7 @@ impl DynamicsChain {
             x = crba_pose(j, x, &motions[i]);
             let s = moved_axis_of(j.axis, &x);
             out[..6].copy_from_slice(&[s[0][0], s[0][1], s[0][2], s[1][0], s[1][1], s[1][2]]);
-            // P = X J's rows (X's last row is (0, 0, 0, 1), so P's is J's), then
-            // Σ'_rc = Σ_l P_rl X_cl for c = r and c = r + 1 (mod 3); h' is P's last column.
-            let jc = &j.pseudo;
-            let p_entry = |r: usize, c: usize| {
-                x[2][r].maddc(
-                    jc[c][2],
-                    x[1][r].maddc(jc[c][1], x[0][r].maddc(jc[c][0], x[3][r] * jc[c][3])),
-                )
-            };
-            let entry =
-                |p: &[S; 4], c: usize| p[2].madd(x[2][c], p[1].madd(x[1][c], p[0].madd(x[0][c], p[3] * x[3][c])));
-            // Where S holds lanes of states, a row of P is used up as it is formed: fewer values
-            // live at once, so fewer spills to the stack. For one state, P whole first, which
-            // LLVM's straight-line vectoriser forms column by column. The same operations either
-            // way.
-            let lanes = std::mem::size_of::<S>() > std::mem::size_of::<f64>();
-            let whole: [[S; 4]; 3] = if lanes {
-                [[S::splat(0.0); 4]; 3]
-            } else {
-                build(|r| build(|c| p_entry(r, c)))
-            };
-            for r in 0..3 {
-                let p = if lanes { build(|c| p_entry(r, c)) } else { whole[r] };
-                out[6 + r] = entry(&p, r);
-                out[9 + r] = entry(&p, (r + 1) % 3);
-                out[12 + r] = p[3];
-            }
+            pseudo_in_base(j, &x, &mut out[6..]);
         }
         let zero = S::splat(0.0);
         let mut ic = [zero; 9];
@@ -119,11 +93,43 @@ impl DynamicsChain {
 
 /// X_i = X_{i−1} K_i⁻¹ T_z⁻¹ with T_z⁻¹ = (R_z(θ), −dẑ), on columns (see kinematics).
 #[inline(always)]
-fn crba_pose<S: Real>(j: &Joint, x: Columns<S>, motion: &[S; 3]) -> Columns<S> {
+pub(crate) fn crba_pose<S: Real>(j: &Joint, x: Columns<S>, motion: &[S; 3]) -> Columns<S> {
     let mut x = columns_times_const(&x, &j.k_inv);
     let [c, s, d] = *motion;
     columns_times_motion(j.axis, &mut x, &[c, s, -d]);
     x
+}
+
+/// Joint j's link's pseudo-inertia moved to {0'} by its pose `x` there, packed as in
+/// [`CrbaScratch`] (Σ''s diagonal, the entries beside it, h') into `out` (9 entries): of
+/// P Xᵀ with P = X J, only Σ''s six distinct entries are formed (h' is P's last column).
+#[inline(always)]
+pub(crate) fn pseudo_in_base<S: Real>(j: &Joint, x: &Columns<S>, out: &mut [S]) {
+    // P = X J's rows (X's last row is (0, 0, 0, 1), so P's is J's), then
+    // Σ'_rc = Σ_l P_rl X_cl for c = r and c = r + 1 (mod 3); h' is P's last column.
+    let jc = &j.pseudo;
+    let p_entry = |r: usize, c: usize| {
+        x[2][r].maddc(
+            jc[c][2],
+            x[1][r].maddc(jc[c][1], x[0][r].maddc(jc[c][0], x[3][r] * jc[c][3])),
+        )
+    };
+    let entry = |p: &[S; 4], c: usize| p[2].madd(x[2][c], p[1].madd(x[1][c], p[0].madd(x[0][c], p[3] * x[3][c])));
+    // Where S holds lanes of states, a row of P is used up as it is formed: fewer values live at
+    // once, so fewer spills to the stack. For one state, P whole first, which LLVM's
+    // straight-line vectoriser forms column by column. The same operations either way.
+    let lanes = std::mem::size_of::<S>() > std::mem::size_of::<f64>();
+    let whole: [[S; 4]; 3] = if lanes {
+        [[S::splat(0.0); 4]; 3]
+    } else {
+        build(|r| build(|c| p_entry(r, c)))
+    };
+    for r in 0..3 {
+        let p = if lanes { build(|c| p_entry(r, c)) } else { whole[r] };
+        out[r] = entry(&p, r);
+        out[3 + r] = entry(&p, (r + 1) % 3);
+        out[6 + r] = p[3];
+    }
 }
 
 /// The identity transform, as rows of [R p].

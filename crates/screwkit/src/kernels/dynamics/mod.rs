@@ -11,11 +11,13 @@
 //! as two 3-vectors, the symmetric 6×6 [`spatial6::Sym6`], the turns [`spatial6::KTurns`]).
 
 mod aba;
+mod coriolis;
 mod crba;
 mod rnea;
 mod spatial6;
 
 pub(crate) use aba::AbaJoint;
+pub(crate) use coriolis::{CoriolisScratch, CORIOLIS_SCRATCH};
 pub(crate) use crba::{CrbaScratch, CRBA_SCRATCH};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use crba::{CRBA_PAIRS_MAX, IDENTITY};
