@@ -12,6 +12,7 @@ Modules follow the book's chapters:
 - :mod:`screwkit.mechanisms`: Chapter 2, Grübler's formula and Pfaffian constraints.
 - :mod:`screwkit.mobile`: Chapter 13, wheeled bases, odometry, mobile manipulation, Lie brackets.
 - :mod:`screwkit.mr`: the book library's function names and signatures, a drop-in.
+- :mod:`screwkit.studies`: large studies (reachability maps, IK data sets, sweeps), here or on Dask.
 
 Conventions: twists are (ω, v), wrenches (m, f), SI units, radians. Every function takes one item
 or a batch with leading dimensions, and raises a :class:`ScrewkitError` (a ``ValueError``) for bad
