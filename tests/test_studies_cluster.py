@@ -164,3 +164,18 @@ def test_bad_clients_and_unpicklable_work_are_clear_errors(client, ur5, monkeypa
         studies.reachability(arm, client=client)
     assert isinstance(StudyError("x"), screwkit.ScrewkitError)
     assert time.monotonic() - t0 < 30
+
+
+def test_the_command_line_runs_a_study_on_the_scheduler(cluster, ur5, local_map, tmp_path):
+    import json
+
+    from screwkit.studies import ReachabilityMap
+    from screwkit.studies._cli import app
+    from typer.testing import CliRunner
+
+    out = tmp_path / "reach.npz"
+    res = CliRunner().invoke(app, ["reach", "ur5", "--voxel", "0.2", "--orientations", "12", "--out", str(out),
+                                   "--scheduler", cluster.scheduler_address, "--json"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["where"] == cluster.scheduler_address
+    assert ReachabilityMap.load(out) == local_map
