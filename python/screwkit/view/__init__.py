@@ -275,6 +275,17 @@ class Viewer:
         self._server.scene.add_icosphere(f"/{name}/dot", radius=length / 6, color=COLORS["target"], opacity=0.6)
         self._server.scene.add_label(f"/{name}/label", name)
 
+    def show_reachability(self, reach_map: Any, *, min_score: float = 0.0, cut: str | None = None,
+                          size: float = 0.8) -> None:
+        """A :class:`screwkit.studies.ReachabilityMap` as voxels coloured by score (viridis: dark
+        purple for few orientations, yellow for all): the reached ones, or those scoring at least
+        ``min_score``. ``cut`` hides half the sphere so the inside shows ("y": the + side of the
+        plane y = centre, "-y": the − side); each square's edge is ``size`` times the voxel. The
+        cameras turn to frame the sphere."""
+        from screwkit.view._reach import add_reachability
+
+        add_reachability(self._server, reach_map, min_score=min_score, cut=cut, size=size)
+
     def set_visible(self, visible: bool) -> None:
         """Shows or hides the robot (the overlays stay)."""
         for node in self._bodies:
