@@ -50,7 +50,7 @@ def test_import_costs_little_beyond_numpy():
 
 def test_import_loads_neither_plotting_nor_the_mr_layer():
     code = ("import sys, screwkit; print(sorted(m for m in sys.modules if m.startswith(('matplotlib', 'screwkit.mr', "
-            "'screwkit.cli', 'typer', 'rich', 'click'))))")
+            "'screwkit.cli', 'typer', 'rich', 'click', 'dask', 'distributed'))))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 

@@ -288,3 +288,58 @@ def capstone_error(result: Any, dt: float | None = None) -> Figure:
         ax.legend(loc="upper right", fontsize="small", ncols=3)
         ax.grid(alpha=0.3)
     return fig
+
+
+_SLICE_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def reachability_slice(reach_map: Any, axis: str = "z", at: float | None = None, *,
+                       value: str = "score") -> Figure:
+    """A slice of a :class:`screwkit.studies.ReachabilityMap`: the layer of voxels whose centres lie
+    nearest the plane ``axis`` = ``at`` (m; default: through the reach sphere's centre), coloured
+    by ``value`` ("score", the fraction of orientations reached, on [0, 1]; or "manipulability",
+    the best √det(J Jᵀ) there), with the reach sphere's outline. Voxels outside the sphere are
+    left blank."""
+    if axis not in _SLICE_AXES:
+        raise _core.ScrewkitError(f"axis: expected 'x', 'y' or 'z', got {axis!r}")
+    if value not in ("score", "manipulability"):
+        raise _core.ScrewkitError(f"value: expected 'score' or 'manipulability', got {value!r}")
+    a = _SLICE_AXES[axis]
+    u, v = [i for i in range(3) if i != a]
+    centers = np.asarray(reach_map.centers, dtype=float)
+    voxel, c = float(reach_map.voxel), np.asarray(reach_map.sphere_center, dtype=float)
+    plane = c[a] if at is None else float(at)
+    if not np.isfinite(plane) or abs(plane - c[a]) > reach_map.sphere_radius:
+        raise _core.ScrewkitError(f"at: {axis} = {at} m is outside the reach sphere "
+                                  f"({c[a] - reach_map.sphere_radius:.3f} to {c[a] + reach_map.sphere_radius:.3f} m)")
+    layer = c[a] + voxel * np.round((plane - c[a]) / voxel)
+    sel = np.abs(centers[:, a] - layer) < 0.25 * voxel
+    data = np.asarray(getattr(reach_map, value), dtype=float)[sel]
+    iu = np.round((centers[sel, u] - c[u]) / voxel).astype(int)
+    iv = np.round((centers[sel, v] - c[v]) / voxel).astype(int)
+    n = int(np.floor(reach_map.sphere_radius / voxel))
+    image = np.full((2 * n + 1, 2 * n + 1), np.nan)
+    image[iv + n, iu + n] = data  # rows: the second in-plane axis, upwards
+    fig, axes = _figure(height=6.0)
+    ax = axes[0, 0]
+    names = "xyz"
+    half = (n + 0.5) * voxel
+    vmax = 1.0 if value == "score" else (float(np.nanmax(image)) if np.any(image > 0) else 1.0)
+    im = ax.imshow(image, origin="lower", cmap="viridis", vmin=0.0, vmax=vmax, interpolation="nearest",
+                   extent=(c[u] - half, c[u] + half, c[v] - half, c[v] + half))
+    t = np.linspace(0.0, 2.0 * np.pi, 200)
+    r = np.sqrt(max(reach_map.sphere_radius**2 - (layer - c[a]) ** 2, 0.0))
+    ax.plot(c[u] + r * np.cos(t), c[v] + r * np.sin(t), color="0.5", linewidth=0.8, linestyle="--",
+            label="reach sphere")
+    ax.set_xlabel(f"{names[u]} (m)")
+    ax.set_ylabel(f"{names[v]} (m)")
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right", fontsize="small")
+    label = "fraction of orientations reached" if value == "score" else "best manipulability √det(J Jᵀ)"
+    fig.colorbar(im, ax=ax, label=label, shrink=0.8)
+    ax.set_title(f"{reach_map.robot_name}: {axis} = {layer:.3f} m, {voxel * 100:g} cm voxels, "
+                 f"{reach_map.orientations} orientations")
+    return fig
+
+
+__all__ += ["reachability_slice"]
