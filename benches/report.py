@@ -1,6 +1,7 @@
 """Assemble docs/benchmarks.md, the user page, from the fragments the bench scripts write.
 
-`make bench` runs `benches/compare.py`, `benches/methods.py`, `benches/ik.py` and `benches/native.py` with
+`make bench` runs `benches/compare.py`, `benches/methods.py`, `benches/ik.py`, `benches/native.py` and
+`benches/studies.py` with
 `--fragment target/bench/<name>.json`, then this script, which writes the page: a header (command,
 date, commit, CPU, versions), the goals and whether each is met, and one section per comparison.
 Nothing on the page is typed by hand; history and analysis go in docs/performance-notes.md.
@@ -32,9 +33,9 @@ ROOT = Path(__file__).resolve().parent.parent
 FRAGMENTS = ROOT / "target" / "bench"
 PAGE = ROOT / "docs" / "benchmarks.md"
 # The scripts whose fragments make the page; a missing one is an error (a partial run is not published).
-EXPECTED = ("compare", "methods", "ik", "native")
+EXPECTED = ("compare", "methods", "ik", "native", "studies")
 # Sections in the order a user reads them; keys not listed come after, in fragment order.
-ORDER = ("native", "native-batches", "native-codegen", "methods", "peers", "book", "ik", "trajectory")
+ORDER = ("native", "native-batches", "native-codegen", "methods", "peers", "book", "ik", "trajectory", "studies")
 HEADER_VERSIONS = {"Python": None, "numpy": "numpy", "pin": "pin", "screwkit": "screwkit"}
 
 INTRO = """\

@@ -92,6 +92,10 @@ def test_the_map_counts_every_orientation_and_its_best_manipulability(ur5, coars
     best = max(np.sqrt(abs(np.linalg.det(J @ J.T)))
                for sols in ur5.ik_all(T) for q in sols for J in [mr.JacobianSpace(ur5.screws_space, q)])
     np.testing.assert_allclose(coarse.manipulability[v], best, rtol=1e-9)
+    # On axis 1 nothing is reached: the wrist centre must stay d4 = 0.109 m off axis 1 (the
+    # shoulder offset) and the flange is only d6 = 0.082 m from it.
+    on_axis = np.linalg.norm(coarse.centers[:, :2], axis=1) < 1e-9
+    assert on_axis.sum() >= 9 and not coarse.reachable[on_axis].any()
     # Beyond the arm's reach (0.95 m, sampled above) nothing is reached.
     far = np.linalg.norm(coarse.centers - coarse.sphere_center, axis=1) > 1.0
     assert far.any() and not coarse.reachable[far].any()

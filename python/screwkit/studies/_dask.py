@@ -25,6 +25,8 @@ TASK_SECONDS = 1.0
 CONNECT_TIMEOUT = 10.0
 #: Tasks per worker at least, where the study is short enough to allow it, so all workers get work.
 TASKS_PER_WORKER = 2
+#: Items in the task that is timed to size the others.
+PROBE_ITEMS = 16
 #: Show a progress bar (when stderr is a terminal) from this many items.
 PROGRESS_MIN_ITEMS = 2_000
 
@@ -107,18 +109,21 @@ def _run_dask(client: Any, make_task: MakeTask, n: int, chunk_size: int | None, 
 
     results: dict[int, Any] = {}
     with _progress.bar(show, n, desc, unit) as bar:
-        start = 0
+        ranges = [(0, n)]
         if chunk_size is None:
-            # A probe task of a few items, timed on a worker, sets the chunk size; its answer is kept.
-            probe = min(n, 8)
-            (results[0], seconds), = _gather(client, [client.submit(_timed, make_task(0, probe), pure=False)])
+            # A probe task of a few items from the middle of the range (in a reachability map, the
+            # middle of the sphere: its dearest voxels, so the tasks come out at most about a
+            # second), timed on a worker, sets the chunk size; its answer is kept.
+            probe = min(n, PROBE_ITEMS)
+            a0 = (n - probe) // 2
+            (results[a0], seconds), = _gather([client.submit(_timed, make_task(a0, a0 + probe), pure=False)])
             bar.update(probe)
-            start = probe
+            ranges = [(0, a0), (a0 + probe, n)]
             workers = max(1, len(client.scheduler_info().get("workers", {})))
             per_item = max(seconds, 1e-6) / probe
-            spread = math.ceil((n - start) / (TASKS_PER_WORKER * workers))
+            spread = math.ceil((n - probe) / (TASKS_PER_WORKER * workers))
             chunk_size = max(1, min(round(TASK_SECONDS / per_item), spread))
-        bounds = [(a, min(n, a + chunk_size)) for a in range(start, n, chunk_size)]
+        bounds = [(a, min(hi, a + chunk_size)) for lo, hi in ranges for a in range(lo, hi, chunk_size)]
         futures = [client.submit(make_task(a, b), pure=False) for a, b in bounds]
         index = {f.key: i for i, f in enumerate(futures)}
         try:
@@ -132,7 +137,7 @@ def _run_dask(client: Any, make_task: MakeTask, n: int, chunk_size: int | None, 
     return [results[a] for a in sorted(results)]
 
 
-def _gather(client: Any, futures: list[Any]) -> list[Any]:
+def _gather(futures: list[Any]) -> list[Any]:
     out = [_result(f) for f in futures]
     for f in futures:
         f.release()
