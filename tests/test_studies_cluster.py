@@ -179,3 +179,17 @@ def test_the_command_line_runs_a_study_on_the_scheduler(cluster, ur5, local_map,
     assert res.exit_code == 0, res.output
     assert json.loads(res.stdout)["where"] == cluster.scheduler_address
     assert ReachabilityMap.load(out) == local_map
+
+
+def test_the_docs_page_examples_run(tmp_path, monkeypatch):
+    # docs/studies.md: here, on a LocalCluster of its own, and the slice figure.
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "studies.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert len(blocks) == 3
+    monkeypatch.chdir(tmp_path)
+    for code in blocks:
+        exec(compile(code, "docs/studies.md", "exec"), {"__name__": "docs_studies"})
+    assert (tmp_path / "reach.npz").exists() and (tmp_path / "reach_slice.png").stat().st_size > 10_000
