@@ -53,8 +53,6 @@ class IkDataset:
         return all(np.array_equal(getattr(self, f), getattr(other, f)) for f in _FIELDS) and \
             (self.robot_name, self.seed) == (other.robot_name, other.seed)
 
-    __hash__ = None  # type: ignore[assignment]
-
     def save(self, path: str | os.PathLike[str]) -> None:
         """Writes the data set to ``path`` as a numpy ``.npz`` archive (compressed, no pickles)."""
         np.savez_compressed(path, format=_FORMAT, robot_name=self.robot_name, seed=np.uint64(self.seed),

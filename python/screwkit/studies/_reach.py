@@ -208,8 +208,6 @@ class ReachabilityMap:
             (self.robot_name, self.voxel, self.orientations, self.seed, self.method, self.sphere_radius) == \
             (other.robot_name, other.voxel, other.orientations, other.seed, other.method, other.sphere_radius)
 
-    __hash__ = None  # type: ignore[assignment]
-
     @property
     def reachable(self) -> np.ndarray:
         """(K,) whether any sampled orientation is reached at the voxel."""
