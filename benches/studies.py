@@ -4,7 +4,8 @@ on a Dask LocalCluster of one and of two worker processes, and a paper estimate 
 
 Each worker is one process with one thread (`threads_per_worker=1`) whose native batches run on
 one core (`RAYON_NUM_THREADS=1`), so one worker to two is one core to two. The cluster's maps are
-checked to equal the local one bit for bit before anything is reported. The per-task figures come
+checked to equal the local one bit for bit before anything is reported. The one- and two-worker
+clusters are timed in alternation, so both see the same load on a shared machine. The per-task figures come
 from Dask's task stream: compute time as the worker measured it, and the overhead per task as
 (workers × wall time − Σ compute) / tasks; bytes are those of the pickled task and its result.
 
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import functools
 import math
+import os
 import pickle
 import sys
 import time
@@ -41,32 +43,51 @@ def voxel_count(radius: float, voxel: float) -> int:
     return int(sum(np.count_nonzero(x * x + yz <= radius * radius) for x in ticks))
 
 
-def on_cluster(workers: int, ur5, voxel: float, orientations: int, reference) -> dict:
+def timed_run(client, ur5, voxel: float, orientations: int, reference) -> dict:
+    """One study on `client`: wall time and the task stream's figures; the map must equal `reference`."""
     import cloudpickle
-    from distributed import Client, LocalCluster, get_task_stream
+    from distributed import get_task_stream
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      env={"RAYON_NUM_THREADS": "1"}) as cluster, Client(cluster) as client:
-        client.wait_for_workers(workers, timeout=60)
-        studies.reachability(ur5, voxel=0.5, orientations=2, client=client, progress=False)  # workers import screwkit
-        with get_task_stream(client) as stream:
-            t0 = time.perf_counter()
-            m = studies.reachability(ur5, voxel=voxel, orientations=orientations, client=client, progress=False)
-            wall = time.perf_counter() - t0
+    workers = len(client.scheduler_info()["workers"])
+    with get_task_stream(client) as stream:
+        t0 = time.perf_counter()
+        m = studies.reachability(ur5, voxel=voxel, orientations=orientations, client=client, progress=False)
+        wall = time.perf_counter() - t0
     assert m == reference, f"the map on {workers} workers differs from the local one"
     computes = [sum(s["stop"] - s["start"] for s in r["startstops"] if s["action"] == "compute") for r in stream.data]
     tasks = len(computes)
     chunk = math.ceil((len(m) - _dask.PROBE_ITEMS) / max(tasks - 1, 1))
     rotations = _reach.orientation_set(orientations)
     task = functools.partial(_reach._chunk, ur5, m.centers[:chunk], rotations, m.method, m.seed, 0)
-    result = task()
+    empty = functools.partial(_reach._chunk, ur5, m.centers[:0], rotations, m.method, m.seed, 0)
     return {"workers": workers, "wall": wall, "tasks": tasks, "chunk": chunk, "compute": float(sum(computes)),
             "task_median": float(np.median(computes)), "task_bytes": len(cloudpickle.dumps(task)),
-            "result_bytes": len(pickle.dumps(result)), "fixed_bytes": len(cloudpickle.dumps(
-                functools.partial(_reach._chunk, ur5, m.centers[:0], rotations, m.method, m.seed, 0)))}
+            "result_bytes": len(pickle.dumps(task())), "fixed_bytes": len(cloudpickle.dumps(empty))}
 
 
-def measure(voxel: float, orientations: int, figures: Path | None) -> dict:
+def on_clusters(ur5, voxel: float, orientations: int, reference, rounds: int) -> tuple[list[dict], list[float]]:
+    """The best run of each cluster (1 and 2 workers), timed in alternation `rounds` times so both see
+    the same load, and the speed-up within each round."""
+    from distributed import Client, LocalCluster
+
+    kw = {"threads_per_worker": 1, "processes": True, "dashboard_address": None, "env": {"RAYON_NUM_THREADS": "1"}}
+    with LocalCluster(n_workers=1, **kw) as c1, Client(c1) as one, LocalCluster(n_workers=2, **kw) as c2, \
+            Client(c2) as two:
+        for client, w in ((one, 1), (two, 2)):
+            client.wait_for_workers(w, timeout=60)
+            studies.reachability(ur5, voxel=0.5, orientations=2, client=client, progress=False)  # import screwkit
+        best: dict[int, dict] = {}
+        ratios = []
+        for _ in range(rounds):
+            pair = [timed_run(client, ur5, voxel, orientations, reference) for client in (one, two)]
+            ratios.append(pair[0]["wall"] / pair[1]["wall"])
+            for r in pair:
+                if r["workers"] not in best or r["wall"] < best[r["workers"]]["wall"]:
+                    best[r["workers"]] = r
+    return [best[1], best[2]], ratios
+
+
+def measure(voxel: float, orientations: int, figures: Path | None, rounds: int) -> dict:
     ur5 = robots.load("ur5")
     t0 = time.perf_counter()
     local = studies.reachability(ur5, voxel=voxel, orientations=orientations, progress=False)
@@ -77,10 +98,11 @@ def measure(voxel: float, orientations: int, figures: Path | None) -> dict:
         figures.mkdir(parents=True, exist_ok=True)
         for axis in ("y", "z"):
             plot.reachability_slice(local, axis).savefig(figures / f"reach_ur5_slice_{axis}.png", dpi=110)
-    runs = [on_cluster(w, ur5, voxel, orientations, local) for w in (1, 2)]
+    runs, ratios = on_clusters(ur5, voxel, orientations, local, rounds)
     return {"voxel": voxel, "orientations": orientations, "voxels": len(local), "reachable": int(local.reachable.sum()),
-            "mean_score": float(local.score.mean()), "local": t_local, "runs": runs,
-            "radius": local.sphere_radius, "paper_voxels": voxel_count(local.sphere_radius, PAPER_VOXEL)}
+            "mean_score": float(local.score.mean()), "local": t_local, "runs": runs, "ratios": ratios,
+            "load": os.getloadavg()[0], "radius": local.sphere_radius,
+            "paper_voxels": voxel_count(local.sphere_radius, PAPER_VOXEL)}
 
 
 def _bytes(n: float) -> str:
@@ -96,7 +118,8 @@ def render(f: dict) -> tuple[list[dict], list[dict]]:
 
     targets = f["voxels"] * f["orientations"]
     one, two = f["runs"]
-    speedup = one["wall"] / two["wall"]
+    ratios = f.get("ratios") or [one["wall"] / two["wall"]]
+    speedup = float(np.median(ratios))
     lines = [
         f"The UR5's reachability map (`screwkit.studies.reachability`): {f['voxels']:,} voxels of "
         f"{f['voxel'] * 100:g} cm in its reach sphere (radius {f['radius']:.3f} m), {f['orientations']} "
@@ -104,7 +127,10 @@ def render(f: dict) -> tuple[list[dict], list[dict]]:
         f"(`Robot.ik_all`: every solution, checked by FK, in the limits) with the best manipulability over the "
         f"solutions. {f['reachable']:,} voxels are reached, mean score {f['mean_score']:.3f}. Dask workers are "
         "processes of one thread on one core each (`RAYON_NUM_THREADS=1`); every cluster map equals the local "
-        "one bit for bit.",
+        f"one bit for bit. The two clusters run in alternation ({len(ratios)} rounds; best time each); the "
+        f"speed-up is the median of the per-round ratios ({', '.join(f'{r:.2f}x' for r in ratios)}). The machine's "
+        f"load average when it ended: {f.get('load', float('nan')):.1f} on {os.cpu_count()} cores (the other "
+        "engineers' builds and tests share it).",
         "",
         "| where | wall time | IK targets per second | tasks | median task | speed-up over 1 worker |",
         "|---|---|---|---|---|---|",
@@ -113,7 +139,7 @@ def render(f: dict) -> tuple[list[dict], list[dict]]:
     for r in (one, two):
         lines.append(f"| LocalCluster, {r['workers']} worker{'s' * (r['workers'] > 1)} | {r['wall']:.1f} s | "
                      f"{targets / r['wall']:,.0f} | {r['tasks']} | {r['task_median']:.2f} s | "
-                     f"{one['wall'] / r['wall']:.2f}x |")
+                     f"{'' if r is one else f'{speedup:.2f}x'} |")
     per_voxel = two["compute"] / f["voxels"]
     overhead = max(two["workers"] * two["wall"] - two["compute"], 0.0) / two["tasks"]
     per_voxel_bytes = (two["task_bytes"] - two["fixed_bytes"] + two["result_bytes"]) / two["chunk"]
@@ -141,7 +167,7 @@ def render(f: dict) -> tuple[list[dict], list[dict]]:
         f"{PAPER_WORKERS} |",
     ]
     title = "Studies on Dask: the UR5's reachability map"
-    measured = f"{speedup:.2f}x ({one['wall']:.1f} s on 1 worker, {two['wall']:.1f} s on 2)"
+    measured = f"{speedup:.2f}x (best {one['wall']:.1f} s on 1 worker, {two['wall']:.1f} s on 2)"
     return [section("studies", title, lines)], [
         goal("studies", f"reachability map, 1 to 2 Dask workers: at least {SPEEDUP_GOAL}x faster", measured,
              speedup >= SPEEDUP_GOAL)]
@@ -153,8 +179,9 @@ def main() -> None:
     parser.add_argument("--orientations", type=int, default=64, help="orientations per voxel, default 64")
     parser.add_argument("--fragment", metavar="PATH", help="also write the section as JSON for benches/report.py")
     parser.add_argument("--figures", type=Path, help="write the map's slices (reach_ur5_slice_*.png) there")
+    parser.add_argument("--rounds", type=int, default=3, help="alternating rounds of 1 and 2 workers (default 3)")
     args = parser.parse_args()
-    figures = measure(args.voxel, args.orientations, args.figures)
+    figures = measure(args.voxel, args.orientations, args.figures, args.rounds)
     sections, goals = render(figures)
     print(f"\n### {sections[0]['title']}\n\n{sections[0]['body']}\n")
     for g in goals:
