@@ -70,7 +70,7 @@ def on_clusters(ur5, voxel: float, orientations: int, reference, rounds: int) ->
     the same load, and the speed-up within each round."""
     from distributed import Client, LocalCluster
 
-    kw = {"threads_per_worker": 1, "processes": True, "dashboard_address": None, "env": {"RAYON_NUM_THREADS": "1"}}
+    kw = {"threads_per_worker": 1, "processes": True, "dashboard_address": ":0", "env": {"RAYON_NUM_THREADS": "1"}}
     with LocalCluster(n_workers=1, **kw) as c1, Client(c1) as one, LocalCluster(n_workers=2, **kw) as c2, \
             Client(c2) as two:
         for client, w in ((one, 1), (two, 2)):

@@ -23,7 +23,7 @@ from screwkit.studies import StudyError, _dask
 @pytest.fixture(scope="module")
 def cluster():
     # RAYON_NUM_THREADS=1: each worker process computes on one core, as threads_per_worker says.
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                       env={"RAYON_NUM_THREADS": "1"}) as c:
         yield c
 

@@ -25,8 +25,9 @@ TASK_SECONDS = 1.0
 CONNECT_TIMEOUT = 10.0
 #: Tasks per worker at least, where the study is short enough to allow it, so all workers get work.
 TASKS_PER_WORKER = 2
-#: Items in the task that is timed to size the others.
-PROBE_ITEMS = 16
+#: The probe tasks that are timed to size the others: how many, and items in each.
+PROBES = 8
+PROBE_ITEMS = 4
 #: Show a progress bar (when stderr is a terminal) from this many items.
 PROGRESS_MIN_ITEMS = 2_000
 
@@ -111,17 +112,21 @@ def _run_dask(client: Any, make_task: MakeTask, n: int, chunk_size: int | None, 
     with _progress.bar(show, n, desc, unit) as bar:
         ranges = [(0, n)]
         if chunk_size is None:
-            # A probe task of a few items from the middle of the range (in a reachability map, the
-            # middle of the sphere: its dearest voxels, so the tasks come out at most about a
-            # second), timed on a worker, sets the chunk size; its answer is kept.
-            probe = min(n, PROBE_ITEMS)
-            a0 = (n - probe) // 2
-            (results[a0], seconds), = _gather([client.submit(_timed, make_task(a0, a0 + probe), pure=False)])
-            bar.update(probe)
-            ranges = [(0, a0), (a0 + probe, n)]
+            # Probe tasks of a few items each, spread over the range (the cost of an item varies
+            # along it: in a reachability map, from a corner of the sphere that nothing reaches to
+            # its dear middle), timed on the workers, size the others; their answers are kept.
+            probes = _probe_ranges(n)
+            futures = [client.submit(_timed, make_task(a, b), pure=False) for a, b in probes]
+            seconds = 0.0
+            for (a, b), (out, dt) in zip(probes, _gather(futures), strict=True):
+                results[a] = out
+                seconds += dt
+                bar.update(b - a)
+            ranges = [(b0, a1) for (_, b0), (a1, _) in zip([(0, 0), *probes], [*probes, (n, n)], strict=True)]
+            probed = sum(b - a for a, b in probes)
             workers = max(1, len(client.scheduler_info().get("workers", {})))
-            per_item = max(seconds, 1e-6) / probe
-            spread = math.ceil((n - probe) / (TASKS_PER_WORKER * workers))
+            per_item = max(seconds, 1e-6) / probed
+            spread = math.ceil(max(n - probed, 1) / (TASKS_PER_WORKER * workers))
             chunk_size = max(1, min(round(TASK_SECONDS / per_item), spread))
         bounds = [(a, min(hi, a + chunk_size)) for lo, hi in ranges for a in range(lo, hi, chunk_size)]
         futures = [client.submit(make_task(a, b), pure=False) for a, b in bounds]
@@ -135,6 +140,19 @@ def _run_dask(client: Any, make_task: MakeTask, n: int, chunk_size: int | None, 
         finally:
             client.cancel([f for f in futures if f.status == "pending"])
     return [results[a] for a in sorted(results)]
+
+
+def _probe_ranges(n: int) -> list[tuple[int, int]]:
+    """PROBES ranges of PROBE_ITEMS items at the middles of PROBES equal parts of [0, n) (fewer
+    when n is small), in order and disjoint."""
+    size = min(PROBE_ITEMS, max(1, n // PROBES))
+    starts = sorted({min(n - size, (2 * k + 1) * n // (2 * PROBES) - size // 2) for k in range(PROBES)})
+    out: list[tuple[int, int]] = []
+    for a in starts:
+        a = max(a, out[-1][1] if out else 0)
+        if a < n:
+            out.append((a, min(n, a + size)))
+    return out
 
 
 def _gather(futures: list[Any]) -> list[Any]:
