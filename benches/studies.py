@@ -49,10 +49,12 @@ def timed_run(client, ur5, voxel: float, orientations: int, reference) -> dict:
     from distributed import get_task_stream
 
     workers = len(client.scheduler_info()["workers"])
+    cpu0 = client.run(time.process_time)
     with get_task_stream(client) as stream:
         t0 = time.perf_counter()
         m = studies.reachability(ur5, voxel=voxel, orientations=orientations, client=client, progress=False)
         wall = time.perf_counter() - t0
+    cpu = sum(t - cpu0[w] for w, t in client.run(time.process_time).items())
     assert m == reference, f"the map on {workers} workers differs from the local one"
     computes = [sum(s["stop"] - s["start"] for s in r["startstops"] if s["action"] == "compute") for r in stream.data]
     tasks = len(computes)
@@ -60,7 +62,8 @@ def timed_run(client, ur5, voxel: float, orientations: int, reference) -> dict:
     rotations = _reach.orientation_set(orientations)
     task = functools.partial(_reach._chunk, ur5, m.centers[:chunk], rotations, m.method, m.seed, 0)
     empty = functools.partial(_reach._chunk, ur5, m.centers[:0], rotations, m.method, m.seed, 0)
-    return {"workers": workers, "wall": wall, "tasks": tasks, "chunk": chunk, "compute": float(sum(computes)),
+    return {"workers": workers, "wall": wall, "cores": cpu / wall, "tasks": tasks, "chunk": chunk,
+            "compute": float(sum(computes)),
             "task_median": float(np.median(computes)), "task_bytes": len(cloudpickle.dumps(task)),
             "result_bytes": len(pickle.dumps(task())), "fixed_bytes": len(cloudpickle.dumps(empty))}
 
@@ -130,15 +133,19 @@ def render(f: dict) -> tuple[list[dict], list[dict]]:
         f"one bit for bit. The two clusters run in alternation ({len(ratios)} rounds; best time each); the "
         f"speed-up is the median of the per-round ratios ({', '.join(f'{r:.2f}x' for r in ratios)}). The machine's "
         f"load average when it ended: {f.get('load', float('nan')):.1f} on {os.cpu_count()} cores (the other "
-        "engineers' builds and tests share it).",
+        "engineers' builds and tests share it). *Cores the workers got* is the CPU time of the worker "
+        "processes over the wall time: where two workers get less than two cores, the machine, not the "
+        "scheduler, bounds the speed-up.",
         "",
-        "| where | wall time | IK targets per second | tasks | median task | speed-up over 1 worker |",
-        "|---|---|---|---|---|---|",
-        f"| this machine, no client (native batches) | {f['local']:.1f} s | {targets / f['local']:,.0f} | | | |",
+        "| where | wall time | IK targets per second | tasks | median task | cores the workers got | "
+        "speed-up over 1 worker |",
+        "|---|---|---|---|---|---|---|",
+        f"| this machine, no client (native batches) | {f['local']:.1f} s | {targets / f['local']:,.0f} | | | | |",
     ]
     for r in (one, two):
         lines.append(f"| LocalCluster, {r['workers']} worker{'s' * (r['workers'] > 1)} | {r['wall']:.1f} s | "
                      f"{targets / r['wall']:,.0f} | {r['tasks']} | {r['task_median']:.2f} s | "
+                     f"{r['cores']:.2f} | "
                      f"{'' if r is one else f'{speedup:.2f}x'} |")
     per_voxel = two["compute"] / f["voxels"]
     overhead = max(two["workers"] * two["wall"] - two["compute"], 0.0) / two["tasks"]
