@@ -147,6 +147,9 @@ def test_bad_clients_and_unpicklable_work_are_clear_errors(client, ur5, monkeypa
     monkeypatch.setattr(_dask, "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(StudyError, match="no Dask scheduler"):
         studies.ik_dataset(ur5, 10, client="tcp://127.0.0.1:9")
+    with LocalCluster(n_workers=0, processes=False, dashboard_address=":0") as empty, Client(empty) as idle:
+        with pytest.raises(StudyError, match="no worker"):
+            studies.sweep(abs, [1, 2], client=idle)
     with pytest.raises(StudyError, match="expected a dask.distributed.Client"):
         studies.ik_dataset(ur5, 10, client=42)
     lock = threading.Lock()
