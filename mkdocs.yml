@@ -74,6 +74,7 @@ nav:
       - "13. Wheeled mobile robots": tutorials/ch13-mobile.md
   - Command line: cli.md
   - Seeing: seeing.md
+  - Studies on Dask: studies.md
   - Coming from:
       - modern_robotics: coming-from-modern-robotics.md
       - Pinocchio: coming-from-pinocchio.md
@@ -91,6 +92,7 @@ nav:
       - screwkit.mobile: api/mobile.md
       - screwkit.plot: api/plot.md
       - screwkit.view: api/view.md
+      - screwkit.studies: api/studies.md
       - screwkit.mr: api/mr.md
   - Architecture: architecture.md
   - Benchmarks: benchmarks.md

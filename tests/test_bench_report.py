@@ -19,6 +19,7 @@ sys.path.insert(0, str(BENCHES))
 import compare  # noqa: E402
 import native  # noqa: E402
 import report  # noqa: E402
+import studies  # noqa: E402
 
 ROBOTS = ["UR5", "Panda", "random chain n=6"]
 
@@ -68,6 +69,12 @@ def fragments(tmp_path: Path) -> Path:
                                "| UR5 | `mass_matrix` | default | 400 ns | 1.70 µs | 0.24 |"])]
     report.write_fragment(folder / "methods.json", "benches/methods.py", methods,
                           [report.goal("methods", "every dynamics method: at most 0.5x", "worst 0.24x", True)])
+    run = {"workers": 1, "wall": 34.0, "tasks": 31, "chunk": 1500, "compute": 33.0, "task_median": 1.1,
+           "task_bytes": 45_000, "result_bytes": 25_000, "fixed_bytes": 8_700, "cores": 0.98}
+    figures = {"voxel": 0.05, "orientations": 64, "voxels": 45_025, "reachable": 28_487, "mean_score": 0.51,
+               "local": 40.0, "radius": 1.103, "paper_voxels": 5_625_901,
+               "runs": [run, run | {"workers": 2, "wall": 18.0, "compute": 34.0, "cores": 1.9}]}
+    report.write_fragment(folder / "studies.json", "benches/studies.py", *studies.render(figures))
     return folder
 
 
@@ -97,7 +104,8 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     headings = [line[3:] for line in lines if line.startswith("## ")]
     assert headings == ["The run", "Goals", "Native: the Rust core against Pinocchio's C++", "Native batches",
                         "From Python: every method, as users call it",
-                        "From Python: the book's library (`modern_robotics`)", "Inverse kinematics (Chapter 6)"]
+                        "From Python: the book's library (`modern_robotics`)", "Inverse kinematics (Chapter 6)",
+                        "Studies on Dask: the UR5's reachability map"]
     run = dict(re.findall(r"^\| (command|date|commit|machine|versions) \| (.*) \|$", page, flags=re.M))
     assert run["command"] == "`make bench`"
     assert run["commit"] == f"`{report.commit()}`"
@@ -108,10 +116,11 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     # The goals: native (met at 0.3x), the methods, the book's single calls (InverseDynamics missed) and
     # batches, IK.
     goals = next(t for t in tables(page) if t[0] == "| goal | measured | status |")[2:]
-    assert len(goals) == 5
-    assert sum(row.endswith("| met |") for row in goals) == 4
+    assert len(goals) == 6
+    assert sum(row.endswith("| met |") for row in goals) == 5
     assert sum(row.endswith("| **missed** |") for row in goals) == 1
-    assert "4 of 5 met." in page
+    assert "5 of 6 met." in page
+    assert "1.89x (best 34.0 s on 1 worker, 18.0 s on 2)" in page
     assert "at most 0.30x by the median of per-round ratios" in page
     assert "`InverseDynamics (UR5)` 300x (goal 1000x)" in page
     # Every table is well formed: a header, a separator, and rows of the header's width.

@@ -61,3 +61,17 @@ def test_bad_input_is_one_line_and_exit_2(runner, tmp_path, args, message):
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("screwkit study: error: ") and message in lines[0], res.stderr
     assert "Traceback" not in res.output
+
+
+def test_the_screwkit_command_mounts_the_study_group(runner, tmp_path):
+    from screwkit.cli import app as screwkit_app
+
+    res = runner.invoke(screwkit_app, ["study", "--help"])
+    assert res.exit_code == 0 and "reach" in res.stdout and "ik" in res.stdout
+    out = tmp_path / "reach.npz"
+    res = runner.invoke(screwkit_app, ["study", "reach", "ur5", "--voxel", "0.4", "--orientations", "4",
+                                       "--out", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    assert ReachabilityMap.load(out) == studies.reachability(robots.load("ur5"), voxel=0.4, orientations=4)
+    bad = runner.invoke(screwkit_app, ["study", "reach", "ur5", "--voxel", "0", "--out", str(out)])
+    assert bad.exit_code == 2 and "voxel" in bad.output and "Traceback" not in bad.output

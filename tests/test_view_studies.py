@@ -1,7 +1,7 @@
 """The reachability overlay of screwkit.view as a person sees it, in a real headless Chromium (the
 pattern and helpers of test_view.py): the voxels are drawn where the map is, in the ramp's colours
-from low to high score, the cut shows the inside, and docs/images/reach_ur5_view.png is written
-here. A missing browser is a failure, not a skip."""
+from low to high score, the cut shows the inside, and its screenshot is taken (into docs/images/reach_ur5_view.png with
+`make screenshots`). A missing browser is a failure, not a skip."""
 
 from __future__ import annotations
 

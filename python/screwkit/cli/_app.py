@@ -23,6 +23,7 @@ from screwkit.cli._args import CliError
 #: Sub-apps registered under a name: (name, module exposing ``app: typer.Typer``, help panel).
 #: Adding a group of commands is one line here, e.g. ``("study", "screwkit.studies._cli", "Studies"),``.
 SUB_APPS: tuple[tuple[str, str, str], ...] = (
+    ("study", "screwkit.studies._cli", "Studies"),
 )
 
 
