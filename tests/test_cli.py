@@ -262,7 +262,8 @@ def test_the_docs_examples_print_what_the_docs_say(tmp_path, monkeypatch):
     examples = docs_examples()
     assert len(examples) >= 25
     commands = {shlex.split(c)[1] for c, _ in examples}
-    assert commands >= set(COMMANDS) - {"demo", "view"}  # those two print timings or serve until stopped
+    # demo and study print timings, view serves until stopped (test_studies_cli.py runs study)
+    assert commands >= set(COMMANDS) - {"demo", "view", "study"}
     for command, expected in examples:
         argv = shlex.split(command)
         assert argv[0] == "screwkit"
