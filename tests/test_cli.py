@@ -23,7 +23,8 @@ from typer.testing import CliRunner
 Q = "0,-1.57,1.57,-1.57,-1.57,0"
 QV = np.array([0.0, -1.57, 1.57, -1.57, -1.57, 0.0])
 UR5 = robots.load("ur5")
-COMMANDS = ["robots", "info", "dof", "fk", "jacobian", "ik", "dyn", "sim", "traj", "plot", "demo", "capstone", "view", "study"]
+COMMANDS = ["robots", "info", "dof", "fk", "jacobian", "ik", "dyn", "sim", "traj", "plot", "demo", "capstone", "view",
+            "study"]
 
 
 def run(*args, code=0):
