@@ -131,6 +131,36 @@ pub enum Error {
         /// Iterations over all attempts.
         iterations: usize,
     },
+    /// A result or a copy of an input too large to allocate: refused before allocating.
+    #[error(
+        "{what}: {elements} values ({bytes} bytes) would not fit in memory (limit {limit} bytes: \
+         the memory available, at most 1 TiB); split the batch"
+    )]
+    TooLarge {
+        /// The argument or result, by name.
+        what: &'static str,
+        /// Its number of float64 values (`usize::MAX` if the count itself overflows).
+        elements: usize,
+        /// Its size in bytes (`usize::MAX` if that overflows).
+        bytes: usize,
+        /// The most bytes screwkit allocates for one array.
+        limit: usize,
+    },
+    /// A simulation whose state became non-finite or beyond
+    /// [`DIVERGENCE_BOUND`](crate::control::DIVERGENCE_BOUND): it stopped there.
+    #[error(
+        "the simulation diverged at step {step} (t = {time} s): the state is no longer finite or \
+         exceeds 1e100; lower the gains or the time step"
+    )]
+    Diverged {
+        /// The step (from 1) whose end state diverged; the steps before it are valid.
+        step: usize,
+        /// Its end time t = step · dt (s).
+        time: f64,
+    },
+    /// A long computation stopped at the caller's request (its progress callback said so).
+    #[error("interrupted")]
+    Interrupted,
     /// One item of a batch failed; `source` says how.
     #[error("item {index} of the batch: {source}")]
     InBatch {

@@ -27,6 +27,65 @@ use rayon::prelude::*;
 /// costs more than it saves (measured on a 2-core machine for `se3::exp`, about 60 ns an item).
 pub const PARALLEL_MIN_ITEMS: usize = 2048;
 
+/// The most bytes screwkit allocates for one array (an input's copy or a result), whatever the
+/// memory available: 2⁴⁰ (1 TiB).
+pub const MAX_BATCH_BYTES: usize = 1 << 40;
+
+/// Arrays smaller than this (256 MiB) are not compared with the memory available (finding it
+/// reads `/proc/meminfo`).
+pub const CHECK_AVAILABLE_FROM: usize = 256 << 20;
+
+/// The memory available for new allocations, in bytes: `MemAvailable` of `/proc/meminfo` on
+/// Linux, [`MAX_BATCH_BYTES`] where that cannot be read.
+#[must_use]
+pub fn available_memory() -> usize {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|text| {
+            let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+            let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+            kib.checked_mul(1024)
+        })
+        .map_or(MAX_BATCH_BYTES, |b| b.min(MAX_BATCH_BYTES))
+}
+
+/// The number of float64 values of an array of shape `dims`, after checking that it can be
+/// allocated: the count and its size in bytes must not overflow, and the size must be at most
+/// [`MAX_BATCH_BYTES`] and (from [`CHECK_AVAILABLE_FROM`] bytes) the memory available.
+///
+/// # Errors
+/// [`Error::TooLarge`] naming `what`, the size and the limit, before anything is allocated.
+///
+/// # Example
+/// ```
+/// use screwkit::batch::check_size;
+/// assert_eq!(check_size("q", &[1000, 6]).unwrap(), 6000);
+/// assert!(check_size("q", &[1 << 35, 6]).is_err()); // 1.6 TiB
+/// assert!(check_size("q", &[usize::MAX, 2]).is_err());
+/// ```
+pub fn check_size(what: &'static str, dims: &[usize]) -> Result<usize> {
+    let elements = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+    let bytes = elements.and_then(|e| e.checked_mul(std::mem::size_of::<f64>()));
+    let too_large = |limit| Error::TooLarge {
+        what,
+        elements: elements.unwrap_or(usize::MAX),
+        bytes: bytes.unwrap_or(usize::MAX),
+        limit,
+    };
+    match (elements, bytes) {
+        (Some(e), Some(b)) if b <= MAX_BATCH_BYTES => {
+            if b >= CHECK_AVAILABLE_FROM {
+                let limit = available_memory();
+                if b > limit {
+                    return Err(too_large(limit));
+                }
+            }
+            Ok(e)
+        }
+        _ => Err(too_large(MAX_BATCH_BYTES)),
+    }
+}
+
 /// Splits `shape` into its leading (batch) dimensions and a trailing item shape `item`.
 ///
 /// Returns the leading dimensions (empty for a single item).

@@ -9,7 +9,9 @@ mod task_space;
 
 pub use integrate::{step, Integrator};
 pub use joint_space::{computed_torque, computed_torque_book, ComputedTorque, Gains, Pid, Reference};
-pub use simulate::{simulate, simulate_control_book, Simulation, Torques};
+pub use simulate::{
+    simulate, simulate_control_book, simulate_partial, Divergence, Progress, Simulation, Torques, DIVERGENCE_BOUND,
+};
 pub use task_space::{TaskSpaceCommand, TaskSpacePi, PSEUDOINVERSE_TOLERANCE};
 
 use crate::error::Result;

@@ -40,15 +40,41 @@ pub struct Simulation {
     pub dq: Vec<f64>,
     /// τ over each step.
     pub tau: Vec<f64>,
+    /// Where the run diverged, for [`simulate_partial`]: the rows above stop before that step.
+    pub diverged: Option<Divergence>,
+}
+
+/// Where a simulation diverged: the first step whose end state is not finite or beyond
+/// [`DIVERGENCE_BOUND`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Divergence {
+    /// The step, from 1 (step k goes from t_{k-1} to t_k).
+    pub step: usize,
+    /// t_k = k dt (s).
+    pub time: f64,
+}
+
+/// A joint value or velocity beyond this magnitude (or NaN, or infinite) counts as divergence:
+/// no physical joint state comes near it, and one more step of the dynamics would overflow.
+pub const DIVERGENCE_BOUND: f64 = 1e100;
+
+/// A progress callback: called with the number of steps done; an error stops the run and is
+/// returned (a caller's way to cancel, e.g. [`Error::Interrupted`]).
+pub type Progress<'a> = &'a mut (dyn FnMut(usize) -> Result<()> + Send);
+
+fn diverged(q: &[f64], dq: &[f64]) -> bool {
+    q.iter().chain(dq).any(|x| !(x.abs() <= DIVERGENCE_BOUND))
 }
 
 /// Simulates the robot from (θ_0, θ̇_0) for `steps` steps of `dt` under the torques (held over
 /// each step) and the chosen integrator; `progress`, if given, is called with the number of
-/// steps done after each step.
+/// steps done after each step (and an error it returns stops the run).
 ///
 /// # Errors
 /// As [`step`] and the controller; [`Error::Shape`] for a torque vector or table of the wrong
-/// size, [`Error::InvalidArgument`] for zero steps.
+/// size, [`Error::InvalidArgument`] for zero steps; [`Error::Diverged`] when the state blows up
+/// (non-finite, or beyond [`DIVERGENCE_BOUND`]): [`simulate_partial`] returns the run up to there
+/// instead; whatever `progress` returns.
 ///
 /// # Example
 /// ```
@@ -71,7 +97,45 @@ pub fn simulate(
     steps: usize,
     integrator: Integrator,
     gravity: &Vector3<f64>,
-    mut progress: Option<&mut (dyn FnMut(usize) + Send)>,
+    progress: Option<Progress<'_>>,
+) -> Result<Simulation> {
+    let sim = simulate_partial(robot, q0, dq0, torques, dt, steps, integrator, gravity, progress)?;
+    match sim.diverged {
+        Some(Divergence { step, time }) => Err(Error::Diverged { step, time }),
+        None => Ok(sim),
+    }
+}
+
+/// [`simulate`], but a run that diverges at step k returns `Ok` with the rows up to step k − 1
+/// (the last finite state; t, θ, θ̇ of k rows, τ of k − 1) and `diverged` saying where.
+///
+/// # Errors
+/// As [`simulate`], except divergence.
+///
+/// # Example
+/// ```
+/// use screwkit::control::{simulate_partial, Integrator, Torques};
+/// use screwkit::model::load;
+/// use nalgebra::Vector3;
+/// let r = load("ur5").unwrap();
+/// let g = Vector3::new(0.0, 0.0, -9.81);
+/// // 1e12 N·m over steps of a second: the arm is thrown off at once.
+/// let sim = simulate_partial(&r, &[0.3; 6], &[0.0; 6], Torques::Constant(&[1e12; 6]), 1.0, 100,
+///                            Integrator::Euler, &g, None).unwrap();
+/// let d = sim.diverged.unwrap();
+/// assert_eq!(sim.t.len(), d.step);
+/// ```
+#[allow(clippy::too_many_arguments)] // as simulate
+pub fn simulate_partial(
+    robot: &Robot,
+    q0: &[f64],
+    dq0: &[f64],
+    torques: Torques<'_>,
+    dt: f64,
+    steps: usize,
+    integrator: Integrator,
+    gravity: &Vector3<f64>,
+    mut progress: Option<Progress<'_>>,
 ) -> Result<Simulation> {
     let n = robot.dof();
     robot.check_joints("q0", q0)?;
@@ -105,6 +169,7 @@ pub fn simulate(
         q: Vec::with_capacity((steps + 1) * n),
         dq: Vec::with_capacity((steps + 1) * n),
         tau: Vec::with_capacity(steps * n),
+        diverged: None,
     };
     out.t.push(0.0);
     out.q.extend_from_slice(&q);
@@ -121,13 +186,26 @@ pub fn simulate(
                 ensure_finite("tau (from the controller)", &tau)?;
             }
         }
-        step(robot, &mut q, &mut dq, &tau, gravity, &none, dt, integrator)?;
+        // τ and gravity are checked finite, so a non-finite input to the dynamics inside the step
+        // is an intermediate state that overflowed: divergence too (q, dq are then unchanged).
+        let blew_up = match step(robot, &mut q, &mut dq, &tau, gravity, &none, dt, integrator) {
+            Ok(()) => diverged(&q, &dq),
+            Err(e) if matches!(e.root(), Error::NonFinite { .. }) => true,
+            Err(e) => return Err(e),
+        };
+        if blew_up {
+            out.diverged = Some(Divergence {
+                step: k + 1,
+                time: (k + 1) as f64 * dt,
+            });
+            break;
+        }
         out.t.push((k + 1) as f64 * dt);
         out.q.extend_from_slice(&q);
         out.dq.extend_from_slice(&dq);
         out.tau.extend_from_slice(&tau);
         if let Some(p) = progress.as_mut() {
-            p(k + 1);
+            p(k + 1)?;
         }
     }
     Ok(out)
@@ -245,5 +323,77 @@ mod tests {
         assert!(simulate(&r, &z, &z, Torques::Constant(&z), 0.0, 10, Integrator::Rk4, &G, None).is_err());
         assert!(simulate(&r, &z, &z, Torques::Table(&z), 0.01, 10, Integrator::Rk4, &G, None).is_err());
         assert!(simulate(&r, &z, &z, Torques::Constant(&z), 0.01, 0, Integrator::Euler, &G, None).is_err());
+    }
+
+    #[test]
+    fn a_blow_up_is_an_error_and_the_partial_run_stops_before_it() {
+        let r = load("ur5").unwrap();
+        let (q0, tau) = ([0.3; 6], [1e12; 6]);
+        let run = |f: fn(
+            &Robot,
+            &[f64],
+            &[f64],
+            Torques<'_>,
+            f64,
+            usize,
+            Integrator,
+            &Vector3<f64>,
+            Option<Progress<'_>>,
+        ) -> Result<Simulation>| {
+            f(
+                &r,
+                &q0,
+                &[0.0; 6],
+                Torques::Constant(&tau),
+                1.0,
+                100,
+                Integrator::Euler,
+                &G,
+                None,
+            )
+        };
+        let Err(Error::Diverged { step, time }) = run(simulate) else {
+            panic!("expected divergence")
+        };
+        assert!(step > 1 && step < 100 && time == step as f64);
+        let part = run(simulate_partial).unwrap();
+        assert_eq!(part.diverged, Some(Divergence { step, time }));
+        assert_eq!(
+            (part.t.len(), part.q.len(), part.dq.len(), part.tau.len()),
+            (step, 6 * step, 6 * step, 6 * (step - 1))
+        );
+        assert!(part.q.iter().chain(&part.dq).all(|x| x.abs() <= DIVERGENCE_BOUND));
+        // a stable run is complete and says so
+        let z = [0.0; 6];
+        let calm = simulate_partial(&r, &z, &z, Torques::Constant(&z), 1e-3, 10, Integrator::Rk4, &G, None).unwrap();
+        assert_eq!((calm.diverged, calm.t.len()), (None, 11));
+    }
+
+    #[test]
+    fn an_error_from_the_progress_callback_stops_the_run() {
+        let r = load("ur5").unwrap();
+        let z = [0.0; 6];
+        let mut calls = 0;
+        let mut stop = |k: usize| {
+            calls += 1;
+            if k == 3 {
+                Err(Error::Interrupted)
+            } else {
+                Ok(())
+            }
+        };
+        let out = simulate(
+            &r,
+            &z,
+            &z,
+            Torques::Constant(&z),
+            1e-3,
+            100,
+            Integrator::Rk4,
+            &G,
+            Some(&mut stop),
+        );
+        assert_eq!(out, Err(Error::Interrupted));
+        assert_eq!(calls, 3);
     }
 }
