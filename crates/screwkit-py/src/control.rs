@@ -4,6 +4,7 @@ use crate::convert::{
     self, finite_vector, matrix, number_or_vector, row_or_rows, shape_error, to_array, transform, vector, Input,
 };
 use crate::errors::{to_py, OrRaise};
+use crate::interrupt::Poll;
 use crate::model::PyRobot;
 use nalgebra::Vector6;
 use pyo3::prelude::*;
@@ -71,15 +72,23 @@ fn reference(
 
 /// Reports to `callback(k)` (a Python callable: `screwkit.simulate` passes a tqdm bar's) about
 /// two hundred times in a run, taking the GIL back only for those calls. An exception the
-/// callback raises is dropped: reporting never stops a simulation.
-fn progress_reporter(steps: usize, callback: Py<PyAny>) -> impl FnMut(usize) + Send {
+/// callback raises is dropped: reporting never stops a simulation. Between reports it looks
+/// for Ctrl-C every 20 ms ([`Poll`]), which does stop it.
+fn progress_reporter(
+    steps: usize,
+    callback: Option<Py<PyAny>>,
+    poll: &mut Poll,
+) -> impl FnMut(usize) -> screwkit::Result<()> + Send + '_ {
     let every = (steps / 200).max(1);
     move |k| {
-        if k % every == 0 || k == steps {
-            Python::attach(|py| {
-                let _ = callback.call1(py, (k,));
-            });
+        if let Some(cb) = &callback {
+            if k % every == 0 || k == steps {
+                Python::attach(|py| {
+                    let _ = cb.call1(py, (k,));
+                });
+            }
         }
+        poll.check()
     }
 }
 
@@ -96,17 +105,44 @@ fn run<'py>(
 ) -> PyResult<Sim<'py>> {
     let n = robot.inner.dof();
     let r = &*robot.inner;
-    let mut reporter = progress.map(|cb| progress_reporter(steps, cb));
-    let p = reporter.as_mut().map(|f| f as &mut (dyn FnMut(usize) + Send));
-    let sim = py
-        .detach(|| ctl::simulate(r, q0, dq0, torques, dt, steps, integ, g, p))
-        .or_raise()?;
-    Ok((
-        to_array(py, sim.t, &[steps + 1])?,
-        to_array(py, sim.q, &[steps + 1, n])?,
-        to_array(py, sim.dq, &[steps + 1, n])?,
-        to_array(py, sim.tau, &[steps, n])?,
-    ))
+    for (what, count) in [("q", (steps.saturating_add(1), n)), ("tau", (steps, n))] {
+        screwkit::batch::check_size(what, &[count.0, count.1]).or_raise()?;
+    }
+    let mut poll = Poll::new();
+    let mut reporter = progress_reporter(steps, progress, &mut poll);
+    let sim = py.detach(|| ctl::simulate_partial(r, q0, dq0, torques, dt, steps, integ, g, Some(&mut reporter)));
+    drop(reporter);
+    let sim = poll.finish(sim)?;
+    let done = sim.t.len() - 1;
+    let arrays = (
+        to_array(py, sim.t, &[done + 1])?,
+        to_array(py, sim.q, &[done + 1, n])?,
+        to_array(py, sim.dq, &[done + 1, n])?,
+        to_array(py, sim.tau, &[done, n])?,
+    );
+    match sim.diverged {
+        None => Ok(arrays),
+        Some(d) => Err(diverged(py, d, arrays)),
+    }
+}
+
+/// `SimulationDivergedError` with its `step`, `time` and the partial `result` (t, q, dq, tau).
+fn diverged(py: Python<'_>, d: ctl::Divergence, partial: Sim<'_>) -> PyErr {
+    let err = to_py(&Error::Diverged {
+        step: d.step,
+        time: d.time,
+    });
+    let value = err.value(py);
+    let set = || -> PyResult<()> {
+        value.setattr("step", d.step)?;
+        value.setattr("time", d.time)?;
+        value.setattr("result", partial)?;
+        Ok(())
+    };
+    match set() {
+        Ok(()) => err,
+        Err(e) => e,
+    }
 }
 
 /// simulate_torques(robot, q0, dq0, tau, dt, steps, integrator="rk4", gravity=(0, 0, -9.81),

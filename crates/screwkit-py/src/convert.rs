@@ -39,6 +39,11 @@ pub(crate) struct Input {
 impl Input {
     /// Any array-like of numbers, as float64.
     pub(crate) fn new(obj: &Bound<'_, PyAny>, what: &'static str) -> PyResult<Self> {
+        // An array (a broadcast view of 2**33 rows, say) whose copy would not fit in memory is
+        // refused before copying.
+        if let Ok(a) = obj.cast::<PyUntypedArray>() {
+            batch::check_size(what, a.shape()).or_raise()?;
+        }
         // The common case: already a float64 array.
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             let shape = a.shape().to_vec();
@@ -544,16 +549,33 @@ pub(crate) fn link_frame_list(x: &Input, count: usize, tol: f64) -> PyResult<Vec
 }
 
 /// Targets T_sd (4, 4) or (..., 4, 4), each validated as a rigid motion; and the leading
-/// dimensions.
+/// dimensions. Millions of targets take a while to validate: in chunks with the GIL released,
+/// Ctrl-C checked between them.
 pub(crate) fn targets(t: &Bound<'_, PyAny>) -> PyResult<(Vec<Se3>, Vec<usize>)> {
     let x = Input::new(t, "T_sd")?;
     let lead = x.leading(&[4, 4])?;
-    let items = batch::map::<16, Se3>("T_sd", x.slice(), !lead.is_empty(), |m| {
-        transform_item("T_sd", m, screwkit::rigid::DEFAULT_TOLERANCE)
-    })
-    .or_raise()?;
+    let (values, batched) = (x.slice(), !lead.is_empty());
+    let valid = |m: &[f64; 16]| transform_item("T_sd", m, screwkit::rigid::DEFAULT_TOLERANCE);
+    if values.len() / 16 <= TARGETS_FIRST_CHUNK {
+        return Ok((batch::map::<16, Se3>("T_sd", values, batched, valid).or_raise()?, lead));
+    }
+    let mut items = Vec::with_capacity(values.len() / 16);
+    crate::interrupt::chunked(
+        t.py(),
+        values.len() / 16,
+        (TARGETS_FIRST_CHUNK, 1),
+        |a, b| {
+            let part = &values[a * 16..b * 16];
+            items.extend(batch::map::<16, Se3>("T_sd", part, batched, valid)?);
+            Ok(())
+        },
+        |_, _| Ok(()),
+    )?;
     Ok((items, lead))
 }
+
+/// The first chunk of targets to validate: a few milliseconds.
+const TARGETS_FIRST_CHUNK: usize = 16_384;
 
 /// Twists from the columns of a (6, n) array, as the book's Slist/Blist (a flat 6-vector is one
 /// axis, as the book's library also accepts).

@@ -69,6 +69,7 @@ pub(crate) fn unary<'py, const I: usize, const O: usize>(
     f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
     let lead = x.leading(item_in)?;
+    batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
     let out = run::<I, [f64; O]>(py, x, !lead.is_empty(), f)?;
     to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
 }
@@ -111,6 +112,7 @@ pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
     f: impl Fn(&[f64; I]) -> screwkit::Result<([f64; A], [f64; B])> + Sync + Send,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let lead = x.leading(item_in)?;
+    batch::check_size("the result", &shape_of(&lead, &[A + B])).or_raise()?;
     let out = run::<I, ([f64; A], [f64; B])>(py, x, !lead.is_empty(), f)?;
     let (first, second): (Vec<[f64; A]>, Vec<[f64; B]>) = out.into_iter().unzip();
     let first = to_array(py, first.into_flattened(), &shape_of(&lead, a))?;
@@ -136,6 +138,7 @@ pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
     }
     let lead = if lx.is_empty() { ly } else { lx };
     let batched = !lead.is_empty();
+    batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
     let (vx, vy, what) = (x.slice(), y.slice(), (x.what, y.what));
     let out = if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
         py.detach(|| batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f))
@@ -264,8 +267,9 @@ impl<F: Fn(&Robot, &mut Workspace, &[&[f64]], &mut [f64]) -> screwkit::Result<()
 
 /// The batch form of a robot method: the robot, every argument (the per-item ones as N rows
 /// side by side, the shared ones as one row), and the N results to write.
-pub(crate) trait BatchFn: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send {}
-impl<F: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send> BatchFn for F {}
+/// Called once per chunk of rows (see [`crate::interrupt::chunked`]).
+pub(crate) trait BatchFn: Fn(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send + Sync {}
+impl<F: Fn(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send + Sync> BatchFn for F {}
 
 /// A method without a batch kernel.
 pub(crate) type NoBatch = fn(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()>;
@@ -309,7 +313,7 @@ where
     /// leading dimensions) and one row of every shared one.
     pub(crate) fn batch<B>(self, batch: B) -> Method<R, B>
     where
-        B: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
+        B: BatchFn,
     {
         self.batch_if(true, batch)
     }
@@ -317,7 +321,7 @@ where
     /// [`Method::batch`] where the core has a kernel for these arguments only when `available`.
     pub(crate) fn batch_if<B>(self, available: bool, batch: B) -> Method<R, B>
     where
-        B: FnOnce(&Robot, &[&[f64]], &mut [f64]) -> screwkit::Result<()> + Send,
+        B: BatchFn,
     {
         Method {
             item: self.item,
@@ -386,8 +390,10 @@ impl PyRobot {
         }
         let kernel_form = !lead.is_empty() && n > 0 && args.iter().zip(&leads).all(|(a, l)| l.is_empty() == a.shared);
         let shape = shape_of(&lead, method.item());
-        let rows: usize = lead.iter().product();
-        let mut target = Target::new(out, &shape, rows * method.len)?;
+        // Refused before allocating: a result that would not fit in memory (or whose size overflows).
+        let total = batch::check_size("the result", &shape).or_raise()?;
+        let rows = batch::check_size("the batch", &lead).or_raise()?;
+        let mut target = Target::new(out, &shape, total)?;
         let out = target.slice()?;
         if lead.is_empty() {
             self.one_row_into(&values, &args, &method, out)?;
@@ -395,17 +401,30 @@ impl PyRobot {
         }
         let (robot, item_len) = (&*self.inner, method.len);
         let Method { row, batch, .. } = method;
-        let result = match batch {
-            Some(kernel) if kernel_form => without_gil_from(py, rows, || kernel(robot, &values, out)),
-            _ => {
-                let lens: Vec<usize> = args.iter().map(|a| a.len).collect();
-                let what = inputs.first().map_or("q", |x| x.what);
-                without_gil_from(py, rows, || {
-                    by_rows(robot, what, &values, &lens, rows, item_len, out, &row)
-                })
+        let lens: Vec<usize> = args.iter().map(|a| a.len).collect();
+        let what = inputs.first().map_or("q", |x| x.what);
+        // Rows a..b of every argument (a single row stays whole: it pairs with every row).
+        let part = |a: usize, b: usize| -> Vec<&[f64]> {
+            values
+                .iter()
+                .zip(&lens)
+                .map(|(v, len)| if v.len() == *len { *v } else { &v[a * len..b * len] })
+                .collect()
+        };
+        let kernel = batch.filter(|_| kernel_form);
+        let mut work = |a: usize, b: usize| -> screwkit::Result<()> {
+            let (vals, o) = (part(a, b), &mut out[a * item_len..b * item_len]);
+            match &kernel {
+                Some(k) => k(robot, &vals, o),
+                None => by_rows(robot, what, &vals, &lens, b - a, item_len, o, &row),
             }
         };
-        result.or_raise()?;
+        if rows < GIL_RELEASE_MIN_ROWS {
+            work(0, rows).or_raise()?;
+        } else {
+            // Long batches in chunks of about 20 ms, Ctrl-C checked between them.
+            crate::interrupt::chunked(py, rows, (CHUNK_FIRST_ROWS, CHUNK_ALIGN_ROWS), work, |_, _| Ok(()))?;
+        }
         target.finish(py, &shape)
     }
 
@@ -588,14 +607,11 @@ impl<'py> Target<'py> {
     }
 }
 
-/// Runs `f` without the GIL for batches of [`GIL_RELEASE_MIN_ROWS`] rows or more.
-fn without_gil_from<T: Send>(py: Python<'_>, rows: usize, f: impl FnOnce() -> T + Send) -> T {
-    if rows >= GIL_RELEASE_MIN_ROWS {
-        py.detach(f)
-    } else {
-        f()
-    }
-}
+/// The first chunk of a long robot batch: about a millisecond of a 6-joint arm's dynamics.
+const CHUNK_FIRST_ROWS: usize = 1024;
+/// Chunks of robot batches are whole tasks of the core's batch kernels (their
+/// `TASK_ROWS`), so no SIMD group of rows is split differently from the whole batch's.
+const CHUNK_ALIGN_ROWS: usize = 128;
 
 /// A batch row by row through the row form, one workspace per thread: the arguments side by side
 /// in one combined row per item (a single row repeated), checked finite as a whole.

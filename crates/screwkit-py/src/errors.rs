@@ -71,6 +71,14 @@ create_exception!(
     "Inverse kinematics that did not reach its tolerances; `best`, `error_omega` and `error_v` say how close it came."
 );
 
+create_exception!(
+    screwkit,
+    SimulationDivergedError,
+    ScrewkitError,
+    "A simulation whose state blew up (NaN, infinite, or beyond 1e100); `step` and `time` say where, \
+     `result` holds the run up to the last finite state."
+);
+
 /// The Python exception for a core error; a batch item's error keeps its class and says its index.
 pub(crate) fn to_py(e: &Error) -> PyErr {
     let msg = e.to_string();
@@ -85,6 +93,8 @@ pub(crate) fn to_py(e: &Error) -> PyErr {
         Error::Urdf { .. } => UrdfError::new_err(msg),
         Error::Model { .. } => ModelError::new_err(msg),
         Error::IkNotConverged { .. } => IkNotConvergedError::new_err(msg),
+        Error::Diverged { .. } => SimulationDivergedError::new_err(msg),
+        Error::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(msg),
         _ => ScrewkitError::new_err(msg),
     }
 }
@@ -139,5 +149,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ModelError", py.get_type::<ModelError>())?;
     m.add("NotAUnitQuaternionError", py.get_type::<NotAUnitQuaternionError>())?;
     m.add("IkNotConvergedError", py.get_type::<IkNotConvergedError>())?;
+    m.add("SimulationDivergedError", py.get_type::<SimulationDivergedError>())?;
     Ok(())
 }

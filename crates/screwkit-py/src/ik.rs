@@ -93,6 +93,42 @@ impl PyIkResult {
         }
     }
 
+    /// Pickles (and so copies) as its solutions, batch shape and tolerances.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        (
+            Vec<(Vec<f64>, bool, usize, usize, f64, f64)>,
+            Vec<usize>,
+            usize,
+            (f64, f64),
+        ),
+    )> {
+        let me = slf.get();
+        let py = slf.py();
+        let rebuild = py.import("screwkit._core")?.getattr("_ik_result_from_state")?;
+        let q = me.q.bind(py).cast::<numpy::PyUntypedArray>()?;
+        let shape = numpy::PyUntypedArrayMethods::shape(q).to_vec();
+        let (lead, n) = (shape[..shape.len() - 1].to_vec(), shape[shape.len() - 1]);
+        let sols = me
+            .solutions
+            .iter()
+            .map(|s| {
+                (
+                    s.q.clone(),
+                    s.converged,
+                    s.iterations,
+                    s.attempts,
+                    s.error_omega,
+                    s.error_v,
+                )
+            })
+            .collect();
+        Ok((rebuild, (sols, lead, n, me.tol)))
+    }
+
     fn __bool__(&self) -> PyResult<bool> {
         Err(crate::errors::ScrewkitError::new_err(
             "an IkResult has no truth value: test result.converged (or call result.check())",
@@ -212,13 +248,12 @@ impl PyRobot {
 
 /// Batches at least this long show a progress bar when stderr is a terminal.
 const IK_PROGRESS_MIN_TARGETS: usize = 20_000;
-/// With a bar, the batch is solved in chunks of this many targets or 1/50 of it, whichever is
-/// more (each chunk parallel, the GIL released), the bar advancing between them.
-const IK_PROGRESS_CHUNK: usize = 1024;
 
-/// `Robot::ik_batch`, whole when no bar is wanted, else chunk by chunk with a tqdm bar from
-/// `screwkit._progress` (which decides, as for `simulate`, whether to show one). Each target's
-/// solve depends only on its target, start and the options, so chunks change no answer.
+/// `Robot::ik_batch` in chunks of about 20 ms ([`crate::interrupt::chunked`]: Ctrl-C stops it
+/// between chunks), each solved in parallel with the GIL released, with a tqdm bar from
+/// `screwkit._progress` (which decides, as for `simulate`, whether to show one) advancing
+/// between them. Each target's solve depends only on its target, start and the options, so
+/// chunks change no answer.
 fn batch_with_progress(
     py: Python<'_>,
     robot: &screwkit::model::Robot,
@@ -231,40 +266,60 @@ fn batch_with_progress(
     let show: bool = helpers
         .call_method1("wanted", (progress, items.len(), IK_PROGRESS_MIN_TARGETS))?
         .extract()?;
-    if !show {
-        return py.detach(|| robot.ik_batch(items, starts, opts)).or_raise();
-    }
-    let bar = helpers.call_method1("bar", (true, items.len(), "ik", "target"))?;
-    let chunk = IK_PROGRESS_CHUNK.max(items.len() / 50);
+    let bar = if show {
+        Some(helpers.call_method1("bar", (true, items.len(), "ik", "target"))?)
+    } else {
+        None
+    };
     let mut out = Vec::with_capacity(items.len());
-    for (k, targets) in items.chunks(chunk).enumerate() {
-        let first = k * chunk;
-        let starts = if starts.len() > 1 {
-            &starts[first..first + targets.len()]
-        } else {
-            starts
-        };
-        let solved = py.detach(|| robot.ik_batch(targets, starts, opts));
-        let solved = match solved {
-            Ok(s) => s,
-            Err(Error::InBatch { index, source }) => {
-                bar.call_method0("close")?;
-                return Err(Error::InBatch {
-                    index: index + first,
-                    source,
-                })
-                .or_raise();
-            }
-            Err(e) => {
-                bar.call_method0("close")?;
-                return Err(e).or_raise();
-            }
-        };
-        out.extend(solved);
-        bar.call_method1("update", (targets.len(),))?;
+    let solved = crate::interrupt::chunked(
+        py,
+        items.len(),
+        (IK_FIRST_CHUNK, 1),
+        |a, b| {
+            let s = if starts.len() > 1 { &starts[a..b] } else { starts };
+            out.extend(robot.ik_batch(&items[a..b], s, opts)?);
+            Ok(())
+        },
+        |a, b| match &bar {
+            Some(bar) => bar.call_method1("update", (b - a,)).map(drop),
+            None => Ok(()),
+        },
+    );
+    if let Some(bar) = &bar {
+        bar.call_method0("close")?;
     }
-    bar.call_method0("close")?;
+    solved?;
     Ok(out)
+}
+
+/// The first chunk of a batched `Robot.ik`: a few milliseconds of a 6-joint arm's solves.
+const IK_FIRST_CHUNK: usize = 64;
+
+/// Rebuilds a pickled `IkResult` (see `IkResult.__reduce__`).
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+pub(crate) fn _ik_result_from_state(
+    py: Python<'_>,
+    solutions: Vec<(Vec<f64>, bool, usize, usize, f64, f64)>,
+    lead: Vec<usize>,
+    n: usize,
+    tol: (f64, f64),
+) -> PyResult<PyIkResult> {
+    let solutions = solutions
+        .into_iter()
+        .map(
+            |(q, converged, iterations, attempts, error_omega, error_v)| IkSolution {
+                q,
+                converged,
+                iterations,
+                attempts,
+                error_omega,
+                error_v,
+            },
+        )
+        .collect();
+    result(py, solutions, &lead, n, tol)
 }
 
 fn result(
@@ -392,6 +447,7 @@ pub(crate) fn ik_planar_3r<'py>(
 /// Adds this module's class and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyIkResult>()?;
+    m.add_function(wrap_pyfunction!(_ik_result_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(ik_newton, m)?)?;
     m.add_function(wrap_pyfunction!(ik_planar_2r, m)?)?;
     m.add_function(wrap_pyfunction!(ik_planar_3r, m)?)?;

@@ -1,0 +1,106 @@
+//! Ctrl-C during long native work.
+//!
+//! Python runs a signal's handler (SIGINT raises `KeyboardInterrupt`) only when the main thread
+//! checks for pending signals while holding the GIL. Native work that runs for seconds with the
+//! GIL released would delay that until it ends, so long work is cut into pieces of about
+//! [`POLL`] each: batches into chunks of rows ([`chunked`]), each run with the GIL released (and
+//! in parallel inside), signals checked between chunks; a simulation checks from its progress
+//! callback ([`Poll`]). On a signal the work stops at the next check, no rayon task is left
+//! running, and the handler's exception (`KeyboardInterrupt`) is raised to the caller.
+
+use crate::errors::OrRaise;
+use pyo3::prelude::*;
+use screwkit::Error;
+use std::time::{Duration, Instant};
+
+/// About how long native work runs between two looks for pending signals.
+pub(crate) const POLL: Duration = Duration::from_millis(20);
+
+/// Runs `work(start, end)` over the rows `0..total` in consecutive chunks, each with the GIL
+/// released, checking Python's signals between chunks (and calling `after(start, end)`, with the
+/// GIL, e.g. to advance a progress bar).
+///
+/// The first chunk has `first` rows; later ones are scaled so that each takes about [`POLL`]
+/// (between half and four times the previous, a multiple of `align` rows). An error of `work`
+/// stops the batch; an [`Error::InBatch`] index is made relative to the whole batch.
+///
+/// # Errors
+/// The first chunk's error, or the exception a signal handler raised (`KeyboardInterrupt`).
+pub(crate) fn chunked(
+    py: Python<'_>,
+    total: usize,
+    (first, align): (usize, usize),
+    mut work: impl FnMut(usize, usize) -> screwkit::Result<()> + Send,
+    mut after: impl FnMut(usize, usize) -> PyResult<()>,
+) -> PyResult<()> {
+    let align = align.max(1);
+    let mut size = first.max(align);
+    let mut start = 0;
+    while start < total {
+        let end = total.min(start + size);
+        let began = Instant::now();
+        py.detach(|| work(start, end))
+            .map_err(|e| match e {
+                Error::InBatch { index, source } => Error::InBatch {
+                    index: index + start,
+                    source,
+                },
+                other => other,
+            })
+            .or_raise()?;
+        py.check_signals()?;
+        after(start, end)?;
+        let took = began.elapsed().as_secs_f64().max(1e-6);
+        let scale = (POLL.as_secs_f64() / took).clamp(0.5, 4.0);
+        #[allow(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            clippy::cast_precision_loss
+        )]
+        let next = (size as f64 * scale) as usize;
+        size = (next / align * align).max(align);
+        start = end;
+    }
+    Ok(())
+}
+
+/// A looker for pending signals from inside native work that holds no GIL (a simulation's
+/// progress callback): [`Poll::check`] retakes the GIL at most every [`POLL`] to check, and
+/// keeps the handler's exception for [`Poll::finish`].
+pub(crate) struct Poll {
+    last: Instant,
+    pending: Option<PyErr>,
+}
+
+impl Poll {
+    pub(crate) fn new() -> Self {
+        Poll {
+            last: Instant::now(),
+            pending: None,
+        }
+    }
+
+    /// `Err(Error::Interrupted)` (the exception kept) once a signal handler raised.
+    pub(crate) fn check(&mut self) -> screwkit::Result<()> {
+        if self.pending.is_some() {
+            return Err(Error::Interrupted);
+        }
+        if self.last.elapsed() < POLL {
+            return Ok(());
+        }
+        self.last = Instant::now();
+        if let Err(e) = Python::attach(|py| py.check_signals()) {
+            self.pending = Some(e);
+            return Err(Error::Interrupted);
+        }
+        Ok(())
+    }
+
+    /// The kept exception, if a signal came, takes precedence over the work's result.
+    pub(crate) fn finish<T>(self, result: screwkit::Result<T>) -> PyResult<T> {
+        match self.pending {
+            Some(e) => Err(e),
+            None => result.or_raise(),
+        }
+    }
+}
