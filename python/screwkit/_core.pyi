@@ -92,7 +92,9 @@ __all__ = [
     "inertia_body_wrench",
     "inertia_kinetic_energy",
     "IkNotConvergedError",
+    "SimulationDivergedError",
     "IkResult",
+    "_ik_result_from_state",
     "ik_newton",
     "ik_planar_2r",
     "ik_planar_3r",
@@ -122,6 +124,12 @@ class IkNotConvergedError(ScrewkitError):
     error_omega: float
     error_v: float
     index: int | None
+
+class SimulationDivergedError(ScrewkitError):
+    step: int
+    time: float
+    # (t, q, dq, tau) from _core's simulate_*; screwkit.control.simulate puts a SimulationResult here.
+    result: Any
 
 # ---------------------------------------------------------------- SO(3)
 
@@ -370,6 +378,14 @@ class IkResult:
     def error_v(self) -> float | NDArray[np.float64]: ...
     def check(self) -> IkResult: ...
     def __bool__(self) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
+
+def _ik_result_from_state(
+    solutions: list[tuple[list[float], bool, int, int, float, float]],
+    lead: list[int],
+    n: int,
+    tol: tuple[float, float],
+) -> IkResult: ...
 
 def ik_newton(
     M: ArrayLike,

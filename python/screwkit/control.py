@@ -27,7 +27,8 @@ import numpy as np
 
 from screwkit import _core
 
-__all__ = ["PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque", "simulate"]
+__all__ = ["DIVERGENCE_BOUND", "PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque",
+           "simulate"]
 
 #: Runs of at least this many steps show their progress on stderr when it is a terminal.
 PROGRESS_MIN_STEPS = 20_000
@@ -102,23 +103,51 @@ class TaskSpacePI:
 @dataclass(frozen=True)
 class SimulationResult:
     """A simulated motion: ``t``, ``q``, ``dq`` at steps + 1 instants (row 0 the initial state)
-    and ``tau`` (steps, n), row k the torque held over [t_k, t_{k+1}]."""
+    and ``tau`` (steps, n), row k the torque held over [t_k, t_{k+1}]. A run that diverged and
+    was stopped (``on_divergence="stop"``) holds the rows up to the last finite state, and
+    ``diverged_step`` the step at which the state blew up (None for a complete run)."""
 
     t: np.ndarray
     q: np.ndarray
     dq: np.ndarray
     tau: np.ndarray
+    diverged_step: int | None = None
+
+
+#: A joint value or velocity beyond this magnitude (or NaN, or infinite) counts as divergence.
+DIVERGENCE_BOUND = 1e100
 
 
 def simulate(robot: _core.Robot, q0: Any, dq0: Any, controller_or_torques: Any, dt: float, steps: int,
-             integrator: str = "rk4", *, gravity: Any = None, progress: bool | None = None) -> SimulationResult:
+             integrator: str = "rk4", *, gravity: Any = None, progress: bool | None = None,
+             on_divergence: str = "raise") -> SimulationResult:
     """Simulates ``steps`` steps of ``dt`` from (q0, dq0) under ``controller_or_torques``: a
     torque vector (n,) held throughout, a table (steps, n) with one row per step, a
     :class:`PID` or :class:`ComputedTorque` (the whole loop runs in the core), or a callable
     ``f(t, q, dq) -> tau`` called at the start of each step. ``integrator`` is "euler",
     "semi-implicit-euler" or "rk4". A long run (≥ ``PROGRESS_MIN_STEPS``) shows a tqdm bar on
     stderr when that is a terminal; ``progress`` forces it on or off. The loop still runs in the
-    core with the GIL released; the core reports its steps to the bar about 200 times a run."""
+    core with the GIL released; the core reports its steps to the bar about 200 times a run,
+    and Ctrl-C stops it within about 20 ms (``KeyboardInterrupt``).
+
+    A run whose state blows up (NaN, infinite, or beyond ``DIVERGENCE_BOUND``: huge gains, a step
+    too large) raises :class:`screwkit.SimulationDivergedError` naming the step and the time,
+    its ``result`` the run up to the last finite state; with ``on_divergence="stop"`` that
+    partial result is returned instead (its ``diverged_step`` set)."""
+    if on_divergence not in ("raise", "stop"):
+        raise _core.ScrewkitError(f'on_divergence: expected "raise" or "stop", got {on_divergence!r}')
+    try:
+        return _simulate(robot, q0, dq0, controller_or_torques, dt, steps, integrator, gravity, progress)
+    except _core.SimulationDivergedError as e:
+        t, q, dq, tau = e.result
+        e.result = SimulationResult(t, q, dq, tau, diverged_step=e.step)
+        if on_divergence == "stop":
+            return e.result
+        raise
+
+
+def _simulate(robot: _core.Robot, q0: Any, dq0: Any, controller_or_torques: Any, dt: float, steps: int,
+              integrator: str, gravity: Any, progress: bool | None) -> SimulationResult:
     from screwkit._progress import bar, wanted  # on first use: import screwkit stays cheap
 
     show = wanted(progress, int(steps), PROGRESS_MIN_STEPS)
@@ -150,6 +179,20 @@ def _simulate_callable(robot: _core.Robot, q0: Any, dq0: Any, f: Callable[..., A
     q[0], dq[0] = np.asarray(q0, dtype=float), np.asarray(dq0, dtype=float)
     for k in range(steps):
         tau[k] = np.asarray(f(k * dt, q[k].copy(), dq[k].copy()), dtype=float)
-        q[k + 1], dq[k + 1] = _core.integrate_step(robot, q[k], dq[k], tau[k], dt, integrator, gravity=gravity)
+        try:
+            q[k + 1], dq[k + 1] = _core.integrate_step(robot, q[k], dq[k], tau[k], dt, integrator, gravity=gravity)
+            blew_up = not (np.all(np.abs(q[k + 1]) <= DIVERGENCE_BOUND)
+                           and np.all(np.abs(dq[k + 1]) <= DIVERGENCE_BOUND))
+        except _core.NonFiniteError:  # tau was finite: the state overflowed inside the step
+            blew_up = bool(np.all(np.isfinite(tau[k])))
+            if not blew_up:
+                raise
+        if blew_up:
+            e = _core.SimulationDivergedError(
+                f"the simulation diverged at step {k + 1} (t = {(k + 1) * dt} s): the state is no longer finite or "
+                "exceeds 1e100; lower the gains or the time step")
+            e.step, e.time = k + 1, (k + 1) * dt
+            e.result = (np.arange(k + 1) * dt, q[:k + 1], dq[:k + 1], tau[:k])
+            raise e
         advance(1)
     return np.arange(steps + 1) * dt, q, dq, tau
