@@ -1,0 +1,81 @@
+"""Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
+forward dynamics over 5e6 states) or a long simulation within 0.2 s with KeyboardInterrupt, no
+Rust thread left running, and the process usable afterwards.
+
+Each case runs in a child process that prints "started", then starts the long call; the test
+sends SIGINT half a second (a second for the dynamics batch, whose inputs take a while to copy)
+later, and the child prints how long after the signal the KeyboardInterrupt arrived, how much
+CPU the process burned in the next 0.3 s (≈ 0: the rayon threads stopped), and the result of a
+call made afterwards."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+CHILD = r"""
+import json, sys, time, resource
+import numpy as np
+from screwkit import control, robots
+
+r = robots.load("ur5")
+rng = np.random.default_rng(0)
+case = sys.argv[1]
+if case == "ik":
+    T = r.fk(rng.uniform(-1, 1, (1000, 6)))
+    T = np.tile(T, (2000, 1, 1))  # 2e6 targets: about a minute on 2 cores
+    call = lambda: r.ik(T)
+elif case == "simulate":
+    pid = control.PID(kp=50.0, ki=1.0, kd=10.0, q_d=np.full(6, 0.2), model=r)
+    call = lambda: control.simulate(r, np.zeros(6), np.zeros(6), pid, 1e-4, 5_000_000)
+else:
+    X = rng.uniform(-1, 1, (5_000_000, 6))
+    call = lambda: r.forward_dynamics(X, X, X)
+print("started", flush=True)
+began = time.time()
+try:
+    call()
+    print(json.dumps({"finished": True}), flush=True)
+    sys.exit(0)
+except KeyboardInterrupt:
+    caught = time.time()
+cpu0 = sum(resource.getrusage(resource.RUSAGE_SELF)[:2])
+time.sleep(0.3)
+cpu = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - cpu0
+q = np.full(6, 0.3)
+after = bool(np.allclose(r.ik(r.fk(q)).q, q, atol=1e-6))
+after = after and r.forward_dynamics(np.tile(q, (100_000, 1)), q, q).shape == (100_000, 6)
+after = after and r.forward_dynamics(np.tile(q, (100_000, 1)), q, q).shape == (100_000, 6)
+print(json.dumps({"caught": caught, "ran": caught - began, "cpu_after": cpu, "usable": after}), flush=True)
+"""
+
+
+@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2)])
+def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float) -> None:
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    proc = subprocess.Popen([sys.executable, "-c", CHILD, case], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=env)
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "started"
+        time.sleep(wait)
+        sent = time.time()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    report = json.loads(out.strip().splitlines()[-1])
+    assert "finished" not in report, f"{case}: the long call ended before the signal"
+    latency = report["caught"] - sent
+    print(f"{case}: KeyboardInterrupt {latency * 1e3:.1f} ms after SIGINT, {report['ran']:.2f} s into the call, "
+          f"CPU in the next 0.3 s {report['cpu_after'] * 1e3:.1f} ms")
+    assert 0.0 <= latency < 0.2, f"{case}: {latency:.3f} s from SIGINT to KeyboardInterrupt"
+    assert report["cpu_after"] < 0.05, f"{case}: threads still running after the interrupt"
+    assert report["usable"]
