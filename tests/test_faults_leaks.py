@@ -4,7 +4,8 @@ batches alike) and over thousands of robots built and dropped.
 Runs in a child process that reads its resident set from /proc/self/statm: after a warm-up of a
 tenth of the calls (allocator pools, numpy caches), RSS must not grow by more than
 `GROWTH_LIMIT_MB` over the calls. The counts keep the test near 20 s; docs/reliability.md gives
-what a million calls of each did when run by hand (`python tests/test_faults_leaks.py 1000000`)."""
+what a million calls of each did when run by hand (`python tests/test_faults_leaks.py 1000000`,
+and `... 1000000 ik,simulate` for the costly ones at full count)."""
 
 from __future__ import annotations
 
@@ -104,9 +105,12 @@ methods = {
     "error: diverged": (diverges, slow * 10),
 }
 
+ONLY = sys.argv[2].split(",") if len(sys.argv) > 2 else None  # by hand: these methods, SCALE calls each
 report = {}
 for name, (f, weight) in methods.items():
-    calls = max(int(SCALE * weight), 50)
+    if ONLY is not None and name not in ONLY:
+        continue
+    calls = int(SCALE) if ONLY is not None else max(int(SCALE * weight), 50)
     for _ in range(max(calls // 10, 10)):
         f()
     before = rss()
@@ -114,7 +118,7 @@ for name, (f, weight) in methods.items():
         f()
     report[name] = [calls, (rss() - before) / 2**20]
 
-for name, build in {
+for name, build in {} if ONLY is not None else {
     "robots.load": lambda: robots.load("ur5"),
     "Robot.from_screws": lambda: screwkit.Robot.from_screws(M, screws),
     "Robot pickle": lambda: __import__("pickle").loads(__import__("pickle").dumps(r)),
@@ -133,10 +137,10 @@ print(json.dumps(report))
 '''
 
 
-def run(scale: int) -> dict[str, list[float]]:
+def run(scale: int, only: str | None = None) -> dict[str, list[float]]:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    proc = subprocess.run([sys.executable, "-c", CHILD, str(scale)], capture_output=True, text=True, env=env,
-                          timeout=1800)
+    args = [sys.executable, "-c", CHILD, str(scale)] + ([only] if only else [])
+    proc = subprocess.run(args, capture_output=True, text=True, env=env, timeout=7200)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
@@ -151,6 +155,7 @@ def test_resident_memory_stays_flat() -> None:
     assert not grew, f"resident memory grew by more than {GROWTH_LIMIT_MB} MB: {grew}"
 
 
-if __name__ == "__main__":  # by hand: python tests/test_faults_leaks.py 1000000
-    for name, (calls, growth) in run(int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000).items():
+if __name__ == "__main__":  # by hand: python tests/test_faults_leaks.py 1000000 [ik,simulate,...]
+    scale = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
+    for name, (calls, growth) in run(scale, sys.argv[2] if len(sys.argv) > 2 else None).items():
         print(f"{name:32s} {int(calls):>9,d} calls  RSS {growth:+.2f} MB")

@@ -63,7 +63,7 @@ pub const DIVERGENCE_BOUND: f64 = 1e100;
 pub type Progress<'a> = &'a mut (dyn FnMut(usize) -> Result<()> + Send);
 
 fn diverged(q: &[f64], dq: &[f64]) -> bool {
-    q.iter().chain(dq).any(|x| !(x.abs() <= DIVERGENCE_BOUND))
+    q.iter().chain(dq).any(|x| x.is_nan() || x.abs() > DIVERGENCE_BOUND)
 }
 
 /// Simulates the robot from (θ_0, θ̇_0) for `steps` steps of `dt` under the torques (held over
@@ -329,34 +329,19 @@ mod tests {
     fn a_blow_up_is_an_error_and_the_partial_run_stops_before_it() {
         let r = load("ur5").unwrap();
         let (q0, tau) = ([0.3; 6], [1e12; 6]);
-        let run = |f: fn(
-            &Robot,
-            &[f64],
-            &[f64],
-            Torques<'_>,
-            f64,
-            usize,
-            Integrator,
-            &Vector3<f64>,
-            Option<Progress<'_>>,
-        ) -> Result<Simulation>| {
-            f(
-                &r,
-                &q0,
-                &[0.0; 6],
-                Torques::Constant(&tau),
-                1.0,
-                100,
-                Integrator::Euler,
-                &G,
-                None,
-            )
+        let run = |partial: bool| {
+            let (torques, dq0) = (Torques::Constant(&tau), [0.0; 6]);
+            if partial {
+                simulate_partial(&r, &q0, &dq0, torques, 1.0, 100, Integrator::Euler, &G, None)
+            } else {
+                simulate(&r, &q0, &dq0, torques, 1.0, 100, Integrator::Euler, &G, None)
+            }
         };
-        let Err(Error::Diverged { step, time }) = run(simulate) else {
+        let Err(Error::Diverged { step, time }) = run(false) else {
             panic!("expected divergence")
         };
         assert!(step > 1 && step < 100 && time == step as f64);
-        let part = run(simulate_partial).unwrap();
+        let part = run(true).unwrap();
         assert_eq!(part.diverged, Some(Divergence { step, time }));
         assert_eq!(
             (part.t.len(), part.q.len(), part.dq.len(), part.tau.len()),
