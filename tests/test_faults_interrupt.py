@@ -3,10 +3,11 @@ forward dynamics over 5e6 states) or a long simulation within 0.2 s with Keyboar
 Rust thread left running, and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
-sends SIGINT half a second (a second for the dynamics batch, whose inputs take a while to copy)
+sends SIGINT half a second (1.2 s for the dynamics batch, whose inputs take a while to copy)
 later, and the child prints how long after the signal the KeyboardInterrupt arrived, how much
-CPU the process burned in the next 0.3 s (≈ 0: the rayon threads stopped), and the result of a
-call made afterwards."""
+CPU the process burned over 0.3 s starting 0.2 s after it (≈ 0: the rayon threads stopped; the
+0.2 s let a thread of its own free the interrupted batch's buffers), and the result of a call
+made afterwards."""
 
 from __future__ import annotations
 
@@ -45,6 +46,7 @@ try:
     sys.exit(0)
 except KeyboardInterrupt:
     caught = time.time()
+time.sleep(0.2)  # the interrupted batch's buffers are freed on a thread of their own meanwhile
 cpu0 = sum(resource.getrusage(resource.RUSAGE_SELF)[:2])
 time.sleep(0.3)
 cpu = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - cpu0
@@ -75,7 +77,7 @@ def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float) -> None:
     assert "finished" not in report, f"{case}: the long call ended before the signal"
     latency = report["caught"] - sent
     print(f"{case}: KeyboardInterrupt {latency * 1e3:.1f} ms after SIGINT, {report['ran']:.2f} s into the call, "
-          f"CPU in the next 0.3 s {report['cpu_after'] * 1e3:.1f} ms")
+          f"CPU over 0.3 s after it {report['cpu_after'] * 1e3:.1f} ms")
     assert 0.0 <= latency < 0.2, f"{case}: {latency:.3f} s from SIGINT to KeyboardInterrupt"
     assert report["cpu_after"] < 0.05, f"{case}: threads still running after the interrupt"
     assert report["usable"]

@@ -419,11 +419,26 @@ impl PyRobot {
                 None => by_rows(robot, what, &vals, &lens, b - a, item_len, o, &row),
             }
         };
-        if rows < GIL_RELEASE_MIN_ROWS {
-            work(0, rows).or_raise()?;
+        let done = if rows < GIL_RELEASE_MIN_ROWS {
+            work(0, rows).or_raise()
         } else {
             // Long batches in chunks of about 20 ms, Ctrl-C checked between them.
-            crate::interrupt::chunked(py, rows, (CHUNK_FIRST_ROWS, CHUNK_ALIGN_ROWS), work, |_, _| Ok(()))?;
+            crate::interrupt::chunked(py, rows, (CHUNK_FIRST_ROWS, CHUNK_ALIGN_ROWS), work, |_, _| Ok(()))
+        };
+        if let Err(e) = done {
+            // A batch stopped midway (Ctrl-C, a bad row): its buffers go without delaying the error.
+            let owned: Vec<Input> = inputs
+                .into_iter()
+                .filter_map(|x| match x {
+                    Cow::Owned(x) => Some(x),
+                    Cow::Borrowed(_) => None,
+                })
+                .collect();
+            let result = target.into_buffer();
+            let bytes =
+                8 * (owned.iter().map(|x| x.slice().len()).sum::<usize>() + result.as_ref().map_or(0, Vec::len));
+            crate::interrupt::free_later((owned, result), bytes);
+            return Err(e);
         }
         target.finish(py, &shape)
     }
@@ -593,6 +608,14 @@ impl<'py> Target<'py> {
             Target::Out(_, rw) => rw
                 .as_slice_mut()
                 .map_err(|e| crate::errors::ScrewkitError::new_err(format!("out: {e}"))),
+        }
+    }
+
+    /// The buffer of a new result, to be freed elsewhere.
+    fn into_buffer(self) -> Option<Vec<f64>> {
+        match self {
+            Target::New(v) => Some(v),
+            Target::Out(..) => None,
         }
     }
 

@@ -207,7 +207,13 @@ impl PyRobot {
                 .ik(&items[0], starts.first().map(Vec::as_slice), &opts)
                 .or_raise()?]
         } else {
-            batch_with_progress(py, robot, &items, &starts, &opts, progress)?
+            let solved = batch_with_progress(py, robot, &items, &starts, &opts, progress);
+            if solved.is_err() {
+                // stopped midway (Ctrl-C): millions of targets go without delaying the error
+                let bytes = items.len() * std::mem::size_of::<screwkit::rigid::Se3>();
+                crate::interrupt::free_later((items, starts), bytes);
+            }
+            solved?
         };
         result(py, solutions, &lead, n, (tol_omega, tol_v))
     }
@@ -289,7 +295,11 @@ fn batch_with_progress(
     if let Some(bar) = &bar {
         bar.call_method0("close")?;
     }
-    solved?;
+    if let Err(e) = solved {
+        let bytes = out.len() * (std::mem::size_of::<IkSolution>() + 8 * robot.dof());
+        crate::interrupt::free_later(out, bytes);
+        return Err(e);
+    }
     Ok(out)
 }
 

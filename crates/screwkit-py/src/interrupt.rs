@@ -64,6 +64,22 @@ pub(crate) fn chunked(
     Ok(())
 }
 
+/// Buffers of at least this many bytes, left by a batch stopped midway, are freed on another
+/// thread ([`free_later`]).
+pub(crate) const FREE_LATER_FROM: usize = 64 << 20;
+
+/// Frees `buffers` (`bytes` in all) on a thread of their own when they are large: returning
+/// gigabytes of pages to the system takes tens of milliseconds (about 20 ms per 240 MB here),
+/// which a caller interrupted with Ctrl-C need not wait for. Small ones are freed at once.
+pub(crate) fn free_later<T: Send + 'static>(buffers: T, bytes: usize) {
+    if bytes >= FREE_LATER_FROM {
+        // Should the thread not start, the closure (and the buffers) are dropped here instead.
+        let _ = std::thread::Builder::new()
+            .name("screwkit-free".into())
+            .spawn(move || drop(buffers));
+    }
+}
+
 /// A looker for pending signals from inside native work that holds no GIL (a simulation's
 /// progress callback): [`Poll::check`] retakes the GIL at most every [`POLL`] to check, and
 /// keeps the handler's exception for [`Poll::finish`].
