@@ -1,6 +1,6 @@
 """Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
-forward dynamics over 5e6 states) or a long simulation within 0.2 s with KeyboardInterrupt, no
-Rust thread left running, and the process usable afterwards.
+forward dynamics over 5e6 states, so3.exp over 2e7 rotations) or a long simulation within 0.2 s
+with KeyboardInterrupt, no Rust thread left running, and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
 sends SIGINT half a second (1.2 s for the dynamics batch, whose inputs take a while to copy)
@@ -23,7 +23,7 @@ import pytest
 CHILD = r"""
 import json, sys, time, resource
 import numpy as np
-from screwkit import control, robots
+from screwkit import control, robots, so3
 
 r = robots.load("ur5")
 rng = np.random.default_rng(0)
@@ -32,6 +32,9 @@ if case == "ik":
     T = r.fk(rng.uniform(-1, 1, (1000, 6)))
     T = np.tile(T, (2000, 1, 1))  # 2e6 targets: about a minute on 2 cores
     call = lambda: r.ik(T)
+elif case == "so3":
+    W = rng.uniform(-1, 1, (20_000_000, 3))  # a per-item map: about 2 s
+    call = lambda: so3.exp(W)
 elif case == "simulate":
     pid = control.PID(kp=50.0, ki=1.0, kd=10.0, q_d=np.full(6, 0.2), model=r)
     call = lambda: control.simulate(r, np.zeros(6), np.zeros(6), pid, 1e-4, 5_000_000)
@@ -58,7 +61,7 @@ print(json.dumps({"caught": caught, "ran": caught - began, "cpu_after": cpu, "us
 """
 
 
-@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2)])
+@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2), ("so3", 0.5)])
 def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float) -> None:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen([sys.executable, "-c", CHILD, case], stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -45,16 +45,36 @@ fn shape_of(lead: &[usize], item: &[usize]) -> Vec<usize> {
 }
 
 /// Runs `f` on every `I`-item of `x`; large batches run without the GIL (the input is already a
-/// copy that Rust owns).
-pub(crate) fn run<const I: usize, O: Send>(
+/// copy that Rust owns), in chunks of about 20 ms with Ctrl-C checked between them.
+pub(crate) fn run<const I: usize, O: Send + 'static>(
     py: Python<'_>,
     x: &Input,
     batched: bool,
     f: impl Fn(&[f64; I]) -> screwkit::Result<O> + Sync + Send,
 ) -> PyResult<Vec<O>> {
     let (values, what) = (x.slice(), x.what);
-    if values.len() / I.max(1) >= PARALLEL_MIN_ITEMS {
-        py.detach(|| batch::map::<I, O>(what, values, batched, f)).or_raise()
+    let items = values.len() / I.max(1);
+    if I > 0 && items >= PARALLEL_MIN_ITEMS && values.len().is_multiple_of(I) {
+        let mut out = Vec::with_capacity(items);
+        // Whole multiples of the parallel threshold, so that every chunk but the last runs on
+        // several threads; the first about 2 ms of an se3.exp.
+        let chunks = (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS);
+        let done = crate::interrupt::chunked(
+            py,
+            items,
+            chunks,
+            |a, b| {
+                out.extend(batch::map::<I, O>(what, &values[a * I..b * I], batched, &f)?);
+                Ok(())
+            },
+            |_, _| Ok(()),
+        );
+        if let Err(e) = done {
+            let bytes = out.len() * std::mem::size_of::<O>();
+            crate::interrupt::free_later(out, bytes);
+            return Err(e);
+        }
+        Ok(out)
     } else {
         batch::map::<I, O>(what, values, batched, f).or_raise()
     }
