@@ -55,26 +55,7 @@ pub(crate) fn run<const I: usize, O: Send + 'static>(
     let (values, what) = (x.slice(), x.what);
     let items = values.len() / I.max(1);
     if I > 0 && items >= PARALLEL_MIN_ITEMS && values.len().is_multiple_of(I) {
-        let mut out = Vec::with_capacity(items);
-        // Whole multiples of the parallel threshold, so that every chunk but the last runs on
-        // several threads; the first about 2 ms of an se3.exp.
-        let chunks = (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS);
-        let done = crate::interrupt::chunked(
-            py,
-            items,
-            chunks,
-            |a, b| {
-                out.extend(batch::map::<I, O>(what, &values[a * I..b * I], batched, &f)?);
-                Ok(())
-            },
-            |_, _| Ok(()),
-        );
-        if let Err(e) = done {
-            let bytes = out.len() * std::mem::size_of::<O>();
-            crate::interrupt::free_later(out, bytes);
-            return Err(e);
-        }
-        Ok(out)
+        crate::interrupt::map_chunked::<I, O>(py, what, values, batched, f)
     } else {
         batch::map::<I, O>(what, values, batched, f).or_raise()
     }

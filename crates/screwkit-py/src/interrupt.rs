@@ -10,6 +10,7 @@
 
 use crate::errors::OrRaise;
 use pyo3::prelude::*;
+use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
 use screwkit::Error;
 use std::time::{Duration, Instant};
 
@@ -62,6 +63,40 @@ pub(crate) fn chunked(
         start = end;
     }
     Ok(())
+}
+
+/// [`batch::map`] of a per-item function over the `I`-items of `values` (at least
+/// [`PARALLEL_MIN_ITEMS`] of them) in [`chunked`] pieces: whole multiples of that threshold, so
+/// that every chunk but the last runs on several threads, the first about 2 ms of an
+/// `se3.exp`. A partial result left by Ctrl-C is freed on a thread of its own.
+///
+/// # Errors
+/// As [`batch::map`], or the signal handler's exception.
+pub(crate) fn map_chunked<const I: usize, O: Send + 'static>(
+    py: Python<'_>,
+    what: &'static str,
+    values: &[f64],
+    batched: bool,
+    f: impl Fn(&[f64; I]) -> screwkit::Result<O> + Sync + Send,
+) -> PyResult<Vec<O>> {
+    let items = values.len() / I.max(1);
+    let mut out = Vec::with_capacity(items);
+    let done = chunked(
+        py,
+        items,
+        (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS),
+        |a, b| {
+            out.extend(batch::map::<I, O>(what, &values[a * I..b * I], batched, &f)?);
+            Ok(())
+        },
+        |_, _| Ok(()),
+    );
+    if let Err(e) = done {
+        let bytes = out.len() * std::mem::size_of::<O>();
+        free_later(out, bytes);
+        return Err(e);
+    }
+    Ok(out)
 }
 
 /// Buffers of at least this many bytes, left by a batch stopped midway, are freed on another
