@@ -30,7 +30,7 @@ rng = np.random.default_rng(0)
 case = sys.argv[1]
 if case == "ik":
     T = r.fk(rng.uniform(-1, 1, (1000, 6)))
-    T = np.tile(T, (2000, 1, 1))  # 2e6 targets: about a minute on 2 cores
+    T = np.tile(T, (2000, 1, 1))  # 2e6 targets: tens of seconds on 2 cores
     call = lambda: r.ik(T)
 elif case == "so3":
     W = rng.uniform(-1, 1, (20_000_000, 3))  # a per-item map: about 2 s
