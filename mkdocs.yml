@@ -97,4 +97,5 @@ nav:
   - Architecture: architecture.md
   - Benchmarks: benchmarks.md
   - Performance notes: performance-notes.md
+  - Reliability: reliability.md
   - mr differences: mr-differences.md
