@@ -130,7 +130,8 @@ def ik(robot: RobotArg, n: Annotated[int, typer.Option("-n", help="how many conf
         return studies.ik_dataset(arm, n, seed=seed, client=client, chunk_size=chunk_size, progress=progress)
 
     def fill(d: Any, seconds: float) -> dict[str, Any]:
-        return {"robot": d.robot_name, "samples": len(d), "converged": float(d.converged.mean()),
+        return {"robot": d.robot_name, "samples": len(d), "converged": int(d.converged.sum()),
+                "converged_fraction": float(d.converged.mean()),
                 "ik_solves_per_second": len(d) / max(seconds, 1e-9)}
 
     _run(study, out, scheduler, as_json, fill)
