@@ -66,6 +66,15 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     // sin r = r (1 − z/3! + z²/5! − …), cos r = 1 − z/2! + z²/4! − …; the polynomials in z by
     // Estrin's scheme (pairs, then pairs of pairs with z², then z⁴): 3 dependent multiply-adds
     // instead of Horner's 7, which sit on the critical path of every kinematics kernel.
+    let (s, c) = polynomials(r, z);
+    by_quadrant(quadrant, s, c)
+}
+
+/// (sin r, cos r) from r and z = r² (to rounding): the polynomials in z by Estrin's scheme (pairs,
+/// then pairs of pairs with z², then z⁴), 3 dependent multiply-adds instead of Horner's 7, which
+/// sit on the critical path of every kinematics kernel.
+#[inline(always)]
+fn polynomials(r: f64, z: f64) -> (f64, f64) {
     let z2 = z * z;
     let z4 = z2 * z2;
     let pair = |(hi, lo): (f64, f64)| fused(hi, z, lo);
@@ -74,14 +83,17 @@ pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
         fused(z2, pair(SIN_PAIRS[0]), pair(SIN_PAIRS[1])),
         fused(z2, pair(SIN_PAIRS[2]), pair(SIN_PAIRS[3])),
     );
-    let s = fused(r * z, sp, r);
     let cp = fused(
         z4,
         fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1])),
         fused(z2, pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
     );
-    let c = fused(-z, cp, 1.0);
-    // Quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) for q = 0, 1, 2, 3.
+    (fused(r * z, sp, r), fused(-z, cp, 1.0))
+}
+
+/// Quadrant q: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s) for q = 0, 1, 2, 3.
+#[inline(always)]
+fn by_quadrant(quadrant: u64, s: f64, c: f64) -> (f64, f64) {
     let odd = quadrant & 1 == 1;
     let (a, b) = if odd { (c, s) } else { (s, c) };
     let sin_sign = (quadrant & 2) << 62;
@@ -115,30 +127,11 @@ pub(crate) fn sin_cos_reduced_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [
     }
     let (mut s, mut c) = ([0.0; N], [0.0; N]);
     for l in 0..N {
-        let z = z[l];
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let pair = |(hi, lo): (f64, f64)| fused(hi, z, lo);
-        let sp = fused(
-            z4,
-            fused(z2, pair(SIN_PAIRS[0]), pair(SIN_PAIRS[1])),
-            fused(z2, pair(SIN_PAIRS[2]), pair(SIN_PAIRS[3])),
-        );
-        s[l] = fused(r[l] * z, sp, r[l]);
-        let cp = fused(
-            z4,
-            fused(z2, pair(COS_PAIRS[0]), pair(COS_PAIRS[1])),
-            fused(z2, pair(COS_PAIRS[2]), pair(COS_PAIRS[3])),
-        );
-        c[l] = fused(-z, cp, 1.0);
+        (s[l], c[l]) = polynomials(r[l], z[l]);
     }
     let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
     for l in 0..N {
-        let q = quadrant[l];
-        let odd = q & 1 == 1;
-        let (a, b) = if odd { (c[l], s[l]) } else { (s[l], c[l]) };
-        sin[l] = f64::from_bits(a.to_bits() ^ ((q & 2) << 62));
-        cos[l] = f64::from_bits(b.to_bits() ^ ((q.wrapping_add(1) & 2) << 62));
+        (sin[l], cos[l]) = by_quadrant(quadrant[l], s[l], c[l]);
     }
     (sin, cos)
 }
