@@ -129,6 +129,7 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(BIN)/python benches/methods.py --fragment target/bench/methods.json
 	$(BIN)/python benches/ik.py --fragment target/bench/ik.json
 	$(BIN)/python benches/native.py --fragment target/bench/native.json
+	$(BIN)/python benches/derivatives.py --fragment target/bench/derivatives.json --figures docs/images
 	$(BIN)/python benches/studies.py --fragment target/bench/studies.json --figures docs/images
 	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
 	$(BIN)/python benches/report.py target/bench --out docs/benchmarks.md

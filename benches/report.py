@@ -1,7 +1,7 @@
 """Assemble docs/benchmarks.md, the user page, from the fragments the bench scripts write.
 
-`make bench` runs `benches/compare.py`, `benches/methods.py`, `benches/ik.py`, `benches/native.py` and
-`benches/studies.py` with
+`make bench` runs `benches/compare.py`, `benches/methods.py`, `benches/ik.py`, `benches/native.py`,
+`benches/derivatives.py` and `benches/studies.py` with
 `--fragment target/bench/<name>.json`, then this script, which writes the page: a header (command,
 date, commit, CPU, versions), the goals and whether each is met, and one section per comparison.
 Nothing on the page is typed by hand; history and analysis go in docs/performance-notes.md.
@@ -33,18 +33,20 @@ ROOT = Path(__file__).resolve().parent.parent
 FRAGMENTS = ROOT / "target" / "bench"
 PAGE = ROOT / "docs" / "benchmarks.md"
 # The scripts whose fragments make the page; a missing one is an error (a partial run is not published).
-EXPECTED = ("compare", "methods", "ik", "native", "studies")
+EXPECTED = ("compare", "methods", "ik", "native", "derivatives", "studies")
 # Sections in the order a user reads them; keys not listed come after, in fragment order.
-ORDER = ("native", "native-batches", "native-codegen", "methods", "peers", "book", "ik", "trajectory", "studies")
+ORDER = ("native", "native-batches", "native-codegen", "methods", "peers", "book", "ik", "trajectory",
+         "derivatives", "derivatives-python", "derivatives-batches", "studies")
 HEADER_VERSIONS = {"Python": None, "numpy": "numpy", "pin": "pin", "screwkit": "screwkit"}
 
 INTRO = """\
 screwkit against its peers, timed side by side on one machine in one run: the Rust core against
 Pinocchio's C++ natively; from Python against Pinocchio, dynibo, the Robotics Toolbox and the book's
 own library `modern-robotics`; inverse kinematics against the Robotics Toolbox; time-optimal scaling
-against toppra. Each peer's result is checked against screwkit's before it is timed. Timings on a
-shared machine drift (by up to 60 % within the hour on the 2-core virtual machine screwkit is
-benchmarked on): compare the ratios, each taken within one run, rather than times across runs.
+against toppra; the derivatives of the dynamics against Pinocchio's analytic ones. Each peer's
+result is checked against screwkit's before it is timed. Timings on a shared machine drift (by up
+to 60 % within the hour on the 2-core virtual machine screwkit is benchmarked on): compare the
+ratios, each taken within one run, rather than times across runs.
 
 Written by `make bench` (`benches/report.py` assembles it from the bench scripts); do not edit it by
 hand. How the figures got here, and what was tried on the way: [performance-notes.md](performance-notes.md)."""

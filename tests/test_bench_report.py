@@ -17,6 +17,7 @@ BENCHES = Path(__file__).resolve().parent.parent / "benches"
 sys.path.insert(0, str(BENCHES))
 
 import compare  # noqa: E402
+import derivatives  # noqa: E402
 import native  # noqa: E402
 import report  # noqa: E402
 import studies  # noqa: E402
@@ -36,6 +37,23 @@ def native_fragment(ratio: float) -> tuple[list[dict], list[dict]]:
     tables = native.render(results, round_ratios, fastest, counts, batches, rounds=3, batch_count=10000)
     assert set(tables) == {"medians", "rounds", "fastest", "counts", "batches"}
     return native.publish(tables, results, round_ratios)
+
+
+def derivatives_fragment(ratio: float) -> tuple[list[dict], list[dict]]:
+    """The derivatives' sections for made-up timings where screwkit takes `ratio` times Pinocchio's time,
+    both growing as n²."""
+    results = {}
+    for label, n in [("UR5", 6), ("Panda", 7)] + [(f"random chain n={n}", n) for n in derivatives.CHAINS]:
+        pin_ns = {"rnea_derivatives": 100.0 * n * n, "aba_derivatives": 150.0 * n * n}
+        results[label] = {"n": n} | {op: (ratio * t, t, [ratio * 0.9, ratio, ratio * 1.1]) for op, t in pin_ns.items()}
+    fitted, tail = derivatives.slopes(results), derivatives.slopes(results, smallest=24)
+    assert all(abs(s - 2.0) < 1e-9 for s in (*fitted.values(), *tail.values()))
+    _, native_section, native_goal = derivatives.render_native(results, 3, fitted, tail, "images/x.png")
+    rows = [(label, op, form, ratio * 2e-6, 2e-6, 1e-15) for label in ("UR5", "Panda") for op in derivatives.OPS
+            for form in ("gravity=", "gravity=, f_tip=")]
+    batch_rows = [("UR5", "`inverse_dynamics_derivatives`", 1e-6, 3e-6, 6e-6)]
+    sections, goals, _, _ = derivatives.render_python(rows, batch_rows, 1e-15)
+    return [native_section, *sections], [native_goal, derivatives.slope_goal(fitted), *goals]
 
 
 def book_fragment() -> tuple[dict, list[dict]]:
@@ -64,6 +82,7 @@ def fragments(tmp_path: Path) -> Path:
                           {"modern-robotics": "1.1.1"})
     ik_sections, ik_goals = ik_fragment()
     report.write_fragment(folder / "ik.json", "benches/ik.py", ik_sections, ik_goals)
+    report.write_fragment(folder / "derivatives.json", "benches/derivatives.py", *derivatives_fragment(0.3))
     methods = [report.section("methods", "From Python: every method, as users call it",
                               ["| robot | method | form | screwkit | Pinocchio | ratio |", "|---|---|---|---|---|---|",
                                "| UR5 | `mass_matrix` | default | 400 ns | 1.70 µs | 0.24 |"])]
@@ -105,7 +124,8 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     assert headings == ["The run", "Goals", "Native: the Rust core against Pinocchio's C++", "Native batches",
                         "From Python: every method, as users call it",
                         "From Python: the book's library (`modern_robotics`)", "Inverse kinematics (Chapter 6)",
-                        "Studies on Dask: the UR5's reachability map"]
+                        "Derivatives of the dynamics, natively", "Derivatives of the dynamics, from Python",
+                        "Derivatives of the dynamics: batches", "Studies on Dask: the UR5's reachability map"]
     run = dict(re.findall(r"^\| (command|date|commit|machine|versions) \| (.*) \|$", page, flags=re.M))
     assert run["command"] == "`make bench`"
     assert run["commit"] == f"`{report.commit()}`"
@@ -114,12 +134,13 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
     for name in ("Python", "numpy", "pin", "screwkit", "modern-robotics", "g++"):
         assert re.search(rf"(^|, ){re.escape(name)} \S", run["versions"]), (name, run["versions"])
     # The goals: native (met at 0.3x), the methods, the book's single calls (InverseDynamics missed) and
-    # batches, IK.
+    # batches, IK, the derivatives (native, slope, Python: met at 0.3x).
     goals = next(t for t in tables(page) if t[0] == "| goal | measured | status |")[2:]
-    assert len(goals) == 6
-    assert sum(row.endswith("| met |") for row in goals) == 5
+    assert len(goals) == 9
+    assert sum(row.endswith("| met |") for row in goals) == 8
     assert sum(row.endswith("| **missed** |") for row in goals) == 1
-    assert "5 of 6 met." in page
+    assert "8 of 9 met." in page
+    assert "at worst 0.30x (rnea_derivatives, random chain n=96)" in page
     assert "1.89x (best 34.0 s on 1 worker, 18.0 s on 2)" in page
     assert "at most 0.30x by the median of per-round ratios" in page
     assert "`InverseDynamics (UR5)` 300x (goal 1000x)" in page
@@ -137,6 +158,15 @@ def test_native_goal_is_missed_above_0_4x(tmp_path):
     assert [s["key"] for s in sections] == ["native", "native-batches"]
     assert goals == [report.goal("native", goals[0]["goal"], goals[0]["measured"], False)]
     assert "0.45x" in goals[0]["measured"]
+
+
+def test_derivatives_goals_are_missed_above_their_bounds():
+    sections, goals = derivatives_fragment(0.6)
+    assert [s["key"] for s in sections] == ["derivatives", "derivatives-python", "derivatives-batches"]
+    assert [g["met"] for g in goals] == [False, True, True]  # native above 0.5x; the slope; Python within 0.7x
+    assert "0.60x" in goals[0]["measured"]
+    assert not derivatives_fragment(0.75)[1][2]["met"]
+    assert "![Native time of the derivatives against n, log-log](images/x.png)" in sections[0]["body"]
 
 
 def test_a_section_from_another_commit_or_a_quick_run_says_so(fragments, tmp_path):
