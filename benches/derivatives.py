@@ -134,11 +134,13 @@ def figure(results: dict, path: Path) -> None:
     chains = [res for label, res in results.items() if label.startswith("random chain")]
     n = np.array([res["n"] for res in chains], dtype=float)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    styles = {"rnea_derivatives": "o", "aba_derivatives": "s"}
+    # One colour per library, one marker and line per op.
+    styles = {"rnea_derivatives": ("o", "-"), "aba_derivatives": ("s", "--")}
     for op in OPS:
-        for i, lib, line in ((0, "screwkit", "-"), (1, "Pinocchio", "--")):
+        marker, line = styles[op]
+        for i, lib, colour in ((0, "screwkit", "tab:blue"), (1, "Pinocchio", "tab:orange")):
             t = np.array([res[op][i] for res in chains]) * 1e-3
-            ax.loglog(n, t, line, marker=styles[op], label=f"{lib} {op}")
+            ax.loglog(n, t, line, marker=marker, color=colour, label=f"{lib} {op}")
     ref = np.array([res["rnea_derivatives"][0] for res in chains])[0] * 1e-3 * (n / n[0]) ** 2
     ax.loglog(n, ref, ":", color="grey", label="∝ n²")
     ax.set_xlabel("joints n (random chains)")
@@ -171,7 +173,8 @@ def render_native(results: dict, rounds: int, fitted: dict, tail: dict,
         lines.append(f"| {label} | {res['n']} | " + " | ".join(cells) + " |")
     slope_line = ("Fitted slope of log time against log n over the random chains (n = 6 ... 96): " + "; ".join(
         f"`{op}` screwkit **{fitted[op, 'screwkit']:.2f}**, Pinocchio {fitted[op, 'Pinocchio']:.2f}" for op in OPS)
-        + " (2 is O(n²), 3 is O(n³)); over n = 24 ... 96 only: " + "; ".join(
+        + " (2 is O(n²), 3 is O(n³)); over n = 24 ... 96 only, where the goal is judged (below, a call's fixed "
+        "cost flattens the curve): " + "; ".join(
         f"`{op}` screwkit {tail[op, 'screwkit']:.2f}, Pinocchio {tail[op, 'Pinocchio']:.2f}" for op in OPS) + ".")
     body = [
         "screwkit's `inverse_dynamics_derivatives_into` (∂τ/∂θ, ∂τ/∂θ̇ and M) and "
@@ -194,12 +197,15 @@ def render_native(results: dict, rounds: int, fitted: dict, tail: dict,
     return lines + ["", slope_line], section("derivatives", "Derivatives of the dynamics, natively", body), g
 
 
-def slope_goal(fitted: dict) -> dict:
+def slope_goal(fitted: dict, tail: dict) -> dict:
+    """Judged on the slope over n = 24 ... 96 (`tail`): below that, a call's fixed cost flattens the curve."""
     from report import goal
 
-    worst = max((fitted[op, "screwkit"], op) for op in OPS)
-    return goal("derivatives", f"derivatives' cost grows as O(n²): fitted slope of screwkit's native time at most "
-                f"{SLOPE_GOAL}", f"{worst[0]:.2f} ({worst[1]}); " + ", ".join(
+    worst = max((tail[op, "screwkit"], op) for op in OPS)
+    return goal("derivatives", "derivatives' cost grows as O(n²): slope of log time against log n of screwkit's "
+                f"native time over the random chains n = 24 ... 96 at most {SLOPE_GOAL}",
+                f"at worst {worst[0]:.2f} ({worst[1]}); over n = 24 ... 96 " + ", ".join(
+                    f"{op} {tail[op, 'screwkit']:.2f}" for op in OPS) + "; over n = 6 ... 96 " + ", ".join(
                     f"{op} {fitted[op, 'screwkit']:.2f}" for op in OPS), worst[0] <= SLOPE_GOAL)
 
 
@@ -431,7 +437,7 @@ def main() -> None:
         from report import write_fragment
 
         write_fragment(args.fragment, "benches/derivatives.py", [native_section, *sections],
-                       [native_goal, slope_goal(fitted), *goals], {"pin": pin.__version__}, quick=args.quick)
+                       [native_goal, slope_goal(fitted, tail), *goals], {"pin": pin.__version__}, quick=args.quick)
 
 
 if __name__ == "__main__":

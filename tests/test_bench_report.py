@@ -53,7 +53,7 @@ def derivatives_fragment(ratio: float) -> tuple[list[dict], list[dict]]:
             for form in ("gravity=", "gravity=, f_tip=")]
     batch_rows = [("UR5", "`inverse_dynamics_derivatives`", 1e-6, 3e-6, 6e-6)]
     sections, goals, _, _ = derivatives.render_python(rows, batch_rows, 1e-15)
-    return [native_section, *sections], [native_goal, derivatives.slope_goal(fitted), *goals]
+    return [native_section, *sections], [native_goal, derivatives.slope_goal(fitted, tail), *goals]
 
 
 def book_fragment() -> tuple[dict, list[dict]]:
