@@ -19,6 +19,7 @@ mod common;
 mod constrained;
 mod coriolis;
 mod crba;
+mod derivatives;
 mod energy;
 pub mod inertia;
 mod rnea;

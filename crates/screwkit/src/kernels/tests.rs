@@ -106,6 +106,59 @@ fn aligned_kinematics_equal_the_product_of_exponentials_to_1e12() {
     }
 }
 
+/// The derivatives of the dynamics: their kernel against the book form to 1e-12, and the M they
+/// return the mass matrix's, bit for bit.
+#[test]
+fn the_derivatives_kernel_equals_the_book_form_to_1e12() {
+    let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r", "panda"]
+        .map(|n| load(n).unwrap())
+        .into();
+    robots.extend([mixed_robot(), sliding_first_robot(), random_chain(3), random_chain(20)]);
+    for fast in robots {
+        let name = fast.name.clone();
+        let mut general = fast.clone();
+        general.dynamics.as_mut().unwrap().kernel = None;
+        for k in 0..10 {
+            let q: Vec<f64> = (0..fast.dof())
+                .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)
+                .collect();
+            let dq: Vec<f64> = q.iter().map(|x| (2.0 * x).cos()).collect();
+            let ddq: Vec<f64> = q.iter().map(|x| (3.0 * x).sin() * 2.0).collect();
+            let g = Vector3::new(0.3, -0.2, -9.81);
+            let f_tip = Wrench::new(Vector3::new(0.5, -1.0, 0.2), Vector3::new(3.0, 1.0, -2.0));
+            let da = fast.inverse_dynamics_derivatives(&q, &dq, &ddq, &g, &f_tip).unwrap();
+            let db = general.inverse_dynamics_derivatives(&q, &dq, &ddq, &g, &f_tip).unwrap();
+            for (what, x, y) in [
+                ("dtau_dq", &da.0, &db.0),
+                ("dtau_ddq", &da.1, &db.1),
+                ("M", &da.2, &db.2),
+            ] {
+                assert!(
+                    (x - y).amax() <= 1e-12 * y.amax().max(1.0),
+                    "{name}: {what} {}",
+                    (x - y).amax()
+                );
+            }
+            assert_eq!(da.2, fast.mass_matrix(&q).unwrap(), "{name}: M");
+            let fa = fast.forward_dynamics_derivatives(&q, &dq, &ddq, &g, &f_tip).unwrap();
+            let fb = general.forward_dynamics_derivatives(&q, &dq, &ddq, &g, &f_tip).unwrap();
+            // As exact as M's conditioning allows (θ̈ itself is, see below).
+            let cond = fast.dof() as f64 * 1e3;
+            for (what, x, y) in [
+                ("dddq_dq", &fa.0, &fb.0),
+                ("dddq_ddq", &fa.1, &fb.1),
+                ("Minv", &fa.2, &fb.2),
+            ] {
+                assert!(
+                    (x - y).amax() <= 1e-12 * cond * y.amax().max(1.0),
+                    "{name}: {what} {}",
+                    (x - y).amax()
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
     let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r"].map(|n| load(n).unwrap()).into();

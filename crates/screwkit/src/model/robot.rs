@@ -602,6 +602,9 @@ impl Robot {
             joint_vector: vec![0.0; n],
             coriolis: vec![CoriolisLink::default(); n],
             coriolis_kernel: vec![[0.0; crate::kernels::dynamics::CORIOLIS_SCRATCH]; n],
+            derivatives: vec![DerivativeLink::default(); n],
+            derivatives_kernel: vec![[0.0; crate::kernels::dynamics::DERIVATIVES_SCRATCH]; n],
+            dense: vec![0.0; 2 * n * n],
         }
     }
 
@@ -646,6 +649,12 @@ pub struct Workspace {
     pub(crate) coriolis: Vec<CoriolisLink>,
     /// The same for the Coriolis kernel.
     pub(crate) coriolis_kernel: Vec<crate::kernels::dynamics::CoriolisScratch>,
+    /// The derivatives' per-link quantities (`crate::dynamics`).
+    pub(crate) derivatives: Vec<DerivativeLink>,
+    /// The same for the derivatives' kernel.
+    pub(crate) derivatives_kernel: Vec<crate::kernels::dynamics::DerivativesScratch>,
+    /// Two n × n matrices of scratch (a Cholesky factor and a copy) for the dense linear algebra.
+    pub(crate) dense: Vec<f64>,
 }
 
 /// One link's quantities in {s} for the Coriolis matrix (`crate::dynamics`'s O(n²) form).
@@ -659,6 +668,25 @@ pub(crate) struct CoriolisLink {
     pub(crate) g: Matrix6<f64>,
     /// B_i.
     pub(crate) b: Matrix6<f64>,
+}
+
+/// One link's quantities in {s} for the derivatives of the dynamics (`crate::dynamics`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct DerivativeLink {
+    /// S_i.
+    pub(crate) s: nalgebra::Vector6<f64>,
+    /// ΔV_i = [ad_{V_{i−1}}] S_i.
+    pub(crate) dv: nalgebra::Vector6<f64>,
+    /// a_i = [ad_{A_{i−1}}] S_i + [ad_{V_{i−1}}] ΔV_i.
+    pub(crate) a: nalgebra::Vector6<f64>,
+    /// Ĝ_i S_i (then, from the backward pass on).
+    pub(crate) p: nalgebra::Vector6<f64>,
+    /// B̂_iᵀ S_i.
+    pub(crate) r: nalgebra::Vector6<f64>,
+    /// G_i, B_i and F_i of the forward pass.
+    pub(crate) g: Matrix6<f64>,
+    pub(crate) b: Matrix6<f64>,
+    pub(crate) f: nalgebra::Vector6<f64>,
 }
 
 #[cfg(test)]

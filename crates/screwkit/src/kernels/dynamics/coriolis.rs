@@ -12,8 +12,8 @@
 
 use super::crba::{crba_pose, moved_axis_of, pseudo_in_base, IDENTITY};
 use super::spatial6::{add3, cross, Six, V3};
-use super::DynamicsChain;
-use crate::kernels::kinematics::columns_of;
+use super::{DynamicsChain, Joint};
+use crate::kernels::kinematics::{columns_of, Columns};
 use crate::kernels::Real;
 
 /// What the Coriolis matrix keeps per link: S (6), Ṡ (6), G V (6), m, b (3), A and Ȧ as
@@ -31,29 +31,29 @@ const B: usize = 19;
 const A: usize = 22;
 const A_DOT: usize = 28;
 
-fn v3(x: &[f64]) -> V3<f64> {
+pub(super) fn v3(x: &[f64]) -> V3<f64> {
     [x[0], x[1], x[2]]
 }
 
-fn six(x: &[f64]) -> Six<f64> {
+pub(super) fn six(x: &[f64]) -> Six<f64> {
     [v3(x), v3(&x[3..])]
 }
 
-fn put(out: &mut [f64], x: &Six<f64>) {
+pub(super) fn put(out: &mut [f64], x: &Six<f64>) {
     out[..3].copy_from_slice(&x[0]);
     out[3..6].copy_from_slice(&x[1]);
 }
 
-fn dot(a: &Six<f64>, b: &Six<f64>) -> f64 {
+pub(super) fn dot(a: &Six<f64>, b: &Six<f64>) -> f64 {
     (0..3).map(|k| a[0][k] * b[0][k] + a[1][k] * b[1][k]).sum()
 }
 
-fn scale(a: V3<f64>, s: f64) -> V3<f64> {
+pub(super) fn scale(a: V3<f64>, s: f64) -> V3<f64> {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 
 /// X ω for X symmetric, given as (diagonal, (0, 1), (1, 2), (2, 0)).
-fn sym_times(x: &[f64], w: V3<f64>) -> V3<f64> {
+pub(super) fn sym_times(x: &[f64], w: V3<f64>) -> V3<f64> {
     let (d, o) = (&x[..3], &x[3..6]);
     [
         d[0] * w[0] + o[0] * w[1] + o[2] * w[2],
@@ -63,9 +63,75 @@ fn sym_times(x: &[f64], w: V3<f64>) -> V3<f64> {
 }
 
 /// G y = (A ω + b × v, ω × b + m v).
-fn rigid_times(m: f64, b: V3<f64>, a: &[f64], y: &Six<f64>) -> Six<f64> {
+pub(super) fn rigid_times(m: f64, b: V3<f64>, a: &[f64], y: &Six<f64>) -> Six<f64> {
     let (w, v) = (y[0], y[1]);
     [add3(sym_times(a, w), cross(b, v)), add3(cross(w, b), scale(v, m))]
+}
+
+/// A link's inertia and its rate in {0'} (see the module's notes).
+pub(super) struct LinkInBase {
+    /// The pseudo-inertia packed as in [`super::CrbaScratch`]: Σ's diagonal, the entries beside
+    /// it, h = b.
+    pub(super) pseudo: [f64; 9],
+    pub(super) m: f64,
+    pub(super) b: V3<f64>,
+    /// A = tr(Σ) 1 − Σ and its rate Ȧ, as symmetric 3×3 (the diagonal, then (0, 1), (1, 2), (2, 0)).
+    pub(super) a: [f64; 6],
+    pub(super) a_dot: [f64; 6],
+    /// The momentum G V.
+    pub(super) h: Six<f64>,
+}
+
+/// Joint j's link in {0'} at its pose `x` there (the first link's is the identity), moving
+/// with the twist `v` (in {0'}).
+#[inline(always)]
+pub(super) fn link_in_base(j: &Joint, first: bool, x: &Columns<f64>, v: &Six<f64>) -> LinkInBase {
+    let (w, lin) = (v[0], v[1]);
+    // The pseudo-inertia (Σ, h) in {0'}, then A = tr(Σ) 1 − Σ and b = h.
+    let mut pseudo = [0.0; 9];
+    if first {
+        let jc = &j.pseudo;
+        for r in 0..3 {
+            pseudo[r] = jc[r][r];
+            pseudo[3 + r] = jc[(r + 1) % 3][r];
+            pseudo[6 + r] = jc[3][r];
+        }
+    } else {
+        pseudo_in_base(j, x, &mut pseudo);
+    }
+    let tr = pseudo[0] + pseudo[1] + pseudo[2];
+    let a = [
+        tr - pseudo[0],
+        tr - pseudo[1],
+        tr - pseudo[2],
+        -pseudo[3],
+        -pseudo[4],
+        -pseudo[5],
+    ];
+    let (m, b) = (j.m, v3(&pseudo[6..]));
+    let h = rigid_times(m, b, &a, v);
+    // Ȧ = K + Kᵀ + 2(b·v) 1 − v bᵀ − b vᵀ with K = [ω]A, whose columns are ω × A's.
+    let k: [V3<f64>; 3] = [
+        cross(w, sym_times(&a, [1.0, 0.0, 0.0])),
+        cross(w, sym_times(&a, [0.0, 1.0, 0.0])),
+        cross(w, sym_times(&a, [0.0, 0.0, 1.0])),
+    ];
+    let bv = 2.0 * (b[0] * lin[0] + b[1] * lin[1] + b[2] * lin[2]);
+    let mut a_dot = [0.0; 6];
+    for r in 0..3 {
+        let c1 = (r + 1) % 3;
+        a_dot[r] = 2.0 * k[r][r] + bv - 2.0 * lin[r] * b[r];
+        // entry (r, r + 1): K[r][c1] is row r of column c1.
+        a_dot[3 + r] = k[c1][r] + k[r][c1] - lin[r] * b[c1] - b[r] * lin[c1];
+    }
+    LinkInBase {
+        pseudo,
+        m,
+        b,
+        a,
+        a_dot,
+        h,
+    }
 }
 
 impl DynamicsChain {
@@ -92,43 +158,7 @@ impl DynamicsChain {
             let (w, lin) = (v[0], v[1]);
             // Ṡ = [ad_V] S = (ω × s_ω, ω × s_v + v × s_ω).
             let s_dot = [cross(w, s[0]), add3(cross(w, s[1]), cross(lin, s[0]))];
-            // The pseudo-inertia (Σ, h) in {0'}, then A = tr(Σ) 1 − Σ and b = h.
-            let mut pseudo = [0.0; 9];
-            if i == 0 {
-                let jc = &j.pseudo;
-                for r in 0..3 {
-                    pseudo[r] = jc[r][r];
-                    pseudo[3 + r] = jc[(r + 1) % 3][r];
-                    pseudo[6 + r] = jc[3][r];
-                }
-            } else {
-                pseudo_in_base(j, &x, &mut pseudo);
-            }
-            let tr = pseudo[0] + pseudo[1] + pseudo[2];
-            let a = [
-                tr - pseudo[0],
-                tr - pseudo[1],
-                tr - pseudo[2],
-                -pseudo[3],
-                -pseudo[4],
-                -pseudo[5],
-            ];
-            let (m, b) = (j.m, v3(&pseudo[6..]));
-            let h = rigid_times(m, b, &a, &v);
-            // Ȧ = K + Kᵀ + 2(b·v) 1 − v bᵀ − b vᵀ with K = [ω]A, whose columns are ω × A's.
-            let k: [V3<f64>; 3] = [
-                cross(w, sym_times(&a, [1.0, 0.0, 0.0])),
-                cross(w, sym_times(&a, [0.0, 1.0, 0.0])),
-                cross(w, sym_times(&a, [0.0, 0.0, 1.0])),
-            ];
-            let bv = 2.0 * (b[0] * lin[0] + b[1] * lin[1] + b[2] * lin[2]);
-            let mut a_dot = [0.0; 6];
-            for r in 0..3 {
-                let c1 = (r + 1) % 3;
-                a_dot[r] = 2.0 * k[r][r] + bv - 2.0 * lin[r] * b[r];
-                // entry (r, r + 1): K[r][c1] is row r of column c1.
-                a_dot[3 + r] = k[c1][r] + k[r][c1] - lin[r] * b[c1] - b[r] * lin[c1];
-            }
+            let LinkInBase { m, b, a, h, a_dot, .. } = link_in_base(j, i == 0, &x, &v);
             put(&mut out[S..], &s);
             put(&mut out[S_DOT..], &s_dot);
             put(&mut out[H..], &h);

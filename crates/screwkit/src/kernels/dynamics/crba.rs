@@ -71,23 +71,30 @@ impl DynamicsChain {
             let s = &scratch[i];
             let f = composite_times(&ic, mass, &[[s[0], s[1], s[2]], [s[3], s[4], s[5]]]);
             for (jj, s) in scratch[..=i].iter().enumerate() {
-                let x = if n <= CRBA_PAIRS_MAX {
-                    // As the vector form's 6-vector products: the three (ω, v) pairs, then summed.
-                    let t: V3<S> = build(|k| s[3 + k].madd(f[1][k], s[k] * f[0][k]));
-                    (t[0] + t[1]) + (t[2] + S::splat(0.0))
-                } else {
-                    s[5].madd(
-                        f[1][2],
-                        s[4].madd(
-                            f[1][1],
-                            s[3].madd(f[1][0], s[2].madd(f[0][2], s[1].madd(f[0][1], s[0] * f[0][0]))),
-                        ),
-                    )
-                };
+                let x = mass_entry(s, &f, n);
                 m[i * n + jj] = x;
                 m[jj * n + i] = x;
             }
         }
+    }
+}
+
+/// M_ij = S_jᵀ F_i for the axis S_j (the first 6 of `s`) and F_i = I^c_i S_i, summed in the
+/// order the chain's length picks (see [`CRBA_PAIRS_MAX`]).
+#[inline(always)]
+pub(crate) fn mass_entry<S: Real>(s: &[S], f: &Six<S>, n: usize) -> S {
+    if n <= CRBA_PAIRS_MAX {
+        // As the vector form's 6-vector products: the three (ω, v) pairs, then summed.
+        let t: V3<S> = build(|k| s[3 + k].madd(f[1][k], s[k] * f[0][k]));
+        (t[0] + t[1]) + (t[2] + S::splat(0.0))
+    } else {
+        s[5].madd(
+            f[1][2],
+            s[4].madd(
+                f[1][1],
+                s[3].madd(f[1][0], s[2].madd(f[0][2], s[1].madd(f[0][1], s[0] * f[0][0]))),
+            ),
+        )
     }
 }
 
