@@ -1,6 +1,7 @@
 //! Chapter 5: velocity kinematics and statics — space and body Jacobians, joint torques from
 //! wrenches, manipulability and force ellipsoids, singularities.
 
+mod derivatives;
 mod statics;
 
 use crate::error::Result;
