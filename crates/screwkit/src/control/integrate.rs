@@ -32,7 +32,9 @@ impl Integrator {
     pub fn from_name(name: &str) -> Result<Self> {
         match name {
             "euler" => Ok(Integrator::Euler),
-            "semi-implicit-euler" | "semi_implicit_euler" | "symplectic-euler" => Ok(Integrator::SemiImplicitEuler),
+            "semi-implicit-euler" | "semi-implicit" | "semi_implicit_euler" | "symplectic-euler" => {
+                Ok(Integrator::SemiImplicitEuler)
+            }
             "rk4" => Ok(Integrator::Rk4),
             _ => Err(Error::InvalidArgument {
                 what: "integrator",

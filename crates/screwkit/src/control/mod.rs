@@ -1,14 +1,19 @@
 //! Chapter 11: robot control — fixed-step integrators of the forward dynamics, joint-space
 //! controllers (PID with gravity compensation, computed torque), task-space feedforward plus PI
-//! control, and the simulation loop.
+//! control, the simulation loop, the linearisation of its steps and trajectory optimisation by
+//! iterative LQR.
 
+mod ilqr;
 mod integrate;
 mod joint_space;
+mod linearize;
 mod simulate;
 mod task_space;
 
+pub use ilqr::{ilqr, IlqrProblem, IlqrResult, ILQR_MAX_ITERATIONS, ILQR_TOLERANCE};
 pub use integrate::{step, Integrator};
 pub use joint_space::{computed_torque, computed_torque_book, ComputedTorque, Gains, Pid, Reference};
+pub use linearize::step_derivatives;
 pub use simulate::{
     simulate, simulate_control_book, simulate_partial, Divergence, Progress, Simulation, Torques, DIVERGENCE_BOUND,
 };
