@@ -74,7 +74,11 @@ class Case:
 
 @pytest.fixture(scope="module", params=SPECS, ids=[s.id for s in SPECS])
 def case(request) -> Case:
-    spec: Spec = request.param
+    return make_case(request.param)
+
+
+def make_case(spec: Spec) -> Case:
+    """The chain of `spec` in both libraries, and its seeded states."""
     path = urdf_path(spec.urdf)
     robot = load_chain(spec, path)
     model = reduced_model(pin.buildModelFromUrdf(path), robot.joint_names)

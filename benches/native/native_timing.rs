@@ -99,6 +99,31 @@ fn main() {
             .unwrap();
         black_box(&tau);
     });
+    // The derivatives of the dynamics (issue 24): ∂τ/∂θ, ∂τ/∂θ̇, M; and ∂θ̈/∂θ, ∂θ̈/∂θ̇, M⁻¹.
+    let (mut d1, mut d2, mut d3) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    time_op("rnea_derivatives", calls, repeats, || {
+        robot
+            .inverse_dynamics_derivatives_into(&mut ws, black_box(&q), &dq, &ddq, &g, &f_tip, &mut d1, &mut d2, &mut d3)
+            .unwrap();
+        black_box((&d1, &d2, &d3));
+    });
+    time_op("aba_derivatives", calls, repeats, || {
+        robot
+            .forward_dynamics_derivatives_into(
+                &mut ws,
+                black_box(&q),
+                &dq,
+                &ddq,
+                &g,
+                &f_tip,
+                &mut tau,
+                &mut d1,
+                &mut d2,
+                &mut d3,
+            )
+            .unwrap();
+        black_box((&d1, &d2, &d3));
+    });
 }
 
 /// Per-item times of batches of `count` states, for each plan.

@@ -8,7 +8,9 @@
 // reduced to the joints that support the tip), read by pinocchio_model.hpp. Prints one line
 // per operation, "op median_ns min_ns max_ns": time per call over REPEATS timings of CALLS calls.
 // Inputs are seeded and uniform in [-1, 1]; results are kept alive so no call is optimised away.
-// With OP (fk, jacobian, rnea, crba or aba), only that operation is timed.
+// With OP (fk, jacobian, rnea, crba, aba, rnea_derivatives or aba_derivatives), only that
+// operation is timed.
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -16,6 +18,7 @@
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -85,5 +88,14 @@ int main(int argc, char** argv) {
     sink = sink + data.M(0, 0);
   }, calls, repeats);
   time_op("aba", [&] { sink = sink + pin::aba(model, data, q, v, tau)[0]; }, calls, repeats);
+  // The analytic derivatives (Carpentier and Mansard, RSS 2018): ∂τ/∂q, ∂τ/∂v, M; ∂a/∂q, ∂a/∂v, M⁻¹.
+  time_op("rnea_derivatives", [&] {
+    pin::computeRNEADerivatives(model, data, q, v, a);
+    sink = sink + data.dtau_dq(0, 0) + data.dtau_dv(0, 0) + data.M(0, 0);
+  }, calls, repeats);
+  time_op("aba_derivatives", [&] {
+    pin::computeABADerivatives(model, data, q, v, tau);
+    sink = sink + data.ddq_dq(0, 0) + data.ddq_dv(0, 0) + data.Minv(0, 0);
+  }, calls, repeats);
   return 0;
 }

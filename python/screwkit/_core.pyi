@@ -242,6 +242,10 @@ class Robot:
     def jacobian(
         self, q: ArrayLike, frame: str = "space", *, out: NDArray[np.float64] | None = None
     ) -> NDArray[np.float64]: ...
+    def jacobian_derivative(
+        self, q: ArrayLike, dq: ArrayLike, frame: str = "space", *, out: NDArray[np.float64] | None = None
+    ) -> NDArray[np.float64]: ...
+    def fk_derivatives(self, q: ArrayLike, frame: str = "space") -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
     def joint_torques(self, q: ArrayLike, wrench: ArrayLike, frame: str = "space") -> NDArray[np.float64]: ...
     def is_singular(self, q: ArrayLike, tol: float = ...) -> bool | NDArray[np.bool_]: ...
     def manipulability(self, q: ArrayLike, part: str = "linear", frame: str = "body") -> Ellipsoid: ...
@@ -275,6 +279,24 @@ class Robot:
         *,
         out: NDArray[np.float64] | None = None,
     ) -> NDArray[np.float64]: ...
+    def inverse_dynamics_derivatives(
+        self,
+        q: ArrayLike,
+        dq: ArrayLike,
+        ddq: ArrayLike,
+        *,
+        gravity: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+    def forward_dynamics_derivatives(
+        self,
+        q: ArrayLike,
+        dq: ArrayLike,
+        tau: ArrayLike,
+        *,
+        gravity: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def mass_matrix(self, q: ArrayLike, *, out: NDArray[np.float64] | None = None) -> NDArray[np.float64]: ...
     def velocity_forces(
         self, q: ArrayLike, dq: ArrayLike, *, out: NDArray[np.float64] | None = None
@@ -460,8 +482,8 @@ def time_optimal(
 
 # Chapter 11: control and simulation (screwkit.control).
 __all__ += [
-    "integrate_step", "simulate_torques", "simulate_controlled", "computed_torque", "simulate_control_book",
-    "task_space_command",
+    "integrate_step", "step_derivatives", "ilqr", "simulate_torques", "simulate_controlled", "computed_torque",
+    "simulate_control_book", "task_space_command",
 ]
 
 _Sim = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
@@ -476,6 +498,35 @@ def integrate_step(
     gravity: ArrayLike | None = None,
     f_tip: ArrayLike | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def step_derivatives(
+    robot: Robot,
+    q: ArrayLike,
+    dq: ArrayLike,
+    tau: ArrayLike,
+    dt: float,
+    integrator: str = "rk4",
+    gravity: ArrayLike | None = None,
+    f_tip: ArrayLike | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def ilqr(
+    robot: Robot,
+    q0: ArrayLike,
+    dq0: ArrayLike,
+    goal: ArrayLike,
+    tau_init: ArrayLike,
+    dt: float,
+    integrator: str,
+    gravity: ArrayLike | None,
+    state_weights: ArrayLike,
+    final_weights: ArrayLike,
+    torque_weights: ArrayLike,
+    tau_min: ArrayLike,
+    tau_max: ArrayLike,
+    max_iterations: int,
+    tolerance: float,
+) -> tuple[
+    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int, bool
+]: ...
 def simulate_torques(
     robot: Robot,
     q0: ArrayLike,

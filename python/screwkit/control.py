@@ -8,6 +8,9 @@
 - :func:`simulate`: the motion of a robot under constant torques, a torque table, a controller
   or any Python callable (t, q, dq) -> tau, integrated by "euler" (the book library's
   EulerStep), "semi-implicit-euler" or "rk4" at a fixed step, the torque held over each step.
+- :func:`step`: one such step; :func:`step_derivatives`: its linearisation x' ≈ A x + B u (with
+  x = (θ, θ̇), u = τ), exact, from the analytic derivatives of the forward dynamics, for LQR,
+  iLQR and MPC; :func:`ilqr`: trajectory optimisation by iterative LQR under torque limits.
 
 >>> import numpy as np
 >>> from screwkit import control, robots
@@ -28,7 +31,7 @@ import numpy as np
 from screwkit import _core
 
 __all__ = ["DIVERGENCE_BOUND", "PID", "ComputedTorque", "SimulationResult", "TaskSpacePI", "computed_torque",
-           "simulate"]
+           "IlqrResult", "ilqr", "simulate", "step", "step_derivatives"]
 
 #: Runs of at least this many steps show their progress on stderr when it is a terminal.
 PROGRESS_MIN_STEPS = 20_000
@@ -112,6 +115,116 @@ class SimulationResult:
     dq: np.ndarray
     tau: np.ndarray
     diverged_step: int | None = None
+
+
+def step(robot: _core.Robot, q: Any, dq: Any, tau: Any, dt: float, integrator: str = "rk4", *,
+         gravity: Any = None, f_tip: Any = None) -> tuple[np.ndarray, np.ndarray]:
+    """One step of length ``dt`` from (q, dq) under the torques ``tau`` (held over the step), by
+    forward dynamics and ``integrator`` ("euler", "semi-implicit-euler" or "rk4"), as each step
+    of :func:`simulate`: returns (q', dq')."""
+    return _core.integrate_step(robot, q, dq, tau, float(dt), integrator, gravity=gravity, f_tip=f_tip)
+
+
+def step_derivatives(robot: _core.Robot, q: Any, dq: Any, tau: Any, dt: float, integrator: str = "rk4", *,
+                     gravity: Any = None, f_tip: Any = None) -> tuple[np.ndarray, np.ndarray]:
+    """The linearisation of :func:`step` about (q, dq, tau): (A, B) with A = ∂x'/∂x (2n, 2n) and
+    B = ∂x'/∂τ (2n, n) for the stacked state x = (θ, θ̇), so that a small change of the state
+    and the torques moves the next state by A δx + B δτ. Exact derivatives of the integrator's
+    arithmetic (the chain rule through RK4's four stages), from the analytic derivatives of the
+    forward dynamics (:meth:`Robot.forward_dynamics_derivatives`), not differences. Batches of
+    states (…, n) give (…, 2n, 2n) and (…, 2n, n).
+
+    >>> import numpy as np
+    >>> from screwkit import control, robots
+    >>> arm = robots.load("three_link")
+    >>> A, B = control.step_derivatives(arm, np.zeros(3), np.zeros(3), np.ones(3), 0.01)
+    >>> A.shape, B.shape
+    ((6, 6), (6, 3))
+    """
+    return _core.step_derivatives(robot, q, dq, tau, float(dt), integrator, gravity=gravity, f_tip=f_tip)
+
+
+@dataclass(frozen=True)
+class IlqrResult:
+    """What :func:`ilqr` found: the times ``t`` (N + 1,), the joint values ``q`` and velocities
+    ``dq`` (N + 1, n), the torques ``tau`` (N, n) held over each step, the feedback gains
+    ``gains`` (N, n, 2n) with which τ_k + K_k (x − x_k) keeps a perturbed run near the
+    trajectory, the cost before the first iteration and after each accepted one (``costs``),
+    the iterations run, and whether the cost stopped falling before ``max_iterations``
+    (``converged``; a run that did not converge still returns its best trajectory)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    tau: np.ndarray
+    gains: np.ndarray
+    costs: np.ndarray
+    iterations: int
+    converged: bool
+
+    @property
+    def cost(self) -> float:
+        """The final cost."""
+        return float(self.costs[-1])
+
+
+def _per_entry(x: Any, size: int, what: str) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    return np.full(size, float(a)) if a.ndim == 0 else a
+
+
+def ilqr(robot: _core.Robot, q0: Any, dq0: Any, q_goal: Any, steps: int, dt: float, *, dq_goal: Any = None,
+         tau_init: Any = None, tau_limits: Any = None, state_weights: Any = 0.0, final_weights: Any = 1000.0,
+         torque_weights: Any = 1e-2, integrator: str = "rk4", gravity: Any = None,
+         max_iterations: int = 100, tolerance: float = 1e-6) -> IlqrResult:
+    """Trajectory optimisation by iterative LQR with torque limits: the torques τ_0 … τ_{N−1}
+    (``steps`` of them, each held over a step of ``dt`` by ``integrator``, as :func:`step`) that
+    take (q0, dq0) towards the goal (q_goal, dq_goal, default at rest), minimising
+
+        J = ½ Σ_k [(x_k − x_g)ᵀ Q (x_k − x_g) + τ_kᵀ R τ_k] + ½ (x_N − x_g)ᵀ Q_f (x_N − x_g)
+
+    with x = (θ, θ̇) and the diagonal weights Q = ``state_weights``, Q_f = ``final_weights``
+    (each a number or 2n entries, θ's then θ̇'s) and R = ``torque_weights`` (a number or n,
+    positive), within ``tau_limits``: None, a number or n entries (symmetric, ±), or a pair
+    (lower, upper) of n each. Each iteration linearises every step exactly
+    (:func:`step_derivatives`, in parallel in the core), solves the Riccati recursion backwards
+    with the torques at a limit held there (the clamped gains of Tassa, Mansard and Todorov,
+    2014), and line-searches forwards; it stops when the cost falls by less than ``tolerance``
+    relative, or after ``max_iterations`` (``converged`` says which). ``tau_init`` (steps, n) is
+    the first guess (default: zeros). Runs in the core with the GIL released; Ctrl-C stops it.
+
+    >>> import numpy as np
+    >>> from screwkit import control, robots
+    >>> pendulum = robots.load("planar_2r")  # two 1 m, 1 kg rods, turning about z
+    >>> down, up = [-np.pi / 2, 0.0], [np.pi / 2, 0.0]
+    >>> run = control.ilqr(pendulum, down, [0, 0], up, 200, 0.02, tau_limits=6.0, gravity=[0, -9.81, 0],
+    ...                    max_iterations=300, tolerance=1e-8)
+    >>> run.converged, bool(np.abs(run.q[-1] - up).max() < 0.05), float(np.abs(run.tau).max())
+    (True, True, 6.0)
+    """
+    n = robot.dof
+    steps = int(steps)
+    if steps < 1:
+        raise _core.ScrewkitError(f"steps: optimise at least one step, got {steps}")
+    q_goal = np.asarray(q_goal, dtype=float)
+    dq_goal = np.zeros(n) if dq_goal is None else np.asarray(dq_goal, dtype=float)
+    if q_goal.shape != (n,) or dq_goal.shape != (n,):
+        raise _core.ShapeError(f"q_goal, dq_goal: expected ({n},) each, got {q_goal.shape} and {dq_goal.shape}")
+    if tau_limits is None:
+        lo, hi = np.full(n, -np.inf), np.full(n, np.inf)
+    elif isinstance(tau_limits, tuple) and len(tau_limits) == 2:
+        lo, hi = (_per_entry(x, n, "tau_limits") for x in tau_limits)
+    else:
+        hi = np.abs(_per_entry(tau_limits, n, "tau_limits"))
+        lo = -hi
+    tau0 = np.zeros((steps, n)) if tau_init is None else np.asarray(tau_init, dtype=float)
+    if tau0.shape != (steps, n):
+        raise _core.ShapeError(f"tau_init: expected ({steps}, {n}), got {tau0.shape}")
+    q, dq, tau, gains, costs, iterations, converged = _core.ilqr(
+        robot, q0, dq0, np.concatenate([q_goal, dq_goal]), tau0, float(dt), integrator, gravity,
+        _per_entry(state_weights, 2 * n, "state_weights"), _per_entry(final_weights, 2 * n, "final_weights"),
+        _per_entry(torque_weights, n, "torque_weights"), lo, hi, int(max_iterations), float(tolerance))
+    return IlqrResult(np.arange(steps + 1) * float(dt), q, dq, tau, gains, costs, int(iterations), bool(converged))
 
 
 #: A joint value or velocity beyond this magnitude (or NaN, or infinite) counts as divergence.

@@ -48,6 +48,137 @@ pub(crate) fn integrate_step<'py>(
     Ok((to_array(py, q, &[n])?, to_array(py, dq, &[n])?))
 }
 
+/// step_derivatives(robot, q, dq, tau, dt, integrator="rk4", gravity=(0, 0, -9.81), f_tip=None)
+/// -> (A (..., 2n, 2n), B (..., 2n, n)): the linearisation x' ≈ A x + B u of one step of
+/// `integrate_step` (x = (θ, θ̇) stacked, u = τ held over the step), the exact derivatives of
+/// its arithmetic from the analytic forward-dynamics derivatives, for LQR and iLQR.
+#[pyfunction]
+#[pyo3(signature = (robot, q, dq, tau, dt, integrator = "rk4", gravity = None, f_tip = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn step_derivatives<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q: &Bound<'py, PyAny>,
+    dq: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    dt: f64,
+    integrator: &str,
+    gravity: Option<&Bound<'py, PyAny>>,
+    f_tip: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Pair<'py>> {
+    use crate::dispatch::{Arg, Method};
+    let n = robot.inner.dof();
+    let integ = convert::integrator(integrator)?;
+    let args = [
+        Arg::rows(q, "q", n),
+        Arg::rows(dq, "dq", n),
+        Arg::rows(tau, "tau", n),
+        Arg::shared(gravity, "gravity", &screwkit::dynamics::DEFAULT_GRAVITY),
+        Arg::shared(f_tip, "f_tip", &[0.0; 6]),
+    ];
+    let method = Method::new(&[2 * n * 3 * n], move |r, _, x, out| {
+        let g = nalgebra::Vector3::new(x[3][0], x[3][1], x[3][2]);
+        let f = Wrench::from_vector(&Vector6::from_column_slice(x[4]));
+        let (a, b) = ctl::step_derivatives(r, x[0], x[1], x[2], &g, &f, dt, integ)?;
+        // Row-major A, then row-major B.
+        let (oa, ob) = out.split_at_mut(4 * n * n);
+        for i in 0..2 * n {
+            for k in 0..2 * n {
+                oa[i * 2 * n + k] = a[(i, k)];
+            }
+            for k in 0..n {
+                ob[i * n + k] = b[(i, k)];
+            }
+        }
+        Ok(())
+    });
+    let flat = robot.call(py, args, method)?;
+    crate::dynamics::split(py, &flat, &[2 * n, 2 * n], &[2 * n, n])
+}
+
+/// ilqr(robot, q0, dq0, goal, tau_init, dt, integrator="rk4", gravity=(0, 0, -9.81),
+/// state_weights, final_weights, torque_weights, tau_min, tau_max, max_iterations, tolerance)
+/// -> (q, dq, tau, gains, costs, iterations, converged): trajectory optimisation by iterative LQR
+/// with torque limits (`screwkit.control.ilqr` documents it). Runs with the GIL released; Ctrl-C
+/// stops it between iterations (KeyboardInterrupt).
+#[pyfunction]
+#[pyo3(signature = (robot, q0, dq0, goal, tau_init, dt, integrator, gravity, state_weights, final_weights,
+    torque_weights, tau_min, tau_max, max_iterations, tolerance))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn ilqr<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q0: &Bound<'py, PyAny>,
+    dq0: &Bound<'py, PyAny>,
+    goal: &Bound<'py, PyAny>,
+    tau_init: &Bound<'py, PyAny>,
+    dt: f64,
+    integrator: &str,
+    gravity: Option<&Bound<'py, PyAny>>,
+    state_weights: &Bound<'py, PyAny>,
+    final_weights: &Bound<'py, PyAny>,
+    torque_weights: &Bound<'py, PyAny>,
+    tau_min: &Bound<'py, PyAny>,
+    tau_max: &Bound<'py, PyAny>,
+    max_iterations: usize,
+    tolerance: f64,
+) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+    let r = &*robot.inner;
+    let n = r.dof();
+    let (q0, dq0) = (vector(q0, "q0", n)?, vector(dq0, "dq0", n)?);
+    let limits = |x: &Bound<'py, PyAny>, what: &'static str| -> PyResult<Vec<f64>> {
+        // ±∞ are allowed (no limit); NaN is refused by the core.
+        let arr = Input::new(x, what)?;
+        if arr.shape() != [n] {
+            return Err(shape_error(what, format!("({n},)"), arr.shape()));
+        }
+        Ok(arr.values().to_vec())
+    };
+    let tau = Input::new(tau_init, "tau_init")?;
+    if tau.shape().len() != 2 || tau.shape()[1] != n {
+        return Err(shape_error("tau_init", format!("(steps, {n})"), tau.shape()));
+    }
+    let problem = ctl::IlqrProblem {
+        robot: r,
+        dt,
+        integrator: convert::integrator(integrator)?,
+        gravity: convert::gravity(gravity)?,
+        goal: vector(goal, "goal", 2 * n)?,
+        state_weights: vector(state_weights, "state_weights", 2 * n)?,
+        final_weights: vector(final_weights, "final_weights", 2 * n)?,
+        torque_weights: vector(torque_weights, "torque_weights", n)?,
+        tau_min: limits(tau_min, "tau_min")?,
+        tau_max: limits(tau_max, "tau_max")?,
+    };
+    let tau_init = tau.values().to_vec();
+    let steps = tau_init.len() / n.max(1);
+    let mut poll = Poll::new();
+    let res = py.detach(|| {
+        ctl::ilqr(
+            &problem,
+            &q0,
+            &dq0,
+            &tau_init,
+            max_iterations,
+            tolerance,
+            &mut |_, _| poll.check(),
+        )
+    });
+    let res = poll.finish(res)?;
+    let iterations = res.iterations;
+    let costs = res.costs.len();
+    let items: Vec<Bound<'py, PyAny>> = vec![
+        to_array(py, res.q, &[steps + 1, n])?,
+        to_array(py, res.dq, &[steps + 1, n])?,
+        to_array(py, res.tau, &[steps, n])?,
+        to_array(py, res.gains, &[steps, n, 2 * n])?,
+        to_array(py, res.costs, &[costs])?,
+        iterations.into_pyobject(py)?.into_any(),
+        pyo3::types::PyBool::new(py, res.converged).to_owned().into_any(),
+    ];
+    pyo3::types::PyTuple::new(py, items)
+}
+
 fn gains(kp: &Bound<'_, PyAny>, ki: &Bound<'_, PyAny>, kd: &Bound<'_, PyAny>, n: usize) -> PyResult<Gains> {
     // A number applies to every joint.
     Ok(Gains {
@@ -398,6 +529,8 @@ pub(crate) fn task_space_command<'py>(
 /// Adds this module's functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(integrate_step, m)?)?;
+    m.add_function(wrap_pyfunction!(step_derivatives, m)?)?;
+    m.add_function(wrap_pyfunction!(ilqr, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_torques, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_controlled, m)?)?;
     m.add_function(wrap_pyfunction!(computed_torque, m)?)?;

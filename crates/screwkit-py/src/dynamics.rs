@@ -25,7 +25,7 @@ fn wrench(x: &[f64]) -> Wrench {
 }
 
 /// Splits the last axis of `flat` (…, a + b) into two arrays (…, *shape_a) and (…, *shape_b).
-fn split<'py>(
+pub(crate) fn split<'py>(
     py: Python<'py>,
     flat: &Bound<'py, PyAny>,
     a: &[usize],
@@ -44,6 +44,24 @@ fn split<'py>(
     let sb: Vec<usize> = lead.iter().chain(b).copied().collect();
     Ok((to_array(py, va, &sa)?, to_array(py, vb, &sb)?))
 }
+
+/// The three (…, n, n) matrices of a (…, 3, n, n) result, as views of it.
+fn three<'py>(flat: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let py = flat.py();
+    // One state: the first axis (the cheapest index); a batch: the third axis from the end.
+    let one = flat.getattr(pyo3::intern!(py, "ndim"))?.extract::<usize>()? == 3;
+    let all = pyo3::types::PySlice::full(py);
+    let at = |i: usize| {
+        if one {
+            flat.get_item(i)
+        } else {
+            flat.get_item((py.Ellipsis(), i, all.clone(), all.clone()))
+        }
+    };
+    Ok((at(0)?, at(1)?, at(2)?))
+}
+
+type Three<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>);
 
 #[pymethods]
 impl PyRobot {
@@ -141,6 +159,67 @@ impl PyRobot {
         })
         .batch(|r, x, out| r.end_effector_forces_batch(x[0], &wrench(x[1]), out));
         self.call_into(py, args, method, out)
+    }
+
+    /// inverse_dynamics_derivatives(q, dq, ddq, *, gravity=(0, 0, -9.81), f_tip=None) ->
+    /// (dtau_dq, dtau_ddq, M), each (..., n, n): ∂τ/∂θ, ∂τ/∂θ̇ and ∂τ/∂θ̈ = M(θ) of the inverse
+    /// dynamics, entry [i, k] = ∂τ_i/∂x_k, analytic in O(n²) (the Newton-Euler recursion
+    /// differentiated, not differences). The three are views of one (..., 3, n, n) array.
+    #[pyo3(signature = (q, dq, ddq, *, gravity = None, f_tip = None))]
+    fn inverse_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        dq: &Bound<'py, PyAny>,
+        ddq: &Bound<'py, PyAny>,
+        gravity: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Three<'py>> {
+        let n = self.inner.dof();
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::rows(ddq, "ddq", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+            Arg::shared(f_tip, "f_tip", &NO_WRENCH),
+        ];
+        let method = Method::new(&[3, n, n], move |r, ws, x, out| {
+            let (a, rest) = out.split_at_mut(n * n);
+            let (b, m) = rest.split_at_mut(n * n);
+            r.inverse_dynamics_derivatives_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), a, b, m)
+        });
+        three(&self.call(py, args, method)?)
+    }
+
+    /// forward_dynamics_derivatives(q, dq, tau, *, gravity=(0, 0, -9.81), f_tip=None) ->
+    /// (dddq_dq, dddq_ddq, Minv), each (..., n, n): ∂θ̈/∂θ, ∂θ̈/∂θ̇ and ∂θ̈/∂τ = M⁻¹ of the
+    /// forward dynamics, from ∂θ̈/∂x = −M⁻¹ ∂τ/∂x at θ̈ = FD(θ, θ̇, τ). Views of one
+    /// (..., 3, n, n) array.
+    #[pyo3(signature = (q, dq, tau, *, gravity = None, f_tip = None))]
+    fn forward_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        dq: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        gravity: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Three<'py>> {
+        let n = self.inner.dof();
+        let args = [
+            Arg::rows(q, "q", n),
+            Arg::rows(dq, "dq", n),
+            Arg::rows(tau, "tau", n),
+            Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
+            Arg::shared(f_tip, "f_tip", &NO_WRENCH),
+        ];
+        let method = Method::new(&[3, n, n], move |r, ws, x, out| {
+            let (a, rest) = out.split_at_mut(n * n);
+            let (b, minv) = rest.split_at_mut(n * n);
+            let mut ddq = vec![0.0; n];
+            r.forward_dynamics_derivatives_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), &mut ddq, a, b, minv)
+        });
+        three(&self.call(py, args, method)?)
     }
 
     /// coriolis_matrix(q, dq) -> (..., n, n): C(θ, θ̇) from the Christoffel symbols (MR eq. 8.14),

@@ -358,6 +358,45 @@ impl PyRobot {
         self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
+    /// jacobian_derivative(q, dq, frame="space") -> (..., 6, n): J̇ = dJ/dt at (θ, θ̇) in the
+    /// space or body frame, so that the tip's acceleration is V̇ = J θ̈ + J̇ θ̇ (for task-space
+    /// dynamics and control).
+    #[pyo3(signature = (q, dq, frame = "space", *, out = None))]
+    fn jacobian_derivative<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        dq: &Bound<'py, PyAny>,
+        frame: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
+        let method = Method::new(&[6, n], move |r, ws, x, out| {
+            r.jacobian_derivative_into(ws, x[0], x[1], frame, out)
+        });
+        self.call_into(py, [Arg::rows(q, "q", n), Arg::rows(dq, "dq", n)], method, out)
+    }
+
+    /// fk_derivatives(q, frame="space") -> (J (..., 6, n), H (..., 6, n, n)): the first and second
+    /// derivatives of the forward kinematics, the Jacobian and H[..., r, i, k] = ∂J[r, i]/∂θ_k
+    /// (space: [ad_{S_k}] S_i for k < i; body: [ad_{B_i}] B_k for k > i; zero elsewhere), for
+    /// Hessian-based IK.
+    #[pyo3(signature = (q, frame = "space"))]
+    fn fk_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
+        let method = Method::new(&[6 * n + 6 * n * n], move |r, ws, x, out| {
+            let (j, h) = out.split_at_mut(6 * n);
+            r.fk_derivatives_into(ws, x[0], frame, j, h)
+        });
+        let flat = self.call(py, [Arg::rows(q, "q", n)], method)?;
+        crate::dynamics::split(py, &flat, &[6, n], &[6, n, n])
+    }
+
     /// jacobian(q, frame="space") -> (..., 6, n): the space Jacobian J_s (MR eq. 5.11) or the
     /// body Jacobian J_b (eq. 5.18); rows are (ω, v).
     #[pyo3(signature = (q, frame = "space", *, out = None))]
