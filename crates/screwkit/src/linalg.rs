@@ -41,18 +41,29 @@ pub(crate) fn numerical_rank(what: &'static str, m: &DMatrix<f64>, tol: f64) -> 
     Ok(s.iter().filter(|&&x| x > tol * max.max(1.0)).count())
 }
 
+/// Σ a_k b_k in four running sums (so that the compiler can keep them in vector lanes).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] = x[l].mul_add(y[l], acc[l]);
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// The inverse of a symmetric positive-definite n × n matrix `a` (row-major) into `inverse`, by
-/// its Cholesky factor L (L Lᵀ = a), formed in `l` (n² of scratch): L⁻¹ by forward substitution
-/// in place, then a⁻¹ = L⁻ᵀ L⁻¹. `false`, with `inverse` unspecified, when a pivot is not
-/// positive (a not positive definite to rounding). Nothing is allocated.
+/// its Cholesky factor L (L Lᵀ = a), formed in `l` (n² of scratch): L row by row, L⁻¹ row by row
+/// (each a combination of the rows above it), then a⁻¹ = L⁻ᵀ L⁻¹ as one matrix product.
+/// `false`, with `inverse` unspecified, when a pivot is not positive (a not positive definite to
+/// rounding, or NaN). Nothing is allocated.
 pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut [f64]) -> bool {
-    // L, row by row (the lower triangle of `l`).
+    // L in the lower triangle of `l`: l_ij = (a_ij − Σ_{k<j} l_ik l_jk) / l_jj.
     for i in 0..n {
         for j in 0..=i {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= l[i * n + k] * l[j * n + k];
-            }
+            let s = a[i * n + j] - dot(&l[i * n..i * n + j], &l[j * n..j * n + j]);
             if i == j {
                 if s.is_nan() || s <= 0.0 {
                     return false;
@@ -63,45 +74,70 @@ pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut
             }
         }
     }
-    // L⁻¹ into the lower triangle of `inverse`, column by column.
-    for j in 0..n {
-        inverse[j * n + j] = 1.0 / l[j * n + j];
-        for i in j + 1..n {
-            let mut s = 0.0;
-            for k in j..i {
-                s -= l[i * n + k] * inverse[k * n + j];
+    // X = L⁻¹ (lower) into `inverse`: row i of X is (e_i − Σ_{k<i} l_ik row_k(X)) / l_ii.
+    inverse[..n * n].fill(0.0);
+    for i in 0..n {
+        let (above, row) = inverse.split_at_mut(i * n);
+        let row = &mut row[..n];
+        row[i] = 1.0;
+        for k in 0..i {
+            let lik = l[i * n + k];
+            for (x, y) in row[..=k].iter_mut().zip(&above[k * n..=k * n + k]) {
+                *x -= lik * y;
             }
-            inverse[i * n + j] = s / l[i * n + i];
+        }
+        let d = 1.0 / l[i * n + i];
+        for x in &mut row[..=i] {
+            *x *= d;
         }
     }
-    // a⁻¹ = L⁻ᵀ L⁻¹: entry (i, j), i ≤ j, is Σ_{k ≥ j} L⁻¹_ki L⁻¹_kj; L⁻¹ is copied to `l` first.
-    l.copy_from_slice(&inverse[..n * n]);
-    for i in 0..n {
-        for j in i..n {
-            let mut s = 0.0;
-            for k in j..n {
-                s += l[k * n + i] * l[k * n + j];
+    // a⁻¹ = Xᵀ X: entry (i, j) is Σ_{k ≥ max(i, j)} x_ki x_kj.
+    l[..n * n].copy_from_slice(&inverse[..n * n]);
+    if n < GEMM_MIN {
+        for i in 0..n {
+            for j in i..n {
+                let s: f64 = (j..n).map(|k| l[k * n + i] * l[k * n + j]).sum();
+                inverse[i * n + j] = s;
+                inverse[j * n + i] = s;
             }
-            inverse[i * n + j] = s;
-            inverse[j * n + i] = s;
         }
+    } else {
+        // Read column-major, the row-major X is Xᵀ =: V, and a⁻¹ = V Vᵀ, one matrix product
+        // (symmetric, so its layout does not matter).
+        let v = nalgebra::DMatrixView::from_slice(&l[..n * n], n, n);
+        let mut out = nalgebra::DMatrixViewMut::from_slice(&mut inverse[..n * n], n, n);
+        out.gemm(1.0, &v, &v.transpose(), 0.0);
     }
     true
 }
 
-/// y ← −A y for the n × n matrices A and y (row-major), with n² of scratch.
+/// From this size on, the dense products go to nalgebra's blocked matrix product; below it a
+/// plain loop is faster (measured on the UR5 and the random chains of the native benchmark).
+const GEMM_MIN: usize = 8;
+
+/// y ← −A y for the n × n matrices A and y (row-major), with n² of scratch: one matrix product
+/// (read column-major, the row-major buffers are the transposes, and (A y)ᵀ = yᵀ Aᵀ).
 pub(crate) fn negative_product_in_place(a: &[f64], y: &mut [f64], n: usize, scratch: &mut [f64]) {
-    scratch.copy_from_slice(&y[..n * n]);
-    for i in 0..n {
-        let row = &mut y[i * n..(i + 1) * n];
-        row.fill(0.0);
-        for k in 0..n {
-            let aik = a[i * n + k];
-            for (r, x) in row.iter_mut().zip(&scratch[k * n..(k + 1) * n]) {
-                *r -= aik * x;
+    scratch[..n * n].copy_from_slice(&y[..n * n]);
+    if n < GEMM_MIN {
+        for i in 0..n {
+            let row = &mut y[i * n..(i + 1) * n];
+            row.fill(0.0);
+            for k in 0..n {
+                let aik = a[i * n + k];
+                for (r, x) in row.iter_mut().zip(&scratch[k * n..(k + 1) * n]) {
+                    *r -= aik * x;
+                }
             }
         }
+        return;
     }
+    let (y_t, a_t) = (
+        nalgebra::DMatrixView::from_slice(&scratch[..n * n], n, n),
+        nalgebra::DMatrixView::from_slice(&a[..n * n], n, n),
+    );
+    let mut out = nalgebra::DMatrixViewMut::from_slice(&mut y[..n * n], n, n);
+    out.gemm(-1.0, &y_t, &a_t, 0.0);
 }
 
 #[cfg(test)]
@@ -110,7 +146,7 @@ mod dense_tests {
 
     #[test]
     fn the_spd_inverse_is_the_inverse_and_refuses_indefinite_matrices() {
-        for n in [1, 2, 5, 9] {
+        for n in [1, 2, 5, 9, 40] {
             let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
             let a = &b * b.transpose() + DMatrix::identity(n, n) * 0.1;
             let flat: Vec<f64> = a.transpose().iter().copied().collect();
@@ -119,9 +155,11 @@ mod dense_tests {
             let inv = DMatrix::from_row_slice(n, n, &inv);
             assert!((&a * &inv - DMatrix::identity(n, n)).amax() < 1e-10, "n = {n}");
             let mut y: Vec<f64> = (0..n * n).map(|k| (k as f64).cos()).collect();
-            let expected = -(&inv * DMatrix::from_row_slice(n, n, &y));
-            let inv_flat: Vec<f64> = inv.transpose().iter().copied().collect();
-            super::negative_product_in_place(&inv_flat, &mut y, n, &mut l);
+            // Any A, not only symmetric ones.
+            let a = &inv + DMatrix::from_fn(n, n, |i, j| (i as f64) - 0.5 * (j as f64));
+            let expected = -(&a * DMatrix::from_row_slice(n, n, &y));
+            let a_flat: Vec<f64> = a.transpose().iter().copied().collect();
+            super::negative_product_in_place(&a_flat, &mut y, n, &mut l);
             assert!((DMatrix::from_row_slice(n, n, &y) - expected).amax() < 1e-12);
         }
         let mut l = vec![0.0; 4];
