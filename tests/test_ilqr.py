@@ -59,10 +59,11 @@ def test_ilqr_moves_the_ur5_between_two_poses_under_its_torque_limits() -> None:
     limits = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])  # the UR5's effort limits, N·m
     steps, dt = 60, 0.01
     run = control.ilqr(ur5, q0, np.zeros(6), q1, steps, dt, tau_init=np.tile(ur5.gravity_forces(q0), (steps, 1)),
-                       tau_limits=limits, final_weights=1e4, torque_weights=1e-4, max_iterations=300,
-                       tolerance=1e-9)
+                       tau_limits=limits, state_weights=np.r_[np.zeros(6), np.ones(6)], final_weights=1e5,
+                       torque_weights=1e-4, max_iterations=300, tolerance=1e-9)
     assert run.converged
-    assert np.abs(run.q[-1] - q1).max() < 0.02 and np.abs(run.dq[-1]).max() < 0.1
+    assert np.abs(run.q[-1] - q1).max() < 0.005 and np.abs(run.dq[-1]).max() < 0.1
+    assert np.abs(run.dq).max() < 3.0  # the velocity weight keeps the wrist from spinning
     assert np.all(np.abs(run.tau) <= limits)
     assert np.any(np.isclose(np.abs(run.tau), limits).any(axis=0)), "a 0.6 s move should meet a limit"
 

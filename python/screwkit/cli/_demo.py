@@ -148,6 +148,26 @@ def demo_trajectory() -> tuple[Any, Any, Any, np.ndarray]:
     return ur5, best, run, ref[0]
 
 
+def demo_optimal_control() -> Any:
+    """Beyond the book: the derivatives of the dynamics, and iLQR swinging a double pendulum up."""
+    from screwkit import control, robots
+
+    ur5 = robots.load("ur5")
+    q = np.array([0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0])
+    dtau_dq, dtau_ddq, _ = ur5.inverse_dynamics_derivatives(q, np.full(6, 0.5), np.zeros(6))
+    print("\nBeyond the book: derivatives of the dynamics, and trajectory optimisation by iLQR")
+    print(f"  {'UR5 ∂τ/∂θ, ∂τ/∂θ̇':<28}analytic, {dtau_dq.shape} each; ‖∂τ/∂θ̇‖ at θ̇ = 0.5: "
+          f"{np.linalg.norm(dtau_ddq):.4f}")
+    pendulum = robots.load("planar_2r")
+    g = [0.0, -9.81, 0.0]  # in the plane of the joints: a double pendulum
+    run = control.ilqr(pendulum, [-np.pi / 2, 0.0], [0.0, 0.0], [np.pi / 2, 0.0], 200, 0.02, tau_limits=6.0,
+                       gravity=g, max_iterations=300, tolerance=1e-8)
+    print(f"  {'double pendulum swing-up':<28}|τ| ≤ 6 N·m (holding it level takes 19.62): "
+          f"converged={run.converged} in {run.iterations} iterations")
+    _show("θ after 4 s (goal π/2, 0)", run.q[-1])
+    return run
+
+
 def demo_mobile() -> None:
     """Chapters 2 and 13: Grübler's count of a Stewart-Gough platform, and mecanum odometry along a square."""
     from screwkit import mechanisms, mobile
@@ -175,10 +195,10 @@ def demo_mobile() -> None:
     _show("  the arc: (π/2, 2/π, 2/π)", [np.pi / 2, 2 / np.pi, 2 / np.pi])
 
 
-def demo_figures(folder: Path, ur5: Any, best: Any, run: Any, reference: np.ndarray) -> list[Path]:
+def demo_figures(folder: Path, ur5: Any, best: Any, run: Any, reference: np.ndarray, swing: Any) -> list[Path]:
     """The demo's figures as PNG files in ``folder``: the time-optimal move, its phase plane, the
-    tracking error of computed torque, the UR5's and a planar arm's ellipsoids, the capstone's base
-    path and X_err."""
+    tracking error of computed torque, the iLQR swing-up, the UR5's and a planar arm's ellipsoids,
+    the capstone's base path and X_err."""
     from screwkit import plot, robots
     from screwkit.mobile import capstone
 
@@ -189,6 +209,7 @@ def demo_figures(folder: Path, ur5: Any, best: Any, run: Any, reference: np.ndar
         "trajectory": plot.trajectory(best, robot=ur5),
         "phase_plane": plot.phase_plane(best),
         "tracking_error": plot.tracking_error(run, reference),
+        "ilqr_swing_up": plot.trajectory(swing, tau_limits=6.0),
         "ellipsoids": plot.ellipsoids(ur5, q, scale=0.3),
         "ellipsoids_planar": plot.ellipsoids(robots.load("planar_3r"), [0.4, 0.9, -0.6], scale=0.5),
         "base_path": plot.base_path(pick.configs),
@@ -201,7 +222,7 @@ def demo_figures(folder: Path, ur5: Any, best: Any, run: Any, reference: np.ndar
     return paths
 
 
-def demo_outputs(folder: Path, results: tuple[Any, Any, Any, np.ndarray]) -> None:
+def demo_outputs(folder: Path, results: tuple[Any, Any, Any, np.ndarray, Any]) -> None:
     """Writes the figures (when matplotlib is there) and says how to open the viewer."""
     try:
         import matplotlib  # noqa: F401
@@ -221,5 +242,6 @@ def run(figures: Path) -> None:
     demo_ik()
     demo_dynamics()
     results = demo_trajectory()
+    swing = demo_optimal_control()
     demo_mobile()
-    demo_outputs(figures, results)
+    demo_outputs(figures, (*results, swing))
