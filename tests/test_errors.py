@@ -88,17 +88,19 @@ CH9_11 = {
     "dt": 0.01, "q0": _Q6, "dq0": np.zeros(6), "steps": 3, "kind": "computed_torque", "kp": 10.0, "ki": 1.0,
     "kd": 2.0, "q_d": _Q6, "dq_d": np.zeros(6), "ddq_d": np.zeros(6), "e_int": np.zeros(6), "gravity": [0, 0, -9.81],
     "gravity_model": [0, 0, -9.81], "f_tips": np.zeros((5, 6)), "int_res": 2, "X_d": T, "V_d": np.zeros(6),
-    "integral": np.zeros(6),
+    "integral": np.zeros(6), "goal": np.zeros(12), "tau_init": np.zeros((3, 6)), "state_weights": np.zeros(12),
+    "final_weights": np.ones(12), "torque_weights": np.ones(6), "max_iterations": 2, "tolerance": 1e-6,
+    "integrator": "rk4",
 }
 CH9_11_FUNCS = ["joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path", "path_dynamics",
                 "time_optimal", "integrate_step", "step_derivatives", "simulate_torques", "simulate_controlled",
-                "computed_torque", "simulate_control_book", "task_space_command"]
+                "computed_torque", "simulate_control_book", "task_space_command", "ilqr"]
 OVERRIDES.update({(f, p): v for f in CH9_11_FUNCS for p, v in CH9_11.items()})
 OVERRIDES.update({("simulate_control_book", p): _ROWS for p in ("q_d", "dq_d", "ddq_d")})
 VALID.update({k: v for k, v in CH9_11.items() if k not in VALID})
 # Arguments the signature types (a Robot, a count; float gains of simulate_control_book): other types
 # are a TypeError there.
-TYPED = {"robot", "model", "steps", "int_res", "kp", "ki", "kd"}
+TYPED = {"robot", "model", "steps", "int_res", "kp", "ki", "kd", "max_iterations"}
 DYN.update({
     "Tf": 2.0, "t": 0.6, "thetastart": [0.1, 0.2], "thetaend": [0.5, -0.2], "N": 5, "method": 3, "Xstart": T,
     "Xend": T @ T, "eint": [0.1, 0.1, 0.1], "thetalistd": [0.2, 0.2, 0.2], "dthetalistd": [0.1, 0.1, 0.1],
@@ -150,11 +152,12 @@ def test_every_native_function_refuses_garbage_cleanly(name):
     for i, pname in enumerate(names):
         for g in GARBAGE:
             plain_float = ("h", "dt", "mass", "a", "b", "c", "radius", "height", "length", "eomg", "ev", "l1", "l2",
-                           "l3", "x", "y", "phi")
+                           "l3", "x", "y", "phi", "tolerance")
             if (pname in plain_float and not isinstance(g, float)) or (pname == "name" and not isinstance(g, str)):
                 continue  # h is a float, name a str: other types there are a TypeError from the signature
-            if (pname in TYPED and (pname in ("robot", "model", "steps", "int_res") or not isinstance(g, float))) or (
-                    pname == "kind" and not isinstance(g, str)):
+            whole = ("robot", "model", "steps", "int_res", "max_iterations")
+            if (pname in TYPED and (pname in whole or not isinstance(g, float))) or (
+                    pname in ("kind", "integrator") and not isinstance(g, str)):
                 continue  # typed by the signature
             call_with(func, args[:i] + [g] + args[i + 1 :])
 
@@ -187,6 +190,8 @@ ROBOT_METHODS = {
     "forward_dynamics": (Z6, Z6), "kinetic_energy": (Z6,), "potential_energy": ([0.0, 0.0, -9.81],),
     "task_space_dynamics": (np.full(6, 0.1),), "constraint_projections": (np.eye(6)[:2],),
     "constrained_dynamics": (Z6, Z6, np.eye(6)[:2]),
+    "inverse_dynamics_derivatives": (Z6, Z6), "forward_dynamics_derivatives": (Z6, Z6), "jacobian_derivative": (Z6,),
+    "fk_derivatives": (),
 }
 # A configuration away from the UR5's singularities, where every method has an answer.
 Q_OK = np.array([0.1, -1.0, 1.2, -0.5, 0.8, 0.3])

@@ -1,5 +1,6 @@
 """Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
-forward dynamics over 5e6 states, so3.exp over 2e7 rotations) or a long simulation within 0.2 s
+forward dynamics over 5e6 states, so3.exp over 2e7 rotations), a long simulation or a long
+trajectory optimisation (iLQR) within 0.2 s
 with KeyboardInterrupt, no Rust thread left running, and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
@@ -35,6 +36,10 @@ if case == "ik":
 elif case == "so3":
     W = rng.uniform(-1, 1, (20_000_000, 3))  # a per-item map: about 2 s
     call = lambda: so3.exp(W)
+elif case == "ilqr":
+    # 1,500 steps: about 40 ms an iteration, and Ctrl-C is looked for between them
+    call = lambda: control.ilqr(r, np.zeros(6), np.zeros(6), np.full(6, 0.5), 1500, 1e-3, max_iterations=100_000,
+                                tolerance=0.0)
 elif case == "simulate":
     pid = control.PID(kp=50.0, ki=1.0, kd=10.0, q_d=np.full(6, 0.2), model=r)
     call = lambda: control.simulate(r, np.zeros(6), np.zeros(6), pid, 1e-4, 5_000_000)
@@ -61,7 +66,7 @@ print(json.dumps({"caught": caught, "ran": caught - began, "cpu_after": cpu, "us
 """
 
 
-@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2), ("so3", 0.5)])
+@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2), ("so3", 0.5), ("ilqr", 0.5)])
 def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float) -> None:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen([sys.executable, "-c", CHILD, case], stdout=subprocess.PIPE, stderr=subprocess.PIPE,

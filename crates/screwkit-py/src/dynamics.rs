@@ -45,19 +45,19 @@ pub(crate) fn split<'py>(
     Ok((to_array(py, va, &sa)?, to_array(py, vb, &sb)?))
 }
 
-/// The three (…, n, n) matrices of a (…, 3, n, n) result, as views of it.
+/// The three (…, n, n) matrices of a (…, 3, n, n) result: for one state, three new arrays (a
+/// copy of 3n² numbers costs less than three indexing calls into Python); for a batch, views.
 fn three<'py>(flat: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    use numpy::{PyArrayMethods, PyUntypedArrayMethods};
     let py = flat.py();
-    // One state: the first axis (the cheapest index); a batch: the third axis from the end.
-    let one = flat.getattr(pyo3::intern!(py, "ndim"))?.extract::<usize>()? == 3;
+    if let Ok(arr) = flat.cast::<numpy::PyArray3<f64>>() {
+        let values = arr.readonly();
+        let (all, n) = (values.as_slice()?, arr.shape()[1]);
+        let at = |i: usize| crate::convert::slice_to_array(py, &all[i * n * n..(i + 1) * n * n], &[n, n]);
+        return Ok((at(0)?, at(1)?, at(2)?));
+    }
     let all = pyo3::types::PySlice::full(py);
-    let at = |i: usize| {
-        if one {
-            flat.get_item(i)
-        } else {
-            flat.get_item((py.Ellipsis(), i, all.clone(), all.clone()))
-        }
-    };
+    let at = |i: usize| flat.get_item((py.Ellipsis(), i, all.clone(), all.clone()));
     Ok((at(0)?, at(1)?, at(2)?))
 }
 
@@ -164,7 +164,7 @@ impl PyRobot {
     /// inverse_dynamics_derivatives(q, dq, ddq, *, gravity=(0, 0, -9.81), f_tip=None) ->
     /// (dtau_dq, dtau_ddq, M), each (..., n, n): ∂τ/∂θ, ∂τ/∂θ̇ and ∂τ/∂θ̈ = M(θ) of the inverse
     /// dynamics, entry [i, k] = ∂τ_i/∂x_k, analytic in O(n²) (the Newton-Euler recursion
-    /// differentiated, not differences). The three are views of one (..., 3, n, n) array.
+    /// differentiated, not differences).
     #[pyo3(signature = (q, dq, ddq, *, gravity = None, f_tip = None))]
     fn inverse_dynamics_derivatives<'py>(
         &self,
@@ -193,8 +193,7 @@ impl PyRobot {
 
     /// forward_dynamics_derivatives(q, dq, tau, *, gravity=(0, 0, -9.81), f_tip=None) ->
     /// (dddq_dq, dddq_ddq, Minv), each (..., n, n): ∂θ̈/∂θ, ∂θ̈/∂θ̇ and ∂θ̈/∂τ = M⁻¹ of the
-    /// forward dynamics, from ∂θ̈/∂x = −M⁻¹ ∂τ/∂x at θ̈ = FD(θ, θ̇, τ). Views of one
-    /// (..., 3, n, n) array.
+    /// forward dynamics, from ∂θ̈/∂x = −M⁻¹ ∂τ/∂x at θ̈ = FD(θ, θ̇, τ).
     #[pyo3(signature = (q, dq, tau, *, gravity = None, f_tip = None))]
     fn forward_dynamics_derivatives<'py>(
         &self,
