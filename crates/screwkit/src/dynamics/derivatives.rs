@@ -76,6 +76,12 @@ fn check_square(what: &'static str, n: usize, x: &[f64]) -> Result<()> {
     }
 }
 
+/// From this many joints on, −M⁻¹ ∂τ/∂x goes through the articulated-body recursion (72 n²
+/// multiply-adds for M⁻¹ and both) rather than two blocked products with M⁻¹ (2n³): the
+/// recursion's short rows lose to the products below it (the native harness, random chains of
+/// 12 to 96 joints: the products win to n = 48, the recursion at n = 96).
+const ARTICULATED_COLUMNS_MIN: usize = 64;
+
 /// # Derivatives of the dynamics (Chapter 8)
 impl Robot {
     /// The derivatives of the inverse dynamics τ(θ, θ̇, θ̈) (MR eq. 8.50-8.56) at one state, with
@@ -121,13 +127,13 @@ impl Robot {
         check_square("dtau_dq", n, dtau_dq)?;
         check_square("dtau_ddq", n, dtau_ddq)?;
         check_square("M", n, m)?;
-        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dtau_dq, dtau_ddq, m, false);
+        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dtau_dq, dtau_ddq, m);
         // ∂τ/∂θ̈ is M: the mass matrix's own numbers, bit for bit, on every path.
         self.mass_matrix_into(ws, q, m)
     }
 
     /// ∂τ/∂θ and ∂τ/∂θ̇ on checked inputs: on the compiled chain when the robot has one (in
-    /// joint 0's frame; M too when `with_m`), else in the book's form (which writes M always).
+    /// joint 0's frame), else in the book's form (which writes M into `m` too).
     #[allow(clippy::too_many_arguments)]
     fn derivatives_with(
         d: &DynamicsModel,
@@ -140,7 +146,6 @@ impl Robot {
         dtau_dq: &mut [f64],
         dtau_ddq: &mut [f64],
         m: &mut [f64],
-        with_m: bool,
     ) {
         match &d.kernel {
             Some(kernel) => kernel.rnea_derivatives(
@@ -153,7 +158,6 @@ impl Robot {
                 &mut ws.derivatives_kernel,
                 dtau_dq,
                 dtau_ddq,
-                with_m.then_some(m),
             ),
             None => Self::derivatives_passes(d, &mut ws.derivatives, q, dq, ddq, gravity, f_tip, dtau_dq, dtau_ddq, m),
         }
@@ -256,7 +260,9 @@ impl Robot {
     /// The derivatives of the forward dynamics θ̈(θ, θ̇, τ) (MR §8.5) at one state: ∂θ̈/∂θ into
     /// `dddq_dq`, ∂θ̈/∂θ̇ into `dddq_ddq` and ∂θ̈/∂τ = M⁻¹ into `minv` (each n × n, row-major),
     /// from ∂θ̈/∂x = −M⁻¹ ∂τ/∂x at θ̈ = FD(θ, θ̇, τ) (τ(θ, θ̇, FD(θ, θ̇, τ)) = τ, differentiated),
-    /// with M⁻¹ by Cholesky. The forward dynamics θ̈ itself is written into `ddq` (n).
+    /// where M⁻¹ times each of the 2n columns, and M⁻¹ itself, come from the articulated-body
+    /// recursion in O(n²) each, O(n³) in all (for inertias not of rigid-body form: Cholesky and
+    /// two matrix products). The forward dynamics θ̈ itself is written into `ddq` (n).
     ///
     /// # Errors
     /// As [`Robot::forward_dynamics_into`]; [`Error::Shape`] unless each output has n² entries.
@@ -280,15 +286,54 @@ impl Robot {
         check_square("Minv", n, minv)?;
         self.forward_dynamics_into(ws, q, dq, tau, gravity, f_tip, ddq)?;
         let d = self.dynamics_model()?;
-        // ∂τ/∂θ and ∂τ/∂θ̇ at θ̈, then each column solved with M's Cholesky factor.
-        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv, true);
-        // M⁻¹ by Cholesky (M is in `minv` now), then ∂θ̈/∂x = −M⁻¹ ∂τ/∂x, without allocating.
+        // ∂τ/∂θ and ∂τ/∂θ̇ at θ̈, then ∂θ̈/∂x = −M⁻¹ ∂τ/∂x and M⁻¹ itself: on the compiled chain
+        // by the articulated-body recursion on all 3n columns at once, O(n²) each; else by the
+        // Cholesky factor of the book form's M and two products. Nothing is allocated.
+        let singular = || Error::Model {
+            what: "mass matrix".into(),
+            reason: "M(θ) is not positive definite here (a joint that moves no mass)".into(),
+        };
+        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv);
+        if let Some(kernel) = &d.kernel {
+            minv.fill(0.0);
+            for i in 0..n {
+                minv[i * n + i] = 1.0;
+            }
+            // The 2n columns of ∂τ/∂x through the recursion too on long chains; on shorter ones
+            // the blocked matrix products with M⁻¹ are faster (measured, see ARTICULATED_COLUMNS_MIN).
+            let solved = if n >= ARTICULATED_COLUMNS_MIN {
+                for x in dddq_dq.iter_mut().chain(dddq_ddq.iter_mut()) {
+                    *x = -*x;
+                }
+                kernel.articulated_solve(
+                    &ws.derivatives_kernel,
+                    &mut ws.articulated,
+                    &mut [minv, dddq_dq, dddq_ddq],
+                )
+            } else {
+                kernel.articulated_solve(&ws.derivatives_kernel, &mut ws.articulated, &mut [minv])
+            };
+            if !solved {
+                return Err(singular());
+            }
+            // M⁻¹ is symmetric to rounding; made exactly so.
+            for i in 0..n {
+                for j in i + 1..n {
+                    let x = 0.5 * (minv[i * n + j] + minv[j * n + i]);
+                    minv[i * n + j] = x;
+                    minv[j * n + i] = x;
+                }
+            }
+            if n < ARTICULATED_COLUMNS_MIN {
+                let l = &mut ws.dense[..n * n];
+                crate::linalg::negative_product_in_place(minv, dddq_dq, n, l);
+                crate::linalg::negative_product_in_place(minv, dddq_ddq, n, l);
+            }
+            return Ok(());
+        }
         let (l, inverse) = ws.dense.split_at_mut(n * n);
         if !crate::linalg::spd_inverse_into(minv, n, l, inverse) {
-            return Err(Error::Model {
-                what: "mass matrix".into(),
-                reason: "M(θ) is not positive definite here (a joint that moves no mass)".into(),
-            });
+            return Err(singular());
         }
         minv.copy_from_slice(inverse);
         crate::linalg::negative_product_in_place(minv, dddq_dq, n, l);

@@ -605,6 +605,7 @@ impl Robot {
             derivatives: vec![DerivativeLink::default(); n],
             derivatives_kernel: vec![[0.0; crate::kernels::dynamics::DERIVATIVES_SCRATCH]; n],
             dense: vec![0.0; 2 * n * n],
+            articulated: vec![0.0; 43 * n],
         }
     }
 
@@ -655,6 +656,8 @@ pub struct Workspace {
     pub(crate) derivatives_kernel: Vec<crate::kernels::dynamics::DerivativesScratch>,
     /// Two n × n matrices of scratch (a Cholesky factor and a copy) for the dense linear algebra.
     pub(crate) dense: Vec<f64>,
+    /// The articulated-body solve's bias forces and accelerations for 3n columns, U_i and D_i (43n).
+    pub(crate) articulated: Vec<f64>,
 }
 
 /// One link's quantities in {s} for the Coriolis matrix (`crate::dynamics`'s O(n²) form).

@@ -8,7 +8,7 @@
 //! B̂ᵀ y = Ġ̂ y − [Ĥ]˜ y from the composites (Ĝ, Ġ̂, Ĥ) alone.
 
 use super::coriolis::{dot, link_in_base, put, six, LinkInBase};
-use super::crba::{composite_times, crba_pose, mass_entry, moved_axis_of, IDENTITY};
+use super::crba::{composite_times, crba_pose, moved_axis_of, IDENTITY};
 use super::spatial6::{ad_joint, add3, cross, Six, V3};
 use super::DynamicsChain;
 use crate::kernels::kinematics::columns_of;
@@ -69,7 +69,7 @@ fn rate_times(a_dot: &[f64], b_dot: V3<f64>, y: &Six<f64>) -> Six<f64> {
 }
 
 impl DynamicsChain {
-    /// ∂τ/∂θ and ∂τ/∂θ̇ (each n², row-major), and M when asked for, at (θ, θ̇, θ̈) with gravity g and the tip wrench
+    /// ∂τ/∂θ and ∂τ/∂θ̇ (each n², row-major) at (θ, θ̇, θ̈) with gravity g and the tip wrench
     /// (in {n+1}); `motions` and `scratch` hold n entries.
     #[allow(clippy::too_many_arguments, clippy::many_single_char_names)]
     pub(crate) fn rnea_derivatives(
@@ -83,7 +83,6 @@ impl DynamicsChain {
         scratch: &mut [DerivativesScratch],
         dtau_dq: &mut [f64],
         dtau_ddq: &mut [f64],
-        mut m: Option<&mut [f64]>,
     ) {
         let n = self.joints.len();
         f64::fill_motions(&self.motions, q, motions);
@@ -164,14 +163,100 @@ impl DynamicsChain {
                 dtau_dq[i * n + k] = dot(&si, &u);
                 dtau_ddq[i * n + k] = dot(&si, &w);
             }
-            if let Some(m) = m.as_deref_mut() {
-                // M_ik = S_iᵀ Ĝ_k S_k for i ≤ k, as the mass matrix's kernel sums it.
-                for (i, li) in scratch[..=k].iter().enumerate() {
-                    let e = mass_entry(&li[S..S + 6], &p, n);
-                    m[k * n + i] = e;
-                    m[i * n + k] = e;
+        }
+    }
+}
+
+impl DynamicsChain {
+    /// Y ← M⁻¹ Y for each of the n × n matrices (row-major) in `mats`, in O(n²) each, from the
+    /// axes and inertias that [`DynamicsChain::rnea_derivatives`] left in `scratch` (in {0'}): the
+    /// articulated-body algorithm at rest and without gravity, θ̈ = M⁻¹ τ, run on all their
+    /// columns as torques at once (with Y = 1 it is Carpentier's O(n²) inverse). Backward, the
+    /// articulated inertias I^A_i, U_i = I^A_i S_i, D_i = S_iᵀ U_i and the bias forces F (6 per
+    /// column), u_i = τ_i − S_iᵀ F, passed on as F + U_i u_i / D_i; forward, row i of the answer is
+    /// (u_i − U_iᵀ A) / D_i with A = Σ_{k<i} S_k (row k). `buf` holds (12 k + 7) n for k matrices.
+    /// `false` if a D_i is not positive (a joint that moves no mass).
+    pub(crate) fn articulated_solve(
+        &self,
+        scratch: &[DerivativesScratch],
+        buf: &mut [f64],
+        mats: &mut [&mut [f64]],
+    ) -> bool {
+        let n = self.joints.len();
+        let w = n * mats.len(); // the columns, matrix after matrix
+        let (f, rest) = buf.split_at_mut(6 * w);
+        let (acc, rest) = rest.split_at_mut(6 * w);
+        let (u_all, d_all) = rest.split_at_mut(6 * n);
+        f.fill(0.0);
+        let mut ia = nalgebra::Matrix6::<f64>::zeros();
+        for i in (0..n).rev() {
+            let link = &scratch[i];
+            // G_i from its pseudo-inertia: A = tr(Σ) 1 − Σ, b = h; G = [[A, [b]], [[b]ᵀ, m 1]].
+            let ps = &link[PSEUDO..PSEUDO + 9];
+            let tr = ps[0] + ps[1] + ps[2];
+            let (m, b) = (self.joints[i].m, [ps[6], ps[7], ps[8]]);
+            let skew = [[0.0, -b[2], b[1]], [b[2], 0.0, -b[0]], [-b[1], b[0], 0.0]];
+            for r in 0..3 {
+                ia[(r, r)] += tr - ps[r];
+                let c1 = (r + 1) % 3;
+                ia[(r, c1)] -= ps[3 + r];
+                ia[(c1, r)] -= ps[3 + r];
+                ia[(3 + r, 3 + r)] += m;
+                for c in 0..3 {
+                    ia[(r, 3 + c)] += skew[r][c];
+                    ia[(3 + c, r)] += skew[r][c];
+                }
+            }
+            let s = nalgebra::Vector6::from_column_slice(&link[S..S + 6]);
+            let u = ia * s;
+            let d = s.dot(&u);
+            if d.is_nan() || d <= f64::EPSILON {
+                return false;
+            }
+            u_all[6 * i..6 * i + 6].copy_from_slice(u.as_slice());
+            d_all[i] = d;
+            for (block, mat) in mats.iter_mut().enumerate() {
+                let row = &mut mat[i * n..(i + 1) * n];
+                let cols = block * n..(block + 1) * n;
+                // u_i = τ_i − Sᵀ F, then F += U u_i / D.
+                for c in 0..6 {
+                    let sc = s[c];
+                    for (x, y) in row.iter_mut().zip(&f[c * w + cols.start..c * w + cols.end]) {
+                        *x -= sc * y;
+                    }
+                }
+                for c in 0..6 {
+                    let k = u[c] / d;
+                    for (y, x) in f[c * w + cols.start..c * w + cols.end].iter_mut().zip(row.iter()) {
+                        *y += k * x;
+                    }
+                }
+            }
+            ia -= u * u.transpose() / d;
+        }
+        acc.fill(0.0);
+        for i in 0..n {
+            let (u, inv) = (&u_all[6 * i..6 * i + 6], 1.0 / d_all[i]);
+            for (block, mat) in mats.iter_mut().enumerate() {
+                let row = &mut mat[i * n..(i + 1) * n];
+                let cols = block * n..(block + 1) * n;
+                for c in 0..6 {
+                    let uc = u[c];
+                    for (x, a) in row.iter_mut().zip(&acc[c * w + cols.start..c * w + cols.end]) {
+                        *x -= uc * a;
+                    }
+                }
+                for x in row.iter_mut() {
+                    *x *= inv;
+                }
+                for c in 0..6 {
+                    let sc = scratch[i][S + c];
+                    for (a, x) in acc[c * w + cols.start..c * w + cols.end].iter_mut().zip(row.iter()) {
+                        *a += sc * x;
+                    }
                 }
             }
         }
+        true
     }
 }
