@@ -61,7 +61,8 @@ def test_cli_demo_runs_and_writes_its_figures_into_the_docs():
                          text=True, check=True, timeout=120)
     assert "exp([S]θ)" in out.stdout and "round trip" in out.stdout
     assert f"in {DOC_IMAGES}/" in out.stdout and "screwkit view" in out.stdout
-    for name in ("trajectory", "phase_plane", "tracking_error", "ellipsoids", "base_path", "capstone_error"):
+    for name in ("trajectory", "phase_plane", "tracking_error", "ilqr_swing_up", "ellipsoids", "base_path",
+                 "capstone_error"):
         assert (DOC_IMAGES / f"{name}.png").stat().st_size > 10_000
 
 
