@@ -1,14 +1,14 @@
 """Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
 forward dynamics over 5e6 states, so3.exp over 2e7 rotations), a long simulation or a long
-trajectory optimisation (iLQR) within 0.2 s
-with KeyboardInterrupt, no Rust thread left running, and the process usable afterwards.
+trajectory optimisation (iLQR) within 0.2 s with KeyboardInterrupt, no Rust thread left running,
+and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
-sends SIGINT half a second (1.2 s for the dynamics batch, whose inputs take a while to copy)
-later, and the child prints how long after the signal the KeyboardInterrupt arrived, how much
-CPU the process burned over 0.3 s starting 0.2 s after it (≈ 0: the rayon threads stopped; the
-0.2 s let a thread of its own free the interrupted batch's buffers), and the result of a call
-made afterwards."""
+sends SIGINT half a second later (the dynamics batch, whose inputs take a while to copy, says
+when: 60 % into its expected length, from a tenth of it timed first), and the child prints how
+long after the signal the KeyboardInterrupt arrived, how much CPU the process burned over 0.3 s
+starting 0.2 s after it (≈ 0: the rayon threads stopped; the 0.2 s let a thread of its own free
+the interrupted batch's buffers), and the result of a call made afterwards."""
 
 from __future__ import annotations
 
@@ -46,7 +46,15 @@ elif case == "simulate":
 else:
     X = rng.uniform(-1, 1, (5_000_000, 6))
     call = lambda: r.forward_dynamics(X, X, X)
-print("started", flush=True)
+    # The inputs' copy (not interruptible: page faults, mostly) comes first and its length swings
+    # with the machine; a tenth of the batch, timed here, says when the call is surely past it:
+    # at 60 % of its expected length (the copy measured under half of it).
+    t0 = time.time()
+    r.forward_dynamics(X[:500_000], X[:500_000], X[:500_000])
+    print("started", 6.0 * (time.time() - t0), flush=True)
+    case = "dyn-calibrated"
+if case != "dyn-calibrated":
+    print("started", flush=True)
 began = time.time()
 try:
     call()
@@ -66,15 +74,17 @@ print(json.dumps({"caught": caught, "ran": caught - began, "cpu_after": cpu, "us
 """
 
 
-@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", 1.2), ("so3", 0.5), ("ilqr", 0.5)])
-def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float) -> None:
+# The dynamics batch times itself: its wait is the child's (see CHILD).
+@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", None), ("so3", 0.5), ("ilqr", 0.5)])
+def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float | None) -> None:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen([sys.executable, "-c", CHILD, case], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, env=env)
     try:
         assert proc.stdout is not None
-        assert proc.stdout.readline().strip() == "started"
-        time.sleep(wait)
+        line = proc.stdout.readline().split()
+        assert line[0] == "started"
+        time.sleep(float(line[1]) if len(line) > 1 else wait)
         sent = time.time()
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=60)
