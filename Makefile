@@ -99,6 +99,42 @@ test-install:  ## `pip install .` into a fresh virtual environment, as a user wo
 .PHONY: test
 test: test-rs test-py  ## every Rust and Python test (CI also runs lint and test-install)
 
+# Fuzzing (docs/reliability.md): the cargo-fuzz targets of fuzz/ (nightly, libFuzzer with
+# AddressSanitizer), one after the other on one core, FUZZ_SECONDS each, from example-robot-data's
+# URDFs and fuzz/regressions/; then the Hypothesis fuzzer of the Python API with FUZZ_EXAMPLES
+# examples per callable. An input that crashes, hangs (FUZZ_TIMEOUT s) or runs out of memory is
+# copied to fuzz/regressions/<target>/, which `make test` replays (crates/screwkit/tests/
+# fuzz_regressions.rs); the run then fails. libFuzzer's output is kept in target/fuzz/.
+FUZZ_SECONDS ?= 120
+FUZZ_TIMEOUT ?= 10
+FUZZ_EXAMPLES ?= 300
+FUZZ_TARGETS := urdf_bytes urdf_mutate constructors rigid_log ik
+
+.PHONY: fuzz
+fuzz: build fuzz-rs fuzz-py  ## run every fuzz target FUZZ_SECONDS (default 120) and the Python API fuzzer; keeps crashes as regressions
+
+.PHONY: fuzz-rs
+fuzz-rs: $(VENV)/.deps  ## the cargo-fuzz targets only (no native module needed)
+	rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
+	command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+	$(BIN)/python fuzz/seed_corpus.py
+	cd fuzz && CARGO_BUILD_JOBS=1 cargo +nightly fuzz build
+	mkdir -p target/fuzz
+	failed=""; for t in $(FUZZ_TARGETS); do \
+	  (cd fuzz && cargo +nightly fuzz run $$t corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) \
+	     -timeout=$(FUZZ_TIMEOUT) -rss_limit_mb=4096 -max_len=262144 -print_final_stats=1) \
+	     > target/fuzz/$$t.log 2>&1 || failed="$$failed $$t"; \
+	  grep -E '^#[0-9]+ +DONE|stat::number_of_executed_units|Done [0-9]+ runs' target/fuzz/$$t.log | sed "s/^/$$t: /"; \
+	  for a in fuzz/artifacts/$$t/crash-* fuzz/artifacts/$$t/timeout-* fuzz/artifacts/$$t/oom-*; do \
+	    [ -f "$$a" ] && cp "$$a" fuzz/regressions/$$t/ && echo "$$t: kept $$a in fuzz/regressions/$$t"; \
+	  done; \
+	done; \
+	if [ -n "$$failed" ]; then echo "fuzzing found inputs that break:$$failed (see target/fuzz/*.log)"; exit 1; fi
+
+.PHONY: fuzz-py
+fuzz-py:  ## the Hypothesis fuzzer of the Python API, FUZZ_EXAMPLES examples per callable
+	SCREWKIT_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -q -p no:randomly tests/test_fuzz_api.py
+
 .PHONY: lint
 lint: build lint-portable  ## rustfmt, clippy (pedantic), ruff, mypy, stubtest of the stubs, a non-x86 build
 	cargo fmt --all --check
