@@ -174,6 +174,10 @@ impl So3 {
     /// ```
     pub fn project(what: &'static str, m: &Matrix3<f64>) -> Result<Self> {
         ensure_finite(what, m.as_slice())?;
+        // The nearest rotation of s·M (s > 0) is that of M: scaled to a largest entry of 1, the
+        // SVD neither overflows (entries near 1e308 gave NaN) nor loses subnormal entries.
+        let largest = m.amax();
+        let m = if largest > 0.0 { m / largest } else { *m };
         let svd = m.svd(true, true);
         let (Some(mut u), Some(v_t)) = (svd.u, svd.v_t) else {
             unreachable!("SVD was asked for both U and Vᵀ")
