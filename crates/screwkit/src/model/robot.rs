@@ -225,7 +225,8 @@ impl Robot {
     /// ([`INERTIA_ROUNDING_TOLERANCE`]) but within [`INERTIA_TOLERANCE`]·s, and principal moments
     /// that fail the triangle inequality λ1 + λ2 ≥ λ3 by more than [`INERTIA_TOLERANCE`]·s.
     ///
-    /// [`Error::NonFinite`] for NaN or infinite screw or inertia entries.
+    /// [`Error::NonFinite`] for NaN or infinite entries of the screws, inertias, home pose or link
+    /// frames.
     ///
     /// # Example
     /// ```
@@ -248,6 +249,12 @@ impl Robot {
         }
         for s in &d.screws {
             ensure_finite("screws", s.to_vector().as_slice())?;
+        }
+        // An `Se3` built without validation (`Se3::exp` of NaN, `from_matrix_unchecked`) can hold
+        // NaN; the product check of the link frames would not see it (NaN > tol is false).
+        ensure_finite("home", d.home.to_matrix().as_slice())?;
+        for f in d.link_frames.iter().flatten() {
+            ensure_finite("link_frames", f.to_matrix().as_slice())?;
         }
         let m_inv = d.home.inverse();
         let (screws_space, screws_body): (Vec<Twist>, Vec<Twist>) = match d.frame {
