@@ -388,7 +388,7 @@ impl Robot {
     ///
     /// # Errors
     /// [`Error::Model`] for a robot of another geometry; [`Error::InvalidArgument`] for a `tol`
-    /// that is not positive.
+    /// that is not positive; [`Error::NonFinite`] for a target with NaN or infinite entries.
     ///
     /// # Example
     /// ```
@@ -405,6 +405,7 @@ impl Robot {
                 reason: format!("a tolerance must be positive and finite, got {tol}"),
             });
         }
+        super::check_target(t_sd)?;
         let candidates = match geometry(self)? {
             Geometry::Planar { axes, w, sign } => planar_candidates(self, &axes, &w, &sign, t_sd),
             Geometry::Ur { axes, sign, p56 } => ur_candidates(self, &axes, sign, &p56, &(*t_sd * self.home.inverse())),

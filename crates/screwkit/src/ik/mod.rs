@@ -142,6 +142,12 @@ impl Limits {
     }
 }
 
+/// A target built without validation (`Se3::exp` of NaN, `Se3::from_matrix_unchecked`) can hold
+/// NaN or infinities: the solvers would return a guess for it, and `ik_all` NaN joint values.
+pub(crate) fn check_target(t_sd: &Se3) -> Result<()> {
+    ensure_finite("T_sd", t_sd.to_matrix().as_slice())
+}
+
 fn check_options(opts: &IkOptions, n: usize) -> Result<()> {
     for (what, tol) in [("tol_omega", opts.tol_omega), ("tol_v", opts.tol_v)] {
         if !(tol.is_finite() && tol > 0.0) {
@@ -189,6 +195,7 @@ impl Robot {
     ///
     /// # Errors
     /// [`Error::Shape`] or [`Error::NonFinite`] for a bad `q0` or rest posture;
+    /// [`Error::NonFinite`] for a target with NaN or infinite entries;
     /// [`Error::InvalidArgument`] for bad options.
     ///
     /// # Example
@@ -204,6 +211,7 @@ impl Robot {
     pub fn ik(&self, t_sd: &Se3, q0: Option<&[f64]>, opts: &IkOptions) -> Result<IkSolution> {
         let n = self.dof();
         check_options(opts, n)?;
+        check_target(t_sd)?;
         let start = self.ik_start(q0, opts)?;
         let limits = Limits::of(self);
         let mut scratch = solver::Scratch::new(n);
@@ -228,6 +236,12 @@ impl Robot {
     pub fn ik_batch(&self, targets: &[Se3], q0: &[Vec<f64>], opts: &IkOptions) -> Result<Vec<IkSolution>> {
         let n = self.dof();
         check_options(opts, n)?;
+        for (index, t) in targets.iter().enumerate() {
+            check_target(t).map_err(|e| Error::InBatch {
+                index,
+                source: Box::new(e),
+            })?;
+        }
         if !(q0.is_empty() || q0.len() == 1 || q0.len() == targets.len()) {
             return Err(Error::Shape {
                 what: "q0",
