@@ -95,3 +95,82 @@ fn ik_regressions() {
     let [answered, refused, _] = replay("ik");
     assert!(answered >= 1 && refused >= 1, "{answered} answered, {refused} refused");
 }
+
+// --- the bugs the fuzzers found, each also kept as an input in fuzz/regressions/ -------------
+
+use nalgebra::{Matrix3, Vector3};
+use screwkit::ik::IkOptions;
+use screwkit::model::{load, Frame, Robot, RobotDescription};
+use screwkit::rigid::{orthogonality_error, Se3, So3, Twist};
+use screwkit::Error;
+
+/// rigid_log, crash-2e2d7996…: the SVD of a matrix with an entry of 1.1e307 overflowed and
+/// `So3::project` returned NaN (so did `so3.project`, `se3.project` and `mr.ProjectToSO3`).
+#[test]
+fn so3_project_of_entries_near_overflow_or_subnormal_is_a_rotation() {
+    let mut m = Matrix3::identity();
+    m[(1, 0)] = -1.107e307;
+    for m in [
+        m,
+        Matrix3::identity() * 1e300,
+        Matrix3::identity() * 1e-310,
+        Matrix3::from_element(f64::MAX),
+    ] {
+        let r = So3::project("M", &m).unwrap();
+        assert!(
+            orthogonality_error(r.matrix()) < 1e-12 && r.matrix().determinant() > 0.0,
+            "{m} -> {}",
+            r.matrix()
+        );
+    }
+    // scaling does not change the answer
+    let m = Matrix3::new(0.9, -0.2, 0.1, 0.3, 1.1, 0.0, -0.1, 0.05, 0.95);
+    let (a, b) = (So3::project("M", &m).unwrap(), So3::project("M", &(m * 1e305)).unwrap());
+    assert!((a.matrix() - b.matrix()).amax() < 1e-14);
+}
+
+/// constructors, crash-1474b368…: `Robot::new` accepted a home pose of NaN (`Se3::exp` of a NaN
+/// twist), and NaN link frames passed the product check (NaN > tol is false).
+#[test]
+fn robot_new_refuses_a_home_pose_or_link_frames_with_nan() {
+    let nan = Se3::exp(&Twist::new(Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros()));
+    let screws = vec![Twist::new(Vector3::z(), Vector3::zeros())];
+    let e = Robot::new(RobotDescription {
+        screws: screws.clone(),
+        ..RobotDescription::new("nan", nan, Frame::Space)
+    })
+    .unwrap_err();
+    assert!(matches!(e, Error::NonFinite { what: "home", .. }), "{e:?}");
+    let e = Robot::new(RobotDescription {
+        screws,
+        link_frames: Some(vec![nan, nan]),
+        ..RobotDescription::new("nan frames", Se3::identity(), Frame::Space)
+    })
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::NonFinite {
+                what: "link_frames",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+/// ik, crash-1999f6c3…: `ik_all` answered NaN joint values for a target of NaN, and `ik` a
+/// guess; both, and `ik_batch`, now refuse it.
+#[test]
+fn ik_refuses_a_target_with_nan() {
+    let ur5 = load("ur5").unwrap();
+    let nan = Se3::exp(&Twist::new(Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros()));
+    let opts = IkOptions::default();
+    let e = ur5.ik_all(&nan, true, 1e-9).unwrap_err();
+    assert!(matches!(e, Error::NonFinite { what: "T_sd", .. }), "{e:?}");
+    let e = ur5.ik(&nan, None, &opts).unwrap_err();
+    assert!(matches!(e, Error::NonFinite { what: "T_sd", .. }), "{e:?}");
+    let ok = ur5.fk(&[0.1; 6]).unwrap();
+    let e = ur5.ik_batch(&[ok, nan], &[], &opts).unwrap_err();
+    assert!(matches!(e, Error::InBatch { index: 1, .. }), "{e:?}");
+}
