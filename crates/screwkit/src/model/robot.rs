@@ -226,7 +226,7 @@ impl Robot {
     /// that fail the triangle inequality λ1 + λ2 ≥ λ3 by more than [`INERTIA_TOLERANCE`]·s.
     ///
     /// [`Error::NonFinite`] for NaN or infinite entries of the screws, inertias, home pose or link
-    /// frames.
+    /// frames; [`Error::Model`] for screws that overflow when expressed in the other frame.
     ///
     /// # Example
     /// ```
@@ -261,6 +261,20 @@ impl Robot {
             Frame::Space => d.screws.iter().map(|s| (*s, m_inv.transform_twist(s))).unzip(),
             Frame::Body => d.screws.iter().map(|b| (d.home.transform_twist(b), *b)).unzip(),
         };
+        // Finite screws and a finite M can still overflow into the other frame (entries near
+        // 1e300: [Ad_M⁻¹] S has products of them).
+        for (i, (s, b)) in screws_space.iter().zip(&screws_body).enumerate() {
+            if !s.to_vector().iter().chain(b.to_vector().iter()).all(|x| x.is_finite()) {
+                return Err(model_err(
+                    "screws",
+                    format!(
+                        "screw axis {} overflows when expressed in the other frame (space or body): \
+                         the home pose or the axis is too large",
+                        i + 1
+                    ),
+                ));
+            }
+        }
         let joint_kinds = match d.joint_kinds {
             Some(k) => {
                 check_len("joint_types", &k, n)?;
