@@ -429,7 +429,8 @@ impl Robot {
                     (q, ew, ev) = (polished.q, polished.error_omega, polished.error_v);
                 }
             }
-            if ew > tol || ev > tol {
+            // Written so that NaN errors (a candidate of NaN, from a target of 1e300) fail it.
+            if !(ew <= tol && ev <= tol) {
                 continue;
             }
             let Some(q) = (0..q.len())
