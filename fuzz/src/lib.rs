@@ -197,7 +197,13 @@ fn check_robot(robot: &Robot) {
     for (form, t) in [("space", robot.fk(&zero)), ("body", robot.fk_body(&zero))] {
         let t = t.unwrap_or_else(|e| panic!("fk({form}) at q = 0 refused: {e}"));
         let d = (t.to_matrix() - home).abs().max();
-        assert!(d <= 1e-9 * scale, "fk ({form}) at q = 0 differs from M by {d}");
+        assert!(
+            d <= 1e-9 * scale,
+            "fk ({form}) at q = 0 differs from M by {d}: M = {:?}, S = {:?}, B = {:?}",
+            home.as_slice(),
+            robot.screws_space(),
+            robot.screws_body()
+        );
     }
     if let Some(frames) = robot.link_frames() {
         let product = frames.iter().fold(Se3::identity(), |acc, f| acc * *f).to_matrix();

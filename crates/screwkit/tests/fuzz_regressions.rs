@@ -174,3 +174,41 @@ fn ik_refuses_a_target_with_nan() {
     let e = ur5.ik_batch(&[ok, nan], &[], &opts).unwrap_err();
     assert!(matches!(e, Error::InBatch { index: 1, .. }), "{e:?}");
 }
+
+/// constructors, crash-db0bd6c2…: finite screws (v ≈ 1e292) and a finite M (p ≈ 1.5e308) whose
+/// body-frame screws [Ad_M⁻¹] S overflow to inf and NaN were accepted, and fk(0) was inf.
+#[test]
+fn robot_new_refuses_screws_that_overflow_in_the_other_frame() {
+    let w = Vector3::new(0.0, -0.823_080_879_011_505_5, 0.567_924_173_288_694_9);
+    let screws = vec![Twist::new(
+        w,
+        Vector3::new(9.979_201_547_673_6e291, -4.117_450_256_343_038, -5.967_336_372_833_415),
+    )];
+    let rotation = So3::exp(&(Vector3::x() * 0.823_080_879_011_505_5_f64.atan2(0.567_924_173_288_694_9)));
+    let home = Se3::from_parts(
+        rotation,
+        Vector3::new(7.25, 1.479_646_845_635_423_7e308, -1.020_953_387_443_443e308),
+    );
+    let e = Robot::new(RobotDescription {
+        screws,
+        ..RobotDescription::new("overflow", home, Frame::Space)
+    })
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("overflows when expressed in the other frame"),
+        "{e}"
+    );
+}
+
+/// ik, crash-4cb17c46…: for a finite target 1e300 away, the UR closed form gave candidates of
+/// NaN, whose NaN errors passed the `ew > tol || ev > tol` filter; `ik_all` answered them.
+#[test]
+fn ik_all_gives_no_solution_for_a_target_out_of_floating_point_reach() {
+    let ur5 = load("ur5").unwrap();
+    let far = Se3::from_parts(
+        So3::identity(),
+        Vector3::new(6.3e-22, -1.375_821_026_829_817_8e120, 1e300),
+    );
+    let sols = ur5.ik_all(&far, true, 1e-9).unwrap();
+    assert!(sols.is_empty(), "{sols:?}");
+}
