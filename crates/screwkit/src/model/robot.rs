@@ -261,20 +261,7 @@ impl Robot {
             Frame::Space => d.screws.iter().map(|s| (*s, m_inv.transform_twist(s))).unzip(),
             Frame::Body => d.screws.iter().map(|b| (d.home.transform_twist(b), *b)).unzip(),
         };
-        // Finite screws and a finite M can still overflow into the other frame (entries near
-        // 1e300: [Ad_M⁻¹] S has products of them).
-        for (i, (s, b)) in screws_space.iter().zip(&screws_body).enumerate() {
-            if !s.to_vector().iter().chain(b.to_vector().iter()).all(|x| x.is_finite()) {
-                return Err(model_err(
-                    "screws",
-                    format!(
-                        "screw axis {} overflows when expressed in the other frame (space or body): \
-                         the home pose or the axis is too large",
-                        i + 1
-                    ),
-                ));
-            }
-        }
+        check_screws_overflow(&screws_space, &screws_body)?;
         let joint_kinds = match d.joint_kinds {
             Some(k) => {
                 check_len("joint_types", &k, n)?;
@@ -393,6 +380,24 @@ fn check_limits(lower: &[f64], upper: &[f64]) -> Result<()> {
             return Err(model_err(
                 format!("limits of joint {}", i + 1),
                 format!("need lower ≤ upper, got [{lo}, {hi}]"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Finite screws and a finite M can still overflow into the other frame (entries near 1e300:
+/// [Ad_M⁻¹] S has products of them).
+fn check_screws_overflow(space: &[Twist], body: &[Twist]) -> Result<()> {
+    for (i, (s, b)) in space.iter().zip(body).enumerate() {
+        if !s.to_vector().iter().chain(b.to_vector().iter()).all(|x| x.is_finite()) {
+            return Err(model_err(
+                "screws",
+                format!(
+                    "screw axis {} overflows when expressed in the other frame (space or body): the home pose or \
+                     the axis is too large",
+                    i + 1
+                ),
             ));
         }
     }
