@@ -226,7 +226,8 @@ impl Robot {
     /// that fail the triangle inequality λ1 + λ2 ≥ λ3 by more than [`INERTIA_TOLERANCE`]·s.
     ///
     /// [`Error::NonFinite`] for NaN or infinite entries of the screws, inertias, home pose or link
-    /// frames; [`Error::Model`] for screws that overflow when expressed in the other frame.
+    /// frames; [`Error::Model`] for screws that overflow when expressed in the other frame, or a
+    /// model whose forward kinematics at q = 0 overflow.
     ///
     /// # Example
     /// ```
@@ -314,7 +315,7 @@ impl Robot {
             (Some(frames), Some(g)) => Some(DynamicsModel::of(frames, g, &screws_space)),
             _ => None,
         };
-        Ok(Robot {
+        let robot = Robot {
             dynamics,
             kinematic_chain: crate::kernels::kinematics::KinematicChain::of_links(
                 &screws_space,
@@ -335,7 +336,23 @@ impl Robot {
             link_names,
             inertias: d.inertias,
             warnings,
-        })
+        };
+        check_home_reachable(&robot)?;
+        Ok(robot)
+    }
+}
+
+/// Lengths near the largest float (1e308) can be finite in M and in every screw and still
+/// overflow in the compiled chain: the forward kinematics at q = 0 must give M, finitely.
+fn check_home_reachable(robot: &Robot) -> Result<()> {
+    let home = robot.fk(&vec![0.0; robot.dof()])?;
+    if home.to_matrix().iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(model_err(
+            "home",
+            "the forward kinematics at q = 0 overflow (lengths near the largest float, 1e308)",
+        ))
     }
 }
 
