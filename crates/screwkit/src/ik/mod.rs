@@ -145,7 +145,16 @@ impl Limits {
 /// A target built without validation (`Se3::exp` of NaN, `Se3::from_matrix_unchecked`) can hold
 /// NaN or infinities: the solvers would return a guess for it, and `ik_all` NaN joint values.
 pub(crate) fn check_target(t_sd: &Se3) -> Result<()> {
-    ensure_finite("T_sd", t_sd.to_matrix().as_slice())
+    ensure_finite("T_sd", t_sd.to_matrix().as_slice())?;
+    // Finite entries whose norm overflows (1.8e308 in two of them) made the error ‖v_b‖ NaN.
+    if t_sd.translation().norm().is_finite() {
+        Ok(())
+    } else {
+        Err(Error::InvalidArgument {
+            what: "T_sd",
+            reason: "the target's position is too far away: its norm overflows".into(),
+        })
+    }
 }
 
 fn check_options(opts: &IkOptions, n: usize) -> Result<()> {
