@@ -1044,7 +1044,8 @@ pub fn ik(data: &[u8]) -> Outcome {
             None => return Outcome::Skipped,
         },
     };
-    let finite_target = finite(&target.to_matrix());
+    // IK refuses a target whose entries, or the norm of whose position, are not finite.
+    let finite_target = finite(&target.to_matrix()) && target.translation().norm().is_finite();
     let q0 = if b.bool() {
         let m = length(&mut b, n);
         Some(if b.bool() {
@@ -1103,7 +1104,8 @@ pub fn ik(data: &[u8]) -> Outcome {
     assert!(sol.q.iter().all(|x| x.is_finite()), "IK answered {:?}", sol.q);
     assert!(
         sol.error_omega >= 0.0 && sol.error_v >= 0.0 || !finite_target,
-        "negative IK errors: {sol:?}"
+        "negative IK errors: {sol:?} for {:?}",
+        target.to_matrix().as_slice()
     );
     if opts.respect_limits {
         for ((x, lo), hi) in sol.q.iter().zip(robot.lower()).zip(robot.upper()) {

@@ -175,6 +175,23 @@ fn ik_refuses_a_target_with_nan() {
     assert!(matches!(e, Error::InBatch { index: 1, .. }), "{e:?}");
 }
 
+/// constructors, crash-ca5ebb70…: M at x = −1.8e308 with finite screws in both frames, whose
+/// compiled chain overflowed: fk(0) was inf.
+#[test]
+fn robot_new_refuses_a_model_whose_home_overflows() {
+    let w = Vector3::z();
+    let p = Vector3::new(-f64::MAX, 0.0, 0.0);
+    let screws = vec![Twist::new(w, -w.cross(&(p * 0.5)))];
+    let home = Se3::from_parts(So3::exp(&Vector3::new(0.3, 0.2, 0.1)), p);
+    match Robot::new(RobotDescription {
+        screws,
+        ..RobotDescription::new("far", home, Frame::Space)
+    }) {
+        Ok(r) => assert!(r.fk(&[0.0]).unwrap().to_matrix().iter().all(|x| x.is_finite())),
+        Err(e) => assert!(e.to_string().contains("overflow"), "{e}"),
+    }
+}
+
 /// constructors, crash-db0bd6c2…: finite screws (v ≈ 1e292) and a finite M (p ≈ 1.5e308) whose
 /// body-frame screws [Ad_M⁻¹] S overflow to inf and NaN were accepted, and fk(0) was inf.
 #[test]
@@ -201,14 +218,31 @@ fn robot_new_refuses_screws_that_overflow_in_the_other_frame() {
 }
 
 /// ik, crash-4cb17c46…: for a finite target 1e300 away, the UR closed form gave candidates of
-/// NaN, whose NaN errors passed the `ew > tol || ev > tol` filter; `ik_all` answered them.
+/// NaN, whose NaN errors passed the `ew > tol || ev > tol` filter; `ik_all` answered them. And
+/// crash-3ecbe855…: a target at (0, 1.8e308, 1.8e308) gave `ik` an error ‖v_b‖ of NaN. A target
+/// whose position's norm overflows is now refused by all three.
 #[test]
-fn ik_all_gives_no_solution_for_a_target_out_of_floating_point_reach() {
+fn ik_refuses_a_target_out_of_floating_point_reach() {
     let ur5 = load("ur5").unwrap();
-    let far = Se3::from_parts(
-        So3::identity(),
+    let opts = IkOptions::default();
+    for p in [
         Vector3::new(6.3e-22, -1.375_821_026_829_817_8e120, 1e300),
+        Vector3::new(0.0, f64::MAX, f64::MAX),
+    ] {
+        let far = Se3::from_parts(So3::identity(), p);
+        for e in [
+            ur5.ik_all(&far, true, 1e-9).unwrap_err(),
+            ur5.ik(&far, None, &opts).unwrap_err(),
+        ] {
+            assert!(matches!(e, Error::InvalidArgument { what: "T_sd", .. }), "{e:?}");
+        }
+    }
+    // 1e150 away is refused by neither: ik gives up, ik_all finds nothing
+    let far = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 1e150));
+    assert!(ur5.ik_all(&far, true, 1e-9).unwrap().is_empty());
+    let sol = ur5.ik(&far, None, &opts).unwrap();
+    assert!(
+        !sol.converged && sol.error_v.is_finite() && sol.error_v > 1e149,
+        "{sol:?}"
     );
-    let sols = ur5.ik_all(&far, true, 1e-9).unwrap();
-    assert!(sols.is_empty(), "{sols:?}");
 }
