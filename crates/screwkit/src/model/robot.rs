@@ -227,7 +227,7 @@ impl Robot {
     ///
     /// [`Error::NonFinite`] for NaN or infinite entries of the screws, inertias, home pose or link
     /// frames; [`Error::Model`] for screws that overflow when expressed in the other frame, or a
-    /// model whose forward kinematics at q = 0 overflow.
+    /// model whose forward kinematics at q = 0 do not reproduce M (overflow or cancellation).
     ///
     /// # Example
     /// ```
@@ -343,15 +343,21 @@ impl Robot {
 }
 
 /// Lengths near the largest float (1e308) can be finite in M and in every screw and still
-/// overflow in the compiled chain: the forward kinematics at q = 0 must give M, finitely.
+/// overflow, or cancel catastrophically, in the compiled chain: the forward kinematics at q = 0
+/// must give M, finitely and to [`MODEL_TOLERANCE`] (relative to the size of M).
 fn check_home_reachable(robot: &Robot) -> Result<()> {
-    let home = robot.fk(&vec![0.0; robot.dof()])?;
-    if home.to_matrix().iter().all(|x| x.is_finite()) {
+    let home = robot.fk(&vec![0.0; robot.dof()])?.to_matrix();
+    let m = robot.home.to_matrix();
+    let err = (home - m).amax();
+    if home.iter().all(|x| x.is_finite()) && err <= MODEL_TOLERANCE * (1.0 + m.amax()) {
         Ok(())
     } else {
         Err(model_err(
             "home",
-            "the forward kinematics at q = 0 overflow (lengths near the largest float, 1e308)",
+            format!(
+                "the forward kinematics at q = 0 do not reproduce M (largest difference {err:.3e}): the screw axes \
+                 or lengths are too large for floating point (near 1e308)"
+            ),
         ))
     }
 }
