@@ -193,7 +193,15 @@ fn check_robot(robot: &Robot) {
     let home = robot.home().to_matrix();
     assert!(finite(&home), "a home pose that is not finite was accepted: {home}");
     let zero = vec![0.0; n];
-    let scale = 1.0 + home.abs().max();
+    // Rounding grows with the model's lengths: M's, and the axes' distances from the origin
+    // (|v| of a unit revolute screw), which the compiled chain multiplies out.
+    let lengths = robot
+        .screws_space()
+        .iter()
+        .chain(robot.screws_body())
+        .map(|s| s.v.amax())
+        .fold(home.abs().max(), f64::max);
+    let scale = 1.0 + lengths;
     for (form, t) in [("space", robot.fk(&zero)), ("body", robot.fk_body(&zero))] {
         let t = t.unwrap_or_else(|e| panic!("fk({form}) at q = 0 refused: {e}"));
         let d = (t.to_matrix() - home).abs().max();
