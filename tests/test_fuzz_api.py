@@ -552,7 +552,8 @@ def check_call(name: str, func: Callable[..., Any], kwargs: dict[str, Any], para
     """Calls func(**kwargs) under the watchdog; returns the outcome, or fails the test."""
     old = signal.signal(signal.SIGALRM, _on_alarm)
     faulthandler.dump_traceback_later(HARD_TIME_LIMIT, exit=True)
-    signal.setitimer(signal.ITIMER_REAL, CALL_TIME_LIMIT)
+    # pytest-timeout's own alarm (the signal method) is put back afterwards, less the time spent.
+    outer_delay, outer_interval = signal.setitimer(signal.ITIMER_REAL, CALL_TIME_LIMIT)
     start = time.perf_counter()
     try:
         with warnings.catch_warnings():
@@ -594,7 +595,10 @@ def check_call(name: str, func: Callable[..., Any], kwargs: dict[str, Any], para
         signal.setitimer(signal.ITIMER_REAL, 0)
         faulthandler.cancel_dump_traceback_later()
         signal.signal(signal.SIGALRM, old)
-        TIMES.append(time.perf_counter() - start)
+        took = time.perf_counter() - start
+        if outer_delay > 0:
+            signal.setitimer(signal.ITIMER_REAL, max(outer_delay - took, 1e-3), outer_interval)
+        TIMES.append(took)
     return "unreachable"
 
 
