@@ -175,7 +175,8 @@ pub struct RobotDescription {
     /// Link names for the frames {1}, …, {n+1}; default `link1`, …, `link{n}`, `end_effector`.
     pub link_names: Option<Vec<String>>,
     /// Accept screw axes that are not normalised (the book library's examples have one, with
-    /// ‖ω‖ = √2): a revolute axis then only needs ω ≠ 0, a prismatic one ω = 0 and v ≠ 0.
+    /// ‖ω‖ = √2): a revolute axis then only needs ‖ω‖ > [`MODEL_TOLERANCE`], a prismatic one ω = 0
+    /// and v ≠ 0.
     pub allow_unnormalized: bool,
     /// Accept spatial inertias that are not of the rigid-body form (the book library's `Glist`
     /// takes any 6×6 matrix): such a G_i then only needs to be symmetric and positive
@@ -367,7 +368,8 @@ fn check_screw(i: usize, s: &Twist, kind: JointKind, allow_unnormalized: bool) -
     let ok = match (kind, allow_unnormalized) {
         (JointKind::Revolute | JointKind::Continuous, false) => (wn - 1.0).abs() <= MODEL_TOLERANCE,
         (JointKind::Prismatic, false) => wn <= MODEL_TOLERANCE && (vn - 1.0).abs() <= MODEL_TOLERANCE,
-        (JointKind::Revolute | JointKind::Continuous, true) => wn > 0.0,
+        // ‖ω‖ of 1e-16 is no axis: the compiled chain divides by it, and fk(0) missed M by 5e-7.
+        (JointKind::Revolute | JointKind::Continuous, true) => wn > MODEL_TOLERANCE,
         (JointKind::Prismatic, true) => wn == 0.0 && vn > 0.0,
     };
     if ok {
