@@ -30,7 +30,7 @@
 
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3};
 use screwkit::ik::IkOptions;
-use screwkit::model::{load, names, DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription};
+use screwkit::model::{load, names, DhConvention, DhRow, Frame, JointKind, Robot, RobotDescription, MODEL_TOLERANCE};
 use screwkit::rigid::{orthogonality_error, Se3, So3, SpatialInertia, Twist, DEFAULT_TOLERANCE};
 use screwkit::Error;
 
@@ -205,8 +205,10 @@ fn check_robot(robot: &Robot) {
     for (form, t) in [("space", robot.fk(&zero)), ("body", robot.fk_body(&zero))] {
         let t = t.unwrap_or_else(|e| panic!("fk({form}) at q = 0 refused: {e}"));
         let d = (t.to_matrix() - home).abs().max();
+        // MODEL_TOLERANCE, as Robot::new: the screws themselves are normalised only to it (a
+        // prismatic axis may keep |ω| = 1e-8, which moves fk(0) by 5e-9 in the compiled chain).
         assert!(
-            d <= 1e-9 * scale,
+            d <= MODEL_TOLERANCE * scale,
             "fk ({form}) at q = 0 differs from M by {d}: M = {:?}, S = {:?}, B = {:?}",
             home.as_slice(),
             robot.screws_space(),

@@ -246,3 +246,18 @@ fn ik_refuses_a_target_out_of_floating_point_reach() {
         "{sol:?}"
     );
 }
+
+/// constructors, crash-2c2659dc…: with `allow_unnormalized`, a revolute joint of ‖ω‖ = 1e-16 was
+/// accepted (the rule was ω ≠ 0) and fk(0) missed M by 4.8e-7.
+#[test]
+fn robot_new_refuses_a_revolute_axis_of_no_length() {
+    let tiny = Twist::new(Vector3::from_element(1e-16), Vector3::from_element(1e-16));
+    let e = Robot::new(RobotDescription {
+        screws: vec![tiny],
+        joint_kinds: Some(vec![screwkit::model::JointKind::Revolute]),
+        allow_unnormalized: true,
+        ..RobotDescription::new("tiny", Se3::identity(), Frame::Space)
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("screw axis 1"), "{e}");
+}
