@@ -207,6 +207,11 @@ VALID: dict[str, list[Any]] = {
     "q0": [Q6],
     "dq0": [np.zeros(6)],
     "steps": [3],
+    "q_goal": [Q6 + 0.1],
+    "gains": [np.zeros((3, 6, 12))],
+    "costs": [np.array([2.0, 1.0])],
+    "iterations": [1],
+    "converged": [True],
     "integrator": ["rk4", "euler"],
     "kp": [10.0],
     "ki": [1.0],
@@ -298,6 +303,7 @@ INSTANCES: dict[str, Callable[[], object]] = {
     "Joint": lambda: mechanisms.Joint("R", 1, 2, 5),
     "Pfaffian": lambda: mechanisms.pfaffian(lambda q: np.atleast_2d(q), np.zeros(3)),
     "LieRank": lambda: mobile.lie_algebra_rank([lambda q: np.roll(q, 1), np.sin], np.zeros(3)),
+    "IlqrResult": lambda: control.ilqr(UR5, Q6, np.zeros(6), Q6 + 0.1, 3, 0.01, max_iterations=2),
 }
 
 # --- the callables --------------------------------------------------------------------------

@@ -29,8 +29,8 @@
 
 use super::common::{congruence, gravity_twist};
 use crate::error::{Error, Result};
-use crate::model::robot::DerivativeLink;
 use crate::model::robot::DynamicsModel;
+use crate::model::DerivativeLink;
 use crate::model::{Robot, Workspace};
 use crate::rigid::{Se3, Wrench};
 use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};

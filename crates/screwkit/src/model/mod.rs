@@ -11,11 +11,14 @@ mod dh;
 pub(crate) mod robot;
 pub mod samples;
 pub mod urdf;
+mod workspace;
 
 pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
-pub use robot::{Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, Workspace, MODEL_TOLERANCE};
+pub use robot::{Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, MODEL_TOLERANCE};
+pub(crate) use workspace::DerivativeLink;
+pub use workspace::Workspace;
 
 /// The kinds of joint a serial chain is made of (MR §2.2; one degree of freedom each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
