@@ -118,6 +118,8 @@ fn eval_rows<'py>(
     t: &[f64],
     f: impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]),
 ) -> PyResult<Triple<'py>> {
+    // Refused before allocating: three (N, n) results that would not fit in memory.
+    screwkit::batch::check_size("the samples", &[3, t.len(), n]).or_raise()?;
     let (mut q, mut dq, mut ddq) = (vec![0.0; t.len() * n], vec![0.0; t.len() * n], vec![0.0; t.len() * n]);
     for (k, &tk) in t.iter().enumerate() {
         let r = k * n..(k + 1) * n;
@@ -333,6 +335,9 @@ pub(crate) fn time_optimal<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = robot.inner.dof();
     let path = sampled_path(s, theta, dtheta, ddtheta)?;
+    // Refused before allocating: the scaling's work and results, about sixteen (N, n) arrays,
+    // where they would not fit in memory (a grid of 3e8 samples aborted the process).
+    screwkit::batch::check_size("the time-optimal scaling", &[path.len(), n.max(1), 16]).or_raise()?;
     let limits = Limits {
         tau_min: vector(tau_min, "tau_min", n)?,
         tau_max: vector(tau_max, "tau_max", n)?,
