@@ -82,6 +82,12 @@ fn check_square(what: &'static str, n: usize, x: &[f64]) -> Result<()> {
 /// 12 to 96 joints: the products win to n = 48, the recursion at n = 96).
 const ARTICULATED_COLUMNS_MIN: usize = 64;
 
+/// From this many joints on, M⁻¹ itself comes from the articulated-body recursion (O(n²)) rather
+/// than from the Cholesky factor of the mass matrix (O(n³), but with a smaller constant: on the
+/// UR5 and the Panda, `make bench`'s paired rounds measured 0.48-0.6x Pinocchio with Cholesky
+/// against 0.66-0.8x with the recursion; from n = 12 the recursion wins).
+const ARTICULATED_INVERSE_MIN: usize = 12;
+
 /// # Derivatives of the dynamics (Chapter 8)
 impl Robot {
     /// The derivatives of the inverse dynamics τ(θ, θ̇, θ̈) (MR eq. 8.50-8.56) at one state, with
@@ -260,9 +266,10 @@ impl Robot {
     /// The derivatives of the forward dynamics θ̈(θ, θ̇, τ) (MR §8.5) at one state: ∂θ̈/∂θ into
     /// `dddq_dq`, ∂θ̈/∂θ̇ into `dddq_ddq` and ∂θ̈/∂τ = M⁻¹ into `minv` (each n × n, row-major),
     /// from ∂θ̈/∂x = −M⁻¹ ∂τ/∂x at θ̈ = FD(θ, θ̇, τ) (τ(θ, θ̇, FD(θ, θ̇, τ)) = τ, differentiated),
-    /// where M⁻¹ times each of the 2n columns, and M⁻¹ itself, come from the articulated-body
-    /// recursion in O(n²) each, O(n³) in all (for inertias not of rigid-body form: Cholesky and
-    /// two matrix products). The forward dynamics θ̈ itself is written into `ddq` (n).
+    /// where M⁻¹ comes from the articulated-body recursion in O(n²) (on chains of 12 joints or
+    /// more; below, and for inertias not of rigid-body form, from M's Cholesky factor), and
+    /// M⁻¹ ∂τ/∂x from two matrix products or, from 64 joints, the same recursion. The forward
+    /// dynamics θ̈ itself is written into `ddq` (n).
     ///
     /// # Errors
     /// As [`Robot::forward_dynamics_into`]; [`Error::Shape`] unless each output has n² entries.
@@ -294,7 +301,7 @@ impl Robot {
             reason: "M(θ) is not positive definite here (a joint that moves no mass)".into(),
         };
         Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv);
-        if let Some(kernel) = &d.kernel {
+        if let (Some(kernel), true) = (&d.kernel, n >= ARTICULATED_INVERSE_MIN) {
             minv.fill(0.0);
             for i in 0..n {
                 minv[i * n + i] = 1.0;
@@ -330,6 +337,10 @@ impl Robot {
                 crate::linalg::negative_product_in_place(minv, dddq_ddq, n, l);
             }
             return Ok(());
+        }
+        if d.kernel.is_some() {
+            // The book form wrote M; the kernel does not.
+            self.mass_matrix_into(ws, q, minv)?;
         }
         let (l, inverse) = ws.dense.split_at_mut(n * n);
         if !crate::linalg::spd_inverse_into(minv, n, l, inverse) {
