@@ -1,6 +1,6 @@
 """Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
 forward dynamics over 5e6 states, so3.exp over 2e7 rotations), a long simulation or a long
-trajectory optimisation (iLQR) within 0.2 s with KeyboardInterrupt, no Rust thread left running,
+trajectory optimisation (iLQR) or a reachability study within 0.2 s with KeyboardInterrupt, no Rust thread left running,
 and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
@@ -40,6 +40,10 @@ elif case == "ilqr":
     # 1,500 steps: about 40 ms an iteration, and Ctrl-C is looked for between them
     call = lambda: control.ilqr(r, np.zeros(6), np.zeros(6), np.full(6, 0.5), 1500, 1e-3, max_iterations=100_000,
                                 tolerance=0.0)
+elif case == "study":
+    from screwkit import studies
+    # about 5e5 voxels of 2 cm times 64 orientations: minutes of closed-form IK, here
+    call = lambda: studies.reachability(r, voxel=0.02, progress=False)
 elif case == "simulate":
     pid = control.PID(kp=50.0, ki=1.0, kd=10.0, q_d=np.full(6, 0.2), model=r)
     call = lambda: control.simulate(r, np.zeros(6), np.zeros(6), pid, 1e-4, 5_000_000)
@@ -75,7 +79,8 @@ print(json.dumps({"caught": caught, "ran": caught - began, "cpu_after": cpu, "us
 
 
 # The dynamics batch times itself: its wait is the child's (see CHILD).
-@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", None), ("so3", 0.5), ("ilqr", 0.5)])
+@pytest.mark.parametrize(("case", "wait"), [("ik", 0.5), ("simulate", 0.5), ("dyn", None), ("so3", 0.5), ("ilqr", 0.5),
+                                            ("study", 0.5)])
 def test_ctrl_c_stops_long_work_within_0_2_s(case: str, wait: float | None) -> None:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen([sys.executable, "-c", CHILD, case], stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -239,7 +239,12 @@ impl PyRobot {
         let n = self.inner.dof();
         let tol = tolerance(tol)?;
         let mut arrays = Vec::with_capacity(items.len());
-        for t in &items {
+        for (i, t) in items.iter().enumerate() {
+            // A few microseconds a target, with the GIL held: Ctrl-C is looked for every 1,024
+            // (within about 10 ms), so that a long batch (a study's) stops when asked.
+            if i % IK_ALL_SIGNAL_EVERY == IK_ALL_SIGNAL_EVERY - 1 {
+                py.check_signals()?;
+            }
             let sols = self.inner.ik_all(t, respect_limits, tol).or_raise()?;
             let k = sols.len();
             arrays.push(to_array(py, sols.concat(), &[k, n])?);
@@ -254,6 +259,9 @@ impl PyRobot {
 
 /// Batches at least this long show a progress bar when stderr is a terminal.
 const IK_PROGRESS_MIN_TARGETS: usize = 20_000;
+
+/// `ik_all` over a batch looks for Ctrl-C after every this many targets.
+const IK_ALL_SIGNAL_EVERY: usize = 1024;
 
 /// `Robot::ik_batch` in chunks of about 20 ms ([`crate::interrupt::chunked`]: Ctrl-C stops it
 /// between chunks), each solved in parallel with the GIL released, with a tqdm bar from
