@@ -133,7 +133,7 @@ pub(crate) fn to_array<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) ->
     })
 }
 
-/// A row-major buffer copied into a new array of the given shape (1-D or 2-D; others as
+/// A row-major buffer copied into a new array of the given shape (1-D to 3-D; others as
 /// [`to_array`]): numpy allocates the data itself, with no owner object for a Rust buffer.
 #[inline]
 pub(crate) fn slice_to_array<'py>(py: Python<'py>, flat: &[f64], shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
@@ -141,6 +141,10 @@ pub(crate) fn slice_to_array<'py>(py: Python<'py>, flat: &[f64], shape: &[usize]
     match *shape {
         [_] => Ok(PyArray1::from_slice(py, flat).into_any()),
         [a, b] => Ok(numpy::ndarray::ArrayView2::from_shape((a, b), flat)
+            .map_err(|e| ScrewkitError::new_err(format!("internal shape error: {e}")))?
+            .to_pyarray(py)
+            .into_any()),
+        [a, b, c] => Ok(numpy::ndarray::ArrayView3::from_shape((a, b, c), flat)
             .map_err(|e| ScrewkitError::new_err(format!("internal shape error: {e}")))?
             .to_pyarray(py)
             .into_any()),

@@ -45,16 +45,13 @@ pub(crate) fn split<'py>(
     Ok((to_array(py, va, &sa)?, to_array(py, vb, &sb)?))
 }
 
-/// The three (…, n, n) matrices of a (…, 3, n, n) result: for one state, three new arrays (a
-/// copy of 3n² numbers costs less than three indexing calls into Python); for a batch, views.
+/// The three (…, n, n) matrices of a (…, 3, n, n) result, as views of it (for one state, by
+/// the first index: the cheapest way numpy has to hand out three arrays).
 fn three<'py>(flat: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+    use numpy::PyUntypedArrayMethods;
     let py = flat.py();
-    if let Ok(arr) = flat.cast::<numpy::PyArray3<f64>>() {
-        let values = arr.readonly();
-        let (all, n) = (values.as_slice()?, arr.shape()[1]);
-        let at = |i: usize| crate::convert::slice_to_array(py, &all[i * n * n..(i + 1) * n * n], &[n, n]);
-        return Ok((at(0)?, at(1)?, at(2)?));
+    if flat.cast::<numpy::PyUntypedArray>().is_ok_and(|a| a.ndim() == 3) {
+        return Ok((flat.get_item(0)?, flat.get_item(1)?, flat.get_item(2)?));
     }
     let all = pyo3::types::PySlice::full(py);
     let at = |i: usize| flat.get_item((py.Ellipsis(), i, all.clone(), all.clone()));
