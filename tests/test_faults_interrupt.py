@@ -1,14 +1,14 @@
 """Ctrl-C during long native work: SIGINT stops a long batch (IK over millions of targets,
-forward dynamics over 5e6 states, so3.exp over 2e7 rotations), a long simulation or a long
-trajectory optimisation (iLQR) or a reachability study within 0.2 s with KeyboardInterrupt, no Rust thread left running,
-and the process usable afterwards.
+mass matrices of 5e6 states, so3.exp over 2e7 rotations), a long simulation, a trajectory
+optimisation (iLQR) or a reachability study within 0.2 s with KeyboardInterrupt, no Rust thread
+left running, and the process usable afterwards.
 
 Each case runs in a child process that prints "started", then starts the long call; the test
-sends SIGINT half a second later (the dynamics batch, whose inputs take a while to copy, says
-when: 60 % into its expected length, from a tenth of it timed first), and the child prints how
-long after the signal the KeyboardInterrupt arrived, how much CPU the process burned over 0.3 s
-starting 0.2 s after it (≈ 0: the rayon threads stopped; the 0.2 s let a thread of its own free
-the interrupted batch's buffers), and the result of a call made afterwards."""
+sends SIGINT half a second later (the dynamics batch, whose input takes a while to copy, says
+when, from a tenth of it timed first), and the child prints how long after the signal the
+KeyboardInterrupt arrived, how much CPU the process burned over 0.3 s starting 0.2 s after it
+(≈ 0: the rayon threads stopped; the 0.2 s let a thread of its own free the interrupted batch's
+buffers), and the result of a call made afterwards."""
 
 from __future__ import annotations
 
@@ -49,13 +49,14 @@ elif case == "simulate":
     call = lambda: control.simulate(r, np.zeros(6), np.zeros(6), pid, 1e-4, 5_000_000)
 else:
     X = rng.uniform(-1, 1, (5_000_000, 6))
-    call = lambda: r.forward_dynamics(X, X, X)
-    # The inputs' copy (not interruptible: page faults, mostly) comes first and its length swings
-    # with the machine; a tenth of the batch, timed here, says when the call is surely past it:
-    # at 60 % of its expected length (the copy measured under half of it).
+    call = lambda: r.mass_matrix(X)
+    # The input's copy (not interruptible: page faults, mostly) comes first, then the batch,
+    # whose 1.4 GB of mass matrices are written chunk by chunk; both swing with the machine. A
+    # tenth of the call, timed here, says when it is surely in the batch: seven times that (the
+    # whole call measured 18 times it, its copy 3 times).
     t0 = time.time()
-    r.forward_dynamics(X[:500_000], X[:500_000], X[:500_000])
-    print("started", 6.0 * (time.time() - t0), flush=True)
+    r.mass_matrix(X[:500_000])
+    print("started", 7.0 * (time.time() - t0), flush=True)
     case = "dyn-calibrated"
 if case != "dyn-calibrated":
     print("started", flush=True)
