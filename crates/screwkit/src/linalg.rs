@@ -4,6 +4,32 @@
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 
+/// Up to this size the dense routines run on fixed-size arrays, one copy per size, which the
+/// compiler unrolls and keeps in vector registers: on the UR5 the general loops took half of the
+/// forward-dynamics derivatives' time (perf, the native harness).
+const FIXED_MAX: usize = 12;
+
+/// `$f::<N>($args)` for the run-time size `$n` (1 ..= [`FIXED_MAX`]).
+macro_rules! fixed {
+    ($n:expr, $f:ident, $($arg:expr),*) => {
+        match $n {
+            1 => $f::<1>($($arg),*),
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            5 => $f::<5>($($arg),*),
+            6 => $f::<6>($($arg),*),
+            7 => $f::<7>($($arg),*),
+            8 => $f::<8>($($arg),*),
+            9 => $f::<9>($($arg),*),
+            10 => $f::<10>($($arg),*),
+            11 => $f::<11>($($arg),*),
+            12 => $f::<12>($($arg),*),
+            _ => unreachable!("fixed sizes are 1 ..= {FIXED_MAX}"),
+        }
+    };
+}
+
 /// The most sweeps [`svd`] allows before it gives up (nalgebra's own default is unbounded).
 pub(crate) const SVD_MAX_ITERATIONS: usize = 1000;
 
@@ -60,6 +86,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// `false`, with `inverse` unspecified, when a pivot is not positive (a not positive definite to
 /// rounding, or NaN). Nothing is allocated.
 pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut [f64]) -> bool {
+    if n <= FIXED_MAX {
+        return fixed!(n, spd_inverse_fixed, a, inverse);
+    }
     // L in the lower triangle of `l`: l_ij = (a_ij − Σ_{k<j} l_ik l_jk) / l_jj.
     for i in 0..n {
         for j in 0..=i {
@@ -111,6 +140,85 @@ pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut
     true
 }
 
+
+/// [`spd_inverse_into`] for n = N, on the stack: L, then X = L⁻¹, then a⁻¹ = Xᵀ X.
+fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
+    let a = &a[..N * N];
+    let mut l = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..=i {
+            let mut s = a[i * N + j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if s.is_nan() || s <= 0.0 {
+                    return false;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    // Row i of X: x_ii = 1 / l_ii, x_ij = −(Σ_{j≤k<i} l_ik x_kj) / l_ii.
+    let mut x = [[0.0; N]; N];
+    for i in 0..N {
+        let d = 1.0 / l[i][i];
+        for j in 0..i {
+            let mut s = 0.0;
+            for k in j..i {
+                s += l[i][k] * x[k][j];
+            }
+            x[i][j] = -s * d;
+        }
+        x[i][i] = d;
+    }
+    let inverse = &mut inverse[..N * N];
+    for i in 0..N {
+        for j in i..N {
+            let mut s = 0.0;
+            for k in j..N {
+                s += x[k][i] * x[k][j];
+            }
+            inverse[i * N + j] = s;
+            inverse[j * N + i] = s;
+        }
+    }
+    true
+}
+
+/// y ← −A y and z ← −A z (n × n, row-major), with n² of scratch: [`negative_product_in_place`]
+/// twice, or once over both on fixed-size arrays for small n.
+pub(crate) fn negative_products_in_place(a: &[f64], y: &mut [f64], z: &mut [f64], n: usize, scratch: &mut [f64]) {
+    if n <= FIXED_MAX {
+        return fixed!(n, negative_products_fixed, a, y, z);
+    }
+    negative_product_in_place(a, y, n, scratch);
+    negative_product_in_place(a, z, n, scratch);
+}
+
+fn negative_products_fixed<const N: usize>(a: &[f64], y: &mut [f64], z: &mut [f64]) {
+    let (a, y, z) = (&a[..N * N], &mut y[..N * N], &mut z[..N * N]);
+    let mut c = [[[0.0; N]; N]; 2];
+    for k in 0..N {
+        c[0][k].copy_from_slice(&y[k * N..(k + 1) * N]);
+        c[1][k].copy_from_slice(&z[k * N..(k + 1) * N]);
+    }
+    for i in 0..N {
+        let (mut ry, mut rz) = ([0.0; N], [0.0; N]);
+        for k in 0..N {
+            let aik = a[i * N + k];
+            for j in 0..N {
+                ry[j] -= aik * c[0][k][j];
+                rz[j] -= aik * c[1][k][j];
+            }
+        }
+        y[i * N..(i + 1) * N].copy_from_slice(&ry);
+        z[i * N..(i + 1) * N].copy_from_slice(&rz);
+    }
+}
+
 /// From this size on, the dense products go to nalgebra's blocked matrix product; below it a
 /// plain loop is faster (measured on the UR5 and the random chains of the native benchmark).
 const GEMM_MIN: usize = 8;
@@ -146,7 +254,8 @@ mod dense_tests {
 
     #[test]
     fn the_spd_inverse_is_the_inverse_and_refuses_indefinite_matrices() {
-        for n in [1, 2, 5, 9, 40] {
+        // The fixed-size routines (n ≤ 12) and the general ones.
+        for n in [1, 2, 5, 9, 12, 13, 40] {
             let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
             let a = &b * b.transpose() + DMatrix::identity(n, n) * 0.1;
             let flat: Vec<f64> = a.transpose().iter().copied().collect();
@@ -159,8 +268,14 @@ mod dense_tests {
             let a = &inv + DMatrix::from_fn(n, n, |i, j| (i as f64) - 0.5 * (j as f64));
             let expected = -(&a * DMatrix::from_row_slice(n, n, &y));
             let a_flat: Vec<f64> = a.transpose().iter().copied().collect();
+            let mut z: Vec<f64> = y.iter().map(|x| 2.0 * x - 1.0).collect();
+            let expected_z = -(&a * DMatrix::from_row_slice(n, n, &z));
+            let mut y2 = y.clone();
             super::negative_product_in_place(&a_flat, &mut y, n, &mut l);
-            assert!((DMatrix::from_row_slice(n, n, &y) - expected).amax() < 1e-12);
+            assert!((DMatrix::from_row_slice(n, n, &y) - &expected).amax() < 1e-12);
+            super::negative_products_in_place(&a_flat, &mut y2, &mut z, n, &mut l);
+            assert!((DMatrix::from_row_slice(n, n, &y2) - expected).amax() < 1e-12, "n = {n}");
+            assert!((DMatrix::from_row_slice(n, n, &z) - expected_z).amax() < 1e-12, "n = {n}");
         }
         let mut l = vec![0.0; 4];
         let mut inv = vec![0.0; 4];

@@ -64,6 +64,32 @@ fn wrench_cross(f: &Vector6<f64>) -> Matrix6<f64> {
     x
 }
 
+fn singular() -> Error {
+    Error::Model {
+        what: "mass matrix".into(),
+        reason: "M(θ) is not positive definite here (a joint that moves no mass)".into(),
+    }
+}
+
+/// The n × n identity into `x` (row-major).
+fn unit_into(x: &mut [f64], n: usize) {
+    x.fill(0.0);
+    for i in 0..n {
+        x[i * n + i] = 1.0;
+    }
+}
+
+/// M⁻¹ from the recursion is symmetric to rounding; made exactly so.
+fn symmetrize(x: &mut [f64], n: usize) {
+    for i in 0..n {
+        for j in i + 1..n {
+            let y = 0.5 * (x[i * n + j] + x[j * n + i]);
+            x[i * n + j] = y;
+            x[j * n + i] = y;
+        }
+    }
+}
+
 fn check_square(what: &'static str, n: usize, x: &[f64]) -> Result<()> {
     if x.len() == n * n {
         Ok(())
@@ -269,7 +295,9 @@ impl Robot {
     /// where M⁻¹ comes from the articulated-body recursion in O(n²) (on chains of 12 joints or
     /// more; below, and for inertias not of rigid-body form, from M's Cholesky factor), and
     /// M⁻¹ ∂τ/∂x from two matrix products or, from 64 joints, the same recursion. The forward
-    /// dynamics θ̈ itself is written into `ddq` (n).
+    /// dynamics θ̈ itself is written into `ddq` (n): below 64 joints on the compiled chain it is
+    /// M⁻¹ (τ − h) from the derivatives' own passes, equal to [`Robot::forward_dynamics_into`]'s
+    /// to rounding (M's conditioning), not bit for bit.
     ///
     /// # Errors
     /// As [`Robot::forward_dynamics_into`]; [`Error::Shape`] unless each output has n² entries.
@@ -291,64 +319,114 @@ impl Robot {
         check_square("dddq_dq", n, dddq_dq)?;
         check_square("dddq_ddq", n, dddq_ddq)?;
         check_square("Minv", n, minv)?;
-        self.forward_dynamics_into(ws, q, dq, tau, gravity, f_tip, ddq)?;
-        let d = self.dynamics_model()?;
-        // ∂τ/∂θ and ∂τ/∂θ̇ at θ̈, then ∂θ̈/∂x = −M⁻¹ ∂τ/∂x and M⁻¹ itself: on the compiled chain
-        // by the articulated-body recursion on all 3n columns at once, O(n²) each; else by the
-        // Cholesky factor of the book form's M and two products. Nothing is allocated.
-        let singular = || Error::Model {
-            what: "mass matrix".into(),
-            reason: "M(θ) is not positive definite here (a joint that moves no mass)".into(),
-        };
-        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv);
-        if let (Some(kernel), true) = (&d.kernel, n >= ARTICULATED_INVERSE_MIN) {
-            minv.fill(0.0);
-            for i in 0..n {
-                minv[i * n + i] = 1.0;
+        let d = self.check_state([("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
+        match &d.kernel {
+            Some(kernel) if n < ARTICULATED_COLUMNS_MIN => {
+                Self::forward_derivatives_kernel(kernel, ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv)
             }
-            // The 2n columns of ∂τ/∂x through the recursion too on long chains; on shorter ones
-            // the blocked matrix products with M⁻¹ are faster (measured, see ARTICULATED_COLUMNS_MIN).
-            let solved = if n >= ARTICULATED_COLUMNS_MIN {
-                for x in dddq_dq.iter_mut().chain(dddq_ddq.iter_mut()) {
-                    *x = -*x;
-                }
-                kernel.articulated_solve(
-                    &ws.derivatives_kernel,
-                    &mut ws.articulated,
-                    &mut [minv, dddq_dq, dddq_ddq],
-                )
-            } else {
-                kernel.articulated_solve(&ws.derivatives_kernel, &mut ws.articulated, &mut [minv])
-            };
-            if !solved {
+            _ => self.forward_derivatives_after_aba(ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv),
+        }
+    }
+
+    /// The forward-dynamics derivatives on the compiled chain, without a separate θ̈: the
+    /// derivatives' forward pass at θ̈ = 0 gives M and the bias h = τ(θ, θ̇, 0) by the
+    /// composites, then θ̈ = M⁻¹ (τ − h) with M⁻¹ from M's Cholesky factor (or, from
+    /// [`ARTICULATED_INVERSE_MIN`] joints, the articulated-body recursion); θ̈'s part is added to
+    /// the forward pass (it is linear in θ̈), then the backward pass and −M⁻¹ ∂τ/∂x. This spares
+    /// the articulated-body algorithm and the mass matrix's own pass that the plain route
+    /// ([`Robot::forward_derivatives_after_aba`]) runs first; θ̈ agrees with
+    /// [`Robot::forward_dynamics_into`]'s to M's conditioning.
+    #[allow(clippy::too_many_arguments)]
+    fn forward_derivatives_kernel(
+        kernel: &crate::kernels::dynamics::DynamicsChain,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        ddq: &mut [f64],
+        dddq_dq: &mut [f64],
+        dddq_ddq: &mut [f64],
+        minv: &mut [f64],
+    ) -> Result<()> {
+        let n = q.len();
+        let scratch = &mut ws.derivatives_kernel;
+        let x = kernel.derivatives_forward(q, dq, None, [gravity.x, gravity.y, gravity.z], &mut ws.motions, scratch);
+        let tip = kernel.tip_in_base(&x, &crate::kernels::dynamics::six_of(f_tip));
+        // h into `ddq` for now.
+        if n < ARTICULATED_INVERSE_MIN {
+            kernel.mass_and_bias(&tip, scratch, Some(&mut *minv), ddq);
+            let (l, inverse) = ws.dense.split_at_mut(n * n);
+            if !crate::linalg::spd_inverse_into(minv, n, l, inverse) {
                 return Err(singular());
             }
-            // M⁻¹ is symmetric to rounding; made exactly so.
-            for i in 0..n {
-                for j in i + 1..n {
-                    let x = 0.5 * (minv[i * n + j] + minv[j * n + i]);
-                    minv[i * n + j] = x;
-                    minv[j * n + i] = x;
-                }
+            minv.copy_from_slice(&inverse[..n * n]);
+        } else {
+            kernel.mass_and_bias(&tip, scratch, None, ddq);
+            unit_into(minv, n);
+            if !kernel.articulated_solve(scratch, &mut ws.articulated, &mut [&mut *minv]) {
+                return Err(singular());
             }
-            if n < ARTICULATED_COLUMNS_MIN {
-                let l = &mut ws.dense[..n * n];
-                crate::linalg::negative_product_in_place(minv, dddq_dq, n, l);
-                crate::linalg::negative_product_in_place(minv, dddq_ddq, n, l);
-            }
-            return Ok(());
+            symmetrize(minv, n);
         }
-        if d.kernel.is_some() {
-            // The book form wrote M; the kernel does not.
-            self.mass_matrix_into(ws, q, minv)?;
+        // θ̈ = M⁻¹ (τ − h).
+        let r = &mut ws.dense[..n];
+        for ((r, t), h) in r.iter_mut().zip(tau).zip(ddq.iter()) {
+            *r = t - h;
+        }
+        for (i, out) in ddq.iter_mut().enumerate() {
+            *out = minv[i * n..(i + 1) * n].iter().zip(r.iter()).map(|(a, b)| a * b).sum();
+        }
+        kernel.add_accelerations(ddq, scratch);
+        kernel.derivatives_backward(&tip, scratch, dddq_dq, dddq_ddq);
+        crate::linalg::negative_products_in_place(minv, dddq_dq, dddq_ddq, n, &mut ws.dense[..n * n]);
+        Ok(())
+    }
+
+    /// The forward-dynamics derivatives by θ̈ from the forward dynamics first, then ∂τ/∂x at it:
+    /// on the compiled chain (used from [`ARTICULATED_COLUMNS_MIN`] joints) by the
+    /// articulated-body recursion on all 3n columns at once, O(n²) each; else by the Cholesky
+    /// factor of the book form's M and two products. Nothing is allocated.
+    #[allow(clippy::too_many_arguments)]
+    fn forward_derivatives_after_aba(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+        ddq: &mut [f64],
+        dddq_dq: &mut [f64],
+        dddq_ddq: &mut [f64],
+        minv: &mut [f64],
+    ) -> Result<()> {
+        let n = self.dof();
+        self.forward_dynamics_into(ws, q, dq, tau, gravity, f_tip, ddq)?;
+        let d = self.dynamics_model()?;
+        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv);
+        if let Some(kernel) = &d.kernel {
+            unit_into(minv, n);
+            for x in dddq_dq.iter_mut().chain(dddq_ddq.iter_mut()) {
+                *x = -*x;
+            }
+            if !kernel.articulated_solve(
+                &ws.derivatives_kernel,
+                &mut ws.articulated,
+                &mut [minv, dddq_dq, dddq_ddq],
+            ) {
+                return Err(singular());
+            }
+            symmetrize(minv, n);
+            return Ok(());
         }
         let (l, inverse) = ws.dense.split_at_mut(n * n);
         if !crate::linalg::spd_inverse_into(minv, n, l, inverse) {
             return Err(singular());
         }
         minv.copy_from_slice(inverse);
-        crate::linalg::negative_product_in_place(minv, dddq_dq, n, l);
-        crate::linalg::negative_product_in_place(minv, dddq_ddq, n, l);
+        crate::linalg::negative_products_in_place(minv, dddq_dq, dddq_ddq, n, l);
         Ok(())
     }
 

@@ -11,7 +11,7 @@ use super::coriolis::{dot, link_in_base, put, six, LinkInBase};
 use super::crba::{composite_times, crba_pose, moved_axis_of, IDENTITY};
 use super::spatial6::{ad_joint, add3, cross, Six, V3};
 use super::DynamicsChain;
-use crate::kernels::kinematics::columns_of;
+use crate::kernels::kinematics::{columns_of, Columns};
 use crate::kernels::Real;
 
 /// What the derivatives keep per link (see the offsets below).
@@ -71,7 +71,7 @@ fn rate_times(a_dot: &[f64], b_dot: V3<f64>, y: &Six<f64>) -> Six<f64> {
 impl DynamicsChain {
     /// ∂τ/∂θ and ∂τ/∂θ̇ (each n², row-major) at (θ, θ̇, θ̈) with gravity g and the tip wrench
     /// (in {n+1}); `motions` and `scratch` hold n entries.
-    #[allow(clippy::too_many_arguments, clippy::many_single_char_names)]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn rnea_derivatives(
         &self,
         q: &[f64],
@@ -84,7 +84,22 @@ impl DynamicsChain {
         dtau_dq: &mut [f64],
         dtau_ddq: &mut [f64],
     ) {
-        let n = self.joints.len();
+        let x = self.derivatives_forward(q, dq, Some(ddq), gravity, motions, scratch);
+        self.derivatives_backward(&self.tip_in_base(&x, f_tip), scratch, dtau_dq, dtau_ddq);
+    }
+
+    /// The forward pass of the derivatives (S, ΔV, a and each link's inertia, momentum and
+    /// wrench, into `scratch`), at θ̈ = 0 when `ddq` is `None`; the last link's pose X_n.
+    #[allow(clippy::many_single_char_names)]
+    pub(crate) fn derivatives_forward(
+        &self,
+        q: &[f64],
+        dq: &[f64],
+        ddq: Option<&[f64]>,
+        gravity: [f64; 3],
+        motions: &mut [[f64; 3]],
+        scratch: &mut [DerivativesScratch],
+    ) -> Columns<f64> {
         f64::fill_motions(&self.motions, q, motions);
         let mut x = columns_of::<f64>(&IDENTITY);
         let mut v: Six<f64> = [[0.0; 3]; 2];
@@ -104,7 +119,10 @@ impl DynamicsChain {
             let ak = add6(&ad(&acc, &s), &ad(&v, &dv));
             v = add6(&v, &times6(&s, dq[i]));
             // V̇_i = V̇_{i−1} + S θ̈ + [ad_{V_i}] S θ̇, and [ad_{V_i}] S = [ad_{V_{i−1}}] S = ΔV.
-            acc = add6(&add6(&acc, &times6(&s, ddq[i])), &times6(&dv, dq[i]));
+            if let Some(ddq) = ddq {
+                acc = add6(&acc, &times6(&s, ddq[i]));
+            }
+            acc = add6(&acc, &times6(&dv, dq[i]));
             let LinkInBase {
                 pseudo,
                 m: mass,
@@ -124,14 +142,79 @@ impl DynamicsChain {
             out[A_DOT..A_DOT + 6].copy_from_slice(&a_dot);
             put(&mut out[F..], &f);
         }
-        // The tip wrench in {n'} (as Newton-Euler's), then in {0'} by the last link's pose X_n:
-        // (R m + p × R f, R f).
+        x
+    }
+
+    /// The tip wrench (in {n+1}) in {0'}: in {n'} as Newton-Euler's, then by the last link's pose
+    /// X_n, (R m + p × R f, R f).
+    pub(crate) fn tip_in_base(&self, x: &Columns<f64>, f_tip: &Six<f64>) -> Six<f64> {
         let tip = super::spatial6::ad_k_t(&self.tip, f_tip);
         let rot = |u: V3<f64>| -> V3<f64> { std::array::from_fn(|r| x[0][r] * u[0] + x[1][r] * u[1] + x[2][r] * u[2]) };
         let (rm, rf) = (rot(tip[0]), rot(tip[1]));
         let p = [x[3][0], x[3][1], x[3][2]];
+        [add3(rm, cross(p, rf)), rf]
+    }
+
+    /// After a forward pass at θ̈ = 0: the mass matrix M (n², row-major, if asked for) and the bias
+    /// h = τ(θ, θ̇, 0), gravity and the tip wrench `tip` (in {0'}) included, from the composites
+    /// (M_ik = S_kᵀ Ĝ_i S_i for i ≥ k, h_k = S_kᵀ Φ_k). Leaves Ĝ_k S_k in `scratch` as the
+    /// backward pass does.
+    pub(crate) fn mass_and_bias(
+        &self,
+        tip: &Six<f64>,
+        scratch: &mut [DerivativesScratch],
+        mut m: Option<&mut [f64]>,
+        h: &mut [f64],
+    ) {
+        let n = self.joints.len();
+        let (mut ic, mut mass, mut phi) = ([0.0; 9], 0.0, *tip);
+        for k in (0..n).rev() {
+            for (t, y) in ic.iter_mut().zip(&scratch[k][PSEUDO..PSEUDO + 9]) {
+                *t += *y;
+            }
+            mass += self.joints[k].m;
+            phi = add6(&phi, &six(&scratch[k][F..]));
+            let s = six(&scratch[k][S..]);
+            put(&mut scratch[k][P..], &composite_times(&ic, mass, &s));
+            h[k] = dot(&s, &phi);
+            if let Some(m) = m.as_deref_mut() {
+                for i in k..n {
+                    let mki = dot(&six(&scratch[i][P..]), &s);
+                    m[k * n + i] = mki;
+                    m[i * n + k] = mki;
+                }
+            }
+        }
+    }
+
+    /// Adds θ̈'s part to a forward pass run at θ̈ = 0 (both are linear in it): with
+    /// A_i = Σ_{j≤i} S_j θ̈_j, a_k gains [ad_{A_{k−1}}] S_k and F_i gains G_i A_i.
+    pub(crate) fn add_accelerations(&self, ddq: &[f64], scratch: &mut [DerivativesScratch]) {
+        let mut acc: Six<f64> = [[0.0; 3]; 2];
+        for (i, out) in scratch.iter_mut().enumerate() {
+            let s = six(&out[S..]);
+            let ak = add6(&six(&out[AK..]), &ad(&acc, &s));
+            put(&mut out[AK..], &ak);
+            acc = add6(&acc, &times6(&s, ddq[i]));
+            let pseudo: [f64; 9] = std::array::from_fn(|r| out[PSEUDO + r]);
+            let f = add6(&six(&out[F..]), &composite_times(&pseudo, self.joints[i].m, &acc));
+            put(&mut out[F..], &f);
+        }
+    }
+
+    /// The backward pass of the derivatives, from the composites at the tip (whose wrench in
+    /// {0'} is `tip`): row and column k of ∂τ/∂θ and ∂τ/∂θ̇ for k from n − 1 down.
+    #[allow(clippy::many_single_char_names)]
+    pub(crate) fn derivatives_backward(
+        &self,
+        tip: &Six<f64>,
+        scratch: &mut [DerivativesScratch],
+        dtau_dq: &mut [f64],
+        dtau_ddq: &mut [f64],
+    ) {
+        let n = self.joints.len();
         let mut sum = [0.0; DERIVATIVES_SCRATCH];
-        put(&mut sum[F..], &[add3(rm, cross(p, rf)), rf]);
+        put(&mut sum[F..], tip);
         let mut mass = 0.0;
         for k in (0..n).rev() {
             for (t, y) in sum[PSEUDO..].iter_mut().zip(&scratch[k][PSEUDO..]) {
