@@ -140,7 +140,6 @@ pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut
     true
 }
 
-
 /// [`spd_inverse_into`] for n = N, on the stack: L, then X = L⁻¹, then a⁻¹ = Xᵀ X.
 fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
     let a = &a[..N * N];
@@ -274,8 +273,14 @@ mod dense_tests {
             super::negative_product_in_place(&a_flat, &mut y, n, &mut l);
             assert!((DMatrix::from_row_slice(n, n, &y) - &expected).amax() < 1e-12);
             super::negative_products_in_place(&a_flat, &mut y2, &mut z, n, &mut l);
-            assert!((DMatrix::from_row_slice(n, n, &y2) - expected).amax() < 1e-12, "n = {n}");
-            assert!((DMatrix::from_row_slice(n, n, &z) - expected_z).amax() < 1e-12, "n = {n}");
+            assert!(
+                (DMatrix::from_row_slice(n, n, &y2) - expected).amax() < 1e-12,
+                "n = {n}"
+            );
+            assert!(
+                (DMatrix::from_row_slice(n, n, &z) - expected_z).amax() < 1e-12,
+                "n = {n}"
+            );
         }
         let mut l = vec![0.0; 4];
         let mut inv = vec![0.0; 4];

@@ -188,6 +188,7 @@ impl Robot {
                 &crate::kernels::dynamics::six_of(f_tip),
                 &mut ws.motions,
                 &mut ws.derivatives_kernel,
+                &mut ws.derivatives_columns,
                 dtau_dq,
                 dtau_ddq,
             ),
@@ -295,7 +296,7 @@ impl Robot {
     /// where M⁻¹ comes from the articulated-body recursion in O(n²) (on chains of 12 joints or
     /// more; below, and for inertias not of rigid-body form, from M's Cholesky factor), and
     /// M⁻¹ ∂τ/∂x from two matrix products or, from 64 joints, the same recursion. The forward
-    /// dynamics θ̈ itself is written into `ddq` (n): below 64 joints on the compiled chain it is
+    /// dynamics θ̈ itself is written into `ddq` (n): on the compiled chain it is
     /// M⁻¹ (τ − h) from the derivatives' own passes, equal to [`Robot::forward_dynamics_into`]'s
     /// to rounding (M's conditioning), not bit for bit.
     ///
@@ -321,10 +322,10 @@ impl Robot {
         check_square("Minv", n, minv)?;
         let d = self.check_state([("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
         match &d.kernel {
-            Some(kernel) if n < ARTICULATED_COLUMNS_MIN => {
+            Some(kernel) => {
                 Self::forward_derivatives_kernel(kernel, ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv)
             }
-            _ => self.forward_derivatives_after_aba(ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv),
+            None => self.forward_derivatives_book(ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv),
         }
     }
 
@@ -333,9 +334,9 @@ impl Robot {
     /// composites, then θ̈ = M⁻¹ (τ − h) with M⁻¹ from M's Cholesky factor (or, from
     /// [`ARTICULATED_INVERSE_MIN`] joints, the articulated-body recursion); θ̈'s part is added to
     /// the forward pass (it is linear in θ̈), then the backward pass and −M⁻¹ ∂τ/∂x. This spares
-    /// the articulated-body algorithm and the mass matrix's own pass that the plain route
-    /// ([`Robot::forward_derivatives_after_aba`]) runs first; θ̈ agrees with
-    /// [`Robot::forward_dynamics_into`]'s to M's conditioning.
+    /// the articulated-body algorithm and the mass matrix's own pass; θ̈ agrees with
+    /// [`Robot::forward_dynamics_into`]'s to M's conditioning. −M⁻¹ ∂τ/∂x: two matrix products
+    /// below [`ARTICULATED_COLUMNS_MIN`] joints, from it the recursion on the 2n columns.
     #[allow(clippy::too_many_arguments)]
     fn forward_derivatives_kernel(
         kernel: &crate::kernels::dynamics::DynamicsChain,
@@ -379,17 +380,24 @@ impl Robot {
             *out = minv[i * n..(i + 1) * n].iter().zip(r.iter()).map(|(a, b)| a * b).sum();
         }
         kernel.add_accelerations(ddq, scratch);
-        kernel.derivatives_backward(&tip, scratch, dddq_dq, dddq_ddq);
-        crate::linalg::negative_products_in_place(minv, dddq_dq, dddq_ddq, n, &mut ws.dense[..n * n]);
+        if n < ARTICULATED_COLUMNS_MIN {
+            kernel.derivatives_backward(&tip, scratch, &mut ws.derivatives_columns, false, dddq_dq, dddq_ddq);
+            crate::linalg::negative_products_in_place(minv, dddq_dq, dddq_ddq, n, &mut ws.dense[..n * n]);
+        } else {
+            // −∂τ/∂x, then M⁻¹ on its 2n columns by the recursion.
+            kernel.derivatives_backward(&tip, scratch, &mut ws.derivatives_columns, true, dddq_dq, dddq_ddq);
+            if !kernel.articulated_solve(scratch, &mut ws.articulated, &mut [dddq_dq, dddq_ddq]) {
+                return Err(singular());
+            }
+        }
         Ok(())
     }
 
-    /// The forward-dynamics derivatives by θ̈ from the forward dynamics first, then ∂τ/∂x at it:
-    /// on the compiled chain (used from [`ARTICULATED_COLUMNS_MIN`] joints) by the
-    /// articulated-body recursion on all 3n columns at once, O(n²) each; else by the Cholesky
-    /// factor of the book form's M and two products. Nothing is allocated.
+    /// The forward-dynamics derivatives in the book's form (a robot without the compiled chain):
+    /// θ̈ from the forward dynamics first, ∂τ/∂x at it (which writes M), then M⁻¹ from M's
+    /// Cholesky factor and two products. Nothing is allocated.
     #[allow(clippy::too_many_arguments)]
-    fn forward_derivatives_after_aba(
+    fn forward_derivatives_book(
         &self,
         ws: &mut Workspace,
         q: &[f64],
@@ -405,22 +413,18 @@ impl Robot {
         let n = self.dof();
         self.forward_dynamics_into(ws, q, dq, tau, gravity, f_tip, ddq)?;
         let d = self.dynamics_model()?;
-        Self::derivatives_with(d, ws, q, dq, ddq, gravity, f_tip, dddq_dq, dddq_ddq, minv);
-        if let Some(kernel) = &d.kernel {
-            unit_into(minv, n);
-            for x in dddq_dq.iter_mut().chain(dddq_ddq.iter_mut()) {
-                *x = -*x;
-            }
-            if !kernel.articulated_solve(
-                &ws.derivatives_kernel,
-                &mut ws.articulated,
-                &mut [minv, dddq_dq, dddq_ddq],
-            ) {
-                return Err(singular());
-            }
-            symmetrize(minv, n);
-            return Ok(());
-        }
+        Self::derivatives_passes(
+            d,
+            &mut ws.derivatives,
+            q,
+            dq,
+            ddq,
+            gravity,
+            f_tip,
+            dddq_dq,
+            dddq_ddq,
+            minv,
+        );
         let (l, inverse) = ws.dense.split_at_mut(n * n);
         if !crate::linalg::spd_inverse_into(minv, n, l, inverse) {
             return Err(singular());

@@ -26,6 +26,7 @@ impl Robot {
             coriolis_kernel: vec![[0.0; crate::kernels::dynamics::CORIOLIS_SCRATCH]; n],
             derivatives: vec![DerivativeLink::default(); n],
             derivatives_kernel: vec![[0.0; crate::kernels::dynamics::DERIVATIVES_SCRATCH]; n],
+            derivatives_columns: vec![0.0; crate::kernels::dynamics::DERIVATIVES_COLUMNS * n],
             dense: vec![0.0; 2 * n * n],
             articulated: vec![0.0; 43 * n],
         }
@@ -61,6 +62,8 @@ pub struct Workspace {
     pub(crate) derivatives: Vec<DerivativeLink>,
     /// The same for the derivatives' kernel.
     pub(crate) derivatives_kernel: Vec<crate::kernels::dynamics::DerivativesScratch>,
+    /// The kernel's per-joint vectors again, one row of n per component, for the output's rows.
+    pub(crate) derivatives_columns: Vec<f64>,
     /// Two n × n matrices of scratch (a Cholesky factor and a copy) for the dense linear algebra.
     pub(crate) dense: Vec<f64>,
     /// The articulated-body solve's bias forces and accelerations for 3n columns, U_i and D_i (43n).

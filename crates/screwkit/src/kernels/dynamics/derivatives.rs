@@ -70,7 +70,7 @@ fn rate_times(a_dot: &[f64], b_dot: V3<f64>, y: &Six<f64>) -> Six<f64> {
 
 impl DynamicsChain {
     /// ∂τ/∂θ and ∂τ/∂θ̇ (each n², row-major) at (θ, θ̇, θ̈) with gravity g and the tip wrench
-    /// (in {n+1}); `motions` and `scratch` hold n entries.
+    /// (in {n+1}); `motions` and `scratch` hold n entries, `columns` [`DERIVATIVES_COLUMNS`] n.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn rnea_derivatives(
         &self,
@@ -81,11 +81,12 @@ impl DynamicsChain {
         f_tip: &Six<f64>,
         motions: &mut [[f64; 3]],
         scratch: &mut [DerivativesScratch],
+        columns: &mut [f64],
         dtau_dq: &mut [f64],
         dtau_ddq: &mut [f64],
     ) {
         let x = self.derivatives_forward(q, dq, Some(ddq), gravity, motions, scratch);
-        self.derivatives_backward(&self.tip_in_base(&x, f_tip), scratch, dtau_dq, dtau_ddq);
+        self.derivatives_backward(&self.tip_in_base(&x, f_tip), scratch, columns, false, dtau_dq, dtau_ddq);
     }
 
     /// The forward pass of the derivatives (S, ΔV, a and each link's inertia, momentum and
@@ -203,16 +204,24 @@ impl DynamicsChain {
     }
 
     /// The backward pass of the derivatives, from the composites at the tip (whose wrench in
-    /// {0'} is `tip`): row and column k of ∂τ/∂θ and ∂τ/∂θ̇ for k from n − 1 down.
+    /// {0'} is `tip`): per joint k from n − 1 down, Ĝ_k S_k and B̂_kᵀ S_k (into `scratch`) and
+    /// the columns' vectors u_k and w_k; then ∂τ/∂θ and ∂τ/∂θ̇ row by row, from S, ΔV, a, u and
+    /// w laid out one row of n per component in `columns` ([`DERIVATIVES_COLUMNS`] n), so that
+    /// each output row is a short sum of contiguous rows (vector lanes across the row). With
+    /// `negate`, −∂τ/∂θ and −∂τ/∂θ̇ (exactly).
     #[allow(clippy::many_single_char_names)]
     pub(crate) fn derivatives_backward(
         &self,
         tip: &Six<f64>,
         scratch: &mut [DerivativesScratch],
+        columns: &mut [f64],
+        negate: bool,
         dtau_dq: &mut [f64],
         dtau_ddq: &mut [f64],
     ) {
         let n = self.joints.len();
+        let columns = &mut columns[..DERIVATIVES_COLUMNS * n];
+        let sign = if negate { -1.0 } else { 1.0 };
         let mut sum = [0.0; DERIVATIVES_SCRATCH];
         put(&mut sum[F..], tip);
         let mut mass = 0.0;
@@ -236,15 +245,96 @@ impl DynamicsChain {
             let w = add6(&times6(&g_dv, 2.0), &b_s);
             put(&mut scratch[k][P..], &p);
             put(&mut scratch[k][R..], &r);
-            for (i, li) in scratch.iter().enumerate().skip(k) {
-                let (pi, ri) = (six(&li[P..]), six(&li[R..]));
-                dtau_dq[i * n + k] = dot(&pi, &ak) + dot(&ri, &dv);
-                dtau_ddq[i * n + k] = 2.0 * dot(&pi, &dv) + dot(&ri, &s);
+            if n < ROWS_MIN {
+                // Short rows: column k at once, from the per-link scratch.
+                for (i, li) in scratch.iter().enumerate().skip(k) {
+                    let (pi, ri) = (six(&li[P..]), six(&li[R..]));
+                    dtau_dq[i * n + k] = sign * (dot(&pi, &ak) + dot(&ri, &dv));
+                    dtau_ddq[i * n + k] = sign * (2.0 * dot(&pi, &dv) + dot(&ri, &s));
+                }
+                for (i, li) in scratch[..k].iter().enumerate() {
+                    let si = six(&li[S..]);
+                    dtau_dq[i * n + k] = sign * dot(&si, &u);
+                    dtau_ddq[i * n + k] = sign * dot(&si, &w);
+                }
+                continue;
             }
-            for (i, li) in scratch[..k].iter().enumerate() {
-                let si = six(&li[S..]);
-                dtau_dq[i * n + k] = dot(&si, &u);
-                dtau_ddq[i * n + k] = dot(&si, &w);
+            for (block, x) in [s, dv, ak, u, w].iter().enumerate() {
+                for c in 0..6 {
+                    columns[(6 * block + c) * n + k] = x[c / 3][c % 3];
+                }
+            }
+        }
+        if n < ROWS_MIN {
+            return;
+        }
+        let rows = |block: usize, len: usize, from: usize| -> [&[f64]; 6] {
+            std::array::from_fn(|c| &columns[(6 * block + c) * n + from..(6 * block + c) * n + from + len])
+        };
+        for (i, li) in scratch.iter().enumerate() {
+            // The sign on the coefficients: exact, as is the 2.
+            let (p, r, s) = (flat6(&li[P..], sign), flat6(&li[R..], sign), flat6(&li[S..], sign));
+            let twice_p: [f64; 6] = std::array::from_fn(|c| 2.0 * p[c]);
+            let (row_q, row_v) = (&mut dtau_dq[i * n..(i + 1) * n], &mut dtau_ddq[i * n..(i + 1) * n]);
+            // k ≤ i: Pᵢ·a_k + Rᵢ·ΔV_k and 2Pᵢ·ΔV_k + Rᵢ·S_k; k > i: Sᵢ·u_k and Sᵢ·w_k.
+            let (low, high) = (i + 1, n - i - 1);
+            combine(
+                &mut row_q[..low],
+                &p,
+                rows(AK_ROWS, low, 0),
+                Some((&r, rows(DV_ROWS, low, 0))),
+            );
+            combine(
+                &mut row_v[..low],
+                &twice_p,
+                rows(DV_ROWS, low, 0),
+                Some((&r, rows(S_ROWS, low, 0))),
+            );
+            combine(&mut row_q[low..], &s, rows(U_ROWS, high, low), None);
+            combine(&mut row_v[low..], &s, rows(W_ROWS, high, low), None);
+        }
+    }
+}
+
+/// From this many joints on, the backward pass writes the outputs row by row from `columns`
+/// (vector lanes along the rows); below it, column by column from the per-link scratch, which
+/// is faster for short rows (the UR5: 0.92 against 1.11 µs for the forward derivatives; even at n = 12).
+const ROWS_MIN: usize = 12;
+
+/// The rows per component of `columns` in [`DynamicsChain::derivatives_backward`]: S, ΔV, a,
+/// u and w, six rows of n each.
+pub(crate) const DERIVATIVES_COLUMNS: usize = 30;
+const S_ROWS: usize = 0;
+const DV_ROWS: usize = 1;
+const AK_ROWS: usize = 2;
+const U_ROWS: usize = 3;
+const W_ROWS: usize = 4;
+
+fn flat6(x: &[f64], sign: f64) -> [f64; 6] {
+    std::array::from_fn(|c| sign * x[c])
+}
+
+/// out_k = Σ_c a_c x_c[k] (+ Σ_c b_c y_c[k]).
+#[inline(always)]
+fn combine(out: &mut [f64], a: &[f64; 6], x: [&[f64]; 6], b: Option<(&[f64; 6], [&[f64]; 6])>) {
+    let len = out.len();
+    let [x0, x1, x2, x3, x4, x5] = x.map(|r| &r[..len]);
+    match b {
+        Some((b, y)) => {
+            let [y0, y1, y2, y3, y4, y5] = y.map(|r| &r[..len]);
+            for k in 0..len {
+                out[k] = a[0] * x0[k]
+                    + a[1] * x1[k]
+                    + a[2] * x2[k]
+                    + a[3] * x3[k]
+                    + a[4] * x4[k]
+                    + a[5] * x5[k]
+                    + (b[0] * y0[k] + b[1] * y1[k] + b[2] * y2[k] + b[3] * y3[k] + b[4] * y4[k] + b[5] * y5[k]);
+            }
+        }
+        None => {
+            for k in 0..len {
+                out[k] = a[0] * x0[k] + a[1] * x1[k] + a[2] * x2[k] + a[3] * x3[k] + a[4] * x4[k] + a[5] * x5[k];
             }
         }
     }
@@ -298,48 +388,83 @@ impl DynamicsChain {
             }
             u_all[6 * i..6 * i + 6].copy_from_slice(u.as_slice());
             d_all[i] = d;
+            let k: [f64; 6] = std::array::from_fn(|c| u[c] / d);
+            let s: [f64; 6] = std::array::from_fn(|c| s[c]);
             for (block, mat) in mats.iter_mut().enumerate() {
-                let row = &mut mat[i * n..(i + 1) * n];
-                let cols = block * n..(block + 1) * n;
-                // u_i = τ_i − Sᵀ F, then F += U u_i / D.
-                for c in 0..6 {
-                    let sc = s[c];
-                    for (x, y) in row.iter_mut().zip(&f[c * w + cols.start..c * w + cols.end]) {
-                        *x -= sc * y;
-                    }
-                }
-                for c in 0..6 {
-                    let k = u[c] / d;
-                    for (y, x) in f[c * w + cols.start..c * w + cols.end].iter_mut().zip(row.iter()) {
-                        *y += k * x;
-                    }
-                }
+                // u_i = τ_i − Sᵀ F, then F += U u_i / D, in one pass over the columns.
+                let f = six_rows(f, w, block * n, n);
+                backward_columns(&mut mat[i * n..(i + 1) * n], f, &s, &k);
             }
             ia -= u * u.transpose() / d;
         }
         acc.fill(0.0);
         for i in 0..n {
             let (u, inv) = (&u_all[6 * i..6 * i + 6], 1.0 / d_all[i]);
+            let u: [f64; 6] = std::array::from_fn(|c| u[c]);
+            let s: [f64; 6] = std::array::from_fn(|c| scratch[i][S + c]);
             for (block, mat) in mats.iter_mut().enumerate() {
-                let row = &mut mat[i * n..(i + 1) * n];
-                let cols = block * n..(block + 1) * n;
-                for c in 0..6 {
-                    let uc = u[c];
-                    for (x, a) in row.iter_mut().zip(&acc[c * w + cols.start..c * w + cols.end]) {
-                        *x -= uc * a;
-                    }
-                }
-                for x in row.iter_mut() {
-                    *x *= inv;
-                }
-                for c in 0..6 {
-                    let sc = scratch[i][S + c];
-                    for (a, x) in acc[c * w + cols.start..c * w + cols.end].iter_mut().zip(row.iter()) {
-                        *a += sc * x;
-                    }
-                }
+                // Row i = (u_i − Uᵀ A) / D, then A += S row i, in one pass over the columns.
+                let a = six_rows(acc, w, block * n, n);
+                forward_columns(&mut mat[i * n..(i + 1) * n], a, &u, inv, &s);
             }
         }
         true
+    }
+}
+
+/// The six rows of a 6 × `w` buffer, each cut to the `len` columns from `start`.
+fn six_rows(buf: &mut [f64], w: usize, start: usize, len: usize) -> [&mut [f64]; 6] {
+    let mut rows = buf.chunks_exact_mut(w).map(|r| &mut r[start..start + len]);
+    std::array::from_fn(|_| rows.next().expect("six rows"))
+}
+
+/// x ← x − Σ_c s_c f_c and then f_c += k_c x, column by column (the rows of the backward pass).
+#[inline(always)]
+fn backward_columns(row: &mut [f64], f: [&mut [f64]; 6], s: &[f64; 6], k: &[f64; 6]) {
+    let len = row.len();
+    let [f0, f1, f2, f3, f4, f5] = f;
+    let (f0, f1, f2, f3, f4, f5) = (
+        &mut f0[..len],
+        &mut f1[..len],
+        &mut f2[..len],
+        &mut f3[..len],
+        &mut f4[..len],
+        &mut f5[..len],
+    );
+    for j in 0..len {
+        let x = row[j] - (s[0] * f0[j] + s[1] * f1[j] + s[2] * f2[j] + s[3] * f3[j] + s[4] * f4[j] + s[5] * f5[j]);
+        row[j] = x;
+        f0[j] += k[0] * x;
+        f1[j] += k[1] * x;
+        f2[j] += k[2] * x;
+        f3[j] += k[3] * x;
+        f4[j] += k[4] * x;
+        f5[j] += k[5] * x;
+    }
+}
+
+/// x ← (x − Σ_c u_c a_c) · inv and then a_c += s_c x, column by column (the forward pass).
+#[inline(always)]
+fn forward_columns(row: &mut [f64], a: [&mut [f64]; 6], u: &[f64; 6], inv: f64, s: &[f64; 6]) {
+    let len = row.len();
+    let [a0, a1, a2, a3, a4, a5] = a;
+    let (a0, a1, a2, a3, a4, a5) = (
+        &mut a0[..len],
+        &mut a1[..len],
+        &mut a2[..len],
+        &mut a3[..len],
+        &mut a4[..len],
+        &mut a5[..len],
+    );
+    for j in 0..len {
+        let x =
+            (row[j] - (u[0] * a0[j] + u[1] * a1[j] + u[2] * a2[j] + u[3] * a3[j] + u[4] * a4[j] + u[5] * a5[j])) * inv;
+        row[j] = x;
+        a0[j] += s[0] * x;
+        a1[j] += s[1] * x;
+        a2[j] += s[2] * x;
+        a3[j] += s[3] * x;
+        a4[j] += s[4] * x;
+        a5[j] += s[5] * x;
     }
 }

@@ -22,7 +22,7 @@ pub(crate) use coriolis::{CoriolisScratch, CORIOLIS_SCRATCH};
 pub(crate) use crba::{CrbaScratch, CRBA_SCRATCH};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use crba::{CRBA_PAIRS_MAX, IDENTITY};
-pub(crate) use derivatives::{DerivativesScratch, DERIVATIVES_SCRATCH};
+pub(crate) use derivatives::{DerivativesScratch, DERIVATIVES_COLUMNS, DERIVATIVES_SCRATCH};
 pub(crate) use spatial6::six_of;
 
 use super::aligned::{align, Aligned, AlignedJoint};
