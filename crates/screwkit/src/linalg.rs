@@ -2,6 +2,7 @@
 //! (Chapter 2's Pfaffian constraints and Chapter 13's Lie-algebra rank test both use them.)
 
 use crate::error::{Error, Result};
+use crate::kernels::real::fused;
 use nalgebra::DMatrix;
 
 /// Up to this size the dense routines run on fixed-size arrays, one copy per size, which the
@@ -148,7 +149,7 @@ fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
         for j in 0..=i {
             let mut s = a[i * N + j];
             for k in 0..j {
-                s -= l[i][k] * l[j][k];
+                s = fused(-l[i][k], l[j][k], s);
             }
             if i == j {
                 if s.is_nan() || s <= 0.0 {
@@ -167,7 +168,7 @@ fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
         for j in 0..i {
             let mut s = 0.0;
             for k in j..i {
-                s += l[i][k] * x[k][j];
+                s = fused(l[i][k], x[k][j], s);
             }
             x[i][j] = -s * d;
         }
@@ -178,7 +179,7 @@ fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
         for j in i..N {
             let mut s = 0.0;
             for k in j..N {
-                s += x[k][i] * x[k][j];
+                s = fused(x[k][i], x[k][j], s);
             }
             inverse[i * N + j] = s;
             inverse[j * N + i] = s;
@@ -209,8 +210,8 @@ fn negative_products_fixed<const N: usize>(a: &[f64], y: &mut [f64], z: &mut [f6
         for k in 0..N {
             let aik = a[i * N + k];
             for j in 0..N {
-                ry[j] -= aik * c[0][k][j];
-                rz[j] -= aik * c[1][k][j];
+                ry[j] = fused(-aik, c[0][k][j], ry[j]);
+                rz[j] = fused(-aik, c[1][k][j], rz[j]);
             }
         }
         y[i * N..(i + 1) * N].copy_from_slice(&ry);

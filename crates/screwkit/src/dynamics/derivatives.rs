@@ -528,10 +528,26 @@ mod tests {
 
     #[test]
     fn the_forward_dynamics_derivatives_are_those_of_central_differences() {
-        for r in robots() {
+        // With chains on each of the three routes: Cholesky (n < 12), the recursion's M⁻¹ and
+        // products (12 ≤ n < 64), the recursion on all columns (n ≥ 64).
+        let mut all = robots();
+        all.extend([14, 70].map(random_chain));
+        for r in all {
             let n = r.dof();
             let (q, dq, tau) = state(n, 0.6);
             let (a, b, minv) = r.forward_dynamics_derivatives(&q, &dq, &tau, &G, &tip()).unwrap();
+            // θ̈ from the derivatives' passes is the forward dynamics' to rounding.
+            let (mut ws, mut ddq) = (r.workspace(), vec![0.0; n]);
+            let (mut x, mut y, mut z) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+            r.forward_dynamics_derivatives_into(&mut ws, &q, &dq, &tau, &G, &tip(), &mut ddq, &mut x, &mut y, &mut z)
+                .unwrap();
+            let fd = r.forward_dynamics(&q, &dq, &tau, &G, &tip()).unwrap();
+            let got = DVector::from_column_slice(&ddq);
+            assert!(
+                (&got - &fd).amax() <= 1e-10 * fd.amax().max(1.0),
+                "{}: θ̈ {got} vs {fd}",
+                r.name()
+            );
             let fd = |q: &[f64], dq: &[f64], tau: &[f64]| r.forward_dynamics(q, dq, tau, &G, &tip()).unwrap();
             let name = r.name().to_string();
             close(

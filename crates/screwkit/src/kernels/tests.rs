@@ -113,7 +113,14 @@ fn the_derivatives_kernel_equals_the_book_form_to_1e12() {
     let mut robots: Vec<Robot> = ["ur5", "three_link", "planar_3r", "panda"]
         .map(|n| load(n).unwrap())
         .into();
-    robots.extend([mixed_robot(), sliding_first_robot(), random_chain(3), random_chain(20)]);
+    // Chains on each route of the kernel: column writes (n < 12), rows, and n ≥ 64.
+    robots.extend([
+        mixed_robot(),
+        sliding_first_robot(),
+        random_chain(3),
+        random_chain(20),
+        random_chain(66),
+    ]);
     for fast in robots {
         let name = fast.name.clone();
         let mut general = fast.clone();
