@@ -170,6 +170,16 @@ bench: build $(VENV)/.bench-deps  ## side-by-side timings against the peers (and
 	$(TUNED) cargo bench -p screwkit -- --quiet --warm-up-time 0.2 --measurement-time 0.6
 	$(BIN)/python benches/report.py target/bench --out docs/benchmarks.md
 
+# One script again after a change to what it times: its sections and goals put in place on the
+# existing page, each marked with its commit (benches/report.py --update); the rest stays as the
+# last full `make bench` wrote it.
+.PHONY: bench-derivatives
+bench-derivatives: build $(VENV)/.bench-deps  ## re-time the derivatives only and update their sections of docs/benchmarks.md
+	test -d /usr/include/eigen3/Eigen || (apt-get update -qq && apt-get install -y -qq libeigen3-dev)
+	rm -rf target/bench-derivatives
+	$(BIN)/python benches/derivatives.py --fragment target/bench-derivatives/derivatives.json --figures docs/images
+	$(BIN)/python benches/report.py target/bench-derivatives --update --out docs/benchmarks.md
+
 # Compiled side by side before anything is timed: the C++ harnesses (two long g++ runs one after
 # the other on one core; the code-generation one takes some 8 GB and a quarter of an hour on the
 # 2-core machine) and the criterion benches (cargo on the other).

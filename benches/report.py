@@ -13,7 +13,10 @@ A fragment is JSON:
      "sections": [{"key": "native", "title": "...", "body": "markdown", "commit": "(optional)"}],
      "goals": [{"section": "native", "goal": "...", "measured": "...", "met": true}]}
 
-Run with `python benches/report.py [FRAGMENT_DIR] [--out docs/benchmarks.md]`.
+Run with `python benches/report.py [FRAGMENT_DIR] [--out docs/benchmarks.md]`. After one script re-run
+alone, `--update` puts its sections and goals in place on the existing page (each marked with the
+commit it was measured at) and leaves the rest of the page, and its header, as the full run wrote
+them.
 """
 
 from __future__ import annotations
@@ -181,11 +184,80 @@ def run_header(fragments: list[dict], command: str = "make bench") -> dict[str, 
     }
 
 
+def parse_page(text: str) -> tuple[dict[str, str], list[dict], list[tuple[str, str]]]:
+    """An assembled page back into its run header, its goals (as `goal` makes them) and its sections
+    as (title, body) in page order (a section's note line, if any, is kept in its body)."""
+    parts = text.split("\n## ")
+    run: dict[str, str] = {}
+    goals: list[dict] = []
+    sections: list[tuple[str, str]] = []
+    for part in parts[1:]:
+        title, _, body = part.partition("\n")
+        body = body.strip("\n")
+        rows = [line for line in body.splitlines() if line.startswith("| ")]
+        if title == "The run":
+            for row in rows[1:]:  # after the empty header row (the separator is not a "| " row)
+                name, value = row[2:-2].split(" | ", 1)
+                run[name] = value.strip("`") if name == "commit" else value
+        elif title == "Goals":
+            for row in rows[1:]:
+                what, measured, status = (c.strip() for c in row[2:-2].split(" | "))
+                goals.append({"section": None, "goal": what, "measured": measured, "met": status == "met"})
+        else:
+            sections.append((title, body))
+    return run, goals, sections
+
+
+def update(text: str, fragments: list[dict]) -> str:
+    """The page `text` with the sections and goals of `fragments` (a partial re-run) put in place of
+    those of the same title and goal, each re-run section marked with the commit and date it was
+    measured at; the header (the full run's) and every other section stay as they were."""
+    run, goals, sections = parse_page(text)
+    fresh = {s["title"]: (s, f) for f in fragments for s in f["sections"]}
+    unknown = [t for t in fresh if t not in {title for title, _ in sections}]
+    if unknown:
+        raise ValueError(f"no section titled {', '.join(map(repr, unknown))} on the page: run the whole make bench")
+    new_goals = {g["goal"]: g for f in fragments for g in f["goals"]}
+    goals = [new_goals.pop(g["goal"], g) for g in goals] + list(new_goals.values())
+    met = sum(g["met"] for g in goals)
+    out = [text.split("\n## ")[0].rstrip("\n"), "", "## The run", "", "| | |", "|---|---|"]
+    out += [f"| {name} | {f'`{v}`' if name == 'commit' else v} |" for name, v in run.items()]
+    out += ["", "## Goals", "", f"{met} of {len(goals)} met.", "", "| goal | measured | status |", "|---|---|---|"]
+    out += [f"| {g['goal']} | {g['measured']} | {'met' if g['met'] else '**missed**'} |" for g in goals]
+    for title, body in sections:
+        out += ["", f"## {title}", ""]
+        if title in fresh:
+            s, f = fresh[title]
+            note = f"measured at commit `{s.get('commit', f['commit'])}` ({s.get('date', f['date'])}) by " \
+                   f"`{f['script']}` alone, not at the commit above"
+            if f.get("machine", run.get("machine")) != run.get("machine"):
+                note += f"; measured on {f['machine']}"
+            if f.get("quick"):
+                note += "; a quick smoke run (`--quick`), not a full one"
+            out += [f"*{note[0].upper() + note[1:]}.*", "", s["body"]]
+        else:
+            out.append(body)
+    return "\n".join(out) + "\n"
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("fragments", nargs="?", type=Path, default=FRAGMENTS, help="folder of the fragments")
     parser.add_argument("--out", type=Path, default=PAGE, help="the page to write (default docs/benchmarks.md)")
+    parser.add_argument("--update", action="store_true",
+                        help="a partial re-run: replace on the page `--out` only the sections and goals of "
+                             "the fragments found, each marked with its commit")
     args = parser.parse_args(argv)
+    if args.update:
+        fragments = load(args.fragments, expected=())
+        if not fragments:
+            sys.exit(f"no fragment in {args.fragments}")
+        try:
+            args.out.write_text(update(args.out.read_text(), fragments))
+        except ValueError as e:
+            sys.exit(str(e))
+        print(f"updated {args.out} from {len(fragments)} fragments in {args.fragments}")
+        return
     try:
         fragments = load(args.fragments)
     except FileNotFoundError as e:

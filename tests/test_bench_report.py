@@ -208,3 +208,39 @@ def test_codegen_section_and_goal():
     _, _, section, goal = native.render_codegen(failed, rounds=3)
     assert not goal["met"] and "not measured" in goal["measured"]
     assert "x.cpp:1: error: no" in section["body"]
+
+
+def test_update_replaces_only_the_rerun_sections_and_goals(fragments, tmp_path):
+    page_path = tmp_path / "benchmarks.md"
+    before = assemble(fragments, tmp_path)
+    rerun = tmp_path / "rerun"
+    report.write_fragment(rerun / "derivatives.json", "benches/derivatives.py", *derivatives_fragment(0.6))
+    fragment = json.loads((rerun / "derivatives.json").read_text())
+    fragment["commit"], fragment["date"] = "1111111", "2026-12-24"
+    (rerun / "derivatives.json").write_text(json.dumps(fragment))
+    report.main([str(rerun), "--out", str(page_path), "--update"])
+    after = page_path.read_text()
+    split = lambda page: dict(part.partition("\n")[::2] for part in page.split("\n## ")[1:])  # noqa: E731
+    old, new = split(before), split(after)
+    assert list(old) == list(new)  # the same sections, in the same order
+    rerun_titles = {s["title"] for s in fragment["sections"]}
+    assert len(rerun_titles) == 3
+    for title in old:
+        if title in rerun_titles:
+            assert new[title] != old[title]
+            assert new[title].startswith("\n*Measured at commit `1111111` (2026-12-24) by "
+                                         "`benches/derivatives.py` alone, not at the commit above.*")
+        elif title == "Goals":
+            # The native derivatives' goal is missed at 0.6x; the other eight goals are unchanged.
+            assert "7 of 9 met." in new[title] and "8 of 9 met." in old[title]
+            assert "0.60x" in new[title] and "0.60x" not in old[title]
+        else:
+            assert new[title] == old[title], title
+    # Updating again with the same fragment changes nothing.
+    report.main([str(rerun), "--out", str(page_path), "--update"])
+    assert page_path.read_text() == after
+    # A fragment whose section the page does not have is refused.
+    fragment["sections"][0]["title"] = "Something new"
+    (rerun / "derivatives.json").write_text(json.dumps(fragment))
+    with pytest.raises(SystemExit, match="no section titled 'Something new'"):
+        report.main([str(rerun), "--out", str(page_path), "--update"])

@@ -142,6 +142,7 @@ pub(crate) fn spd_inverse_into(a: &[f64], n: usize, l: &mut [f64], inverse: &mut
 }
 
 /// [`spd_inverse_into`] for n = N, on the stack: L, then X = L⁻¹, then a⁻¹ = Xᵀ X.
+#[allow(clippy::needless_range_loop)] // indexed as the formulas are written
 fn spd_inverse_fixed<const N: usize>(a: &[f64], inverse: &mut [f64]) -> bool {
     let a = &a[..N * N];
     let mut l = [[0.0; N]; N];
@@ -198,6 +199,7 @@ pub(crate) fn negative_products_in_place(a: &[f64], y: &mut [f64], z: &mut [f64]
     negative_product_in_place(a, z, n, scratch);
 }
 
+#[allow(clippy::needless_range_loop)] // indexed as the formulas are written
 fn negative_products_fixed<const N: usize>(a: &[f64], y: &mut [f64], z: &mut [f64]) {
     let (a, y, z) = (&a[..N * N], &mut y[..N * N], &mut z[..N * N]);
     let mut c = [[[0.0; N]; N]; 2];
