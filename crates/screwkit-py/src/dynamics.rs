@@ -309,8 +309,8 @@ impl PyRobot {
         self.call(
             py,
             args,
-            Method::new(&[], |r, _, x, out| {
-                out[0] = r.potential_energy(x[0], &g3(x[1]))?;
+            Method::new(&[], |r, ws, x, out| {
+                out[0] = r.potential_energy_into(ws, x[0], &g3(x[1]))?;
                 Ok(())
             }),
         )

@@ -34,8 +34,28 @@ impl Robot {
     /// # Errors
     /// As [`Robot::inverse_dynamics_into`].
     pub fn potential_energy(&self, q: &[f64], gravity: &Vector3<f64>) -> Result<f64> {
+        self.potential_energy_into(&mut self.workspace(), q, gravity)
+    }
+
+    /// The potential energy (see [`Robot::potential_energy`]) on a kept workspace: on the
+    /// compiled chain, the links' first moments summed along one walk of the poses; else from
+    /// the links' poses and centres of mass in the book's form. The two agree to rounding.
+    ///
+    /// # Errors
+    /// As [`Robot::inverse_dynamics_into`].
+    pub fn potential_energy_into(&self, ws: &mut Workspace, q: &[f64], gravity: &Vector3<f64>) -> Result<f64> {
         let d = self.dynamics_model()?;
         ensure_finite("gravity", gravity.as_slice())?;
+        if let Some(kernel) = &d.kernel {
+            self.check_vector("q", q)?;
+            return Ok(kernel.potential_energy(q, [gravity.x, gravity.y, gravity.z], &mut ws.motions));
+        }
+        self.potential_energy_book(q, gravity)
+    }
+
+    /// P in the book's form: the links' poses, then their centres of mass read from G_i.
+    pub(crate) fn potential_energy_book(&self, q: &[f64], gravity: &Vector3<f64>) -> Result<f64> {
+        let d = self.dynamics_model()?;
         let mut p = 0.0;
         self.link_poses_each(q, |i, t| {
             let Some(g) = d.g.get(i) else { return };
@@ -72,6 +92,25 @@ mod tests {
             qm[k] -= h;
             let dp = (r.potential_energy(&qp, &G).unwrap() - r.potential_energy(&qm, &G).unwrap()) / (2.0 * h);
             assert_relative_eq!(dp, g[k], epsilon = 1e-7);
+        }
+    }
+
+    #[test]
+    fn the_potential_energy_kernel_equals_the_book_form() {
+        use crate::model::samples::{mixed_robot, random_chain, sliding_first_robot};
+        let mut robots: Vec<_> = ["ur5", "three_link", "planar_3r", "panda"]
+            .iter()
+            .map(|n| load(n).unwrap())
+            .collect();
+        robots.extend([mixed_robot(), sliding_first_robot(), random_chain(1), random_chain(9), random_chain(40)]);
+        for r in robots {
+            assert!(r.dynamics_model().unwrap().kernel.is_some(), "{}", r.name());
+            for seed in [0.3, 1.1, 2.9] {
+                let (q, _, _) = state(r.dof(), seed);
+                let fast = r.potential_energy(&q, &G).unwrap();
+                let book = r.potential_energy_book(&q, &G).unwrap();
+                assert!((fast - book).abs() <= 1e-12 * book.abs().max(1.0), "{}: {fast} vs {book}", r.name());
+            }
         }
     }
 

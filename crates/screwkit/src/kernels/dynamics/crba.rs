@@ -139,6 +139,26 @@ pub(crate) fn pseudo_in_base<S: Real>(j: &Joint, x: &Columns<S>, out: &mut [S]) 
     }
 }
 
+impl super::DynamicsChain {
+    /// The potential energy P = −gᵀ Σ_i m_i c_i in a uniform field g (in the base frame {s}):
+    /// each link's first moment m c = X (b, m), the last column of its pseudo-inertia moved by
+    /// its pose X, with the poses walked from the base itself (joint 0's K and motion first), so
+    /// the sum is in {s}. `motions` holds n entries.
+    pub(crate) fn potential_energy(&self, q: &[f64], gravity: [f64; 3], motions: &mut [[f64; 3]]) -> f64 {
+        f64::fill_motions(&self.motions, q, motions);
+        let mut x = super::super::kinematics::columns_of::<f64>(&IDENTITY);
+        let mut h = [0.0; 3];
+        for (j, motion) in self.joints.iter().zip(motions.iter()) {
+            x = crba_pose(j, x, motion);
+            let b = j.pseudo[3];
+            for (r, hr) in h.iter_mut().enumerate() {
+                *hr += x[2][r].maddc(b[2], x[1][r].maddc(b[1], x[0][r].maddc(b[0], x[3][r] * b[3])));
+            }
+        }
+        -(gravity[0] * h[0] + gravity[1] * h[1] + gravity[2] * h[2])
+    }
+}
+
 /// The identity transform, as rows of [R p].
 pub(crate) const IDENTITY: Affine<f64> = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
 
