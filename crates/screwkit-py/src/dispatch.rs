@@ -162,33 +162,45 @@ fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     if crate::fast::row_f64(obj, out).is_some() {
         return Some(());
     }
-    if let Ok(x) = obj.cast::<PyArray1<f32>>() {
-        if PyUntypedArrayMethods::len(x) != out.len() {
+    // Lists and tuples before numpy's float32 arrays: their checks are one type-flag test each,
+    // and their items are read in place (numpy's typed cast asks for two dtypes first).
+    if let Ok(l) = obj.cast::<PyList>() {
+        if l.len() != out.len() {
             return None;
         }
-        out.iter_mut()
-            .zip(x.to_owned_array())
-            .for_each(|(o, v)| *o = f64::from(v));
+        for (o, item) in out.iter_mut().zip(l.iter()) {
+            *o = number(&item)?;
+        }
+        return (l.len() == out.len()).then_some(());
+    }
+    if let Ok(t) = obj.cast::<PyTuple>() {
+        if t.len() != out.len() {
+            return None;
+        }
+        for (o, item) in out.iter_mut().zip(t.iter_borrowed()) {
+            *o = number(&item)?;
+        }
         return Some(());
     }
-    let items = if let Ok(l) = obj.cast::<PyList>() {
-        l.as_sequence().clone()
-    } else {
-        obj.cast::<PyTuple>().ok()?.as_sequence().clone()
-    };
-    if items.len().ok()? != out.len() {
+    let x = obj.cast::<PyArray1<f32>>().ok()?;
+    if PyUntypedArrayMethods::len(x) != out.len() {
         return None;
     }
-    for (i, o) in out.iter_mut().enumerate() {
-        let item = items.get_item(i).ok()?;
-        *o = match item.cast::<PyFloat>() {
-            Ok(f) => f.value(),
-            // ints, and numpy's scalars; not bools (numpy's conversion decides what those mean)
-            Err(_) if item.is_instance_of::<PyBool>() => return None,
-            Err(_) => item.extract::<f64>().ok()?,
-        };
-    }
+    out.iter_mut()
+        .zip(x.to_owned_array())
+        .for_each(|(o, v)| *o = f64::from(v));
     Some(())
+}
+
+/// One Python number of a list or tuple: a float, an int or a numpy scalar; not a bool (numpy's
+/// conversion decides what those mean), `None` for anything else.
+#[inline(always)]
+fn number(item: &Bound<'_, PyAny>) -> Option<f64> {
+    match item.cast::<PyFloat>() {
+        Ok(f) => Some(f.value()),
+        Err(_) if item.is_instance_of::<PyBool>() => None,
+        Err(_) => item.extract::<f64>().ok(),
+    }
 }
 
 /// Where an argument's values come from.
