@@ -71,20 +71,11 @@ SKIP = {
     "mr.NearZero": "a pure comparison |z| < 1e-6 of the book's library, any input answers as Python does",
 }
 MAX_SKIPPED = 6
-# Open bugs the fuzzer found outside the files of its session (docs/reliability.md, "Python API
-# fuzzer"): these callables still fail, and are marked as expected failures, not skipped.
-KNOWN_BUGS = {
-    "JointPath.__call__": "a string (or an array of strings) for s raises numpy's ValueError 'could not convert "
-    "string to float', an object float()'s TypeError, not a ScrewkitError (trajectory.py: np.asarray(s, float))",
-    "mobile.omnidirectional": "a callable or an object for betas or radii raises float()'s TypeError, not a "
-    "ScrewkitError (mobile: np.asarray(..., dtype=float) before the checks)",
-    **{
-        f"mr.{f}": "a stack of matrices, shape (2, 3, 3) or (2, 4, 4), raises numpy's ValueError 'The truth value of "
-        "an array with more than one element is ambiguous' (mr.py: `if det > 0` on the batch's array)"
-        for f in ("DistanceToSO3", "DistanceToSE3", "TestIfSO3", "TestIfSE3")
-    },
-}
-MAX_KNOWN_BUGS = 6
+# Open bugs the fuzzer found and that are not fixed yet: these callables are marked as expected
+# failures, not skipped (docs/reliability.md, "Python API fuzzer"). None is open; the ones found so far
+# are fixed and have a regression test at the end of this file.
+KNOWN_BUGS: dict[str, str] = {}
+MAX_KNOWN_BUGS = 0
 
 UR5 = robots.load("ur5")
 THREE = robots.load("three_link")
@@ -694,3 +685,47 @@ def test_report_the_figures(capsys: pytest.CaptureFixture[str]) -> None:
             f"\nPython API fuzzer: {len(OUTCOMES)} callables, {calls} calls ({dict(totals)}), "
             f"slowest call {max(TIMES):.3f} s, total {sum(TIMES):.1f} s in the calls"
         )
+
+
+# --- regressions: what the fuzzer found, each fixed at its source ----------------------------
+
+
+@pytest.mark.parametrize("s", ["0.5", ["a", "b"], object(), [[0.1, 0.2], [0.3]], np.zeros((2, 2))])
+@pytest.mark.parametrize("path", [PATH, trajectory.from_callable(lambda s: [s, s], lambda s: [1, 1], lambda s: [0, 0])])
+def test_a_joint_path_refuses_path_parameters_that_are_not_numbers(path: trajectory.JointPath, s: Any) -> None:
+    # Was numpy's ValueError "could not convert string to float" or float()'s TypeError.
+    with pytest.raises(screwkit.ScrewkitError, match="^s: expected (real numbers|a number or an array)"):
+        path(s)
+    assert path(0.5).shape == (path.dof,) and path([0.0, 0.5, 1.0]).shape == (3, path.dof)
+
+
+@pytest.mark.parametrize("argument", ["betas", "radii"])
+@pytest.mark.parametrize("garbage", [lambda: 0.0, object()])
+def test_omnidirectional_refuses_betas_or_radii_that_are_not_arrays(argument: str, garbage: object) -> None:
+    # Was float()'s TypeError: the wrapper converted before the core's checks.
+    args = {"positions": [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]], "betas": [0.0, 1.0, 2.0], "gammas": [0.0] * 3,
+            "radii": 0.05}
+    with pytest.raises(screwkit.ScrewkitError, match=f"^{argument}: expected an array of real numbers"):
+        mobile.omnidirectional(**{**args, argument: garbage})
+    # One radius for all the wheels is still spread over them.
+    np.testing.assert_array_equal(mobile.omnidirectional(**args).H0,
+                                  mobile.omnidirectional(**{**args, "radii": [0.05] * 3}).H0)
+
+
+@pytest.mark.parametrize("function", ["DistanceToSO3", "TestIfSO3", "DistanceToSE3", "TestIfSE3"])
+def test_the_book_distance_functions_refuse_a_stack_and_match_the_book_on_one_matrix(function: str) -> None:
+    # A stack was numpy's "truth value of an array ... is ambiguous" (the book library's `if det > 0`
+    # raises the same); one matrix at a time, as the book's functions take, and a ShapeError saying so.
+    import modern_robotics as book
+
+    n = 3 if "SO3" in function else 4
+    stack = rf"expected one {n}×{n} matrix, got a stack of shape \(2, {n}, {n}\)"
+    with pytest.raises(screwkit.ShapeError, match=stack):
+        getattr(mr, function)(np.stack([np.eye(n), 2.0 * np.eye(n)]))
+    rng = np.random.default_rng(22)
+    for k in range(50):
+        mat = rng.normal(size=(n, n))
+        if k % 2:  # near the group, where the answer is not the book's 1e9
+            mat = 1e-4 * mat + (so3.exp(rng.normal(size=3)) if n == 3 else se3.exp(rng.normal(size=6)))
+        ours, theirs = getattr(mr, function)(mat), getattr(book, function)(mat)
+        assert ours == pytest.approx(theirs, rel=1e-12, abs=1e-15), (k, ours, theirs)

@@ -442,7 +442,7 @@ def DistanceToSO3(mat: Any) -> float:
     >>> round(DistanceToSO3([[1.0, 0.0, 0.0], [0.0, 0.1, -0.95], [0.0, 1.0, 0.1]]), 5)
     0.08835
     """
-    error, det = _core.so3_orthogonality(mat)
+    error, det = _one_matrix(_core.so3_orthogonality(mat), "DistanceToSO3", 3, "so3.distance_to_so3")
     return float(error) if det > 0 else _LARGE_DISTANCE
 
 
@@ -454,8 +454,18 @@ def DistanceToSE3(mat: Any) -> float:
     >>> round(DistanceToSE3(mat), 6)
     0.134931
     """
-    error, det = _core.se3_orthogonality(mat)
+    error, det = _one_matrix(_core.se3_orthogonality(mat), "DistanceToSE3", 4, "se3.distance_to_se3")
     return float(error) if det > 0 else _LARGE_DISTANCE
+
+
+def _one_matrix(measured: Any, function: str, size: int, batched: str) -> tuple[float, float]:
+    """The (error, det) of one matrix; a stack is refused, as the book library's ``if det > 0``
+    refuses it (with numpy's "truth value ... ambiguous"), but with a ShapeError that says so."""
+    error, det = measured
+    if np.ndim(error) != 0:
+        raise _core.ShapeError(f"{function}: mat: expected one {size}×{size} matrix, got a stack of shape "
+                               f"{np.shape(error) + (size, size)}; screwkit.{batched} takes stacks")
+    return float(error), float(det)
 
 
 def TestIfSO3(mat: Any) -> bool:

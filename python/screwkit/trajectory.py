@@ -108,9 +108,25 @@ class JointPath:
         raise NotImplementedError
 
     def __call__(self, s: Any) -> np.ndarray:
+        values = _path_parameters(s)
         scalar = np.ndim(s) == 0
-        q = self.sample(np.atleast_1d(np.asarray(s, dtype=float)))[0]
+        q = self.sample(values)[0]
         return q[0] if scalar else q
+
+
+def _path_parameters(s: Any) -> np.ndarray:
+    """``s`` (a number or (N,)) as a float64 array (N,), or a ScrewkitError saying what it is."""
+    try:
+        raw = np.asarray(s)
+    except (TypeError, ValueError) as e:  # a ragged list
+        raise _core.ShapeError(f"s: expected a number or an array (N,) of path parameters, got {type(s).__name__}") \
+            from e
+    if raw.dtype.kind not in "biuf":
+        raise _core.ScrewkitError(f"s: expected real numbers (path parameters in [0, 1]), got "
+                                  f"{type(s).__name__} of dtype {raw.dtype}")
+    if raw.ndim > 1:
+        raise _core.ShapeError(f"s: expected a number or an array (N,) of path parameters, got shape {raw.shape}")
+    return np.atleast_1d(raw.astype(float))
 
 
 class _JointLine(JointPath):
@@ -144,7 +160,7 @@ class _Callable(JointPath):
         self.dof = int(np.size(theta(0.0)))
 
     def sample(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        s = np.atleast_1d(np.asarray(s, dtype=float))
+        s = _path_parameters(s)
         rows = [np.array([np.asarray(f(float(x)), dtype=float).reshape(-1) for x in s]) for f in self._f]
         return rows[0], rows[1], rows[2]
 

@@ -83,11 +83,22 @@ def omnidirectional(positions: ArrayLike, betas: ArrayLike, gammas: ArrayLike, r
     ``gammas`` (m,): roller angles γ_i (0 omniwheel, ±π/4 mecanum); ``radii``: (m,) or one radius.
     Raises :class:`screwkit.ScrewkitError` unless H(0) has rank 3.
     """
-    b = np.asarray(betas, dtype=float) if not isinstance(betas, str) else betas
-    radii_arr = np.asarray(radii, dtype=float) if not isinstance(radii, str) else radii
-    if isinstance(radii_arr, np.ndarray) and radii_arr.ndim == 0 and isinstance(b, np.ndarray) and b.ndim == 1:
-        radii_arr = np.full(b.shape, float(radii_arr))
-    return WheeledBase.omnidirectional(positions, b, gammas, radii_arr)
+    # One radius for every wheel is spread here; every other value goes to the core as given, whose
+    # conversion refuses what is not an array of real numbers with a ScrewkitError naming it.
+    if _real_number(radii):
+        try:
+            m = len(betas)  # type: ignore[arg-type]
+        except TypeError:
+            m = 1  # betas is not a sequence: the core refuses it
+        radii = np.full(m, float(radii))  # type: ignore[arg-type]
+    return WheeledBase.omnidirectional(positions, betas, gammas, radii)
+
+
+def _real_number(x: object) -> bool:
+    """True for one real number (a Python or numpy integer or float, or a 0-d array of one), not a bool."""
+    if isinstance(x, np.ndarray):
+        return x.ndim == 0 and x.dtype.kind in "iuf"
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
 
 
 def youbot() -> MobileManipulator:
