@@ -120,3 +120,49 @@ def test_chains_of_a_thousand_joints_work() -> None:
     assert r.forward_dynamics(qs, qs, qs).shape == (3, n)
     run = control.simulate(r, q, np.zeros(n), np.zeros(n), 1e-4, 5, "rk4")
     assert run.q.shape == (6, n) and np.all(np.isfinite(run.q))
+
+
+# A child process under an address-space limit (RLIMIT_AS): past it an allocation fails, and the
+# Rust allocator then aborts the process (status 134), as a grid of 3e8 samples did in the fuzzer.
+TIME_OPTIMAL_CHILD = r"""
+import resource, sys
+import numpy as np
+import screwkit
+from screwkit import _core, robots, trajectory
+
+def vm_size():
+    return next(int(l.split()[1]) * 1024 for l in open("/proc/self/status") if l.startswith("VmSize:"))
+
+r = robots.load("ur5")
+path = trajectory.joint_line([0.0, -1.0, 1.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.5, 0.5, 0.5, 0.5])
+resource.setrlimit(resource.RLIMIT_AS, (vm_size() + (3 << 30), resource.RLIM_INFINITY))  # 3 GiB more
+messages = []
+try:  # refused before numpy allocates the grid (2.4 GB) and the samples (43 GB)
+    trajectory.time_optimal(r, path, grid=3e8)
+except screwkit.ScrewkitError as e:
+    messages.append(str(e))
+# The core's own check: 10**7 samples (1.5 GB of inputs, from views that cost numpy nothing) fit,
+# the scaling's work (7.7 GB) does not.
+n = 10_000_000
+rows = np.broadcast_to(np.zeros(6), (n, 6))
+try:
+    _core.time_optimal(r, np.linspace(0.0, 1.0, n), rows, rows, rows, -np.full(6, 150.0), np.full(6, 150.0))
+except screwkit.ScrewkitError as e:
+    messages.append(str(e))
+best = trajectory.time_optimal(r, path, grid=1001)  # and the process carries on
+messages.append(f"duration {best.duration}")
+print("\n".join(messages))
+"""
+
+
+def test_time_optimal_on_a_grid_too_large_raises_under_a_memory_limit() -> None:
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", TIME_OPTIMAL_CHILD], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, f"status {out.returncode}: {out.stderr[-2000:]}"
+    lines = out.stdout.strip().splitlines()
+    assert len(lines) == 3, out.stdout
+    assert lines[0].startswith("the time-optimal scaling: 39600000000 values (316800000000 bytes) would not fit"), lines
+    assert lines[1].startswith("the time-optimal scaling: 960000000 values (7680000000 bytes) would not fit"), lines
+    assert float(lines[2].split()[1]) > 0.0

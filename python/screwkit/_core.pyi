@@ -425,7 +425,7 @@ def ik_planar_3r(l1: float, l2: float, l3: float, x: float, y: float, phi: float
 # Chapter 9: trajectory generation (screwkit.trajectory).
 __all__ += [
     "TimeScaling", "joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path",
-    "path_dynamics", "time_optimal",
+    "path_dynamics", "time_optimal", "time_optimal_check",
 ]
 
 @final
@@ -479,6 +479,7 @@ def time_optimal(
     ddq_max: ArrayLike | None = None,
     gravity: ArrayLike | None = None,
 ) -> dict[str, Any]: ...
+def time_optimal_check(robot: Robot, samples: int) -> None: ...
 
 # Chapter 11: control and simulation (screwkit.control).
 __all__ += [

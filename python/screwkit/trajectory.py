@@ -284,7 +284,13 @@ def time_optimal(robot: _core.Robot, path: JointPath, tau_min: Any = None, tau_m
                                       "pass both")
         tau_min = -effort if tau_min is None else tau_min
         tau_max = effort if tau_max is None else tau_max
-    s = np.linspace(0.0, 1.0, int(grid)) if np.ndim(grid) == 0 else np.asarray(grid, dtype=float)
+    if np.ndim(grid) == 0:
+        samples = int(grid)
+        if samples > 0:  # refused before numpy allocates the grid when the whole would not fit in memory
+            _core.time_optimal_check(robot, samples)
+        s = np.linspace(0.0, 1.0, samples)
+    else:
+        s = np.asarray(grid, dtype=float)
     from screwkit._progress import bar, wanted  # on first use: import screwkit stays cheap
 
     show = wanted(progress, len(s), PROGRESS_MIN_SAMPLES)

@@ -365,6 +365,17 @@ pub(crate) fn time_optimal<'py>(
     Ok(d)
 }
 
+/// time_optimal_check(robot, samples) -> None: raises ScrewkitError (a TooLarge error) when a
+/// time-optimal scaling on `samples` samples of s would not fit in memory: the path's samples
+/// (s, θ, θ', θ'', and their copies in the core) and the scaling's work and results, about 22
+/// arrays (samples, n) in all. `trajectory.time_optimal` calls it before sampling the path.
+#[pyfunction]
+pub(crate) fn time_optimal_check(robot: &PyRobot, samples: usize) -> PyResult<()> {
+    let n = robot.inner.dof().max(1);
+    screwkit::batch::check_size("the time-optimal scaling", &[samples, n, 22]).or_raise()?;
+    Ok(())
+}
+
 /// Adds this module's classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTimeScaling>()?;
@@ -375,5 +386,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cartesian_path, m)?)?;
     m.add_function(wrap_pyfunction!(path_dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(time_optimal, m)?)?;
+    m.add_function(wrap_pyfunction!(time_optimal_check, m)?)?;
     Ok(())
 }

@@ -35,18 +35,37 @@ pub const MAX_BATCH_BYTES: usize = 1 << 40;
 /// reads `/proc/meminfo`).
 pub const CHECK_AVAILABLE_FROM: usize = 256 << 20;
 
-/// The memory available for new allocations, in bytes: `MemAvailable` of `/proc/meminfo` on
-/// Linux, [`MAX_BATCH_BYTES`] where that cannot be read.
+/// The memory available for new allocations, in bytes: on Linux the smaller of `MemAvailable`
+/// of `/proc/meminfo` and, under an address-space limit (`ulimit -v`, `RLIMIT_AS`), what the
+/// limit leaves above the process's current virtual size (`VmSize` of `/proc/self/status`), an
+/// allocation past which fails (and Rust's allocator then aborts the process);
+/// [`MAX_BATCH_BYTES`] where neither can be read.
 #[must_use]
 pub fn available_memory() -> usize {
-    std::fs::read_to_string("/proc/meminfo")
+    let field = |path: &str, key: &str| -> Option<usize> {
+        let text = std::fs::read_to_string(path).ok()?;
+        let line = text.lines().find(|l| l.starts_with(key))?;
+        let kib: usize = line[key.len()..].split_whitespace().next()?.parse().ok()?;
+        kib.checked_mul(1024)
+    };
+    let physical = field("/proc/meminfo", "MemAvailable:").unwrap_or(MAX_BATCH_BYTES);
+    let address_space = address_space_limit().map_or(MAX_BATCH_BYTES, |limit| {
+        limit.saturating_sub(field("/proc/self/status", "VmSize:").unwrap_or(0))
+    });
+    physical.min(address_space).min(MAX_BATCH_BYTES)
+}
+
+/// The soft limit on the process's address space in bytes (`Max address space` of
+/// `/proc/self/limits`), `None` when unlimited or unknown.
+fn address_space_limit() -> Option<usize> {
+    let text = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = text.lines().find(|l| l.starts_with("Max address space"))?;
+    // "Max address space   <soft>   <hard>   bytes"
+    line["Max address space".len()..]
+        .split_whitespace()
+        .next()?
+        .parse()
         .ok()
-        .and_then(|text| {
-            let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-            let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
-            kib.checked_mul(1024)
-        })
-        .map_or(MAX_BATCH_BYTES, |b| b.min(MAX_BATCH_BYTES))
 }
 
 /// The number of float64 values of an array of shape `dims`, after checking that it can be
