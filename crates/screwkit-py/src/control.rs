@@ -468,25 +468,23 @@ pub(crate) fn simulate_control_book<'py>(
     };
     let (g, gm) = (convert::gravity(Some(gravity))?, convert::gravity(Some(gravity_model))?);
     let (r, m) = (&*robot.inner, &*model.inner);
-    let (taus, qs) = py
-        .detach(|| {
-            ctl::simulate_control_book(
-                r,
-                m,
-                &q0,
-                &dq0,
-                &g,
-                &gm,
-                &f,
-                &qd,
-                &dqd,
-                &ddqd,
-                [kp, ki, kd],
-                dt,
-                int_res,
-            )
-        })
-        .or_raise()?;
+    // Ctrl-C is looked for after each row (the GIL retaken at most every 20 ms to do so).
+    let mut poll = Poll::new();
+    let res = py.detach(|| {
+        ctl::simulate_control_book_checked(
+            r,
+            m,
+            &q0,
+            &dq0,
+            (&g, &gm),
+            &f,
+            (&qd, &dqd, &ddqd),
+            [kp, ki, kd],
+            (dt, int_res),
+            &mut || poll.check(),
+        )
+    });
+    let (taus, qs) = poll.finish(res)?;
     Ok((to_array(py, taus, &[rows, n])?, to_array(py, qs, &[rows, n])?))
 }
 

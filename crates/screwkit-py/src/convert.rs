@@ -24,6 +24,10 @@ use screwkit::velocity::EllipsoidPart;
 use screwkit::Error;
 use std::borrow::Cow;
 
+/// Input arrays of twice this many bytes or more are copied this many at a time, Ctrl-C looked
+/// for between the copies (about 8 ms each here).
+pub(crate) const COPY_SLICE_BYTES: usize = 32 << 20;
+
 /// An input array: its shape and a copy of its values, row-major.
 ///
 /// Inputs are copied out of numpy at once: for the small arrays of single calls a copy is cheaper
@@ -43,6 +47,10 @@ impl Input {
         // refused before copying.
         if let Ok(a) = obj.cast::<PyUntypedArray>() {
             batch::check_size(what, a.shape()).or_raise()?;
+        }
+        // A large array is copied a slice at a time, Ctrl-C looked for between slices.
+        if let Some(input) = Input::in_slices(obj, what)? {
+            return Ok(input);
         }
         // The common case: already a float64 array.
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
@@ -75,6 +83,83 @@ impl Input {
         }
     }
 
+    /// A numpy array of [`COPY_SLICE_BYTES`] × 2 or more (as float64), copied along its first axis
+    /// one slice of about [`COPY_SLICE_BYTES`] at a time (numpy casting each slice of another
+    /// dtype), with signals checked between slices: the copy holds the GIL, and a copy of gigabytes
+    /// takes a quarter of a second per gigabyte, too long to leave Ctrl-C waiting. `None` for
+    /// anything else (small, not exactly an ndarray, complex, or one row), converted at once.
+    ///
+    /// # Errors
+    /// As [`Input::new`], or the signal handler's exception (`KeyboardInterrupt`); the part copied
+    /// so far is then freed on a thread of its own when large.
+    fn in_slices(obj: &Bound<'_, PyAny>, what: &'static str) -> PyResult<Option<Self>> {
+        let py = obj.py();
+        let Ok(a) = obj.cast::<PyUntypedArray>() else {
+            return Ok(None);
+        };
+        let shape = a.shape().to_vec();
+        let total: usize = shape.iter().product(); // checked by batch::check_size above
+        let exact = obj.get_type().is(py.import("numpy")?.getattr("ndarray")?);
+        if !exact || total < 2 * COPY_SLICE_BYTES / 8 || shape[0] < 2 || a.dtype().kind() == b'c' {
+            return Ok(None);
+        }
+        let row: usize = shape[1..].iter().product();
+        let per_slice = (COPY_SLICE_BYTES / 8 / row.max(1)).max(1);
+        let contiguous = py.import("numpy")?.getattr("ascontiguousarray")?;
+        let mut values = Vec::with_capacity(total);
+        let mut start = 0;
+        while start < shape[0] {
+            let end = shape[0].min(start + per_slice);
+            let part = obj.get_item(pyo3::types::PySlice::new(
+                py,
+                isize::try_from(start).unwrap_or(isize::MAX),
+                isize::try_from(end).unwrap_or(isize::MAX),
+                1,
+            ))?;
+            // A strided float64 slice (a transposed or broadcast view) is made contiguous by numpy
+            // first, which copies strided memory several times faster than an element iterator.
+            let part = match part.cast::<PyArrayDyn<f64>>() {
+                Ok(p) if !p.is_c_contiguous() => contiguous.call1((p,))?,
+                _ => part,
+            };
+            let copied = match part.cast::<PyArrayDyn<f64>>() {
+                Ok(p) => match p.try_readonly() {
+                    Ok(r) => match r.as_slice() {
+                        Ok(s) => {
+                            values.extend_from_slice(s);
+                            Ok(())
+                        }
+                        Err(_) => {
+                            values.extend(r.as_array().iter().copied());
+                            Ok(())
+                        }
+                    },
+                    Err(_) => {
+                        values.extend(p.to_owned_array().iter().copied());
+                        Ok(())
+                    }
+                },
+                Err(_) => match part.extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>() {
+                    Ok(p) => {
+                        values.extend(p.as_array().iter().copied());
+                        Ok(())
+                    }
+                    Err(e) => Err(ScrewkitError::new_err(format!(
+                        "{what}: expected an array of real numbers ({})",
+                        e.value(py)
+                    ))),
+                },
+            };
+            if let Err(e) = copied.and_then(|()| py.check_signals()) {
+                let bytes = values.len() * 8;
+                crate::interrupt::free_later(values, bytes);
+                return Err(e);
+            }
+            start = end;
+        }
+        Ok(Some(Input { shape, values, what }))
+    }
+
     /// An input made here (a default value), not from Python.
     pub(crate) fn from_values(what: &'static str, shape: Vec<usize>, values: Vec<f64>) -> Self {
         Input { shape, values, what }
@@ -105,6 +190,16 @@ impl Input {
             Some(obj) => Input::new(obj, what),
             None => Ok(Input::from_values(what, vec![default.len()], default.to_vec())),
         }
+    }
+}
+
+impl Drop for Input {
+    /// A large copy (64 MB or more) is freed on a thread of its own: returning its pages takes
+    /// tens of milliseconds, which a call interrupted by Ctrl-C (or any call) need not wait for.
+    fn drop(&mut self) {
+        let values = std::mem::take(&mut self.values);
+        let bytes = values.len() * std::mem::size_of::<f64>();
+        crate::interrupt::free_later(values, bytes);
     }
 }
 

@@ -141,12 +141,16 @@ pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
     let batched = !lead.is_empty();
     batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
     let (vx, vy, what) = (x.slice(), y.slice(), (x.what, y.what));
-    let out = if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
+    let pairs = (vx.len() / I.max(1)).max(vy.len() / J.max(1));
+    let out = if pairs >= PARALLEL_MIN_ITEMS {
+        // Without the GIL, in chunks of about 20 ms with Ctrl-C checked between them.
+        crate::interrupt::map2_chunked::<I, J, [f64; O]>(py, what, vx, vy, batched, f)?
+    } else if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
         py.detach(|| batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f))
+            .or_raise()?
     } else {
-        batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f)
-    }
-    .or_raise()?;
+        batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f).or_raise()?
+    };
     to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
 }
 

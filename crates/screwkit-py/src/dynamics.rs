@@ -16,6 +16,10 @@ use screwkit::Error;
 /// The tip wrench when none is given.
 const NO_WRENCH: [f64; 6] = [0.0; 6];
 
+/// `Robot.simulate` runs its first chunk over about this many Euler steps (a few milliseconds);
+/// later chunks are scaled to about 20 ms each.
+const SIMULATE_FIRST_STEPS: usize = 4096;
+
 fn g3(x: &[f64]) -> Vector3<f64> {
     Vector3::new(x[0], x[1], x[2])
 }
@@ -470,9 +474,33 @@ impl PyRobot {
             }));
         }
         let robot = &*self.inner;
-        let (qs, dqs) = py
-            .detach(|| robot.simulate_euler(&qv, &dqv, &tv, &fv, &g3(&gv), dt, substeps))
-            .or_raise()?;
+        let g = g3(&gv);
+        if rows <= 1 {
+            let (qs, dqs) = robot.simulate_euler(&qv, &dqv, &tv, &fv, &g, dt, substeps).or_raise()?;
+            return Ok((to_array(py, qs, &[rows, n])?, to_array(py, dqs, &[rows, n])?));
+        }
+        // The rows' intervals in chunks of about 20 ms with the GIL released, Ctrl-C looked for
+        // between them: each chunk resumes from the state the last one ended in, with the same
+        // steps in the same order, so the result equals one call of the whole table bit for bit.
+        let (mut qs, mut dqs) = (Vec::with_capacity(rows * n), Vec::with_capacity(rows * n));
+        qs.extend_from_slice(&qv);
+        dqs.extend_from_slice(&dqv);
+        let first = (SIMULATE_FIRST_STEPS / substeps).max(1);
+        crate::interrupt::chunked(
+            py,
+            rows - 1,
+            (first, 1),
+            |a, b| {
+                // Rows a..=b: from the state at row a, the torques of rows a..b act.
+                let (q, dq) = (qs[a * n..(a + 1) * n].to_vec(), dqs[a * n..(a + 1) * n].to_vec());
+                let (tau, f) = (&tv[a * n..(b + 1) * n], &fv[a * 6..(b + 1) * 6]);
+                let (q_part, dq_part) = robot.simulate_euler(&q, &dq, tau, f, &g, dt, substeps)?;
+                qs.extend_from_slice(&q_part[n..]);
+                dqs.extend_from_slice(&dq_part[n..]);
+                Ok(())
+            },
+            |_, _| Ok(()),
+        )?;
         Ok((to_array(py, qs, &[rows, n])?, to_array(py, dqs, &[rows, n])?))
     }
 }

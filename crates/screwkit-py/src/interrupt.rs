@@ -99,6 +99,77 @@ pub(crate) fn map_chunked<const I: usize, O: Send + 'static>(
     Ok(out)
 }
 
+/// [`batch::map2`] of a per-item function over pairs of items of `a` (`I`-long) and `b`
+/// (`J`-long), one side possibly a single item, at least [`PARALLEL_MIN_ITEMS`] pairs, in
+/// [`chunked`] pieces as [`map_chunked`]'s. Both arrays are checked finite first (a chunk at a
+/// time, with the flat index of the whole array); a partial result left by Ctrl-C is freed on a
+/// thread of its own.
+///
+/// # Errors
+/// As [`batch::map2`], or the signal handler's exception.
+pub(crate) fn map2_chunked<const I: usize, const J: usize, O: Send + 'static>(
+    py: Python<'_>,
+    what: (&'static str, &'static str),
+    a: &[f64],
+    b: &[f64],
+    batched: bool,
+    f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<O> + Sync + Send,
+) -> PyResult<Vec<O>> {
+    let (na, nb) = (a.len() / I.max(1), b.len() / J.max(1));
+    if I == 0 || J == 0 || !a.len().is_multiple_of(I) || !b.len().is_multiple_of(J) || (na != nb && na != 1 && nb != 1)
+    {
+        // The shape error, as the whole batch reports it.
+        return batch::map2::<I, J, O>(what, a, b, batched, f).or_raise();
+    }
+    let items = na.max(nb);
+    // The values of a side for the items start..end: all of a single item, else its slice.
+    let rows = |x: &[f64], len: usize, count: usize, start: usize, end: usize| -> (usize, usize) {
+        if count == 1 {
+            (0, x.len())
+        } else {
+            (start * len, end * len)
+        }
+    };
+    // Finite first, as map2 checks (all of a, then all of b), with the index in the whole array.
+    for (name, x) in [(what.0, a), (what.1, b)] {
+        chunked(
+            py,
+            x.len(),
+            (16 * PARALLEL_MIN_ITEMS * 16, 1),
+            |lo, hi| {
+                screwkit::ensure_finite(name, &x[lo..hi]).map_err(|e| match e {
+                    Error::NonFinite { what, index, value } => Error::NonFinite {
+                        what,
+                        index: index + lo,
+                        value,
+                    },
+                    other => other,
+                })
+            },
+            |_, _| Ok(()),
+        )?;
+    }
+    let mut out = Vec::with_capacity(items);
+    let done = chunked(
+        py,
+        items,
+        (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS),
+        |s, e| {
+            let (a0, a1) = rows(a, I, na, s, e);
+            let (b0, b1) = rows(b, J, nb, s, e);
+            out.extend(batch::map2::<I, J, O>(what, &a[a0..a1], &b[b0..b1], batched, &f)?);
+            Ok(())
+        },
+        |_, _| Ok(()),
+    );
+    if let Err(e) = done {
+        let bytes = out.len() * std::mem::size_of::<O>();
+        free_later(out, bytes);
+        return Err(e);
+    }
+    Ok(out)
+}
+
 /// Buffers of at least this many bytes, left by a batch stopped midway, are freed on another
 /// thread ([`free_later`]).
 pub(crate) const FREE_LATER_FROM: usize = 64 << 20;

@@ -2,6 +2,7 @@
 
 use crate::convert::{self, matrix, rows4, times, to_array, transform, vector, Input};
 use crate::errors::{to_py, OrRaise};
+use crate::interrupt::Poll;
 use crate::model::PyRobot;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -304,7 +305,9 @@ pub(crate) fn path_dynamics<'py>(
     let path = sampled_path(s, theta, dtheta, ddtheta)?;
     let g = convert::gravity(gravity)?;
     let r = &*robot.inner;
-    let d = py.detach(|| tr::path_dynamics(r, &path, &g)).or_raise()?;
+    let mut poll = Poll::new();
+    let d = py.detach(|| tr::path_dynamics_checked(r, &path, &g, &mut || poll.check()));
+    let d = poll.finish(d)?;
     let shape = [path.len(), path.n];
     Ok((
         to_array(py, d.m, &shape)?,
@@ -346,7 +349,10 @@ pub(crate) fn time_optimal<'py>(
     };
     let g = convert::gravity(gravity)?;
     let r = &*robot.inner;
-    let out = py.detach(|| tr::time_optimal(r, &path, &limits, &g)).or_raise()?;
+    // Ctrl-C is looked for every few thousand samples of each pass (about 0.4 s for 10⁵ samples).
+    let mut poll = Poll::new();
+    let out = py.detach(|| tr::time_optimal_checked(r, &path, &limits, &g, &mut || poll.check()));
+    let out = poll.finish(out)?;
     let d = PyDict::new(py);
     let m = out.t.len();
     d.set_item("duration", out.duration)?;

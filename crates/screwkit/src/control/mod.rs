@@ -15,7 +15,8 @@ pub use integrate::{step, Integrator};
 pub use joint_space::{computed_torque, computed_torque_book, ComputedTorque, Gains, Pid, Reference};
 pub use linearize::step_derivatives;
 pub use simulate::{
-    simulate, simulate_control_book, simulate_partial, Divergence, Progress, Simulation, Torques, DIVERGENCE_BOUND,
+    simulate, simulate_control_book, simulate_control_book_checked, simulate_partial, Divergence, Progress, Simulation,
+    Torques, DIVERGENCE_BOUND,
 };
 pub use task_space::{TaskSpaceCommand, TaskSpacePi, PSEUDOINVERSE_TOLERANCE};
 

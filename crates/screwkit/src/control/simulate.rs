@@ -248,9 +248,42 @@ pub fn simulate_control_book(
     q_d: &[f64],
     dq_d: &[f64],
     ddq_d: &[f64],
-    [kp, ki, kd]: [f64; 3],
+    gains: [f64; 3],
     dt: f64,
     int_res: usize,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    simulate_control_book_checked(
+        robot,
+        model,
+        q0,
+        dq0,
+        (gravity, gravity_model),
+        f_tips,
+        (q_d, dq_d, ddq_d),
+        gains,
+        (dt, int_res),
+        &mut || Ok(()),
+    )
+}
+
+/// [`simulate_control_book`], calling `check` after each row of the reference (from Python: a
+/// look for Ctrl-C); an error of `check` stops the loop and is returned. The arguments are
+/// grouped: `(gravity, gravity_model)`, `(q_d, dq_d, ddq_d)` and `(dt, int_res)`.
+///
+/// # Errors
+/// As [`simulate_control_book`], or `check`'s.
+#[allow(clippy::too_many_arguments)] // the book's signature, grouped
+pub fn simulate_control_book_checked(
+    robot: &Robot,
+    model: &Robot,
+    q0: &[f64],
+    dq0: &[f64],
+    (gravity, gravity_model): (&Vector3<f64>, &Vector3<f64>),
+    f_tips: &[f64],
+    (q_d, dq_d, ddq_d): (&[f64], &[f64], &[f64]),
+    [kp, ki, kd]: [f64; 3],
+    (dt, int_res): (f64, usize),
+    check: &mut dyn FnMut() -> Result<()>,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = robot.dof();
     if model.dof() != n {
@@ -305,6 +338,7 @@ pub fn simulate_control_book(
         for j in 0..n {
             e_int[j] += dt * (qd[j] - q[j]);
         }
+        check()?;
     }
     Ok((taus, qs))
 }
@@ -315,6 +349,69 @@ mod tests {
     use crate::model::load;
 
     const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+    #[test]
+    fn the_book_loop_calls_its_check_after_each_row_and_stops_on_its_error() {
+        let r = load("three_link").unwrap();
+        let g = Vector3::new(0.0, 0.0, -9.8);
+        let rows = 40;
+        let (q_d, zeros, tips) = (vec![0.1; 3 * rows], vec![0.0; 3 * rows], vec![0.0; 6 * rows]);
+        let mut calls = 0;
+        let checked = simulate_control_book_checked(
+            &r,
+            &r,
+            &[0.0; 3],
+            &[0.0; 3],
+            (&g, &g),
+            &tips,
+            (&q_d, &zeros, &zeros),
+            [20.0, 10.0, 18.0],
+            (0.01, 5),
+            &mut || {
+                calls += 1;
+                Ok(())
+            },
+        )
+        .unwrap();
+        let plain = simulate_control_book(
+            &r,
+            &r,
+            &[0.0; 3],
+            &[0.0; 3],
+            &g,
+            &g,
+            &tips,
+            &q_d,
+            &zeros,
+            &zeros,
+            [20.0, 10.0, 18.0],
+            0.01,
+            5,
+        )
+        .unwrap();
+        assert_eq!((checked, calls), (plain, rows));
+        let mut calls = 0;
+        let stopped = simulate_control_book_checked(
+            &r,
+            &r,
+            &[0.0; 3],
+            &[0.0; 3],
+            (&g, &g),
+            &tips,
+            (&q_d, &zeros, &zeros),
+            [20.0, 10.0, 18.0],
+            (0.01, 5),
+            &mut || {
+                calls += 1;
+                if calls == 7 {
+                    Err(Error::Interrupted)
+                } else {
+                    Ok(())
+                }
+            },
+        );
+        assert!(matches!(stopped, Err(Error::Interrupted)) && calls == 7);
+    }
 
     #[test]
     fn bad_simulations_are_refused() {

@@ -13,6 +13,6 @@ pub use path::{
 };
 pub use scaling::TimeScaling;
 pub use time_optimal::{
-    path_dynamics, time_optimal, Limits, PathDynamics, TimeOptimal, FEASIBILITY_SLACK, PARALLEL_MIN_SAMPLES,
-    ZERO_INERTIA_TOLERANCE,
+    path_dynamics, path_dynamics_checked, time_optimal, time_optimal_checked, Limits, PathDynamics, TimeOptimal,
+    CHECK_EVERY_SAMPLES, FEASIBILITY_SLACK, PARALLEL_MIN_SAMPLES, ZERO_INERTIA_TOLERANCE,
 };

@@ -11,6 +11,10 @@ use rayon::prelude::*;
 /// Paths with at least this many samples compute their dynamics on several threads.
 pub const PARALLEL_MIN_SAMPLES: usize = 256;
 
+/// [`time_optimal_checked`] and [`path_dynamics_checked`] call their `check` after this many
+/// samples of each pass (a few milliseconds of a 6-joint path's dynamics).
+pub const CHECK_EVERY_SAMPLES: usize = 4096;
+
 /// Below this fraction of the largest |m_i(s)| along the path, a coefficient m_i(s) counts as
 /// zero: the constraint no longer bounds s̈, only ṡ² (a "zero-inertia point", MR §9.4.2).
 pub const ZERO_INERTIA_TOLERANCE: f64 = 1e-10;
@@ -91,6 +95,21 @@ pub struct TimeOptimal {
 /// assert_eq!(d.m.len(), 18);
 /// ```
 pub fn path_dynamics(robot: &Robot, path: &SampledPath, gravity: &Vector3<f64>) -> Result<PathDynamics> {
+    path_dynamics_checked(robot, path, gravity, &mut || Ok(()))
+}
+
+/// [`path_dynamics`], calling `check` after every [`CHECK_EVERY_SAMPLES`] samples (a look for
+/// Ctrl-C, say); its error stops the work and is returned. Samples are computed in the same way
+/// whatever the chunks, so the result equals [`path_dynamics`]'s bit for bit.
+///
+/// # Errors
+/// As [`path_dynamics`], or `check`'s.
+pub fn path_dynamics_checked(
+    robot: &Robot,
+    path: &SampledPath,
+    gravity: &Vector3<f64>,
+    check: &mut dyn FnMut() -> Result<()>,
+) -> Result<PathDynamics> {
     let n = robot.dof();
     if path.n != n {
         return Err(Error::Shape {
@@ -111,19 +130,29 @@ pub fn path_dynamics(robot: &Robot, path: &SampledPath, gravity: &Vector3<f64>) 
         vec![0.0; path.q.len()],
         vec![0.0; path.q.len()],
     );
-    let rows = m.chunks_mut(n).zip(c.chunks_mut(n)).zip(g.chunks_mut(n)).enumerate();
     let scratch = || Scratch::new(n);
-    if path.len() >= PARALLEL_MIN_SAMPLES {
-        // Samples are independent: split them across threads, scratch space each.
-        let rows: Vec<_> = rows.collect();
-        rows.into_par_iter().for_each_init(scratch, |sc, (k, ((mk, ck), gk))| {
-            fused_row(d, sc, path.row(k), gravity, mk, ck, gk);
-        });
-    } else {
-        let mut sc = scratch();
-        for (k, ((mk, ck), gk)) in rows {
-            fused_row(d, &mut sc, path.row(k), gravity, mk, ck, gk);
+    let mut sc = scratch();
+    let per = CHECK_EVERY_SAMPLES * n.max(1);
+    for (part, ((m, c), g)) in m
+        .chunks_mut(per)
+        .zip(c.chunks_mut(per))
+        .zip(g.chunks_mut(per))
+        .enumerate()
+    {
+        let first = part * CHECK_EVERY_SAMPLES;
+        let rows = m.chunks_mut(n).zip(c.chunks_mut(n)).zip(g.chunks_mut(n)).enumerate();
+        if path.len() >= PARALLEL_MIN_SAMPLES {
+            // Samples are independent: split them across threads, scratch space each.
+            let rows: Vec<_> = rows.collect();
+            rows.into_par_iter().for_each_init(scratch, |sc, (k, ((mk, ck), gk))| {
+                fused_row(d, sc, path.row(first + k), gravity, mk, ck, gk);
+            });
+        } else {
+            for (k, ((mk, ck), gk)) in rows {
+                fused_row(d, &mut sc, path.row(first + k), gravity, mk, ck, gk);
+            }
         }
+        check()?;
     }
     Ok(PathDynamics { m, c, g })
 }
@@ -218,42 +247,75 @@ struct Row {
 }
 
 /// The constraints at one sample, split into bounds on u = s̈ that are linear in x = ṡ²
-/// (u ≥ p + q x, u ≤ r + t x) and direct bounds on x (α x ≤ β).
-#[derive(Debug, Clone)]
-struct Stage {
-    lower: Vec<(f64, f64)>,
-    upper: Vec<(f64, f64)>,
-    direct: Vec<(f64, f64)>,
+/// (u ≥ p + q x, u ≤ r + t x) and direct bounds on x (α x ≤ β); a view into [`Stages`].
+#[derive(Debug, Clone, Copy)]
+struct Stage<'a> {
+    lower: &'a [(f64, f64)],
+    upper: &'a [(f64, f64)],
+    direct: &'a [(f64, f64)],
     x_max: f64,
 }
 
-impl Stage {
-    fn new(rows: &[Row], x_max: f64, zero_a: f64) -> Stage {
-        let mut st = Stage {
-            lower: Vec::with_capacity(rows.len()),
-            upper: Vec::with_capacity(rows.len()),
+/// Every sample's [`Stage`], their bounds in three flat buffers (a million samples' bounds are
+/// then three allocations, not two million, which took tens of milliseconds to free).
+#[derive(Debug, Default)]
+struct Stages {
+    lower: Vec<(f64, f64)>,
+    upper: Vec<(f64, f64)>,
+    direct: Vec<(f64, f64)>,
+    /// Per sample: where its lower/upper and its direct bounds end, and x_max.
+    ends: Vec<(usize, usize, f64)>,
+}
+
+impl Stages {
+    fn with_capacity(samples: usize, rows: usize) -> Stages {
+        Stages {
+            lower: Vec::with_capacity(samples * rows),
+            upper: Vec::with_capacity(samples * rows),
             direct: Vec::new(),
-            x_max,
-        };
+            ends: Vec::with_capacity(samples),
+        }
+    }
+
+    /// Adds the next sample's stage from its constraint rows.
+    fn push(&mut self, rows: &[Row], x_max: f64, zero_a: f64) {
         for r in rows {
             if r.a.abs() <= zero_a {
-                st.direct.push((r.b, r.hi - r.c));
-                st.direct.push((-r.b, r.c - r.lo));
+                self.direct.push((r.b, r.hi - r.c));
+                self.direct.push((-r.b, r.c - r.lo));
             } else {
                 let hi = ((r.hi - r.c) / r.a, -r.b / r.a);
                 let lo = ((r.lo - r.c) / r.a, -r.b / r.a);
                 if r.a > 0.0 {
-                    st.upper.push(hi);
-                    st.lower.push(lo);
+                    self.upper.push(hi);
+                    self.lower.push(lo);
                 } else {
-                    st.upper.push(lo);
-                    st.lower.push(hi);
+                    self.upper.push(lo);
+                    self.lower.push(hi);
                 }
             }
         }
-        st
+        self.ends.push((self.lower.len(), self.direct.len(), x_max));
     }
 
+    /// Sample k's stage.
+    fn get(&self, k: usize) -> Stage<'_> {
+        let (b0, d0) = if k == 0 {
+            (0, 0)
+        } else {
+            (self.ends[k - 1].0, self.ends[k - 1].1)
+        };
+        let (b1, d1, x_max) = self.ends[k];
+        Stage {
+            lower: &self.lower[b0..b1],
+            upper: &self.upper[b0..b1],
+            direct: &self.direct[d0..d1],
+            x_max,
+        }
+    }
+}
+
+impl Stage<'_> {
     /// [L(x), U(x)], the admissible s̈ at ṡ² = x.
     fn u_bounds(&self, x: f64) -> (f64, f64) {
         let l = self
@@ -279,7 +341,7 @@ impl Stage {
                 feasible = false;
             }
         };
-        for &(alpha, beta) in &self.direct {
+        for &(alpha, beta) in self.direct {
             half_line(alpha, beta);
         }
         for &(p, q) in self.lower.iter().chain(std::iter::once(&extra_lower)) {
@@ -373,11 +435,35 @@ fn check_limits(l: &Limits, n: usize) -> Result<()> {
 /// let best = time_optimal(&r, &path, &limits, &Vector3::new(0.0, 0.0, -9.81)).unwrap();
 /// assert!(best.duration > 0.0 && best.tau.iter().all(|t| t.abs() <= 150.0 + 1e-6));
 /// ```
-#[allow(clippy::too_many_lines)] // the static check, the two passes and the sampling, in order
 pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity: &Vector3<f64>) -> Result<TimeOptimal> {
+    time_optimal_checked(robot, path, limits, gravity, &mut || Ok(()))
+}
+
+/// [`time_optimal`], calling `check` every [`CHECK_EVERY_SAMPLES`] samples of each of its
+/// passes (from Python: a look for Ctrl-C); an error of `check` stops the computation and is
+/// returned. The result equals [`time_optimal`]'s bit for bit.
+///
+/// # Errors
+/// As [`time_optimal`], or `check`'s.
+#[allow(clippy::too_many_lines)] // the static check, the two passes and the sampling, in order
+pub fn time_optimal_checked(
+    robot: &Robot,
+    path: &SampledPath,
+    limits: &Limits,
+    gravity: &Vector3<f64>,
+    check: &mut dyn FnMut() -> Result<()>,
+) -> Result<TimeOptimal> {
     let n = robot.dof();
     check_limits(limits, n)?;
-    let pd = path_dynamics(robot, path, gravity)?;
+    let pd = path_dynamics_checked(robot, path, gravity, check)?;
+    // `check` every CHECK_EVERY_SAMPLES samples of a pass.
+    let mut every = |k: usize| {
+        if k % CHECK_EVERY_SAMPLES == CHECK_EVERY_SAMPLES - 1 {
+            check()
+        } else {
+            Ok(())
+        }
+    };
     let samples = path.len();
     // The robot must at least be able to hold still anywhere on the path.
     for k in 0..samples {
@@ -399,12 +485,14 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
     }
     let scale = pd.m.iter().chain(&path.dq).fold(0.0_f64, |a, b| a.max(b.abs()));
     let zero_a = ZERO_INERTIA_TOLERANCE * scale.max(f64::MIN_POSITIVE);
-    let stages: Vec<Stage> = (0..samples)
-        .map(|k| {
+    let mut stages = Stages::with_capacity(samples, n);
+    let mut rows: Vec<Row> = Vec::with_capacity(2 * n);
+    for k in 0..samples {
+        {
             let r = k * n..(k + 1) * n;
             let (m, c, g) = (&pd.m[r.clone()], &pd.c[r.clone()], &pd.g[r.clone()]);
             let (_, dq, ddq) = path.row(k);
-            let mut rows: Vec<Row> = Vec::with_capacity(2 * n);
+            rows.clear();
             rows.extend((0..n).map(|j| Row {
                 a: m[j],
                 b: c[j],
@@ -427,9 +515,10 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
                     .map(|j| (vmax[j] / dq[j]).powi(2))
                     .fold(f64::INFINITY, f64::min)
             });
-            Stage::new(&rows, x_max, zero_a)
-        })
-        .collect();
+            stages.push(&rows, x_max, zero_a);
+        }
+        every(k)?;
+    }
     let infeasible = |k: usize, why: &str| Error::InvalidArgument {
         what: "path",
         reason: format!("infeasible at s = {:.6} (sample {k}): {why}", path.s[k]),
@@ -437,11 +526,13 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
     // Backward pass: the largest controllable ṡ² at each sample.
     let mut k_max = vec![0.0; samples];
     for k in (0..samples - 1).rev() {
+        every(k)?;
         let h2 = 2.0 * (path.s[k + 1] - path.s[k]);
         // ṡ²_{k+1} = x + h2 u must lie in [0, k_max[k+1]].
         let lower = (0.0, -1.0 / h2);
         let upper = (k_max[k + 1] / h2, -1.0 / h2);
-        k_max[k] = stages[k]
+        k_max[k] = stages
+            .get(k)
             .max_x(lower, upper)
             .ok_or_else(|| infeasible(k, "no admissible acceleration reaches the end of the path from here"))?;
         if !k_max[k].is_finite() {
@@ -460,22 +551,24 @@ pub fn time_optimal(robot: &Robot, path: &SampledPath, limits: &Limits, gravity:
     let mut u = vec![0.0; samples];
     for k in 0..samples - 1 {
         let h2 = 2.0 * (path.s[k + 1] - path.s[k]);
-        let (_, upper) = stages[k].u_bounds(x[k]);
+        let (_, upper) = stages.get(k).u_bounds(x[k]);
         let cap = (k_max[k + 1] - x[k]) / h2;
         // The largest admissible s̈ that stays under the envelope (and ṡ² ≥ 0); ṡ²_{k+1} follows
         // from it, so that (ṡ², s̈) at each sample are exactly what its torques are computed from.
         u[k] = upper.min(cap).max(-x[k] / h2);
         x[k + 1] = (x[k] + h2 * u[k]).max(0.0);
     }
-    let (lo, hi) = stages[samples - 1].u_bounds(x[samples - 1]);
+    let (lo, hi) = stages.get(samples - 1).u_bounds(x[samples - 1]);
     u[samples - 1] = u[samples - 2].clamp(lo.min(hi), hi);
     // Times: constant s̈ between samples gives Δt = 2Δs/(ṡ_k + ṡ_{k+1}).
     let s_dot: Vec<f64> = x.iter().map(|v| v.sqrt()).collect();
     let unbounded = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
-    let s_dot_limit: Vec<f64> = stages
-        .iter()
-        .map(|st| st.max_x(unbounded.0, unbounded.1).map_or(0.0, f64::sqrt))
-        .collect();
+    let mut s_dot_limit: Vec<f64> = Vec::with_capacity(samples);
+    for k in 0..samples {
+        let st = stages.get(k);
+        s_dot_limit.push(st.max_x(unbounded.0, unbounded.1).map_or(0.0, f64::sqrt));
+        every(k)?;
+    }
     let mut t = vec![0.0; samples];
     for k in 0..samples - 1 {
         let v = s_dot[k] + s_dot[k + 1];
@@ -548,6 +641,55 @@ mod tests {
         // Twice the torque (gravity aside) is faster.
         let faster = time_optimal(&r, &path, &limits(160.0), &G).unwrap();
         assert!(faster.duration < best.duration);
+    }
+
+    #[test]
+    fn the_checked_forms_call_back_and_stop_on_its_error() {
+        let r = load("planar_2r").unwrap();
+        let samples = 3 * CHECK_EVERY_SAMPLES + 5;
+        let path = JointLine::new(&[0.0, -1.2], &[1.5, -0.4])
+            .unwrap()
+            .sample(&uniform_grid(samples))
+            .unwrap();
+        let lim = Limits {
+            tau_min: vec![-80.0; 2],
+            tau_max: vec![80.0; 2],
+            dq_max: Some(vec![3.0; 2]),
+            ddq_max: Some(vec![50.0; 2]),
+        };
+        let mut calls = 0;
+        let checked = time_optimal_checked(&r, &path, &lim, &G, &mut || {
+            calls += 1;
+            Ok(())
+        })
+        .unwrap();
+        // The same answer, bit for bit (the chunks change no arithmetic).
+        assert_eq!(checked, time_optimal(&r, &path, &lim, &G).unwrap());
+        // path dynamics in 4 chunks, then 3 per pass of stages, k_max and the limit curve
+        assert_eq!(calls, 4 + 3 * 3, "{calls}");
+        let mut calls = 0;
+        let d = path_dynamics_checked(&r, &path, &G, &mut || {
+            calls += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!((d, calls), (path_dynamics(&r, &path, &G).unwrap(), 4));
+        // An error of the check stops the work there and is returned.
+        for stop_at in [1, 2, 5, 9, 13] {
+            let mut calls = 0;
+            let err = time_optimal_checked(&r, &path, &lim, &G, &mut || {
+                calls += 1;
+                if calls == stop_at {
+                    Err(Error::Interrupted)
+                } else {
+                    Ok(())
+                }
+            });
+            assert!(
+                matches!(err, Err(Error::Interrupted)) && calls == stop_at,
+                "{stop_at}: {calls}"
+            );
+        }
     }
 
     #[test]
