@@ -249,6 +249,17 @@ ARM_CHAINS = [
     Spec("tiago_arm", "tiago_description/robots/tiago.urdf", "torso_lift_link", "arm_7_link", warns=True),
 ]
 
+# Chains on which a <mimic> joint follows a joint of the same chain (the PR2's gripper finger tips,
+# Romeo's fingers): loaded as independent joints, as Pinocchio loads them by default
+# (mimic=False), with a ScrewkitWarning naming the coupling left out (`warns`). Romeo's chains
+# from its root also carry the root link's inertia warning.
+MIMIC_CHAINS = [
+    Spec("pr2_r_finger_tip", "pr2_description/urdf/pr2.urdf", None, "r_gripper_l_finger_tip_link", warns=True),
+    Spec("pr2_l_finger_tip", "pr2_description/urdf/pr2.urdf", None, "l_gripper_l_finger_tip_link", warns=True),
+    Spec("romeo_l_finger13", "romeo_description/urdf/romeo.urdf", None, "LFinger13Link", warns=True),
+    Spec("romeo_r_finger13", "romeo_description/urdf/romeo.urdf", None, "RFinger13Link", warns=True),
+]
+
 
 def load_chain(spec: Spec, path: str) -> screwkit.Robot:
     """`Robot.from_urdf` of the spec's chain; it warns (ScrewkitWarning) exactly when `spec.warns`."""

@@ -18,6 +18,7 @@ import screwkit
 from helpers import urdf_path
 from pinocchio_helpers import (
     ARM_CHAINS,
+    MIMIC_CHAINS,
     PinChain,
     Spec,
     base_gravity,
@@ -49,7 +50,12 @@ SPECS = [
     *ARM_CHAINS,
     Spec("ur5_from_upper_arm", "ur_description/urdf/ur5_robot.urdf", "upper_arm_link", "tool0"),
     Spec("panda_from_link2", "panda_description/urdf/panda.urdf", "panda_link2", "panda_hand"),
+    *(s for s in MIMIC_CHAINS if not s.id.startswith("romeo")),
 ]
+# Romeo's finger chains end in a massless link (LFinger13Link, RFinger13Link): M(θ) is singular
+# there, so forward dynamics is refused, and they are compared on the inverse dynamics alone
+# (test_chains_ending_in_a_massless_link_match_rnea_and_crba).
+MASSLESS_TIP = [s for s in MIMIC_CHAINS if s.id.startswith("romeo")]
 
 
 @dataclass
@@ -179,6 +185,19 @@ def test_inverse_dynamics_matches_rnea(case: Case) -> None:
 
 def test_mass_matrix_matches_crba(case: Case) -> None:
     assert_rel(case.robot.mass_matrix(case.q), pin_crba(case, case.q), TOL_PIN, "mass_matrix vs pin.crba", case)
+
+
+@pytest.mark.parametrize("spec", MASSLESS_TIP, ids=[s.id for s in MASSLESS_TIP])
+def test_chains_ending_in_a_massless_link_match_rnea_and_crba(spec: Spec) -> None:
+    c = make_case(spec)
+    assert c.robot.inertias[-1, 3, 3] == 0.0  # the last joint moves no mass
+    got = c.robot.inverse_dynamics(c.q, c.dq, c.ddq, gravity=c.gravity)
+    assert_rel(got, pin_rnea(c, c.ddq), TOL_PIN, "inverse_dynamics vs pin.rnea", c)
+    assert_rel(c.robot.mass_matrix(c.q), pin_crba(c, c.q), TOL_PIN, "mass_matrix vs pin.crba", c)
+    tip = c.robot.inverse_dynamics(c.q, c.dq, c.ddq, gravity=c.gravity, f_tip=c.f_tip)
+    assert_rel(tip, pin_rnea(c, c.ddq, c.f_tip), TOL_PIN, "inverse_dynamics with f_tip vs pin.rnea fext", c)
+    with pytest.raises(screwkit.ModelError, match=f"joint {c.robot.dof}: .*moves no mass"):
+        c.robot.forward_dynamics(c.q[0], c.dq[0], c.tau[0], c.gravity)
 
 
 def test_forward_dynamics_matches_aba(case: Case) -> None:

@@ -17,6 +17,7 @@ import screwkit
 from helpers import urdf_path
 from pinocchio_helpers import (
     ARM_CHAINS,
+    MIMIC_CHAINS,
     PinChain,
     Spec,
     adjoint,
@@ -36,7 +37,7 @@ TOL_BUILTIN = 1e-9
 TOL_INERTIA = 1e-9
 
 
-SPECS = ARM_CHAINS
+SPECS = [*ARM_CHAINS, *MIMIC_CHAINS]
 
 
 def sample_configurations(robot: screwkit.Robot, n: int, seed: int) -> np.ndarray:

@@ -25,13 +25,12 @@ from helpers import example_robot_data_dir
 
 # What the chains of example-robot-data 4.x give today (720 chains in 69 files).
 EXPECTED_FILES = 69
-EXPECTED = {"loaded": 473, "loaded with warnings": 74, "refused": 175}
+EXPECTED = {"loaded": 473, "loaded with warnings": 78, "refused": 171}
 # The refusals by reason (the message with the quoted names replaced by "…").
 EXPECTED_REASONS = {
     'link "…": the chain from "…" to "…" has no moving joint': 136,
     'link "…" <inertia>: the inertia matrix is not positive semi-definite': 26,
     'joint "…" <mimic>: the joint it follows, "…", does not exist': 8,
-    'joint "…" <mimic>: the joint it follows, "…", is on the chain too': 4,
     "robot: the robot has no links": 1,
 }
 # Files Pinocchio loads of which we refuse at least one chain for a reason other than "no moving
@@ -39,9 +38,6 @@ EXPECTED_REASONS = {
 EXPECTED_PIN_DIFFERENCES = {
     # a finger's <mimic> names "index_q1", which the file does not have (it has "Left_index_q1")
     "alex_description/urdf/alex_psyonic_hands.urdf": "mimic",
-    # gripper finger tips that mimic a finger joint on the same chain
-    "pr2_description/urdf/pr2.urdf": "mimic",
-    "romeo_description/urdf/romeo.urdf": "mimic",
     # moving links whose <inertia> has a negative principal moment (down to -0.07 of the largest)
     "romeo_description/urdf/romeo_laas_small.urdf": "inertia",
 }
@@ -130,3 +126,36 @@ def test_the_models_pinocchio_loads_and_we_refuse_are_the_listed_ones() -> None:
     # ur3.urdf is a stub without links (Pinocchio refuses it too)
     assert pin_refuses == ["ur_description/urdf/ur3.urdf"]
     assert differences == EXPECTED_PIN_DIFFERENCES
+
+
+def test_a_mimic_on_its_masters_chain_loads_as_independent_joints_and_says_so() -> None:
+    # The PR2's gripper finger tips and Romeo's fingers: one ScrewkitWarning per such <mimic>,
+    # naming the joint, the joint it follows, the multiplier and the offset (Pinocchio loads them
+    # as independent joints by default; tests/test_*_pin.py compare the chains with it).
+    robots = example_robot_data_dir()
+    expected = {
+        ("pr2_description/urdf/pr2.urdf", "r_gripper_l_finger_tip_link"): [
+            ("r_gripper_l_finger_tip_joint", "r_gripper_l_finger_joint", "1")
+        ],
+        ("pr2_description/urdf/pr2.urdf", "l_gripper_l_finger_tip_link"): [
+            ("l_gripper_l_finger_tip_joint", "l_gripper_l_finger_joint", "1")
+        ],
+        ("romeo_description/urdf/romeo.urdf", "LFinger13Link"): [
+            ("LFinger12", "LHand", "1"),
+            ("LFinger13", "LHand", "1"),
+        ],
+        ("romeo_description/urdf/romeo.urdf", "RFinger13Link"): [
+            ("RFinger12", "RHand", "1"),
+            ("RFinger13", "RHand", "1"),
+        ],
+    }
+    for (rel, tip), mimics in expected.items():
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", screwkit.ScrewkitWarning)
+            robot = screwkit.Robot.from_urdf(robots / rel, tip=tip)
+        texts = [str(w.message) for w in caught if "URDF <mimic>" in str(w.message)]
+        assert len(texts) == len(mimics), texts
+        for text, (joint, master, multiplier) in zip(texts, mimics, strict=True):
+            assert f'joint "{joint}" mimics joint "{master}" (multiplier {multiplier}, offset 0)' in text, text
+            assert "independent joints" in text and "mimic=False" in text, text
+        assert {j for j, _m, _k in mimics} | {m for _j, m, _k in mimics} <= set(robot.joint_names)

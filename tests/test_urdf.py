@@ -146,9 +146,19 @@ def test_unknown_joint_type_on_the_chain():
 
 
 def test_mimic_joint_on_the_chain():
-    # j2 follows j1, which is on the chain too: one coordinate for two joints of a serial chain
-    xml = three(rev("j2", "b", "c", '<mimic joint="j1" multiplier="2" offset="0"/>'))
-    assert_urdf_error(xml, 'joint "j2" <mimic>', 'the joint it follows, "j1", is on the chain too')
+    # j2 follows j1, which is on the chain too: one coordinate for two joints of a serial chain.
+    # Loaded as two independent joints, as Pinocchio loads it by default, with a warning.
+    xml = three(rev("j2", "b", "c", '<mimic joint="j1" multiplier="2" offset="0.25"/>'))
+    with pytest.warns(screwkit.ScrewkitWarning) as caught:
+        r = Robot.from_urdf(xml)
+    (w,) = [str(x.message) for x in caught]
+    assert w.startswith('link "c", URDF <mimic>: joint "j2" mimics joint "j1" (multiplier 2, offset 0.25), which '
+                        "is on the same chain"), w
+    assert "independent joints" in w, w
+    independent = Robot.from_urdf(three(rev("j2", "b", "c")))
+    assert r.joint_names == independent.joint_names == ["j1", "j2"]
+    q = np.array([0.3, -0.7])
+    np.testing.assert_array_equal(r.fk(q), independent.fk(q))
     # the joint it follows must exist
     xml = three(rev("j2", "b", "c", '<mimic joint="nowhere"/>'))
     assert_urdf_error(xml, 'joint "j2" <mimic>', 'the joint it follows, "nowhere", does not exist')

@@ -16,7 +16,7 @@ mod workspace;
 pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
-pub use robot::{Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, MODEL_TOLERANCE};
+pub use robot::{Doubt, Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, MODEL_TOLERANCE};
 pub(crate) use workspace::DerivativeLink;
 pub use workspace::Workspace;
 

@@ -42,9 +42,11 @@ pub struct Robot {
     pub(crate) warnings: Vec<ModelWarning>,
 }
 
-/// Something [`Robot::new`] or the URDF importer accepted but a user should know about: today, an
+/// Something [`Robot::new`] or the URDF importer accepted but a user should know about: an
 /// inertia that is not physically valid, loaded under the policy documented on
-/// [`SpatialInertia`]. [`Robot::warnings`] lists them; its `Display` is one line with the numbers.
+/// [`SpatialInertia`], or a URDF `<mimic>` coupling two joints of the chain, loaded as
+/// independent joints ([`Doubt::MimicOnChain`]). [`Robot::warnings`] lists them; its `Display` is
+/// one line with the numbers.
 ///
 /// # Example
 /// ```
@@ -73,7 +75,7 @@ pub struct ModelWarning {
     /// for a URDF the lumped body) or `"URDF <inertia>"` (one link's matrix as written).
     pub what: String,
     /// What is wrong, with the numbers.
-    pub defect: InertiaDefect,
+    pub defect: Doubt,
     /// Why it was loaded anyway.
     pub loaded_because: LoadedBecause,
 }
@@ -91,6 +93,49 @@ pub enum LoadedBecause {
     /// The link does not move on the chosen chain (the base, a link fixed to it, or a link not
     /// below it), so its inertia cannot enter the dynamics.
     DoesNotMove,
+    /// The two joints are loaded as independent joints, each with its own coordinate, as
+    /// Pinocchio loads a URDF by default (`mimic=False`); the coupling is not enforced.
+    AsIndependentJoints,
+}
+
+/// What a [`ModelWarning`] is about.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Doubt {
+    /// An inertia that is not physically valid.
+    Inertia(InertiaDefect),
+    /// A URDF joint `joint` with `<mimic joint="master" multiplier offset>` (θ_joint =
+    /// multiplier · θ_master + offset) whose master is on the same chain: one coordinate would
+    /// drive two joints of the chain, which a serial chain of independent joints does not
+    /// represent.
+    MimicOnChain {
+        /// The `<mimic>` joint's name.
+        joint: String,
+        /// The joint it follows, on the chain too.
+        master: String,
+        /// `<mimic multiplier>` (1 when absent).
+        multiplier: f64,
+        /// `<mimic offset>` (0 when absent), rad or m.
+        offset: f64,
+    },
+}
+
+impl fmt::Display for Doubt {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Doubt::Inertia(d) => d.fmt(f),
+            Doubt::MimicOnChain {
+                joint,
+                master,
+                multiplier,
+                offset,
+            } => write!(
+                f,
+                "joint {joint:?} mimics joint {master:?} (multiplier {multiplier}, offset {offset}), which is on the \
+                 same chain: one coordinate would drive two joints of the chain"
+            ),
+        }
+    }
 }
 
 impl fmt::Display for ModelWarning {
@@ -99,6 +144,10 @@ impl fmt::Display for ModelWarning {
             LoadedBecause::WithinRounding => "loaded: within the rounding of its digits",
             LoadedBecause::NotEnforced => "loaded: the triangle inequality is not enforced (as in Pinocchio)",
             LoadedBecause::DoesNotMove => "loaded: the link does not move on this chain",
+            LoadedBecause::AsIndependentJoints => {
+                "loaded: as two independent joints, each with its own coordinate, as Pinocchio loads it by default \
+                 (mimic=False); the coupling is not enforced"
+            }
         };
         write!(f, "link {:?}, {}: {} ({why})", self.link, self.what, self.defect)
     }
@@ -480,7 +529,7 @@ fn check_inertia(
                     InertiaDefect::TriangleInequality { .. } => LoadedBecause::NotEnforced,
                     _ => LoadedBecause::WithinRounding,
                 },
-                defect,
+                defect: Doubt::Inertia(defect),
             }));
             Ok(())
         }
@@ -771,7 +820,10 @@ mod tests {
         };
         assert_eq!((w.link.as_str(), w.what.as_str()), ("link2", "inertia G_2"));
         assert_eq!(w.loaded_because, LoadedBecause::WithinRounding);
-        assert!(matches!(w.defect, InertiaDefect::NotPositiveSemiDefinite { .. }));
+        assert!(matches!(
+            w.defect,
+            Doubt::Inertia(InertiaDefect::NotPositiveSemiDefinite { .. })
+        ));
         assert!(w.to_string().contains("within the rounding"), "{w}");
         // λ1 + λ2 = 1.1 < λ3 = 1.5
         let r = arm(vec![i_c(0.1, 1.5).matrix(), ok()], false).unwrap();
@@ -782,7 +834,7 @@ mod tests {
             (w.link.as_str(), w.loaded_because),
             ("link1", LoadedBecause::NotEnforced)
         );
-        let InertiaDefect::TriangleInequality { shortfall, .. } = w.defect else {
+        let Doubt::Inertia(InertiaDefect::TriangleInequality { shortfall, .. }) = w.defect else {
             panic!("{w}")
         };
         assert!((shortfall - 0.4).abs() < 1e-12, "{w}");

@@ -1,7 +1,7 @@
 //! The chain and its bodies: the moving joints of the path from base to tip, the fixed joints
 //! merged into them, and the mass properties of every link lumped onto the body that carries it.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use nalgebra::Matrix3;
 
@@ -9,7 +9,7 @@ use super::tree::Tree;
 use super::xml::{urdf_error, Joint, JointType, Model};
 use super::{ChainJoint, UrdfChain};
 use crate::error::Result;
-use crate::model::{JointKind, LoadedBecause, ModelWarning};
+use crate::model::{Doubt, JointKind, LoadedBecause, ModelWarning};
 use crate::rigid::inertia::Verdict;
 use crate::rigid::{Se3, So3, SpatialInertia};
 
@@ -21,33 +21,12 @@ pub(super) fn extract_chain(
     tip: usize,
     path: &[usize],
 ) -> Result<UrdfChain> {
-    // The moving joints of the path, each with its index in the chain; a <mimic> joint's
-    // coordinate is that of the joint it follows (which must exist, off the chain).
-    let mut chain_index: HashMap<usize, usize> = HashMap::new();
-    let mut followed: HashMap<usize, usize> = HashMap::new();
-    for &j in path {
-        let joint = &model.joints[j];
-        let element = format!("joint {:?}", joint.name);
-        match &joint.kind {
-            JointType::Fixed => {}
-            JointType::Moving(_) if joint.mimic.is_some() => {
-                followed.insert(j, mimic_target(model, path, j)?);
-                chain_index.insert(j, chain_index.len());
-            }
-            JointType::Moving(_) => {
-                chain_index.insert(j, chain_index.len());
-            }
-            JointType::Other(t) => {
-                return Err(urdf_error(
-                    element,
-                    format!(
-                        "a {t:?} joint on the chain cannot be represented in a serial chain of \
-                         one-degree-of-freedom joints"
-                    ),
-                ))
-            }
-        }
-    }
+    let ChainJoints {
+        chain_index,
+        followed,
+        independent,
+        warnings: mimic_warnings,
+    } = chain_joints(model, path)?;
 
     // Poses at q = 0 of every link below the base: in the base frame, and in the frame of the
     // body (0 = base, k = chain joint k − 1) that carries it. The second is composed only from
@@ -61,7 +40,7 @@ pub(super) fn extract_chain(
         for &j in &tree.child_joints[l] {
             let joint = &model.joints[j];
             let c = joint.child;
-            let origin = if chain_index.contains_key(&j) {
+            let origin = if chain_index.contains_key(&j) && !independent.contains(&j) {
                 home_origin(joint)
             } else {
                 joint.origin
@@ -77,7 +56,8 @@ pub(super) fn extract_chain(
         }
     }
 
-    let warnings = judge_inertias(model, path, &chain_index, &subtree, &body_of)?;
+    let mut warnings = judge_inertias(model, path, &chain_index, &subtree, &body_of)?;
+    warnings.extend(mimic_warnings);
 
     let mut parts: Vec<Vec<(f64, Se3, Matrix3<f64>)>> = vec![Vec::new(); chain_index.len() + 1];
     for &l in &subtree {
@@ -131,10 +111,75 @@ pub(super) fn extract_chain(
     })
 }
 
-/// The joint that the `<mimic>` joint `j` on the chain follows: it must exist, be a moving joint
-/// without `<mimic>` of its own, and be off the chain (two chain joints driven by one coordinate
-/// are not a serial chain of independent joints); the multiplier must not be zero.
-fn mimic_target(model: &Model, path: &[usize], j: usize) -> Result<usize> {
+/// The moving joints of a path (see [`chain_joints`]).
+#[derive(Default)]
+struct ChainJoints {
+    /// Each moving joint of the path, by its index in the model, with its index in the chain.
+    chain_index: HashMap<usize, usize>,
+    /// A `<mimic>` joint whose followed joint is off the chain, with that joint.
+    followed: HashMap<usize, usize>,
+    /// A `<mimic>` joint whose followed joint is on the chain too: loaded as an independent joint.
+    independent: HashSet<usize>,
+    /// A warning for each of those.
+    warnings: Vec<ModelWarning>,
+}
+
+/// The moving joints of `path`, refusing a joint type a serial chain cannot represent.
+fn chain_joints(model: &Model, path: &[usize]) -> Result<ChainJoints> {
+    // The moving joints of the path, each with its index in the chain; a <mimic> joint's
+    // coordinate is that of the joint it follows (which must exist) when that is off the chain.
+    // When it is on the chain too, the two are loaded as independent joints, as Pinocchio loads
+    // them by default (mimic=False), with a warning naming the coupling that is not enforced.
+    let mut out = ChainJoints::default();
+    for &j in path {
+        let joint = &model.joints[j];
+        let element = format!("joint {:?}", joint.name);
+        match &joint.kind {
+            JointType::Fixed => {}
+            JointType::Moving(_) if joint.mimic.is_some() => {
+                match mimic_target(model, path, j)? {
+                    Followed::OffChain(t) => {
+                        out.followed.insert(j, t);
+                    }
+                    Followed::OnChain(warning) => {
+                        out.independent.insert(j);
+                        out.warnings.push(warning);
+                    }
+                }
+                out.chain_index.insert(j, out.chain_index.len());
+            }
+            JointType::Moving(_) => {
+                out.chain_index.insert(j, out.chain_index.len());
+            }
+            JointType::Other(t) => {
+                return Err(urdf_error(
+                    element,
+                    format!(
+                        "a {t:?} joint on the chain cannot be represented in a serial chain of \
+                         one-degree-of-freedom joints"
+                    ),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// What a `<mimic>` joint of the chain follows.
+enum Followed {
+    /// A joint off the chain, whose coordinate the mimic joint takes.
+    OffChain(usize),
+    /// A moving joint on the chain too: the two are loaded as independent joints, with this
+    /// warning.
+    OnChain(ModelWarning),
+}
+
+/// The joint that the `<mimic>` joint `j` on the chain follows: it must exist and be a moving
+/// joint. On the chain too (two chain joints driven by one coordinate, which a serial chain of
+/// independent joints does not represent), the two are loaded as independent joints, as
+/// Pinocchio does by default, with a warning; off the chain it must have no `<mimic>` of its own,
+/// and the multiplier must not be zero.
+fn mimic_target(model: &Model, path: &[usize], j: usize) -> Result<Followed> {
     let joint = &model.joints[j];
     let Some(mimic) = &joint.mimic else {
         unreachable!("called for <mimic> joints")
@@ -147,12 +192,23 @@ fn mimic_target(model: &Model, path: &[usize], j: usize) -> Result<usize> {
         ));
     };
     let target = &model.joints[t];
+    if matches!(target.kind, JointType::Moving(_)) && path.contains(&t) {
+        return Ok(Followed::OnChain(ModelWarning {
+            link: model.links[joint.child].name.clone(),
+            what: "URDF <mimic>".to_owned(),
+            defect: Doubt::MimicOnChain {
+                joint: joint.name.clone(),
+                master: target.name.clone(),
+                multiplier: mimic.multiplier,
+                offset: mimic.offset,
+            },
+            loaded_because: LoadedBecause::AsIndependentJoints,
+        }));
+    }
     let reason = if !matches!(target.kind, JointType::Moving(_)) {
         Some("is not a moving joint".to_owned())
     } else if target.mimic.is_some() {
         Some("is itself a <mimic> joint".to_owned())
-    } else if path.contains(&t) {
-        Some("is on the chain too: one coordinate would drive two joints of the chain, which a serial chain of independent joints cannot represent".to_owned())
     } else if mimic.multiplier == 0.0 {
         Some("is followed with multiplier 0: the joint would not move".to_owned())
     } else {
@@ -163,7 +219,7 @@ fn mimic_target(model: &Model, path: &[usize], j: usize) -> Result<usize> {
             element,
             format!("the joint it follows, {:?}, {r}", mimic.joint),
         )),
-        None => Ok(t),
+        None => Ok(Followed::OffChain(t)),
     }
 }
 
@@ -225,7 +281,7 @@ fn judge_inertias(
         warnings.push(ModelWarning {
             link: link.name.clone(),
             what: "URDF <inertia>".to_owned(),
-            defect: *defect,
+            defect: Doubt::Inertia(*defect),
             loaded_because: LoadedBecause::DoesNotMove,
         });
     }

@@ -93,7 +93,8 @@ pub struct UrdfChain {
     /// it), in the base frame. Informational: a fixed base does not move.
     pub base_body: SpatialInertia,
     /// What was loaded with a warning: a link that does not move on this chain and whose
-    /// `<inertia>` is clearly not positive semi-definite (see [`parse_chain`]).
+    /// `<inertia>` is clearly not positive semi-definite, and a `<mimic>` joint following a
+    /// joint on the same chain, loaded as an independent joint (see [`parse_chain`]).
     /// [`Robot::from_chain`](crate::model::Robot::from_chain) passes them on to
     /// [`Robot::warnings`](crate::model::Robot::warnings).
     pub warnings: Vec<ModelWarning>,
@@ -143,12 +144,18 @@ pub struct UrdfChain {
 ///   below the base and no `tip`;
 /// - on the chain, a `floating`, `planar` or unknown joint type (not representable in a serial
 ///   chain of one-degree-of-freedom joints); a joint with `<mimic>` whose followed joint does
-///   not exist, is not a moving joint, is itself a mimic, or is on the chain too (one coordinate
-///   for two chain joints), or whose multiplier is 0.
+///   not exist or is not a moving joint, or, off the chain, is itself a mimic, or whose
+///   multiplier is 0.
 ///
-/// A `<mimic>` joint on the chain (a gripper finger as the tip) moves by multiplier · q + offset:
-/// its chain joint takes the followed joint's name, coordinate q and limits, its screw axis is
-/// scaled by the multiplier and its home pose is at the offset.
+/// A `<mimic>` joint on the chain (a gripper finger as the tip) whose followed joint is off the
+/// chain moves by multiplier · q + offset: its chain joint takes the followed joint's name,
+/// coordinate q and limits, its screw axis is scaled by the multiplier and its home pose is at
+/// the offset. When the followed joint is on the chain too (one coordinate for two chain joints,
+/// e.g. the PR2's gripper finger tips), the two are loaded as independent joints, each with its
+/// own name, coordinate and limits and the `<mimic>` ignored, as Pinocchio loads such a file by
+/// default (`mimic=False`); a [`ModelWarning`](crate::model::ModelWarning) in
+/// [`UrdfChain::warnings`] ([`Doubt::MimicOnChain`](crate::model::Doubt::MimicOnChain)) names
+/// the joint, the joint it follows, the multiplier and the offset.
 ///
 /// # Example
 /// ```

@@ -468,9 +468,61 @@ fn unknown_joint_type_on_the_chain() {
 }
 
 #[test]
-fn mimic_joint_following_a_joint_on_the_chain() {
-    let xml = three(Some(&joint("j2", "revolute", "b", "c", r#"<mimic joint="j1"/>"#)));
-    assert_urdf_err(&xml, None, None, r#"joint "j2" <mimic>"#, "on the chain too");
+fn mimic_joint_following_a_joint_on_the_chain_loads_as_an_independent_joint() {
+    use crate::model::{Doubt, LoadedBecause};
+    // As Pinocchio loads it by default (mimic=False): j2 keeps its own name, coordinate, limits
+    // and home pose (the offset ignored), and a warning names the coupling left out.
+    let origin = r#"<origin xyz="0 0 1"/><axis xyz="0 1 0"/>"#;
+    let mimic = format!(r#"{origin}<mimic joint="j1" multiplier="-2" offset="0.3"/>"#);
+    let free = three(Some(&joint("j2", "revolute", "b", "c", origin)));
+    let coupled = three(Some(&joint("j2", "revolute", "b", "c", &mimic)));
+    let (a, b) = (
+        parse_chain(&free, None, None).unwrap(),
+        parse_chain(&coupled, None, None).unwrap(),
+    );
+    assert_eq!(a.joints, b.joints);
+    assert_eq!(a.tip_pose_home, b.tip_pose_home);
+    let [w] = &b.warnings[..] else {
+        panic!("{:?}", b.warnings)
+    };
+    assert_eq!((w.link.as_str(), w.what.as_str()), ("c", "URDF <mimic>"));
+    assert_eq!(w.loaded_because, LoadedBecause::AsIndependentJoints);
+    let Doubt::MimicOnChain {
+        joint: name,
+        master,
+        multiplier,
+        offset,
+    } = &w.defect
+    else {
+        panic!("{w}")
+    };
+    assert_eq!(
+        (name.as_str(), master.as_str(), *multiplier, *offset),
+        ("j2", "j1", -2.0, 0.3)
+    );
+    let text = w.to_string();
+    for part in [
+        r#"joint "j2" mimics joint "j1""#,
+        "-2",
+        "0.3",
+        "independent",
+        "Pinocchio",
+    ] {
+        assert!(text.contains(part), "{text}");
+    }
+    let r = Robot::from_urdf(&coupled, None, None).unwrap();
+    assert_eq!(r.joint_names(), ["j1", "j2"]);
+    assert_eq!(r.warnings(), &b.warnings[..]);
+    // A master that is not a moving joint is still refused, on the chain or off it.
+    let fixed = robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("j1", "fixed", "a", "b", ""),
+        joint("j2", "revolute", "b", "c", r#"<mimic joint="j1"/>"#)
+    ));
+    assert_urdf_err(&fixed, None, None, r#"joint "j2" <mimic>"#, "is not a moving joint");
 }
 
 #[test]
@@ -592,7 +644,7 @@ fn only_warning(r: &Robot) -> &crate::model::ModelWarning {
 
 #[test]
 fn a_bad_inertia_that_does_not_move_is_a_warning() {
-    use crate::model::LoadedBecause;
+    use crate::model::{Doubt, LoadedBecause};
     use crate::rigid::InertiaDefect;
     // Romeo's root link `body` (romeo_laas_small.urdf): smallest eigenvalue −2.13e-2.
     let romeo_body = [
@@ -616,10 +668,10 @@ fn a_bad_inertia_that_does_not_move_is_a_warning() {
     let w = only_warning(&r);
     assert_eq!((w.link.as_str(), w.what.as_str()), ("body", "URDF <inertia>"));
     assert_eq!(w.loaded_because, LoadedBecause::DoesNotMove);
-    let InertiaDefect::NotPositiveSemiDefinite {
+    let Doubt::Inertia(InertiaDefect::NotPositiveSemiDefinite {
         moments: [l1, ..],
         scale,
-    } = w.defect
+    }) = w.defect
     else {
         panic!("{w}")
     };
@@ -666,7 +718,7 @@ fn a_bad_inertia_that_does_not_move_is_a_warning() {
 
 #[test]
 fn a_moving_inertia_positive_semi_definite_to_rounding_is_a_warning() {
-    use crate::model::LoadedBecause;
+    use crate::model::{Doubt, LoadedBecause};
     use crate::rigid::InertiaDefect;
     // [[½, ½ + 3.5e-8], [½ + 3.5e-8, ½]] has eigenvalues −3.5e-8 and 1 + 3.5e-8; with izz = 1 the
     // largest entry is 1, so λ1 is −3.5e-8 relative.
@@ -681,7 +733,7 @@ fn a_moving_inertia_positive_semi_definite_to_rounding_is_a_warning() {
     let w = only_warning(&r);
     assert_eq!((w.link.as_str(), w.what.as_str()), ("a", "inertia G_1"));
     assert_eq!(w.loaded_because, LoadedBecause::WithinRounding);
-    let InertiaDefect::NotPositiveSemiDefinite { moments: [l1, ..], .. } = w.defect else {
+    let Doubt::Inertia(InertiaDefect::NotPositiveSemiDefinite { moments: [l1, ..], .. }) = w.defect else {
         panic!("{w}")
     };
     assert!((l1 + 3.5e-8).abs() < 1e-12, "{w}");
@@ -689,7 +741,7 @@ fn a_moving_inertia_positive_semi_definite_to_rounding_is_a_warning() {
 
 #[test]
 fn a_triangle_inequality_violation_is_a_warning() {
-    use crate::model::LoadedBecause;
+    use crate::model::{Doubt, LoadedBecause};
     use crate::rigid::InertiaDefect;
     // principal moments 0.1, 0.1, 1: 0.1 + 0.1 < 1 by 0.8
     let xml = robot(&format!(
@@ -701,7 +753,7 @@ fn a_triangle_inequality_violation_is_a_warning() {
     let r = Robot::from_urdf(&xml, None, None).unwrap();
     let w = only_warning(&r);
     assert_eq!((w.link.as_str(), w.loaded_because), ("a", LoadedBecause::NotEnforced));
-    let InertiaDefect::TriangleInequality { shortfall, .. } = w.defect else {
+    let Doubt::Inertia(InertiaDefect::TriangleInequality { shortfall, .. }) = w.defect else {
         panic!("{w}")
     };
     assert_relative_eq!(shortfall, 0.8, epsilon = 1e-12);
