@@ -90,17 +90,17 @@ CH9_11 = {
     "gravity_model": [0, 0, -9.81], "f_tips": np.zeros((5, 6)), "int_res": 2, "X_d": T, "V_d": np.zeros(6),
     "integral": np.zeros(6), "goal": np.zeros(12), "tau_init": np.zeros((3, 6)), "state_weights": np.zeros(12),
     "final_weights": np.ones(12), "torque_weights": np.ones(6), "max_iterations": 2, "tolerance": 1e-6,
-    "integrator": "rk4",
+    "integrator": "rk4", "samples": 1001,
 }
 CH9_11_FUNCS = ["joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path", "path_dynamics",
-                "time_optimal", "integrate_step", "step_derivatives", "simulate_torques", "simulate_controlled",
+                "time_optimal", "time_optimal_check", "integrate_step", "step_derivatives", "simulate_torques", "simulate_controlled",
                 "computed_torque", "simulate_control_book", "task_space_command", "ilqr"]
 OVERRIDES.update({(f, p): v for f in CH9_11_FUNCS for p, v in CH9_11.items()})
 OVERRIDES.update({("simulate_control_book", p): _ROWS for p in ("q_d", "dq_d", "ddq_d")})
 VALID.update({k: v for k, v in CH9_11.items() if k not in VALID})
 # Arguments the signature types (a Robot, a count; float gains of simulate_control_book): other types
 # are a TypeError there.
-TYPED = {"robot", "model", "steps", "int_res", "kp", "ki", "kd", "max_iterations"}
+TYPED = {"robot", "model", "steps", "int_res", "kp", "ki", "kd", "max_iterations", "samples"}
 DYN.update({
     "Tf": 2.0, "t": 0.6, "thetastart": [0.1, 0.2], "thetaend": [0.5, -0.2], "N": 5, "method": 3, "Xstart": T,
     "Xend": T @ T, "eint": [0.1, 0.1, 0.1], "thetalistd": [0.2, 0.2, 0.2], "dthetalistd": [0.1, 0.1, 0.1],
@@ -155,7 +155,7 @@ def test_every_native_function_refuses_garbage_cleanly(name):
                            "l3", "x", "y", "phi", "tolerance")
             if (pname in plain_float and not isinstance(g, float)) or (pname == "name" and not isinstance(g, str)):
                 continue  # h is a float, name a str: other types there are a TypeError from the signature
-            whole = ("robot", "model", "steps", "int_res", "max_iterations")
+            whole = ("robot", "model", "steps", "int_res", "max_iterations", "samples")
             if (pname in TYPED and (pname in whole or not isinstance(g, float))) or (
                     pname in ("kind", "integrator") and not isinstance(g, str)):
                 continue  # typed by the signature

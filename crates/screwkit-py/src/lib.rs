@@ -15,6 +15,7 @@ mod errors;
 mod fast;
 mod ik;
 mod inertia;
+mod input;
 mod interrupt;
 mod mechanisms;
 mod mobile;

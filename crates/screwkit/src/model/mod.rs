@@ -11,12 +11,14 @@ mod dh;
 pub(crate) mod robot;
 pub mod samples;
 pub mod urdf;
+mod warning;
 mod workspace;
 
 pub use crate::rigid::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use builtin::{load, names};
 pub use dh::{DhConvention, DhRow};
-pub use robot::{Doubt, Frame, LoadedBecause, ModelWarning, Robot, RobotDescription, MODEL_TOLERANCE};
+pub use robot::{Frame, Robot, RobotDescription, MODEL_TOLERANCE};
+pub use warning::{Doubt, LoadedBecause, ModelWarning};
 pub(crate) use workspace::DerivativeLink;
 pub use workspace::Workspace;
 

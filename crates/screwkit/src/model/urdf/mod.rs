@@ -153,7 +153,7 @@ pub struct UrdfChain {
 /// the offset. When the followed joint is on the chain too (one coordinate for two chain joints,
 /// e.g. the PR2's gripper finger tips), the two are loaded as independent joints, each with its
 /// own name, coordinate and limits and the `<mimic>` ignored, as Pinocchio loads such a file by
-/// default (`mimic=False`); a [`ModelWarning`](crate::model::ModelWarning) in
+/// default (`mimic=False`); a [`ModelWarning`] in
 /// [`UrdfChain::warnings`] ([`Doubt::MimicOnChain`](crate::model::Doubt::MimicOnChain)) names
 /// the joint, the joint it follows, the multiplier and the offset.
 ///
