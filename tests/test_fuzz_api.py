@@ -719,9 +719,10 @@ def test_the_book_distance_functions_refuse_a_stack_and_match_the_book_on_one_ma
     import modern_robotics as book
 
     n = 3 if "SO3" in function else 4
-    stack = rf"expected one {n}×{n} matrix, got a stack of shape \(2, {n}, {n}\)"
-    with pytest.raises(screwkit.ShapeError, match=stack):
-        getattr(mr, function)(np.stack([np.eye(n), 2.0 * np.eye(n)]))
+    for lead in [(2,), (1,), (3, 2)]:  # a stack of one is a stack too
+        stack = rf"expected one {n}×{n} matrix, got a stack of shape \({', '.join(map(str, lead))}, {n}, {n}\)"
+        with pytest.raises(screwkit.ShapeError, match=stack):
+            getattr(mr, function)(np.broadcast_to(np.eye(n), (*lead, n, n)))
     rng = np.random.default_rng(22)
     for k in range(50):
         mat = rng.normal(size=(n, n))
@@ -729,3 +730,20 @@ def test_the_book_distance_functions_refuse_a_stack_and_match_the_book_on_one_ma
             mat = 1e-4 * mat + (so3.exp(rng.normal(size=3)) if n == 3 else se3.exp(rng.normal(size=6)))
         ours, theirs = getattr(mr, function)(mat), getattr(book, function)(mat)
         assert ours == pytest.approx(theirs, rel=1e-12, abs=1e-15), (k, ours, theirs)
+
+
+@pytest.mark.parametrize("lead", [(1,), (2,)])
+def test_the_book_projection_and_ik_refuse_a_stack_with_a_shape_error(lead: tuple[int, ...]) -> None:
+    # Found by `make fuzz` (150 examples a callable): a stack of one raised IndexError or "not
+    # enough values to unpack", of two numpy's "truth value ... ambiguous"; the book library has
+    # no answer for them either (its functions take one matrix).
+    shape = ", ".join(map(str, lead))
+    with pytest.raises(screwkit.ShapeError, match=rf"^mat: expected shape \(3, 3\), got \({shape}, 3, 3\)"):
+        mr.ProjectToSO3(np.broadcast_to(2.0 * np.eye(3), (*lead, 3, 3)))
+    stack = np.broadcast_to(np.eye(4), (*lead, 4, 4))
+    for ik in (mr.IKinBody, mr.IKinSpace):
+        with pytest.raises(screwkit.ShapeError, match=rf"^M: expected shape \(4, 4\), got \({shape}, 4, 4\)"):
+            ik(SCREWS, stack, T, [0.3, -0.2], 0.01, 0.001)
+        with pytest.raises(screwkit.ShapeError, match=rf"^T: expected shape \(4, 4\), got \({shape}, 4, 4\)"):
+            ik(SCREWS, T, stack, [0.3, -0.2], 0.01, 0.001)
+    assert mr.ProjectToSO3(2.0 * np.eye(3)).tolist() == np.eye(3).tolist()

@@ -403,7 +403,7 @@ def ProjectToSO3(mat: Any) -> np.ndarray:
     [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
     """
     R = _core.so3_project(mat)
-    if _core.so3_orthogonality(mat)[1] >= 0.0:
+    if _measure_one(_core.so3_orthogonality, mat, 3, "mat")[1] >= 0.0:
         return R
     tie = _book_tie(_book.finite(mat, (3, 3), "mat"))
     return R if tie is None else tie
@@ -458,14 +458,23 @@ def DistanceToSE3(mat: Any) -> float:
     return float(error) if det > 0 else _LARGE_DISTANCE
 
 
+def _measure_one(measure: Any, mat: Any, size: int, what: str) -> tuple[float, float]:
+    """(error, det) of ``measure(mat)`` (the core's orthogonality of one matrix); a stack of
+    matrices, which the book's functions do not take, is a ShapeError as a wrong shape is."""
+    pair = np.asarray(measure(mat))
+    if pair.shape != (2,):
+        raise _core.ShapeError(f"{what}: expected shape ({size}, {size}), got {pair.shape[:-1] + (size, size)}")
+    return float(pair[0]), float(pair[1])
+
+
 def _one_matrix(measured: Any, function: str, size: int, batched: str) -> tuple[float, float]:
     """The (error, det) of one matrix; a stack is refused, as the book library's ``if det > 0``
     refuses it (with numpy's "truth value ... ambiguous"), but with a ShapeError that says so."""
-    error, det = measured
-    if np.ndim(error) != 0:
+    pair = np.asarray(measured)  # (error, det) for one matrix, (..., 2) for a stack
+    if pair.shape != (2,):
         raise _core.ShapeError(f"{function}: mat: expected one {size}×{size} matrix, got a stack of shape "
-                               f"{np.shape(error) + (size, size)}; screwkit.{batched} takes stacks")
-    return float(error), float(det)
+                               f"{pair.shape[:-1] + (size, size)}; screwkit.{batched} takes stacks")
+    return float(pair[0]), float(pair[1])
 
 
 def TestIfSO3(mat: Any) -> bool:
@@ -588,7 +597,8 @@ def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: floa
 def _ik(screws: Any, M: Any, T: Any, thetalist0: Any, eomg: float, ev: float, frame: str,
         name: str) -> tuple[np.ndarray, bool]:
     # (the distances computed in the core: the common case stays fast)
-    exact = all(error <= _EXACT and det > 0.0 for error, det in map(_core.se3_orthogonality, (M, T)))
+    measured = (_measure_one(_core.se3_orthogonality, x, 4, what) for x, what in ((M, "M"), (T, "T")))
+    exact = all(error <= _EXACT and det > 0.0 for error, det in measured)
     if exact:
         q, converged, _, _, _ = _core.ik_newton(M, screws, T, thetalist0, eomg, ev, frame)
         return np.array(q), converged
