@@ -93,8 +93,8 @@ CH9_11 = {
     "integrator": "rk4", "samples": 1001,
 }
 CH9_11_FUNCS = ["joint_line_sample", "via_points", "waypoints_sample", "screw_path", "cartesian_path", "path_dynamics",
-                "time_optimal", "time_optimal_check", "integrate_step", "step_derivatives", "simulate_torques", "simulate_controlled",
-                "computed_torque", "simulate_control_book", "task_space_command", "ilqr"]
+                "time_optimal", "time_optimal_check", "integrate_step", "step_derivatives", "simulate_torques",
+                "simulate_controlled", "computed_torque", "simulate_control_book", "task_space_command", "ilqr"]
 OVERRIDES.update({(f, p): v for f in CH9_11_FUNCS for p, v in CH9_11.items()})
 OVERRIDES.update({("simulate_control_book", p): _ROWS for p in ("q_d", "dq_d", "ddq_d")})
 VALID.update({k: v for k, v in CH9_11.items() if k not in VALID})
