@@ -580,3 +580,51 @@ pub(crate) fn lie_rank_tuple<'py>(
 ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
     (r.rank, r.n, r.rank_by_depth.clone(), matrix_to_array(py, &r.vectors)?).into_pyobject(py)
 }
+
+/// One row of numbers into `out` from a 1-D float64 or float32 array of its length (any
+/// strides), or a list or tuple of that many Python numbers; `None` for anything else.
+#[inline(always)]
+pub(crate) fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
+    if crate::fast::row_f64(obj, out).is_some() {
+        return Some(());
+    }
+    // Lists and tuples before numpy's float32 arrays: their checks are one type-flag test each,
+    // and their items are read in place (numpy's typed cast asks for two dtypes first).
+    if let Ok(l) = obj.cast::<pyo3::types::PyList>() {
+        if l.len() != out.len() {
+            return None;
+        }
+        for (o, item) in out.iter_mut().zip(l.iter()) {
+            *o = row_number(&item)?;
+        }
+        return (l.len() == out.len()).then_some(());
+    }
+    if let Ok(t) = obj.cast::<pyo3::types::PyTuple>() {
+        if t.len() != out.len() {
+            return None;
+        }
+        for (o, item) in out.iter_mut().zip(t.iter_borrowed()) {
+            *o = row_number(&item)?;
+        }
+        return Some(());
+    }
+    let x = obj.cast::<numpy::PyArray1<f32>>().ok()?;
+    if numpy::PyUntypedArrayMethods::len(x) != out.len() {
+        return None;
+    }
+    out.iter_mut()
+        .zip(numpy::PyArrayMethods::to_owned_array(x))
+        .for_each(|(o, v)| *o = f64::from(v));
+    Some(())
+}
+
+/// One Python number of a list or tuple: a float, an int or a numpy scalar; not a bool (numpy's
+/// conversion decides what those mean), `None` for anything else.
+#[inline(always)]
+fn row_number(item: &Bound<'_, PyAny>) -> Option<f64> {
+    match item.cast::<pyo3::types::PyFloat>() {
+        Ok(f) => Some(f.value()),
+        Err(_) if item.is_instance_of::<pyo3::types::PyBool>() => None,
+        Err(_) => item.extract::<f64>().ok(),
+    }
+}

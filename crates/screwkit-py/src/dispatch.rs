@@ -11,12 +11,11 @@
 //!
 //! No math here: only shapes, the GIL and which core function runs.
 
-use crate::convert::{slice_to_array, to_array, Input};
+use crate::convert::{read_row, slice_to_array, to_array, Input};
 use crate::errors::{to_py, OrRaise};
 use crate::model::{Kept, PyRobot};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyList, PyTuple};
 use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
 use screwkit::model::{Robot, Workspace};
 use screwkit::Error;
@@ -158,54 +157,6 @@ pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
 
 /// The most inputs a robot method takes per row (q, dq, τ, gravity, a tip wrench, Ȧθ̇).
 const MAX_INPUTS: usize = 6;
-
-/// One row of numbers into `out` from a 1-D float64 or float32 array of its length (any
-/// strides), or a list or tuple of that many Python numbers; `None` for anything else.
-#[inline(always)]
-fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
-    if crate::fast::row_f64(obj, out).is_some() {
-        return Some(());
-    }
-    // Lists and tuples before numpy's float32 arrays: their checks are one type-flag test each,
-    // and their items are read in place (numpy's typed cast asks for two dtypes first).
-    if let Ok(l) = obj.cast::<PyList>() {
-        if l.len() != out.len() {
-            return None;
-        }
-        for (o, item) in out.iter_mut().zip(l.iter()) {
-            *o = number(&item)?;
-        }
-        return (l.len() == out.len()).then_some(());
-    }
-    if let Ok(t) = obj.cast::<PyTuple>() {
-        if t.len() != out.len() {
-            return None;
-        }
-        for (o, item) in out.iter_mut().zip(t.iter_borrowed()) {
-            *o = number(&item)?;
-        }
-        return Some(());
-    }
-    let x = obj.cast::<PyArray1<f32>>().ok()?;
-    if PyUntypedArrayMethods::len(x) != out.len() {
-        return None;
-    }
-    out.iter_mut()
-        .zip(x.to_owned_array())
-        .for_each(|(o, v)| *o = f64::from(v));
-    Some(())
-}
-
-/// One Python number of a list or tuple: a float, an int or a numpy scalar; not a bool (numpy's
-/// conversion decides what those mean), `None` for anything else.
-#[inline(always)]
-fn number(item: &Bound<'_, PyAny>) -> Option<f64> {
-    match item.cast::<PyFloat>() {
-        Ok(f) => Some(f.value()),
-        Err(_) if item.is_instance_of::<PyBool>() => None,
-        Err(_) => item.extract::<f64>().ok(),
-    }
-}
 
 /// Where an argument's values come from.
 #[derive(Clone, Copy)]

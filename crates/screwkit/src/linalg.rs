@@ -2,8 +2,22 @@
 //! (Chapter 2's Pfaffian constraints and Chapter 13's Lie-algebra rank test both use them.)
 
 use crate::error::{Error, Result};
-use crate::kernels::real::fused;
 use nalgebra::DMatrix;
+
+/// a · b + c, fused where the target has FMA (the kernels use it too).
+#[allow(clippy::inline_always)] // one instruction, inside every kernel's innermost loops
+#[inline(always)]
+pub(crate) fn fused(a: f64, b: f64, c: f64) -> f64 {
+    // Without FMA in the target, `mul_add` is a call into libm: far slower than two operations.
+    #[cfg(target_feature = "fma")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        a * b + c
+    }
+}
 
 /// Up to this size the dense routines run on fixed-size arrays, one copy per size, which the
 /// compiler unrolls and keeps in vector registers: on the UR5 the general loops took half of the

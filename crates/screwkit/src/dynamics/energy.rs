@@ -102,14 +102,24 @@ mod tests {
             .iter()
             .map(|n| load(n).unwrap())
             .collect();
-        robots.extend([mixed_robot(), sliding_first_robot(), random_chain(1), random_chain(9), random_chain(40)]);
+        robots.extend([
+            mixed_robot(),
+            sliding_first_robot(),
+            random_chain(1),
+            random_chain(9),
+            random_chain(40),
+        ]);
         for r in robots {
             assert!(r.dynamics_model().unwrap().kernel.is_some(), "{}", r.name());
             for seed in [0.3, 1.1, 2.9] {
                 let (q, _, _) = state(r.dof(), seed);
                 let fast = r.potential_energy(&q, &G).unwrap();
                 let book = r.potential_energy_book(&q, &G).unwrap();
-                assert!((fast - book).abs() <= 1e-12 * book.abs().max(1.0), "{}: {fast} vs {book}", r.name());
+                assert!(
+                    (fast - book).abs() <= 1e-12 * book.abs().max(1.0),
+                    "{}: {fast} vs {book}",
+                    r.name()
+                );
             }
         }
     }

@@ -29,7 +29,7 @@ pub(crate) mod cpu;
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
 mod motions;
-pub(crate) mod real;
+mod real;
 pub(crate) mod rigid_inertia;
 pub(crate) mod simd;
 mod sincos;

@@ -81,18 +81,7 @@ impl Real for f64 {
     }
 }
 
-#[inline(always)]
-pub(crate) fn fused(a: f64, b: f64, c: f64) -> f64 {
-    // Without FMA in the target, `mul_add` is a call into libm: far slower than two operations.
-    #[cfg(target_feature = "fma")]
-    {
-        a.mul_add(b, c)
-    }
-    #[cfg(not(target_feature = "fma"))]
-    {
-        a * b + c
-    }
-}
+pub(crate) use crate::linalg::fused;
 
 /// N states side by side, one per lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
