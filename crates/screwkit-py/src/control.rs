@@ -76,21 +76,12 @@ pub(crate) fn step_derivatives<'py>(
         Arg::shared(gravity, "gravity", &screwkit::dynamics::DEFAULT_GRAVITY),
         Arg::shared(f_tip, "f_tip", &[0.0; 6]),
     ];
-    let method = Method::new(&[2 * n * 3 * n], move |r, _, x, out| {
+    let method = Method::new(&[2 * n * 3 * n], move |r, ws, x, out| {
         let g = nalgebra::Vector3::new(x[3][0], x[3][1], x[3][2]);
         let f = Wrench::from_vector(&Vector6::from_column_slice(x[4]));
-        let (a, b) = ctl::step_derivatives(r, x[0], x[1], x[2], &g, &f, dt, integ)?;
         // Row-major A, then row-major B.
         let (oa, ob) = out.split_at_mut(4 * n * n);
-        for i in 0..2 * n {
-            for k in 0..2 * n {
-                oa[i * 2 * n + k] = a[(i, k)];
-            }
-            for k in 0..n {
-                ob[i * n + k] = b[(i, k)];
-            }
-        }
-        Ok(())
+        ctl::step_derivatives_into(r, ws, x[0], x[1], x[2], &g, &f, dt, integ, oa, ob)
     });
     let flat = robot.call(py, args, method)?;
     crate::dynamics::split(py, &flat, &[2 * n, 2 * n], &[2 * n, n])

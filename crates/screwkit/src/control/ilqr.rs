@@ -20,7 +20,7 @@
 //! `tolerance` relative, or after `max_iterations`.
 
 use super::integrate::{check_dt, step, Integrator};
-use super::linearize::step_derivatives;
+use super::linearize::step_derivatives_with;
 use crate::error::{Error, Result};
 use crate::model::Robot;
 use crate::rigid::Wrench;
@@ -296,19 +296,23 @@ pub fn ilqr(
         // The steps' linearisations about the current trajectory, in parallel.
         let lin: Vec<(DMatrix<f64>, DMatrix<f64>)> = (0..steps)
             .into_par_iter()
-            .map(|k| {
-                let x = &xs[k * nx..(k + 1) * nx];
-                step_derivatives(
-                    robot,
-                    &x[..n],
-                    &x[n..],
-                    &u[k * n..(k + 1) * n],
-                    &problem.gravity,
-                    &Wrench::default(),
-                    problem.dt,
-                    problem.integrator,
-                )
-            })
+            .map_init(
+                || robot.workspace(),
+                |ws, k| {
+                    let x = &xs[k * nx..(k + 1) * nx];
+                    step_derivatives_with(
+                        robot,
+                        ws,
+                        &x[..n],
+                        &x[n..],
+                        &u[k * n..(k + 1) * n],
+                        &problem.gravity,
+                        &Wrench::default(),
+                        problem.dt,
+                        problem.integrator,
+                    )
+                },
+            )
             .collect::<Result<_>>()?;
         report(iterations, cost)?;
         // Backward, with μ raised until every Q_uu + μ1 is positive definite.

@@ -17,33 +17,6 @@ use crate::model::Robot;
 use crate::rigid::Wrench;
 use nalgebra::{DMatrix, Vector3};
 
-/// F at the state (θ, θ̇) and its Jacobian [F_x F_u] (2n × 3n).
-fn stage(
-    robot: &Robot,
-    ws: &mut crate::model::Workspace,
-    q: &[f64],
-    dq: &[f64],
-    tau: &[f64],
-    gravity: &Vector3<f64>,
-    f_tip: &Wrench,
-) -> Result<(Vec<f64>, DMatrix<f64>)> {
-    let n = q.len();
-    let (mut ddq, mut a, mut b, mut minv) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
-    robot.forward_dynamics_derivatives_into(ws, q, dq, tau, gravity, f_tip, &mut ddq, &mut a, &mut b, &mut minv)?;
-    let mut d = DMatrix::zeros(2 * n, 3 * n);
-    for i in 0..n {
-        d[(i, n + i)] = 1.0;
-        for k in 0..n {
-            d[(n + i, k)] = a[i * n + k];
-            d[(n + i, n + k)] = b[i * n + k];
-            d[(n + i, 2 * n + k)] = minv[i * n + k];
-        }
-    }
-    let mut f = dq.to_vec();
-    f.extend_from_slice(&ddq);
-    Ok((f, d))
-}
-
 /// The linearisation (A, B) of one step of `integrator` of length `dt` from the state (θ, θ̇)
 /// under the torques τ (held over the step), gravity and the tip wrench as in
 /// [`super::step`]: A (2n × 2n) = ∂x'/∂x and B (2n × n) = ∂x'/∂τ with x = (θ, θ̇) stacked.
@@ -83,59 +56,220 @@ pub fn step_derivatives(
     dt: f64,
     integrator: Integrator,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
-    check_dt(dt)?;
-    let n = robot.dof();
-    let mut ws = robot.workspace();
-    // ∂x/∂(x, u) = [1 0].
-    let mut base = DMatrix::zeros(2 * n, 3 * n);
-    for i in 0..2 * n {
-        base[(i, i)] = 1.0;
-    }
-    let total = match integrator {
-        Integrator::Euler => {
-            let (_, d) = stage(robot, &mut ws, q, dq, tau, gravity, f_tip)?;
-            &base + d * dt
-        }
-        Integrator::SemiImplicitEuler => {
-            let (_, d) = stage(robot, &mut ws, q, dq, tau, gravity, f_tip)?;
-            let mut t = &base + d * dt;
-            // θ' = θ + dt θ̇': the θ rows plus dt times the θ̇' rows.
-            let velocity = t.rows(n, n).into_owned();
-            let mut position = t.rows_mut(0, n);
-            position.copy_from(&(base.rows(0, n) + velocity * dt));
-            t
-        }
-        Integrator::Rk4 => {
-            let offset =
-                |x: &[f64], k: &[f64], h: f64| -> Vec<f64> { x.iter().zip(k).map(|(a, b)| a + h * b).collect() };
-            let (k1, d1) = stage(robot, &mut ws, q, dq, tau, gravity, f_tip)?;
-            // Stage i's state x + h k_{i−1}: θ = θ + h v_{i−1}, θ̇ = θ̇ + h a_{i−1}, as `step` forms it.
-            let at = |k: &[f64], h: f64| (offset(q, &k[..n], h), offset(dq, &k[n..], h));
-            let (q2, v2) = at(&k1, dt / 2.0);
-            let (k2, f2) = stage(robot, &mut ws, &q2, &v2, tau, gravity, f_tip)?;
-            let d2 = chain(&f2, &base, &d1, dt / 2.0, n);
-            let (q3, v3) = at(&k2, dt / 2.0);
-            let (k3, f3) = stage(robot, &mut ws, &q3, &v3, tau, gravity, f_tip)?;
-            let d3 = chain(&f3, &base, &d2, dt / 2.0, n);
-            let (q4, v4) = at(&k3, dt);
-            let (_, f4) = stage(robot, &mut ws, &q4, &v4, tau, gravity, f_tip)?;
-            let d4 = chain(&f4, &base, &d3, dt, n);
-            &base + (d1 + (d2 + d3) * 2.0 + d4) * (dt / 6.0)
-        }
-    };
+    step_derivatives_with(
+        robot,
+        &mut robot.workspace(),
+        q,
+        dq,
+        tau,
+        gravity,
+        f_tip,
+        dt,
+        integrator,
+    )
+}
+
+/// [`step_derivatives`] on a kept workspace (iLQR's linearisations, one workspace per thread).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn step_derivatives_with(
+    robot: &Robot,
+    ws: &mut crate::model::Workspace,
+    q: &[f64],
+    dq: &[f64],
+    tau: &[f64],
+    gravity: &Vector3<f64>,
+    f_tip: &Wrench,
+    dt: f64,
+    integrator: Integrator,
+) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let total = linearize(robot, ws, q, dq, tau, gravity, f_tip, dt, integrator)?;
+    let (n, w) = (robot.dof(), 3 * robot.dof());
     Ok((
-        total.columns(0, 2 * n).into_owned(),
-        total.columns(2 * n, n).into_owned(),
+        DMatrix::from_fn(2 * n, 2 * n, |i, k| total[i * w + k]),
+        DMatrix::from_fn(2 * n, n, |i, k| total[i * w + 2 * n + k]),
     ))
 }
 
-/// D = F_x (base + h D_prev) + [0 F_u]: the Jacobian of F at a stage x + h k_prev.
-fn chain(f: &DMatrix<f64>, base: &DMatrix<f64>, prev: &DMatrix<f64>, h: f64, n: usize) -> DMatrix<f64> {
-    let fx = f.columns(0, 2 * n);
-    let mut d = fx * (base + prev * h);
-    let mut u = d.columns_mut(2 * n, n);
-    u += f.columns(2 * n, n);
-    d
+/// [`step_derivatives`] on a kept workspace, into `a` (2n × 2n) and `b` (2n × n), both
+/// row-major: for loops and batches of states, which then allocate no workspace per state.
+///
+/// # Errors
+/// As [`super::step`]; [`crate::Error::Shape`] unless `a` has 4n² entries and `b` 2n².
+#[allow(clippy::too_many_arguments)] // the state, the inputs, how to step, and the outputs
+pub fn step_derivatives_into(
+    robot: &Robot,
+    ws: &mut crate::model::Workspace,
+    q: &[f64],
+    dq: &[f64],
+    tau: &[f64],
+    gravity: &Vector3<f64>,
+    f_tip: &Wrench,
+    dt: f64,
+    integrator: Integrator,
+    a: &mut [f64],
+    b: &mut [f64],
+) -> Result<()> {
+    let n = robot.dof();
+    for (what, out, len) in [("A", &*a, 4 * n * n), ("B", &*b, 2 * n * n)] {
+        if out.len() != len {
+            return Err(crate::Error::Shape {
+                what,
+                expected: format!("{len} values"),
+                got: format!("{} values", out.len()),
+            });
+        }
+    }
+    let total = linearize(robot, ws, q, dq, tau, gravity, f_tip, dt, integrator)?;
+    for (i, row) in total.chunks_exact(3 * n).enumerate() {
+        a[i * 2 * n..(i + 1) * 2 * n].copy_from_slice(&row[..2 * n]);
+        b[i * n..(i + 1) * n].copy_from_slice(&row[2 * n..]);
+    }
+    Ok(())
+}
+
+/// One stage's F = (θ̇, θ̈) and the blocks of its Jacobian: θ̈ into `ddq`, ∂θ̈/∂θ, ∂θ̈/∂θ̇ and
+/// M⁻¹ (n × n each, row-major) into `fa`, `fb`, `fm`.
+struct Stage {
+    ddq: Vec<f64>,
+    fa: Vec<f64>,
+    fb: Vec<f64>,
+    fm: Vec<f64>,
+}
+
+impl Stage {
+    fn new(n: usize) -> Self {
+        Self {
+            ddq: vec![0.0; n],
+            fa: vec![0.0; n * n],
+            fb: vec![0.0; n * n],
+            fm: vec![0.0; n * n],
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn at(
+        &mut self,
+        robot: &Robot,
+        ws: &mut crate::model::Workspace,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: &Vector3<f64>,
+        f_tip: &Wrench,
+    ) -> Result<()> {
+        robot.forward_dynamics_derivatives_into(
+            ws,
+            q,
+            dq,
+            tau,
+            gravity,
+            f_tip,
+            &mut self.ddq,
+            &mut self.fa,
+            &mut self.fb,
+            &mut self.fm,
+        )
+    }
+
+    /// D = F_x Y + [0 F_u] (2n × 3n, row-major) for Y (2n × 3n): with F_x = [[0, 1],
+    /// [∂θ̈/∂θ, ∂θ̈/∂θ̇]], D's θ rows are Y's θ̇ rows and its θ̇ rows [∂θ̈/∂θ ∂θ̈/∂θ̇] Y, half the
+    /// product of the whole F_x.
+    fn jacobian_times(&self, y: &[f64], d: &mut [f64], n: usize) {
+        let w = 3 * n;
+        d[..n * w].copy_from_slice(&y[n * w..2 * n * w]);
+        for i in 0..n {
+            let row = &mut d[(n + i) * w..(n + i + 1) * w];
+            row.fill(0.0);
+            for k in 0..n {
+                let (a, b) = (self.fa[i * n + k], self.fb[i * n + k]);
+                let (yq, yv) = (&y[k * w..(k + 1) * w], &y[(n + k) * w..(n + k + 1) * w]);
+                for ((r, p), v) in row.iter_mut().zip(yq).zip(yv) {
+                    *r = fused(b, *v, fused(a, *p, *r));
+                }
+            }
+            for (r, m) in row[2 * n..].iter_mut().zip(&self.fm[i * n..(i + 1) * n]) {
+                *r += m;
+            }
+        }
+    }
+}
+
+/// a · b + c, fused where the target has FMA.
+fn fused(a: f64, b: f64, c: f64) -> f64 {
+    crate::linalg::fused(a, b, c)
+}
+
+/// [∂x'/∂x ∂x'/∂u] (2n × 3n, row-major) of one step (see [`step_derivatives`]), on flat buffers
+/// allocated once per call.
+#[allow(clippy::too_many_arguments)]
+fn linearize(
+    robot: &Robot,
+    ws: &mut crate::model::Workspace,
+    q: &[f64],
+    dq: &[f64],
+    tau: &[f64],
+    gravity: &Vector3<f64>,
+    f_tip: &Wrench,
+    dt: f64,
+    integrator: Integrator,
+) -> Result<Vec<f64>> {
+    check_dt(dt)?;
+    let n = robot.dof();
+    let w = 3 * n;
+    // ∂x/∂(x, u) = [1 0], the identity on the state's 2n columns.
+    let mut base = vec![0.0; 2 * n * w];
+    for i in 0..2 * n {
+        base[i * w + i] = 1.0;
+    }
+    let mut f = Stage::new(n);
+    f.at(robot, ws, q, dq, tau, gravity, f_tip)?;
+    let mut d = vec![0.0; 2 * n * w];
+    f.jacobian_times(&base, &mut d, n);
+    let mut total = base.clone();
+    match integrator {
+        Integrator::Euler => {
+            for (t, x) in total.iter_mut().zip(&d) {
+                *t += x * dt;
+            }
+        }
+        Integrator::SemiImplicitEuler => {
+            for (t, x) in total.iter_mut().zip(&d) {
+                *t += x * dt;
+            }
+            // θ' = θ + dt θ̇': the θ rows plus dt times the θ̇' rows.
+            let (position, velocity) = total.split_at_mut(n * w);
+            for ((p, b), v) in position.iter_mut().zip(&base[..n * w]).zip(velocity.iter()) {
+                *p = b + v * dt;
+            }
+        }
+        Integrator::Rk4 => {
+            // Σ w_i D_i with the weights 1, 2, 2, 1; stage i's state x + h k_{i−1}, its Jacobian
+            // D_i = F_x(x_i) (base + h D_{i−1}) + [0 F_u(x_i)].
+            let mut sum = d.clone();
+            let (mut y, mut qs, mut vs) = (vec![0.0; 2 * n * w], vec![0.0; n], vec![0.0; n]);
+            let mut k_prev = [dq.to_vec(), f.ddq.clone()];
+            for (h, weight) in [(dt / 2.0, 2.0), (dt / 2.0, 2.0), (dt, 1.0)] {
+                // θ = θ + h v_{i−1}, θ̇ = θ̇ + h a_{i−1}, as `step` forms it.
+                for i in 0..n {
+                    qs[i] = q[i] + h * k_prev[0][i];
+                    vs[i] = dq[i] + h * k_prev[1][i];
+                }
+                f.at(robot, ws, &qs, &vs, tau, gravity, f_tip)?;
+                for ((yy, b), x) in y.iter_mut().zip(&base).zip(&d) {
+                    *yy = b + x * h;
+                }
+                f.jacobian_times(&y, &mut d, n);
+                for (s, x) in sum.iter_mut().zip(&d) {
+                    *s += weight * x;
+                }
+                k_prev = [vs.clone(), f.ddq.clone()];
+            }
+            for (t, s) in total.iter_mut().zip(&sum) {
+                *t += s * (dt / 6.0);
+            }
+        }
+    }
+    Ok(total)
 }
 
 #[cfg(test)]
@@ -180,6 +314,53 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_into_form_equals_the_allocating_one_on_a_kept_workspace() {
+        let g = Vector3::new(0.0, 0.0, -9.81);
+        let r = load("ur5").unwrap();
+        let mut ws = r.workspace();
+        let (mut a, mut b) = (vec![0.0; 144], vec![0.0; 72]);
+        for k in 0..3 {
+            let q: Vec<f64> = (0..6).map(|i| (0.9 * f64::from(i) + f64::from(k)).sin()).collect();
+            let dq: Vec<f64> = q.iter().map(|x| x.cos()).collect();
+            let tau: Vec<f64> = q.iter().map(|x| 3.0 * x).collect();
+            for integ in [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4] {
+                let (ea, eb) = step_derivatives(&r, &q, &dq, &tau, &g, &Wrench::default(), 0.01, integ).unwrap();
+                step_derivatives_into(
+                    &r,
+                    &mut ws,
+                    &q,
+                    &dq,
+                    &tau,
+                    &g,
+                    &Wrench::default(),
+                    0.01,
+                    integ,
+                    &mut a,
+                    &mut b,
+                )
+                .unwrap();
+                assert_eq!(DMatrix::from_row_slice(12, 12, &a), ea, "{integ:?}");
+                assert_eq!(DMatrix::from_row_slice(12, 6, &b), eb, "{integ:?}");
+            }
+        }
+        let err = step_derivatives_into(
+            &r,
+            &mut ws,
+            &[0.0; 6],
+            &[0.0; 6],
+            &[0.0; 6],
+            &g,
+            &Wrench::default(),
+            0.01,
+            Integrator::Rk4,
+            &mut a,
+            &mut b[..71],
+        )
+        .unwrap_err();
+        assert!(matches!(err, crate::Error::Shape { what: "B", .. }), "{err:?}");
     }
 
     #[test]

@@ -13,7 +13,7 @@ mod task_space;
 pub use ilqr::{ilqr, IlqrProblem, IlqrResult, ILQR_MAX_ITERATIONS, ILQR_TOLERANCE};
 pub use integrate::{step, Integrator};
 pub use joint_space::{computed_torque, computed_torque_book, ComputedTorque, Gains, Pid, Reference};
-pub use linearize::step_derivatives;
+pub use linearize::{step_derivatives, step_derivatives_into};
 pub use simulate::{
     simulate, simulate_control_book, simulate_control_book_checked, simulate_partial, Divergence, Progress, Simulation,
     Torques, DIVERGENCE_BOUND,
