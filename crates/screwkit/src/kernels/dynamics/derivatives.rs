@@ -298,7 +298,8 @@ impl DynamicsChain {
 
 /// From this many joints on, the backward pass writes the outputs row by row from `columns`
 /// (vector lanes along the rows); below it, column by column from the per-link scratch, which
-/// is faster for short rows (the UR5: 0.92 against 1.11 µs for the forward derivatives; even at n = 12).
+/// is faster for short rows (UR5: 0.92 against 1.11 µs for the forward derivatives; at n = 12
+/// the two are even).
 const ROWS_MIN: usize = 12;
 
 /// The rows per component of `columns` in [`DynamicsChain::derivatives_backward`]: S, ΔV, a,
