@@ -198,6 +198,25 @@ def test_a_list_that_is_not_numbers_still_gets_the_general_message() -> None:
         robot.gravity_forces(np.zeros(6, dtype=complex))
     # a bool list goes through numpy's conversion, as before
     assert same(robot.gravity_forces([True, False] * 3), robot.gravity_forces([1.0, 0.0] * 3))
+    # an int too large for a float is refused, as numpy's conversion refuses it
+    with pytest.raises(screwkit.ScrewkitError, match="too large"):
+        robot.gravity_forces([10**400] + [0.0] * 5)
+
+
+def test_lists_of_every_kind_of_number_read_as_numpy_converts_them() -> None:
+    class Float(float):
+        pass
+
+    class List(list):
+        pass
+
+    robot = screwkit.robots.load("ur5")
+    q = [0.5, -1.25, 2.0**60, 3, -(2**53) - 1, 1e-300]
+    expected = robot.inverse_dynamics(np.array(q, dtype=float), np.array(q[::-1], dtype=float), np.ones(6),
+                                      gravity=G)
+    for given in (q, tuple(q), List(q), [Float(x) for x in q], [np.float64(x) for x in q]):
+        got = robot.inverse_dynamics(given, list(reversed(q)), (1, 1, 1, 1, 1, 1), gravity=G.tolist())
+        assert same(got, expected), type(given)
 
 
 def test_the_native_timer_measures_the_core_inside_one_call_and_leaves_calls_alone() -> None:

@@ -585,11 +585,12 @@ pub(crate) fn lie_rank_tuple<'py>(
 /// strides), or a list or tuple of that many Python numbers; `None` for anything else.
 #[inline(always)]
 pub(crate) fn read_row(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
-    if crate::fast::row_f64(obj, out).is_some() {
+    if crate::fast::row_f64(obj, out).is_some() || crate::fast::row_sequence(obj, out).is_some() {
         return Some(());
     }
-    // Lists and tuples before numpy's float32 arrays: their checks are one type-flag test each,
-    // and their items are read in place (numpy's typed cast asks for two dtypes first).
+    // Lists and tuples of other numbers (numpy scalars, subclasses of float) before numpy's
+    // float32 arrays: their checks are one type-flag test each, and their items are read in
+    // place (numpy's typed cast asks for two dtypes first).
     if let Ok(l) = obj.cast::<pyo3::types::PyList>() {
         if l.len() != out.len() {
             return None;

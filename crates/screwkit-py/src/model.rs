@@ -30,7 +30,7 @@ pub(crate) struct PyRobot {
     pub(crate) inner: Arc<Robot>,
     /// A workspace and buffers kept for single calls (building a workspace costs more than a
     /// small robot's dynamics; zeroing or allocating fresh buffers, a tenth of it).
-    scratch: std::sync::Mutex<Option<Kept>>,
+    scratch: crate::fast::TryCell<Option<Kept>>,
 }
 
 impl PyRobot {
@@ -47,7 +47,7 @@ impl PyRobot {
     pub(crate) fn of(inner: Arc<Robot>) -> Self {
         PyRobot {
             inner,
-            scratch: std::sync::Mutex::new(None),
+            scratch: crate::fast::TryCell::new(None),
         }
     }
 
@@ -55,10 +55,11 @@ impl PyRobot {
     /// fresh ones while another thread, or a call re-entered from Python, holds them.
     #[inline]
     pub(crate) fn with_kept<T>(&self, f: impl FnOnce(&mut Kept) -> T) -> T {
-        match self.scratch.try_lock() {
-            Ok(mut kept) => f(kept.get_or_insert_with(|| Kept::new(&self.inner))),
-            Err(_) => f(&mut Kept::new(&self.inner)),
-        }
+        let mut f = Some(f);
+        let kept = self
+            .scratch
+            .try_with(|kept| (f.take().expect("not called yet"))(kept.get_or_insert_with(|| Kept::new(&self.inner))));
+        kept.unwrap_or_else(|| (f.take().expect("not called yet"))(&mut Kept::new(&self.inner)))
     }
 }
 

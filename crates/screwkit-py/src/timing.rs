@@ -5,13 +5,18 @@
 //!
 //! While it runs, the single-call path of `dispatch` repeats the method's row form (the core's
 //! `_into` call on the kept workspace, after the arguments are read and checked) `repeat` times
-//! under a clock before computing the result as usual; otherwise the path reads one thread-local
-//! counter, zero.
+//! under a clock before computing the result as usual; otherwise the path reads one global
+//! counter of timings under way, zero (a thread-local read costs a call into the dynamic
+//! loader's `__tls_get_addr` in a shared library).
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+
+/// `_native_ns` calls under way on any thread: while zero, no thread-local is read.
+static TIMINGS: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
     /// Repetitions asked of the next single call on this thread (0: none).
@@ -23,6 +28,9 @@ thread_local! {
 /// Runs `row` once, after `REPEAT` timed repetitions when a timing was asked for.
 #[inline(always)]
 pub(crate) fn run_row<E>(mut row: impl FnMut() -> Result<(), E>) -> Result<(), E> {
+    if TIMINGS.load(Ordering::Relaxed) == 0 {
+        return row();
+    }
     let repeat = REPEAT.with(Cell::get);
     if repeat > 0 {
         let start = Instant::now();
@@ -47,7 +55,9 @@ fn _native_ns(
 ) -> PyResult<f64> {
     NANOS.with(|n| n.set(f64::NAN));
     REPEAT.with(|r| r.set(repeat));
+    TIMINGS.fetch_add(1, Ordering::Relaxed);
     let called = f.call(args, kwargs);
+    TIMINGS.fetch_sub(1, Ordering::Relaxed);
     REPEAT.with(|r| r.set(0));
     called?;
     Ok(NANOS.with(Cell::get))
