@@ -196,7 +196,18 @@ pub type Result<T> = std::result::Result<T, Error>;
 /// assert!(ensure_finite("x", &[1.0, 2.0]).is_ok());
 /// assert!(matches!(ensure_finite("x", &[1.0, f64::NAN]), Err(Error::NonFinite { index: 1, .. })));
 /// ```
+#[inline]
 pub fn ensure_finite(what: &'static str, values: &[f64]) -> Result<()> {
+    // Every value at once, without a branch per value (the compiler vectorises the fold of the
+    // exponent tests); the first offender is looked for only when there is one. A value is not
+    // finite exactly when its exponent bits are all ones.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    if !values
+        .iter()
+        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+    {
+        return Ok(());
+    }
     match values.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(index) => Err(Error::NonFinite {

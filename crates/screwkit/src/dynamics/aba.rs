@@ -29,7 +29,7 @@ impl Robot {
         let n = self.dof();
         let mut ddq = DVector::zeros(n);
         let d = self.check_state(
-            [("q", q), ("dq", dq), ("tau", tau)],
+            &[("q", q), ("dq", dq), ("tau", tau)],
             gravity,
             f_tip,
             ("ddq", ddq.as_slice()),
@@ -86,7 +86,7 @@ impl Robot {
         f_tip: &Wrench,
         ddq: &mut [f64],
     ) -> Result<()> {
-        let d = self.check_state([("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
+        let d = self.check_state(&[("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
         if let Some(kernel) = &d.kernel {
             Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq)
         } else {

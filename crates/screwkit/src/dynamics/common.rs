@@ -102,17 +102,17 @@ impl Robot {
         self.check_joints(what, x)
     }
 
-    /// The checks of the state-taking dynamics calls: three joint vectors, gravity, the tip wrench
-    /// and an output of n entries; returns the dynamics model.
+    /// The checks of the state-taking dynamics calls: joint vectors (θ, θ̇, θ̈ or τ, as the call
+    /// takes them), gravity, the tip wrench and an output of n entries; returns the dynamics model.
     pub(super) fn check_state(
         &self,
-        inputs: [(&'static str, &[f64]); 3],
+        inputs: &[(&'static str, &[f64])],
         gravity: &Vector3<f64>,
         f_tip: &Wrench,
         output: (&'static str, &[f64]),
     ) -> Result<&DynamicsModel> {
         let d = self.dynamics_model()?;
-        for (what, x) in inputs {
+        for &(what, x) in inputs {
             self.check_vector(what, x)?;
         }
         ensure_finite("gravity", gravity.as_slice())?;

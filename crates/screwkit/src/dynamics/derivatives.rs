@@ -155,7 +155,12 @@ impl Robot {
         m: &mut [f64],
     ) -> Result<()> {
         let n = self.dof();
-        let d = self.check_state([("q", q), ("dq", dq), ("ddq", ddq)], gravity, f_tip, ("tau", &ws.zeros))?;
+        let d = self.check_state(
+            &[("q", q), ("dq", dq), ("ddq", ddq)],
+            gravity,
+            f_tip,
+            ("tau", &ws.zeros),
+        )?;
         check_square("dtau_dq", n, dtau_dq)?;
         check_square("dtau_ddq", n, dtau_ddq)?;
         check_square("M", n, m)?;
@@ -320,7 +325,7 @@ impl Robot {
         check_square("dddq_dq", n, dddq_dq)?;
         check_square("dddq_ddq", n, dddq_ddq)?;
         check_square("Minv", n, minv)?;
-        let d = self.check_state([("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
+        let d = self.check_state(&[("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
         match &d.kernel {
             Some(kernel) => {
                 Self::forward_derivatives_kernel(kernel, ws, q, dq, tau, gravity, f_tip, ddq, dddq_dq, dddq_ddq, minv)

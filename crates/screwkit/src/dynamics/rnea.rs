@@ -69,7 +69,7 @@ impl Robot {
         f_tip: &Wrench,
         tau: &mut [f64],
     ) -> Result<()> {
-        let d = self.check_state([("q", q), ("dq", dq), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
+        let d = self.check_state(&[("q", q), ("dq", dq), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
         // In joint-aligned frames when the chain has them (crate::kernels::dynamics): τ does not
         // depend on the link frames, and there the joint transforms are cheap.
         if let Some(kernel) = &d.kernel {
@@ -158,7 +158,7 @@ impl Robot {
         tau: &mut [f64],
     ) -> Result<()> {
         if dq.is_none() {
-            let d = self.check_state([("q", q), ("dq", zeros), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
+            let d = self.check_state(&[("q", q), ("dq", zeros), ("ddq", ddq)], gravity, f_tip, ("tau", tau))?;
             if let Some(kernel) = &d.kernel {
                 let f = crate::kernels::dynamics::six_of(f_tip);
                 let g = [gravity.x, gravity.y, gravity.z];
@@ -200,7 +200,16 @@ impl Robot {
         gravity: &Vector3<f64>,
         g: &mut [f64],
     ) -> Result<()> {
-        self.inverse_dynamics_parts(ws, q, None, None, gravity, &Wrench::default(), g)
+        let d = self.check_state(&[("q", q)], gravity, &Wrench::default(), ("g", g))?;
+        match &d.kernel {
+            // Gravity's own pass: every link's acceleration is gravity's alone.
+            Some(kernel) => {
+                let gv = [gravity.x, gravity.y, gravity.z];
+                kernel.gravity_torques(q, gv, &mut ws.motions, &mut ws.rnea, g);
+                Ok(())
+            }
+            None => self.inverse_dynamics_parts(ws, q, None, None, gravity, &Wrench::default(), g),
+        }
     }
 
     /// The gravity torques g(θ) (allocating; see [`Robot::gravity_forces_into`]).

@@ -264,6 +264,40 @@ fn the_aligned_fast_paths_equal_the_general_ones_to_1e12() {
     }
 }
 
+#[test]
+fn gravity_torques_equal_newton_euler_at_rest_in_value() {
+    let mut robots: Vec<Robot> = ["ur5", "panda", "three_link", "planar_3r"]
+        .map(|n| load(n).unwrap())
+        .into();
+    robots.extend([mixed_robot(), sliding_first_robot(), random_chain(3), random_chain(20)]);
+    for robot in robots {
+        let (name, n) = (robot.name.clone(), robot.dof());
+        let kernel = robot.dynamics.as_ref().unwrap().kernel.as_ref().unwrap();
+        let (mut motions, mut scratch) = (vec![[0.0; 3]; n], vec![[0.0; 6]; n]);
+        let (mut rest, mut gravity_only) = (vec![0.0; n], vec![0.0; n]);
+        for k in 0..20 {
+            let q: Vec<f64> = (0..n)
+                .map(|i| (0.7 * f64::from(k) + 1.3 * i as f64).sin() * 3.0)
+                .collect();
+            let g = [0.3, -0.2 * f64::from(k % 3), -9.81];
+            // `==`: equal in value, only the sign of a zero may differ.
+            kernel.rnea_at_rest(
+                &q,
+                &vec![0.0; n],
+                g,
+                &[[0.0; 3]; 2],
+                &mut motions,
+                &mut scratch,
+                &mut rest,
+            );
+            kernel.gravity_torques(&q, g, &mut motions, &mut scratch, &mut gravity_only);
+            assert_eq!(gravity_only, rest, "{name}: gravity torques");
+            let public = robot.gravity_forces(&q, &Vector3::new(g[0], g[1], g[2])).unwrap();
+            assert_eq!(gravity_only.as_slice(), public.as_slice(), "{name}: gravity_forces");
+        }
+    }
+}
+
 // 2. Vector form = generic kernel.
 
 /// Robots with revolute, prismatic, helical and unnormalised joints, and chains longer than

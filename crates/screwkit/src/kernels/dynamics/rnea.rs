@@ -1,7 +1,8 @@
 //! Newton-Euler inverse dynamics (MR §8.3.2) on the compiled chain.
 
 use super::spatial6::{
-    ad_joint, ad_joint_t, ad_k_t, ad_v_axis, add3, add_axis, cross, dot_axis, inertia_times, Six, V3,
+    ad_joint, ad_joint_t, ad_k_t, ad_v_axis, add3, add_axis, cross, cross_c, dot_axis, inertia_times, rot, turn_fwd,
+    Six, V3,
 };
 use super::DynamicsChain;
 use crate::kernels::Real;
@@ -42,6 +43,48 @@ impl DynamicsChain {
         tau: &mut [S],
     ) {
         self.newton_euler::<false, S>(q, &[], ddq, gravity, f_tip, motions, scratch, tau);
+    }
+
+    /// The gravity torques g(θ) into `tau`: Newton-Euler at rest with θ̈ = 0 and no tip wrench.
+    /// Every link's acceleration is then gravity's alone, (0, a_i) with a_i = R_iᵀ(−g): its angular
+    /// part stays zero through the joints, so the forward pass turns one 3-vector per joint (no
+    /// shift: p × Rω = 0) and each link's wrench G_i(0, a_i) is (b_i × a_i, m_i a_i). The same
+    /// operations as [`DynamicsChain::rnea_at_rest`] with θ̈ = 0 and a zero tip wrench on what is
+    /// not zero, so equal to it in value (only the sign of a zero may differ).
+    #[inline(always)]
+    pub(crate) fn gravity_torques<S: Real>(
+        &self,
+        q: &[S],
+        gravity: V3<S>,
+        motions: &mut [[S; 3]],
+        scratch: &mut [[S; 6]],
+        tau: &mut [S],
+    ) {
+        S::fill_motions(&self.motions, q, motions);
+        let zero = S::splat(0.0);
+        let mut a: V3<S> = [-gravity[0], -gravity[1], -gravity[2]];
+        for (i, j) in self.joints.iter().enumerate() {
+            let x = rot(&j.k.r, a);
+            a = if j.axis.turn { turn_fwd(&motions[i], x) } else { x };
+            let m = cross_c(&j.b, a);
+            scratch[i] = [
+                m[0],
+                m[1],
+                m[2],
+                a[0].maddc(j.m, zero),
+                a[1].maddc(j.m, zero),
+                a[2].maddc(j.m, zero),
+            ];
+        }
+        let mut f: Six<S> = [[zero; 3]; 2];
+        for (i, j) in self.joints.iter().enumerate().rev() {
+            let s = &scratch[i];
+            f = [add3(f[0], [s[0], s[1], s[2]]), add3(f[1], [s[3], s[4], s[5]])];
+            tau[i] = dot_axis(j.axis, &f);
+            if i > 0 {
+                f = ad_joint_t(j, &motions[i], &f);
+            }
+        }
     }
 
     /// The passes of [`DynamicsChain::rnea`]; with `MOVING` false, θ̇ is taken as zero (and `dq`
