@@ -70,6 +70,7 @@ def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray,
         fext.append(placement.act(f_on_tip) if j == last else pin.Force.Zero())
     r, ql, dql, xl = robot, q.tolist(), dq.tolist(), x.tolist()
     tau = r.inverse_dynamics(q, dq, x, gravity=G)
+    taul = tau.tolist()
 
     def fk():
         pin.forwardKinematics(m, d, q)
@@ -121,7 +122,7 @@ def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray,
              lambda: diff(pin.computeCoriolisMatrix(m, d, q, dq), r.coriolis_matrix(q, dq))),
         Case("forward_dynamics", {"default": lambda: r.forward_dynamics(q, dq, tau),
                                   "gravity=": lambda: r.forward_dynamics(q, dq, tau, gravity=G),
-                                  "lists, gravity=": lambda: r.forward_dynamics(ql, dql, tau.tolist(), gravity=G)},
+                                  "lists, gravity=": lambda: r.forward_dynamics(ql, dql, taul, gravity=G)},
              lambda: pin.aba(m, d, q, dq, tau), "forward_dynamics",
              lambda: diff(pin.aba(m, d, q, dq, tau), r.forward_dynamics(q, dq, tau, gravity=G))),
         Case("forward_dynamics (f_tip)", {"gravity=, f_tip=": lambda: r.forward_dynamics(q, dq, tau, gravity=G,
@@ -156,12 +157,18 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
         "(the `_into` call on the kept workspace, repeated inside the same Python call right after its timings); "
         "*overhead* the Python call minus the native time. Medians of 7 rounds, every call of a "
-        "method timed in each round.",
+        "method timed in each round. Each form is timed as a Python function around the call, and so is "
+        "Pinocchio's; the time of timing an empty function in the same rounds (HARNESS) is taken off both "
+        "sides, so the times are the calls' own.",
         "",
         "| robot | method | form | screwkit | Pinocchio | ratio | native | overhead | max diff |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    worst_dyn, worst_kin, worst_overhead, checks = 0.0, 0.0, 0.0, []
+    worst_dyn, worst_kin, worst_overhead, checks, harness_times = 0.0, 0.0, 0.0, [], []
+
+    def harness() -> None:
+        return None
+
     with tempfile.TemporaryDirectory() as folder:
         for label, path, tip in ROBOTS:
             urdf = str(urdf_path(path))
@@ -173,13 +180,17 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
             for case in cases(robot, copy, tip, q, dq, x):
                 error = case.check()
                 checks.append(error)
-                fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio}
+                fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio, "harness": harness}
                 t = timed_together(fs, budget)
-                t_pin = t["pin"][0]
+                # Each form is a Python function around the call; timing that function costs the harness
+                # (timeit's loop and the function's own call) whatever it calls, so that is taken off.
+                t_harness = t["harness"][0]
+                t_pin = t["pin"][0] - t_harness
+                harness_times.append(t_harness)
                 for form, call in case.forms.items():
                     # The core's time inside this very call, right after its Python timings: the machine
                     # drifts by up to 2x within minutes here, so the overhead is taken at one moment.
-                    t_sk, t_native = t[f"sk {form}"][0], native_time(call, quick)
+                    t_sk, t_native = t[f"sk {form}"][0] - t_harness, native_time(call, quick)
                     ratio, overhead = t_sk / t_pin, t_sk - t_native
                     if case.method.startswith(KINEMATICS):
                         worst_kin = max(worst_kin, ratio)
@@ -207,6 +218,7 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         goal("methods", "binding overhead (Python call minus native time), array arguments: at most 200 ns",
              f"worst {fmt(worst_overhead)}", worst_overhead <= OVERHEAD_GOAL),
     ]
+    lines[0] = lines[0].replace("HARNESS", f"median {fmt(float(np.median(harness_times)))}")
     print("\n".join(lines))
     print(f"largest difference from Pinocchio: {max(checks):.1e}")
     return section("methods", "From Python: every method, as users call it", lines), goals
