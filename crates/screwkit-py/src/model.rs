@@ -320,7 +320,9 @@ impl PyRobot {
     }
 
     /// fk(q, frame="space") -> (..., 4, 4): the end-effector pose T_sb (MR eq. 4.14 or, with
-    /// frame="body", eq. 4.16; the two agree to rounding).
+    /// frame="body", eq. 4.16). The two forms give the same pose, so both frames return the same
+    /// array, computed on the compiled chain (the book's products themselves: `screwkit.mr`'s
+    /// FKinSpace and FKinBody).
     #[pyo3(signature = (q, frame = "space", *, out = None))]
     fn fk<'py>(
         &self,
@@ -329,17 +331,14 @@ impl PyRobot {
         frame: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
+        // Checked, then unused: the body form's pose is the space form's (eq. 4.16 = eq. 4.14).
+        convert::frame(frame)?;
+        let n = self.inner.dof();
         let fk = move |r: &Robot, _: &mut Workspace, x: &[&[f64]], out: &mut [f64]| -> screwkit::Result<()> {
-            let t = match frame {
-                Frame::Space => r.fk(x[0])?,
-                Frame::Body => r.fk_body(x[0])?,
-            };
-            write_se3(&t, out);
+            write_se3(&r.fk(x[0])?, out);
             Ok(())
         };
-        // The batch kernel computes the space form (the body form agrees only to rounding).
-        let method = Method::new(&[4, 4], fk).batch_if(frame == Frame::Space, |r, x, out| r.fk_batch(x[0], out));
+        let method = Method::new(&[4, 4], fk).batch(|r, x, out| r.fk_batch(x[0], out));
         self.call_into(py, [Arg::rows(q, "q", n)], method, out)
     }
 
