@@ -76,15 +76,7 @@ impl DynamicsChain {
                 a[2].maddc(j.m, zero),
             ];
         }
-        let mut f: Six<S> = [[zero; 3]; 2];
-        for (i, j) in self.joints.iter().enumerate().rev() {
-            let s = &scratch[i];
-            f = [add3(f[0], [s[0], s[1], s[2]]), add3(f[1], [s[3], s[4], s[5]])];
-            tau[i] = dot_axis(j.axis, &f);
-            if i > 0 {
-                f = ad_joint_t(j, &motions[i], &f);
-            }
-        }
+        self.backward([[zero; 3]; 2], motions, scratch, tau);
     }
 
     /// The passes of [`DynamicsChain::rnea`]; with `MOVING` false, θ̇ is taken as zero (and `dq`
@@ -127,7 +119,13 @@ impl DynamicsChain {
                 [ga[0][0], ga[0][1], ga[0][2], ga[1][0], ga[1][1], ga[1][2]]
             };
         }
-        let mut f = ad_k_t(&self.tip, f_tip);
+        self.backward(ad_k_t(&self.tip, f_tip), motions, scratch, tau);
+    }
+
+    /// Newton-Euler's backward pass: from the wrench `f` the tip link transmits, each link's own
+    /// wrench (`scratch`) added and τ_i read off the joint's axis, link by link to the base.
+    #[inline(always)]
+    fn backward<S: Real>(&self, mut f: Six<S>, motions: &[[S; 3]], scratch: &[[S; 6]], tau: &mut [S]) {
         for (i, j) in self.joints.iter().enumerate().rev() {
             let s = &scratch[i];
             f = [add3(f[0], [s[0], s[1], s[2]]), add3(f[1], [s[3], s[4], s[5]])];
