@@ -37,6 +37,8 @@ use spatial6::{z_x_z, KTurns, V3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Joint {
     k: Pose<f64>,
+    /// K_i's rotation and its transpose as signed permutations, when it is one.
+    perm: Option<(spatial6::Perm, spatial6::Perm)>,
     /// K_i⁻¹, as rows of [R p].
     pub(super) k_inv: Affine<f64>,
     pub(super) axis: Axis,
@@ -119,6 +121,7 @@ impl DynamicsChain {
                     // K_i's shift follows its first turn, R_z(a)ᵀ p = R_z(a + e)ᵀ R_z(e) p.
                     turns: KTurns::of_angles(&Pose::of(&parts[i].0).p, [(ca, sa), x, z_last], i == 0)
                         .with_first(z_first),
+                    perm: spatial6::Perm::of(&pose.r).map(|p| (p, p.transposed())),
                     k: pose,
                     k_inv: affine_of(&Pose::of(&k.inverse())),
                     axis,

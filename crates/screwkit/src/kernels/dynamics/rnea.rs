@@ -1,7 +1,7 @@
 //! Newton-Euler inverse dynamics (MR §8.3.2) on the compiled chain.
 
 use super::spatial6::{
-    ad_joint, ad_joint_t, ad_k_t, ad_v_axis, add3, add_axis, cross, cross_c, dot_axis, inertia_times, rot, turn_fwd,
+    ad_joint, ad_joint_t, ad_k_t, ad_v_axis, add3, add_axis, cross, cross_c, dot_axis, inertia_times, rot_k, turn_fwd,
     Six, V3,
 };
 use super::DynamicsChain;
@@ -64,7 +64,7 @@ impl DynamicsChain {
         let zero = S::splat(0.0);
         let mut a: V3<S> = [-gravity[0], -gravity[1], -gravity[2]];
         for (i, j) in self.joints.iter().enumerate() {
-            let x = rot(&j.k.r, a);
+            let x = rot_k(j, a);
             a = if j.axis.turn { turn_fwd(&motions[i], x) } else { x };
             let m = cross_c(&j.b, a);
             scratch[i] = [

@@ -56,11 +56,95 @@ pub(crate) fn six_of(f: &crate::rigid::Wrench) -> Six<f64> {
     [[f.m.x, f.m.y, f.m.z], [f.f.x, f.f.y, f.f.z]]
 }
 
-/// [Ad_K] V = (R ω, p × Rω + R v).
+/// A rotation that takes each coordinate axis to plus or minus another, as URDF frames turned by
+/// quarter turns do: row i of R is s_i e_{c_i}, so R x = (s_i x_{c_i})_i, three sign flips in
+/// place of nine products.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Perm {
+    /// Which of the six orders of (x₀, x₁, x₂) the rows pick: c = ORDERS[order].
+    order: u8,
+    signs: [f64; 3],
+}
+
+const ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+
+/// The largest distance of an entry from 0 or ±1 taken as rounding (cos(π/2) is 6e-17).
+const PERM_TOLERANCE: f64 = 1e-14;
+
+impl Perm {
+    /// R as a signed permutation, if every entry is within [`PERM_TOLERANCE`] of 0 or ±1 with
+    /// one ±1 per row and column; `None` otherwise.
+    pub(super) fn of(r: &[f64; 9]) -> Option<Self> {
+        let mut cols = [0; 3];
+        let mut signs = [0.0; 3];
+        for i in 0..3 {
+            let row = &r[3 * i..3 * i + 3];
+            let ones: Vec<usize> = (0..3)
+                .filter(|&c| (row[c].abs() - 1.0).abs() <= PERM_TOLERANCE)
+                .collect();
+            let zeros = (0..3).filter(|&c| row[c].abs() <= PERM_TOLERANCE).count();
+            if ones.len() != 1 || zeros != 2 {
+                return None;
+            }
+            cols[i] = ones[0];
+            signs[i] = row[ones[0]].signum();
+        }
+        let order = ORDERS.iter().position(|o| *o == cols)?;
+        Some(Perm {
+            order: u8::try_from(order).ok()?,
+            signs,
+        })
+    }
+
+    /// Rᵀ as a signed permutation: (Rᵀ)_{c_i, i} = s_i.
+    pub(super) fn transposed(&self) -> Self {
+        let cols = ORDERS[usize::from(self.order)];
+        let (mut inv, mut signs) = ([0; 3], [0.0; 3]);
+        for i in 0..3 {
+            inv[cols[i]] = i;
+            signs[cols[i]] = self.signs[i];
+        }
+        let order = ORDERS
+            .iter()
+            .position(|o| *o == inv)
+            .expect("the inverse of an order is an order");
+        Perm {
+            order: u8::try_from(order).expect("one of six"),
+            signs,
+        }
+    }
+
+    /// R x.
+    #[inline(always)]
+    pub(super) fn apply<S: Real>(&self, x: V3<S>) -> V3<S> {
+        let y = match self.order {
+            0 => x,
+            1 => [x[0], x[2], x[1]],
+            2 => [x[1], x[0], x[2]],
+            3 => [x[1], x[2], x[0]],
+            4 => [x[2], x[0], x[1]],
+            _ => [x[2], x[1], x[0]],
+        };
+        [y[0] * self.signs[0], y[1] * self.signs[1], y[2] * self.signs[2]]
+    }
+}
+
+/// K_i's rotation times x (three sign flips when it is a signed permutation).
 #[inline(always)]
-pub(super) fn ad_k<S: Real>(k: &Pose<f64>, v: &Six<S>) -> Six<S> {
-    let w = rot(&k.r, v[0]);
-    [w, add3(rot(&k.r, v[1]), cross_c(&k.p, w))]
+pub(super) fn rot_k<S: Real>(j: &Joint, x: V3<S>) -> V3<S> {
+    match &j.perm {
+        Some((p, _)) => p.apply(x),
+        None => rot(&j.k.r, x),
+    }
+}
+
+/// K_i's rotation, transposed, times x.
+#[inline(always)]
+pub(super) fn rot_k_t<S: Real>(j: &Joint, x: V3<S>) -> V3<S> {
+    match &j.perm {
+        Some((_, t)) => t.apply(x),
+        None => rot_t(&j.k.r, x),
+    }
 }
 
 /// [Ad_K]ᵀ F = (Rᵀ(m − p × f), Rᵀ f).
@@ -84,7 +168,9 @@ pub(super) fn turn_back<S: Real>(cs: &[S; 3], x: V3<S>) -> V3<S> {
 /// [Ad_{T_i}] V with T_i = T_z K_i.
 #[inline(always)]
 pub(super) fn ad_joint<S: Real>(j: &Joint, cs: &[S; 3], v: &Six<S>) -> Six<S> {
-    let x = ad_k(&j.k, v);
+    // [Ad_K] V = (R ω, p × Rω + R v)
+    let w = rot_k(j, v[0]);
+    let x = [w, add3(rot_k(j, v[1]), cross_c(&j.k.p, w))];
     let (w, mut u) = if j.axis.turn {
         (turn_fwd(cs, x[0]), turn_fwd(cs, x[1]))
     } else {
@@ -112,7 +198,8 @@ pub(super) fn ad_joint_t<S: Real>(j: &Joint, cs: &[S; 3], f: &Six<S>) -> Six<S> 
     } else {
         [m, f[1]]
     };
-    ad_k_t(&j.k, &x)
+    // [Ad_K]ᵀ F = (Rᵀ(m − p × f), Rᵀ f)
+    [rot_k_t(j, sub3(x[0], cross_c(&j.k.p, x[1]))), rot_k_t(j, x[1])]
 }
 
 /// Fᵀ V as a sum of pairs (a shorter chain than one running sum).
@@ -480,5 +567,34 @@ impl KTurns {
             z_first_turns: s != 0.0 || c != 1.0,
             ..self
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{rot, rot_t, Perm, ORDERS};
+
+    /// Every signed permutation: R x and Rᵀ x by sign flips equal the products with R.
+    #[test]
+    fn signed_permutations_turn_as_their_matrices() {
+        let x = [0.3, -1.7, 2.9];
+        for order in ORDERS {
+            for signs in 0..8 {
+                let mut r = [0.0; 9];
+                for i in 0..3 {
+                    r[3 * i + order[i]] = if signs >> i & 1 == 1 { -1.0 } else { 1.0 };
+                }
+                let p = Perm::of(&r).expect("a signed permutation");
+                assert_eq!(p.apply(x), rot(&r, x), "{r:?}");
+                assert_eq!(p.transposed().apply(x), rot_t(&r, x), "{r:?}");
+                // within rounding of one (a quarter turn's cosine, 6e-17), still one
+                let near = r.map(|v| if v == 0.0 { 6e-17 } else { v * (1.0 - 1.1e-16) });
+                assert_eq!(Perm::of(&near), Some(p), "{near:?}");
+            }
+        }
+        let c = std::f64::consts::FRAC_1_SQRT_2;
+        assert_eq!(Perm::of(&[c, -c, 0.0, c, c, 0.0, 0.0, 0.0, 1.0]), None);
+        assert_eq!(Perm::of(&[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]), None);
+        assert_eq!(Perm::of(&[1.0, 1e-12, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]), None);
     }
 }
