@@ -85,7 +85,7 @@ pub(crate) use crate::linalg::fused;
 
 /// N states side by side, one per lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(64))]
+#[repr(C, align(32))]
 pub(crate) struct Lanes<const N: usize>(pub(crate) [f64; N]);
 
 impl<const N: usize> Default for Lanes<N> {
