@@ -127,6 +127,10 @@ fn run(
         if inputs[..k].iter().any(|(_, y)| std::ptr::eq(*y, x)) {
             continue;
         }
+        // One pass that vectorises (no early exit); the rows only when something is not finite.
+        if x.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            continue;
+        }
         for (i, row) in x.chunks_exact(width.max(1)).enumerate() {
             ensure_finite(what, row).map_err(|e| Error::InBatch {
                 index: i,
