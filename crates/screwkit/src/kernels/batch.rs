@@ -13,8 +13,37 @@ use crate::rigid::Frame;
 use rayon::prelude::*;
 
 /// States per SIMD group.
-const LANES: usize = 4;
+pub(crate) const LANES: usize = 4;
 type L = Lanes<LANES>;
+
+/// The lanes of a SIMD group, four states side by side: [`Lanes`] (the portable form, which the
+/// compiler vectorises as it sees fit) or, where the CPU has AVX2, one 256-bit register
+/// (`simd::lanes`).
+pub(crate) trait Group: Real {
+    /// Lane l is `x[l]`.
+    fn from_array(x: [f64; LANES]) -> Self;
+    /// `x[l]` is lane l.
+    fn to_array(self) -> [f64; LANES];
+    /// The 4×4 transpose: lane l of `out[i]` is lane i of `v[l]`, so four rows of four values
+    /// become four groups and back by shuffles in registers (element by element, the loads and
+    /// stores were a quarter of the kinematics batches' instructions).
+    fn transpose(v: [Self; LANES]) -> [Self; LANES];
+}
+
+impl Group for L {
+    #[inline(always)]
+    fn from_array(x: [f64; LANES]) -> Self {
+        Lanes(x)
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; LANES] {
+        self.0
+    }
+    #[inline(always)]
+    fn transpose(v: [Self; LANES]) -> [Self; LANES] {
+        build(|i| Lanes(build(|l| v[l].0[i])))
+    }
+}
 
 /// Rows per task when a batch runs across threads.
 pub(crate) const TASK_ROWS: usize = 128;
@@ -44,23 +73,40 @@ impl Default for BatchPlan {
 
 /// Lane l of the group: component `k` of row `first + l` (the last row again past `count`).
 #[inline(always)]
-fn gather(src: &[f64], width: usize, first: usize, count: usize, k: usize) -> L {
-    Lanes(build(|l| src[(first + l.min(count - 1)) * width + k]))
+fn gather<G: Group>(src: &[f64], width: usize, first: usize, count: usize, k: usize) -> G {
+    G::from_array(build(|l| src[(first + l.min(count - 1)) * width + k]))
 }
 
 /// The per-row inputs of one batch call: flat row-major arrays of `width` values per row.
 #[derive(Clone, Copy)]
-struct Rows<'a> {
+pub(crate) struct Rows<'a> {
     inputs: [&'a [f64]; 3],
     width: usize,
 }
 
 impl Rows<'_> {
-    /// Input `input` of rows `first..first + count` into lanes.
+    /// Input `input` of rows `first..first + count` into lanes: four values of the four rows at
+    /// a time by [`Group::transpose`] in whole groups.
     #[inline(always)]
-    fn lanes(&self, input: usize, first: usize, count: usize, out: &mut [L]) {
-        for (k, x) in out.iter_mut().enumerate() {
-            *x = gather(self.inputs[input], self.width, first, count, k);
+    fn lanes<G: Group>(&self, input: usize, first: usize, count: usize, out: &mut [G]) {
+        let (src, width) = (self.inputs[input], self.width);
+        if count < LANES {
+            for (k, x) in out.iter_mut().enumerate() {
+                *x = gather(src, width, first, count, k);
+            }
+            return;
+        }
+        let rows = &src[first * width..(first + LANES) * width];
+        let whole = width / LANES * LANES;
+        for at in (0..whole).step_by(LANES) {
+            let v: [G; LANES] = build(|l| {
+                let r = &rows[l * width + at..l * width + at + LANES];
+                G::from_array([r[0], r[1], r[2], r[3]])
+            });
+            out[at..at + LANES].copy_from_slice(&G::transpose(v));
+        }
+        for (k, x) in out.iter_mut().enumerate().take(width).skip(whole) {
+            *x = G::from_array(build(|l| rows[l * width + k]));
         }
     }
     #[inline(always)]
@@ -69,46 +115,55 @@ impl Rows<'_> {
     }
 }
 
-/// Writes lane l of `values` into row l of `out`.
+/// Writes lane l of `values` into row l of `out`, rows of `item` values.
 #[inline(always)]
-fn scatter(values: &[L], out: &mut [f64], item: usize) {
-    for (l, row) in out.chunks_mut(item).enumerate() {
-        for (x, v) in row.iter_mut().zip(values) {
-            *x = v.0[l];
+fn scatter<G: Group>(values: &[G], out: &mut [f64], item: usize) {
+    scatter_with(values.len(), |i| values[i], out, item, 0);
+}
+
+/// Writes lane l of `value(i)`, i < `len`, at `at + i` in row l of `out` (rows `stride` values
+/// apart): four values at a time by [`Group::transpose`] in whole groups.
+#[inline(always)]
+fn scatter_with<G: Group>(len: usize, value: impl Fn(usize) -> G, out: &mut [f64], stride: usize, at: usize) {
+    let count = out.len() / stride;
+    let whole = if count == LANES { len / LANES * LANES } else { 0 };
+    for b in (0..whole).step_by(LANES) {
+        let t = G::transpose([value(b), value(b + 1), value(b + 2), value(b + 3)]);
+        for (l, row) in t.iter().enumerate() {
+            let start = l * stride + at + b;
+            out[start..start + LANES].copy_from_slice(&row.to_array());
+        }
+    }
+    for i in whole..len {
+        let v = value(i).to_array();
+        for (l, x) in v.iter().enumerate().take(count) {
+            out[l * stride + at + i] = *x;
         }
     }
 }
 
 /// One chunk of rows (`out` holds their results, `item` values each) for one operation.
-trait Chunk: Sync {
+pub(crate) trait Chunk: Sync {
     /// Output values per row.
     fn item(&self) -> usize;
     /// Rows `first..` into `out`, in SIMD groups.
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()>;
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()>;
     /// Rows `first..` into `out`, one at a time.
     fn scalar(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()>;
 }
 
-/// Runs `op.lanes` compiled for AVX2 where the CPU has it.
+/// Runs `op.lanes` in 256-bit registers where the CPU has AVX2, on [`Lanes`] elsewhere.
 fn lanes_dispatch(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
     {
         if super::cpu::vector_path() {
-            // SAFETY: `vector_path` is true only where the CPU has AVX2 (and FMA), which is all
-            // `with_avx2` requires of its caller.
+            // SAFETY: `vector_path` is true only where the CPU has AVX2 and FMA, which is all
+            // `lanes::chunk` requires of its caller.
             #[allow(unsafe_code)]
-            return unsafe { with_avx2(op, rows, first, out) };
+            return unsafe { super::simd::lanes::chunk(op, rows, first, out) };
         }
     }
-    op.lanes(rows, first, out)
-}
-
-/// `op.lanes` with AVX2 enabled: the kernels are `#[inline(always)]`, so they compile into this
-/// function with 256-bit lanes.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn with_avx2(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
-    op.lanes(rows, first, out)
+    op.lanes::<L>(rows, first, out)
 }
 
 /// Checks the inputs, then runs `op` over every row.
@@ -170,14 +225,19 @@ impl Chunk for Fk<'_> {
         16
     }
     #[inline(always)]
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
-        let mut q = vec![L::splat(0.0); rows.width];
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+        let mut q = vec![G::splat(0.0); rows.width];
         for (g, o) in out.chunks_mut(LANES * 16).enumerate() {
             let count = o.len() / 16;
             rows.lanes(0, first + g * LANES, count, &mut q);
-            let t: Pose<L> = self.0.fk(&q);
-            for (l, row) in o.chunks_mut(16).enumerate() {
-                write_pose(&build(|k| t.r[k].0[l]), &build(|k| t.p[k].0[l]), row);
+            let t: Pose<G> = self.0.fk(&q);
+            // Row i of lane l's 4×4 is lane l of (r_i0, r_i1, r_i2, p_i), the last row (0 0 0 1).
+            for i in 0..3 {
+                let v = [t.r[3 * i], t.r[3 * i + 1], t.r[3 * i + 2], t.p[i]];
+                scatter_with(LANES, |k| v[k], o, 16, 4 * i);
+            }
+            for row in o.chunks_exact_mut(16) {
+                row[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
             }
         }
         Ok(())
@@ -198,10 +258,10 @@ impl Chunk for Jacobian<'_> {
         6 * self.2
     }
     #[inline(always)]
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let n = self.2;
-        let (mut j, mut motions) = (vec![L::splat(0.0); 6 * n], vec![[L::splat(0.0); 3]; n]);
-        let mut q = vec![L::splat(0.0); n];
+        let (mut j, mut motions) = (vec![G::splat(0.0); 6 * n], vec![[G::splat(0.0); 3]; n]);
+        let mut q = vec![G::splat(0.0); n];
         for (g, o) in out.chunks_mut(LANES * 6 * n).enumerate() {
             let count = o.len() / (6 * n);
             rows.lanes(0, first + g * LANES, count, &mut q);
@@ -209,14 +269,9 @@ impl Chunk for Jacobian<'_> {
                 Frame::Space => self.0.jacobian_space(&q, &mut j),
                 Frame::Body => self.0.jacobian_body(&q, &mut motions, &mut j),
             };
-            // Row-major 6×n out of column-major j (by iterators: the index checks leave the
-            // inner loop).
-            for (l, row) in o.chunks_mut(6 * n).enumerate() {
-                for (k, out_k) in row.chunks_exact_mut(n).enumerate() {
-                    for (x, column) in out_k.iter_mut().zip(j.chunks_exact(6)) {
-                        *x = column[k].0[l];
-                    }
-                }
+            // Row-major 6×n out of column-major j: row k of J is every sixth entry from k.
+            for k in 0..6 {
+                scatter_with(n, |i| j[6 * i + k], o, 6 * n, k * n);
             }
         }
         Ok(())
@@ -243,7 +298,7 @@ impl Chunk for Jacobian<'_> {
 /// A wrench (m, f) as two 3-vectors.
 pub(crate) type Six = [[f64; 3]; 2];
 
-fn splat_six(f: &Six) -> [[L; 3]; 2] {
+fn splat_six<G: Group>(f: &Six) -> [[G; 3]; 2] {
     f.map(|v| splat_all(&v))
 }
 
@@ -255,15 +310,15 @@ impl Chunk for Rnea<'_> {
         self.3
     }
     #[inline(always)]
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let (n, moving) = (self.3, self.4);
-        let (g, f) = (splat_all(&self.1), splat_six(&self.2));
+        let (g, f) = (splat_all::<G, 3>(&self.1), splat_six::<G>(&self.2));
         let (mut motions, mut scratch, mut tau) = (
-            vec![[L::splat(0.0); 3]; n],
-            vec![[L::splat(0.0); 6]; n],
-            vec![L::splat(0.0); n],
+            vec![[G::splat(0.0); 3]; n],
+            vec![[G::splat(0.0); 6]; n],
+            vec![G::splat(0.0); n],
         );
-        let (mut q, mut dq, mut ddq) = (vec![L::splat(0.0); n], vec![L::splat(0.0); n], vec![L::splat(0.0); n]);
+        let (mut q, mut dq, mut ddq) = (vec![G::splat(0.0); n], vec![G::splat(0.0); n], vec![G::splat(0.0); n]);
         for (k, o) in out.chunks_mut(LANES * n).enumerate() {
             let (r, count) = (first + k * LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);
@@ -303,14 +358,14 @@ impl Chunk for Crba<'_> {
         self.1 * self.1
     }
     #[inline(always)]
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let n = self.1;
         let (mut motions, mut base, mut m) = (
-            vec![[L::splat(0.0); 3]; n],
-            vec![[L::splat(0.0); CRBA_SCRATCH]; n],
-            vec![L::splat(0.0); n * n],
+            vec![[G::splat(0.0); 3]; n],
+            vec![[G::splat(0.0); CRBA_SCRATCH]; n],
+            vec![G::splat(0.0); n * n],
         );
-        let mut q = vec![L::splat(0.0); n];
+        let mut q = vec![G::splat(0.0); n];
         for (k, o) in out.chunks_mut(LANES * n * n).enumerate() {
             let count = o.len() / (n * n);
             rows.lanes(0, first + k * LANES, count, &mut q);
@@ -344,15 +399,15 @@ impl Chunk for Aba<'_> {
         self.3
     }
     #[inline(always)]
-    fn lanes(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let n = self.3;
-        let (g, f) = (splat_all(&self.1), splat_six(&self.2));
+        let (g, f) = (splat_all::<G, 3>(&self.1), splat_six::<G>(&self.2));
         let (mut motions, mut scratch, mut ddq) = (
-            vec![[L::splat(0.0); 3]; n],
+            vec![[G::splat(0.0); 3]; n],
             vec![AbaJoint::zero(); n],
-            vec![L::splat(0.0); n],
+            vec![G::splat(0.0); n],
         );
-        let (mut q, mut dq, mut tau) = (vec![L::splat(0.0); n], vec![L::splat(0.0); n], vec![L::splat(0.0); n]);
+        let (mut q, mut dq, mut tau) = (vec![G::splat(0.0); n], vec![G::splat(0.0); n], vec![G::splat(0.0); n]);
         for (k, o) in out.chunks_mut(LANES * n).enumerate() {
             let (r, count) = (first + k * LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);

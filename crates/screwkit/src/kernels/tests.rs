@@ -426,7 +426,9 @@ fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
         let n = r.dof();
         // Not a multiple of the lanes, more than one task, and over the threshold for threads.
         let count = 4 * super::batch::TASK_ROWS + 7;
-        let (q, dq, x) = (rows(n, count, 0.1), rows(n, count, 0.7), rows(n, count, 1.3));
+        let (mut q, dq, x) = (rows(n, count, 0.1), rows(n, count, 0.7), rows(n, count, 1.3));
+        // One group of lanes beyond the polynomial sines' range (row 9, lane 1 of its group).
+        q[9 * n + 1] = 3.0e5;
         let mut ws = r.workspace();
         for plan in [
             BatchPlan::default(),
@@ -451,12 +453,18 @@ fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
             let mut ddq = vec![0.0; count * n];
             r.forward_dynamics_batch_with_plan(&q, &dq, &x, &g, &f, &mut ddq, plan)
                 .unwrap();
-            for k in [0, 1, 5, count - 1] {
+            // Every row and every entry: the lanes move rows in and out four at a time, with
+            // partial blocks at the ends of rows and a partial group at the end of the batch.
+            for k in 0..count {
                 let row = |v: &[f64]| v[k * n..(k + 1) * n].to_vec();
                 let t = r.fk(&row(&q)).unwrap().to_matrix();
-                assert_eq!(out[k * 16 + 7], t[(1, 3)], "{} {plan:?}", r.name);
+                for e in 0..16 {
+                    assert_eq!(out[k * 16 + e], t[(e / 4, e % 4)], "{} {plan:?} row {k}", r.name);
+                }
                 let j = r.jacobian(&row(&q), Frame::Body).unwrap();
-                assert_eq!(jac[k * 6 * n + n + 1], j[(1, 1)]);
+                for e in 0..6 * n {
+                    assert_eq!(jac[k * 6 * n + e], j[(e / n, e % n)], "{} {plan:?} row {k}", r.name);
+                }
                 let mut one = vec![0.0; n];
                 r.inverse_dynamics_into(&mut ws, &row(&q), &row(&dq), &row(&x), &g, &f, &mut one)
                     .unwrap();

@@ -358,16 +358,8 @@ impl<S: Real> Sym6<S> {
         let (w, l) = (&u[0], &u[1]);
         let ws = [w[0] * inv_d, w[1] * inv_d, w[2] * inv_d];
         let ls = [l[0] * inv_d, l[1] * inv_d, l[2] * inv_d];
-        let sym = |x: &mut [S; 6], p: &V3<S>, ps: &V3<S>| {
-            x[0] -= p[0] * ps[0];
-            x[1] -= p[0] * ps[1];
-            x[2] -= p[0] * ps[2];
-            x[3] -= p[1] * ps[1];
-            x[4] -= p[1] * ps[2];
-            x[5] -= p[2] * ps[2];
-        };
-        sym(&mut self.a, w, &ws);
-        sym(&mut self.c, l, &ls);
+        minus_sym_outer(&mut self.a, w, &ws);
+        minus_sym_outer(&mut self.c, l, &ls);
         for i in 0..3 {
             for k in 0..3 {
                 self.b[3 * i + k] -= ws[i] * l[k];
@@ -401,9 +393,8 @@ impl<S: Real> Sym6<S> {
             }
         }
         // rows of B[p] and B'[p]: (row × p)
-        let row_x = |m: &[S; 9], i: usize| cross([m[3 * i], m[3 * i + 1], m[3 * i + 2]], *p);
-        let (bp0, bp1, bp2) = (row_x(b, 0), row_x(b, 1), row_x(b, 2));
-        let (b2p0, b2p1, b2p2) = (row_x(&b2, 0), row_x(&b2, 1), row_x(&b2, 2));
+        let (bp0, bp1, bp2) = (row_x(b, 0, p), row_x(b, 1, p), row_x(b, 2, p));
+        let (b2p0, b2p1, b2p2) = (row_x(&b2, 0, p), row_x(&b2, 1, p), row_x(&b2, 2, p));
         Sym6 {
             a: [
                 a[0] + b2p0[0] + bp0[0],
@@ -568,6 +559,26 @@ impl KTurns {
             ..self
         }
     }
+}
+
+/// x −= p psᵀ on the six entries of a symmetric 3×3 (a, b, c, d, e, f: the upper triangle by
+/// rows). A function marked to inline, not a closure: on the lanes of a batch, LLVM left the
+/// closure out of line, compiled without the caller's AVX2, so each of its lane operations was
+/// a call.
+#[inline(always)]
+fn minus_sym_outer<S: Real>(x: &mut [S; 6], p: &V3<S>, ps: &V3<S>) {
+    x[0] -= p[0] * ps[0];
+    x[1] -= p[0] * ps[1];
+    x[2] -= p[0] * ps[2];
+    x[3] -= p[1] * ps[1];
+    x[4] -= p[1] * ps[2];
+    x[5] -= p[2] * ps[2];
+}
+
+/// Row i of the row-major 3×3 `m`, crossed with p (inlined, as [`minus_sym_outer`]).
+#[inline(always)]
+fn row_x<S: Real>(m: &[S; 9], i: usize, p: &V3<S>) -> V3<S> {
+    cross([m[3 * i], m[3 * i + 1], m[3 * i + 2]], *p)
 }
 
 #[cfg(test)]

@@ -17,24 +17,26 @@ use std::arch::x86_64::{
     _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LE_OQ,
 };
 
-/// Four numbers in one register.
+/// Four numbers in one register. Private to `simd`, whose functions all run only where
+/// [`crate::kernels::cpu::vector_path`] is true: so a `V4` exists only on a CPU with AVX2 and FMA
+/// (the batches' lanes, `simd::lanes`, rely on it).
 #[derive(Clone, Copy)]
-struct V4(__m256d);
+pub(super) struct V4(pub(super) __m256d);
 
 impl V4 {
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn new(a: [f64; 4]) -> Self {
+    pub(super) fn new(a: [f64; 4]) -> Self {
         V4(_mm256_setr_pd(a[0], a[1], a[2], a[3]))
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn zero() -> Self {
+    pub(super) fn zero() -> Self {
         V4(_mm256_setzero_pd())
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn splat(x: f64) -> Self {
+    pub(super) fn splat(x: f64) -> Self {
         V4(_mm256_set1_pd(x))
     }
     /// Lane 3 in every lane.
@@ -45,24 +47,24 @@ impl V4 {
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn mul(self, o: Self) -> Self {
+    pub(super) fn mul(self, o: Self) -> Self {
         V4(_mm256_mul_pd(self.0, o.0))
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn add(self, o: Self) -> Self {
+    pub(super) fn add(self, o: Self) -> Self {
         V4(_mm256_add_pd(self.0, o.0))
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn neg(self) -> Self {
+    pub(super) fn neg(self) -> Self {
         // A sign flip, as `-x` on f64.
         V4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
     }
     /// self · a + b, fused where [`crate::kernels::Real::madd`] fuses.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn madd(self, a: Self, b: Self) -> Self {
+    pub(super) fn madd(self, a: Self, b: Self) -> Self {
         #[cfg(target_feature = "fma")]
         {
             V4(std::arch::x86_64::_mm256_fmadd_pd(self.0, a.0, b.0))
@@ -91,7 +93,7 @@ impl V4 {
     }
     #[inline]
     #[target_feature(enable = "avx2")]
-    fn to_array(self) -> [f64; 4] {
+    pub(super) fn to_array(self) -> [f64; 4] {
         let lo = _mm256_castpd256_pd128(self.0);
         let hi = _mm256_extractf128_pd::<1>(self.0);
         [
@@ -107,7 +109,7 @@ impl V4 {
 /// (equal bit for bit), for |x| ≤ [`SIN_COS_REDUCED_MAX`] in every lane.
 #[inline]
 #[target_feature(enable = "avx2,fma")]
-fn sin_cos_reduced(x: V4) -> (V4, V4) {
+pub(super) fn sin_cos_reduced(x: V4) -> (V4, V4) {
     let shifted = x.maddc(std::f64::consts::FRAC_2_PI, V4::splat(ROUND_MAGIC));
     let quadrant = _mm256_castpd_si256(shifted.0);
     let k = V4(_mm256_sub_pd(shifted.0, _mm256_set1_pd(ROUND_MAGIC)));

@@ -106,3 +106,5 @@ impl KinematicChain {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod lanes;
