@@ -133,6 +133,9 @@ impl Real for Counted {
     fn abs_min(self) -> f64 {
         self.0.abs()
     }
+    fn abs_max_lanes(self, m: Self) -> Self {
+        Counted(self.0.abs_max_lanes(m.0))
+    }
 }
 
 /// The operations each kernel does for one call on a chain, by name (`fk`, `jacobian`, `rnea`,

@@ -49,21 +49,41 @@ impl MotionScales {
             }
         }
         let mut theta = [S::splat(0.0); CHUNK];
-        for k in 0..CHUNK {
-            theta[k] = qs[k] * self.angle[start + k];
-        }
-        let mut in_range = true;
-        for t in &theta {
-            in_range &= t.abs_max() <= SIN_COS_REDUCED_MAX;
-        }
         let (mut sin, mut cos) = ([S::splat(0.0); CHUNK], [S::splat(0.0); CHUNK]);
-        if in_range {
+        if S::PACKED_JOINTS {
             for k in 0..CHUNK {
-                (sin[k], cos[k]) = theta[k].sin_cos_in_range();
+                theta[k] = qs[k] * self.angle[start + k];
+            }
+            let mut in_range = true;
+            for t in &theta {
+                in_range &= t.abs_max() <= SIN_COS_REDUCED_MAX;
+            }
+            if in_range {
+                for k in 0..CHUNK {
+                    (sin[k], cos[k]) = theta[k].sin_cos_in_range();
+                }
+            } else {
+                for k in 0..CHUNK {
+                    (sin[k], cos[k]) = theta[k].sin_cos();
+                }
             }
         } else {
-            for k in 0..CHUNK {
-                (sin[k], cos[k]) = theta[k].sin_cos();
+            // Lanes of states: only the chain's joints (a vector each), and the range checked by
+            // one reduction over all of them (one per joint was a horizontal reduction each).
+            let len = q.len().saturating_sub(start).min(CHUNK);
+            let mut worst = S::splat(0.0);
+            for k in 0..len {
+                theta[k] = qs[k] * self.angle[start + k];
+                worst = theta[k].abs_max_lanes(worst);
+            }
+            if worst.abs_max() <= SIN_COS_REDUCED_MAX {
+                for k in 0..len {
+                    (sin[k], cos[k]) = theta[k].sin_cos_in_range();
+                }
+            } else {
+                for k in 0..len {
+                    (sin[k], cos[k]) = theta[k].sin_cos();
+                }
             }
         }
         build(|k| [cos[k], sin[k], qs[k] * self.shift[start + k]])

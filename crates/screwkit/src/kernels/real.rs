@@ -23,6 +23,10 @@ pub(crate) trait Real:
     /// ([`crate::kernels::kinematics::Columns`]): all four for one state, where the fourth (always
     /// zero) lets a column be one vector; three on lanes of states, where each entry already is one.
     const COLUMN_ROWS: usize;
+    /// Whether a chunk of joints' sines run over all [`crate::kernels::CHUNK`] joints, padding
+    /// included ([`MotionScales::chunk`]): for one state, where eight joints pack into vectors;
+    /// on lanes of states each joint is a vector already, and only the chain's joints are computed.
+    const PACKED_JOINTS: bool = true;
     /// Every lane equal to `x`.
     fn splat(x: f64) -> Self;
     /// `self · a + b`, fused where the target has FMA.
@@ -37,6 +41,9 @@ pub(crate) trait Real:
     fn abs_max(self) -> f64;
     /// The smallest |x| over the lanes.
     fn abs_min(self) -> f64;
+    /// Lane by lane, |x| where it exceeds `m`, else `m` (so `m` where x is NaN): folded over
+    /// values, then [`Real::abs_max`], the largest |x| over values and lanes, one reduction.
+    fn abs_max_lanes(self, m: Self) -> Self;
     /// The motions of every joint into `out` ([`MotionScales::fill`], equal bit for bit); for one
     /// state, four joints per vector where the CPU has AVX2.
     #[inline(always)]
@@ -78,6 +85,14 @@ impl Real for f64 {
     #[inline(always)]
     fn abs_min(self) -> f64 {
         self.abs()
+    }
+    #[inline(always)]
+    fn abs_max_lanes(self, m: Self) -> Self {
+        if self.abs() > m {
+            self.abs()
+        } else {
+            m
+        }
     }
 }
 
@@ -169,6 +184,15 @@ impl<const N: usize> SubAssign for Lanes<N> {
 
 impl<const N: usize> Real for Lanes<N> {
     const COLUMN_ROWS: usize = 3;
+    const PACKED_JOINTS: bool = false;
+    #[inline(always)]
+    fn abs_max_lanes(self, m: Self) -> Self {
+        each_lane!(N, |k| if self.0[k].abs() > m.0[k] {
+            self.0[k].abs()
+        } else {
+            m.0[k]
+        })
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Lanes([x; N])

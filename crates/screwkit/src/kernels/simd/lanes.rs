@@ -14,8 +14,9 @@ use crate::kernels::batch::{Chunk, Group, Rows, LANES};
 use crate::kernels::sincos::sin_cos;
 use crate::kernels::Real;
 use std::arch::x86_64::{
-    _mm256_div_pd, _mm256_loadu_pd, _mm256_permute2f128_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_unpackhi_pd,
-    _mm256_unpacklo_pd,
+    _mm256_and_pd, _mm256_blendv_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd,
+    _mm256_permute2f128_pd, _mm256_set1_epi64x, _mm256_storeu_pd, _mm256_sub_pd, _mm256_unpackhi_pd,
+    _mm256_unpacklo_pd, _CMP_GT_OQ,
 };
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
@@ -101,6 +102,15 @@ impl SubAssign for V4 {
 
 impl Real for V4 {
     const COLUMN_ROWS: usize = 3;
+    const PACKED_JOINTS: bool = false;
+    #[inline(always)]
+    fn abs_max_lanes(self, m: Self) -> Self {
+        // As `Lanes` computes it: |x| where |x| > m, else m (NaN included).
+        avx!({
+            let a = _mm256_and_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)));
+            V4(_mm256_blendv_pd(m.0, a, _mm256_cmp_pd::<_CMP_GT_OQ>(a, m.0)))
+        })
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         avx!(V4::splat(x))
