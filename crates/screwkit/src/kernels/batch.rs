@@ -105,8 +105,8 @@ impl Rows<'_> {
             });
             out[at..at + LANES].copy_from_slice(&G::transpose(v));
         }
-        for (k, x) in out.iter_mut().enumerate().take(width).skip(whole) {
-            *x = G::from_array(build(|l| rows[l * width + k]));
+        for k in whole..width {
+            out[k] = G::from_array(build(|l| rows[l * width + k]));
         }
     }
     #[inline(always)]

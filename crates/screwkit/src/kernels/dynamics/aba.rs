@@ -81,10 +81,13 @@ impl DynamicsChain {
             // The diagonal of a positive semi-definite matrix bounds all its entries.
             let ia = &s.ia;
             let diagonal = [ia.a[0], ia.a[3], ia.a[5], ia.c[0], ia.c[3], ia.c[5]];
-            let scale = diagonal.iter().fold(1.0_f64, |m, x| m.max(x.abs_max()));
+            // Folded lane by lane, then one reduction over the lanes (not one per entry).
+            let largest = diagonal.iter().fold(S::splat(0.0), |m, x| x.abs_max_lanes(m));
+            let scale = 1.0_f64.max(largest.abs_max());
             // |D_i| / scale_i < |D_w| / scale_w, without a division on each joint.
-            if d.abs_min() * worst.1 < worst.0 * scale {
-                (worst, worst_joint) = ((d.abs_min(), scale), i);
+            let d_min = d.abs_min();
+            if d_min * worst.1 < worst.0 * scale {
+                (worst, worst_joint) = ((d_min, scale), i);
             }
             let inv_d = S::splat(1.0) / d;
             // U moved to the parent, for both passes: U's rank-one terms are taken off after the
