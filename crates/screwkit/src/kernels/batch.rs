@@ -134,6 +134,22 @@ fn scatter_with<G: Group>(len: usize, value: impl Fn(usize) -> G, out: &mut [f64
             out[start..start + LANES].copy_from_slice(&row.to_array());
         }
     }
+    let rest = len - whole;
+    if count == LANES && rest > 0 {
+        // The last one to three values, transposed with zeros after them, and only they stored
+        // (copies of fixed length: a variable one is a call to memcpy).
+        let pad = |i: usize| if i < len { value(i) } else { G::splat(0.0) };
+        let t = G::transpose([pad(whole), pad(whole + 1), pad(whole + 2), pad(whole + 3)]);
+        for (l, row) in t.iter().enumerate() {
+            let (a, start) = (row.to_array(), l * stride + at + whole);
+            match rest {
+                1 => out[start] = a[0],
+                2 => out[start..start + 2].copy_from_slice(&a[..2]),
+                _ => out[start..start + 3].copy_from_slice(&a[..3]),
+            }
+        }
+        return;
+    }
     for i in whole..len {
         let v = value(i).to_array();
         for (l, x) in v.iter().enumerate().take(count) {
