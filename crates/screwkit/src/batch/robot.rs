@@ -195,13 +195,21 @@ impl Robot {
         })
     }
 
-    /// N gravity torques g(θ) (n each) into `out`, by Newton-Euler at rest with θ̈ = 0; item k
-    /// equals [`Robot::gravity_forces_into`] on row k bit for bit.
+    /// N gravity torques g(θ) (n each) into `out`, by gravity's own pass on the kernels (else
+    /// Newton-Euler at rest with θ̈ = 0); item k equals [`Robot::gravity_forces_into`] on row k
+    /// bit for bit.
     ///
     /// # Errors
     /// As [`Robot::inverse_dynamics_batch`].
     pub fn gravity_forces_batch(&self, q: &[f64], gravity: &Vector3<f64>, out: &mut [f64]) -> Result<()> {
-        self.at_rest_batch(q, None, gravity, &Wrench::default(), out)
+        ensure_finite("gravity", gravity.as_slice())?;
+        match &self.dynamics_model()?.kernel {
+            Some(chain) => {
+                let g = [gravity.x, gravity.y, gravity.z];
+                lanes::gravity_torques(chain, self.dof(), q, g, out, BatchPlan::default())
+            }
+            None => self.at_rest_batch(q, None, gravity, &Wrench::default(), out),
+        }
     }
 
     /// Inverse dynamics at rest (θ̇ = 0) for rows of θ and of θ̈ (`ddq`, named as given; zeros
@@ -390,7 +398,9 @@ mod tests {
             for k in [0, 1, 333, count - 1] {
                 let (qk, dqk) = (&q[k * n..(k + 1) * n], &dq[k * n..(k + 1) * n]);
                 r.gravity_forces_into(&mut ws, qk, &g, &mut one).unwrap();
-                assert_eq!(one, grav[k * n..(k + 1) * n]);
+                // bit for bit, the signs of zeros too (the same pass as the single call)
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&one), bits(&grav[k * n..(k + 1) * n]));
                 r.velocity_forces_into(&mut ws, qk, dqk, &mut one).unwrap();
                 assert_eq!(one, vel[k * n..(k + 1) * n]);
                 r.end_effector_forces_into(&mut ws, qk, &f, &mut one).unwrap();

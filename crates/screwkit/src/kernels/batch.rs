@@ -367,6 +367,42 @@ impl Chunk for Rnea<'_> {
     }
 }
 
+/// The gravity torques of the rows of θ ([`DynamicsChain::gravity_torques`]): chain, gravity, n.
+struct Gravity<'a>(&'a DynamicsChain, [f64; 3], usize);
+
+impl Chunk for Gravity<'_> {
+    fn item(&self) -> usize {
+        self.2
+    }
+    #[inline(always)]
+    fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+        let n = self.2;
+        let g = splat_all::<G, 3>(&self.1);
+        let (mut motions, mut scratch, mut tau) = (
+            vec![[G::splat(0.0); 3]; n],
+            vec![[G::splat(0.0); 6]; n],
+            vec![G::splat(0.0); n],
+        );
+        let mut q = vec![G::splat(0.0); n];
+        for (k, o) in out.chunks_mut(LANES * n).enumerate() {
+            let (r, count) = (first + k * LANES, o.len() / n);
+            rows.lanes(0, r, count, &mut q);
+            self.0.gravity_torques(&q, g, &mut motions, &mut scratch, &mut tau);
+            scatter(&tau, o, n);
+        }
+        Ok(())
+    }
+    fn scalar(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
+        let n = self.2;
+        let (mut motions, mut scratch) = (vec![[0.0; 3]; n], vec![[0.0; 6]; n]);
+        for (k, o) in out.chunks_mut(n).enumerate() {
+            self.0
+                .gravity_torques(rows.row(0, first + k), self.1, &mut motions, &mut scratch, o);
+        }
+        Ok(())
+    }
+}
+
 struct Crba<'a>(&'a DynamicsChain, usize);
 
 impl Chunk for Crba<'_> {
@@ -516,6 +552,19 @@ pub(crate) fn rnea_at_rest(
     plan: BatchPlan,
 ) -> Result<()> {
     run(&Rnea(kernel, g, f, n, false), [q, ddq, ddq], n, out, plan)
+}
+
+/// N gravity torques g(θ) of the rows of θ into `out`, each row equal to
+/// [`DynamicsChain::gravity_torques`] on it.
+pub(crate) fn gravity_torques(
+    kernel: &DynamicsChain,
+    n: usize,
+    q: &[f64],
+    g: [f64; 3],
+    out: &mut [f64],
+    plan: BatchPlan,
+) -> Result<()> {
+    run(&Gravity(kernel, g, n), [("q", q); 3], n, out, plan)
 }
 
 /// N mass matrices (n×n each) into `out`.
