@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -35,6 +36,9 @@ ROBOTS = [("UR5", "ur_description/urdf/ur5_robot.urdf", "tool0"), ("Panda", "pan
 G = np.array([0.0, 0.0, -9.81])
 F_TIP = np.array([0.3, -0.5, 0.2, 4.0, -1.0, 2.5])  # (m, f) the tip applies, in the tip frame
 DYNAMICS_GOAL, KINEMATICS_GOAL, OVERHEAD_GOAL = 0.5, 0.7, 200e-9
+# Rounds per method: one call here is 0.1-2 µs, so a round of all its forms is short and 15 of them
+# still take only seconds; fewer left the overhead (a difference of two timings) noisy by ±100 ns.
+ROUNDS = 15
 KINEMATICS = ("fk", "link_poses", "jacobian")
 
 
@@ -50,7 +54,8 @@ class Case:
 def native_time(call: Callable[[], object], quick: bool) -> float:
     """Seconds per call of the core computation inside `call` (one single call of a Robot method):
     `screwkit._core._native_ns` repeats the method's core call inside that very Python call."""
-    return _native_ns(call, repeat=2_000 if quick else 20_000) * 1e-9
+    # The least of three: the core's time only ever grows with the machine's noise.
+    return min(_native_ns(call, repeat=2_000 if quick else 20_000) for _ in range(3)) * 1e-9
 
 
 def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
@@ -155,8 +160,9 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "Every `Robot` method from Python, one call, in the forms users write, against Pinocchio's Python call that "
         "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
-        "(the `_into` call on the kept workspace, repeated inside the same Python call right after its timings); "
-        "*overhead* the Python call minus the native time. Medians of 7 rounds, every call of a "
+        "(the `_into` call on the kept workspace, repeated inside the same Python call right after its timings; "
+        "the least of three such timings); "
+        "*overhead* the Python call minus the native time. Medians of 15 rounds, every call of a "
         "method timed in each round. Each form is timed as a Python function around the call, and so is "
         "Pinocchio's; the time of timing an empty function in the same rounds (HARNESS) is taken off both "
         "sides, so the times are the calls' own.",
@@ -177,11 +183,19 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
             rng = np.random.default_rng(7)
             q = rng.uniform(np.maximum(robot.lower, -np.pi), np.minimum(robot.upper, np.pi))
             dq, x = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
-            for case in cases(robot, copy, tip, q, dq, x):
+            all_cases = cases(robot, copy, tip, q, dq, x)
+            # Every call once for a while before any is timed: the first second or two of timings in a
+            # process ran up to 1.8x slower here (the first method's calls, Pinocchio's and screwkit's alike).
+            warm_until = time.perf_counter() + (0.2 if quick else 2.0)
+            while time.perf_counter() < warm_until:
+                for case in all_cases:
+                    for f in [*case.forms.values(), case.pinocchio]:
+                        f()
+            for case in all_cases:
                 error = case.check()
                 checks.append(error)
                 fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio, "harness": harness}
-                t = timed_together(fs, budget)
+                t = timed_together(fs, budget, ROUNDS)
                 # Each form is a Python function around the call; timing that function costs the harness
                 # (timeit's loop and the function's own call) whatever it calls, so that is taken off.
                 t_harness = t["harness"][0]

@@ -52,16 +52,16 @@ def timed(f: Callable[[], object], budget: float, items: int = 1) -> Timing:
     return statistics.median(runs), min(runs), max(runs)
 
 
-def timed_together(fs: dict[str, Callable[[], object]], budget: float) -> dict[str, Timing]:
-    """`timed` for several calls at once, their timings interleaved (one of each per round), so
-    that the machine's drift within the hour shifts them alike and their ratios hold."""
+def timed_together(fs: dict[str, Callable[[], object]], budget: float, repeats: int = REPEATS) -> dict[str, Timing]:
+    """`timed` for several calls at once, their timings interleaved (one of each per round, `repeats`
+    rounds), so that the machine's drift within the hour shifts them alike and their ratios hold."""
     numbers = {}
     for name, f in fs.items():
         start = time.perf_counter()
         f()
         numbers[name] = max(1, round(budget / max(time.perf_counter() - start, 1e-9)))
     runs: dict[str, list[float]] = {name: [] for name in fs}
-    for _ in range(REPEATS):
+    for _ in range(repeats):
         for name, f in fs.items():
             runs[name].append(timeit.timeit(f, number=numbers[name]) / numbers[name])
     return {name: (statistics.median(r), min(r), max(r)) for name, r in runs.items()}
