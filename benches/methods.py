@@ -6,24 +6,26 @@ write: the optional arguments left out, given (gravity, a tip wrench, a frame), 
 vectors as Python lists. Beside it: Pinocchio's Python call that computes the same thing, on the
 same URDF, checked equal before it is timed; the native time of the same operation in screwkit's
 Rust core, measured inside the same Python call (`screwkit._core._native_ns` repeats the core's
-`_into` call on the kept workspace), right after the Python timings; and the binding's overhead,
-the Python call's time minus the native time. All the calls of one
-method are timed together, round by round (`peers.timed_together`), so their ratios hold while the
-machine drifts.
+`_into` call on the kept workspace), right after each Python timing; and the binding's overhead,
+the Python call's time minus the native time. All the calls of one method are timed together,
+round by round (`paired_rounds`), and the ratio and the overhead are taken within each round, so
+that they hold while the machine drifts.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import sys
 import tempfile
 import time
+import timeit
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from peers import peer_urdf, timed_together
+from peers import peer_urdf
 from screwkit import Robot
 from screwkit._core import _native_ns
 
@@ -55,7 +57,7 @@ def native_time(call: Callable[[], object], quick: bool) -> float:
     """Seconds per call of the core computation inside `call` (one single call of a Robot method):
     `screwkit._core._native_ns` repeats the method's core call inside that very Python call."""
     # The least of three: the core's time only ever grows with the machine's noise.
-    return min(_native_ns(call, repeat=2_000 if quick else 20_000) for _ in range(3)) * 1e-9
+    return min(_native_ns(call, repeat=500 if quick else 5_000) for _ in range(3)) * 1e-9
 
 
 def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
@@ -148,6 +150,28 @@ def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray,
     ]
 
 
+def paired_rounds(case: Case, harness: Callable[[], None], budget: float, quick: bool) -> list[dict[str, float]]:
+    """ROUNDS rounds of every form of `case`, Pinocchio's call and an empty function, each timed by timeit
+    over as many calls as fill `budget`, and each form's native time right after its own timing (the least
+    of three). Times are per call, the empty function's (the harness: timeit's loop and the call of a
+    function) taken off every other."""
+    fs = dict(case.forms) | {"pin": case.pinocchio, "harness": harness}
+    numbers = {}
+    for name, f in fs.items():
+        start = time.perf_counter()
+        f()
+        numbers[name] = max(1, round(budget / max(time.perf_counter() - start, 1e-9)))
+    rounds = []
+    for _ in range(ROUNDS):
+        r = {name: timeit.timeit(f, number=numbers[name]) / numbers[name] for name, f in fs.items()}
+        for name in case.forms:
+            r[name] -= r["harness"]
+            r[f"native {name}"] = native_time(case.forms[name], quick)
+        r["pin"] -= r["harness"]
+        rounds.append(r)
+    return rounds
+
+
 def fmt(t: float) -> str:
     return f"{t * 1e9:.0f} ns" if abs(t) < 1e-6 else f"{t * 1e6:.2f} µs"
 
@@ -160,10 +184,11 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "Every `Robot` method from Python, one call, in the forms users write, against Pinocchio's Python call that "
         "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
-        "(the `_into` call on the kept workspace, repeated inside the same Python call right after its timings; "
-        "the least of three such timings); "
-        "*overhead* the Python call minus the native time. Medians of 15 rounds, every call of a "
-        "method timed in each round. Each form is timed as a Python function around the call, and so is "
+        "(the `_into` call on the kept workspace, repeated inside the same Python call right after the form's "
+        "timing; the least of three such timings); *overhead* the Python call minus the native time. 15 rounds, "
+        "every call of a method timed in each round: each time is the median over the rounds, and the ratio and "
+        "the overhead are the medians of those taken within each round (the machine's speed moves by up to 2x "
+        "within seconds, which these cancel). Each form is timed as a Python function around the call, and so is "
         "Pinocchio's; the time of timing an empty function in the same rounds (HARNESS) is taken off both "
         "sides, so the times are the calls' own.",
         "",
@@ -194,18 +219,17 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
             for case in all_cases:
                 error = case.check()
                 checks.append(error)
-                fs = {f"sk {k}": f for k, f in case.forms.items()} | {"pin": case.pinocchio, "harness": harness}
-                t = timed_together(fs, budget, ROUNDS)
-                # Each form is a Python function around the call; timing that function costs the harness
-                # (timeit's loop and the function's own call) whatever it calls, so that is taken off.
-                t_harness = t["harness"][0]
-                t_pin = t["pin"][0] - t_harness
-                harness_times.append(t_harness)
-                for form, call in case.forms.items():
-                    # The core's time inside this very call, right after its Python timings: the machine
-                    # drifts by up to 2x within minutes here, so the overhead is taken at one moment.
-                    t_sk, t_native = t[f"sk {form}"][0] - t_harness, native_time(call, quick)
-                    ratio, overhead = t_sk / t_pin, t_sk - t_native
+                rounds = paired_rounds(case, harness, budget, quick)
+                harness_times.extend(r["harness"] for r in rounds)
+                t_pin = statistics.median(r["pin"] for r in rounds)
+                for form in case.forms:
+                    # Each figure is the median over the rounds; the ratio and the overhead are taken
+                    # within each round (the machine's speed moves by up to 2x within seconds here, which
+                    # a ratio or a difference of medians over the whole run does not cancel).
+                    t_sk = statistics.median(r[form] for r in rounds)
+                    t_native = statistics.median(r[f"native {form}"] for r in rounds)
+                    ratio = statistics.median(r[form] / r["pin"] for r in rounds)
+                    overhead = statistics.median(r[form] - r[f"native {form}"] for r in rounds)
                     if case.method.startswith(KINEMATICS):
                         worst_kin = max(worst_kin, ratio)
                     else:
