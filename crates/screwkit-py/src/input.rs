@@ -86,8 +86,13 @@ impl Input {
         };
         let shape = a.shape().to_vec();
         let total: usize = shape.iter().product(); // checked by batch::check_size above
+        // Small first: the type's look-up imports numpy's module, which costs more than a small
+        // array's whole conversion.
+        if total < 2 * COPY_SLICE_BYTES / 8 || shape[0] < 2 {
+            return Ok(None);
+        }
         let exact = obj.get_type().is(py.import("numpy")?.getattr("ndarray")?);
-        if !exact || total < 2 * COPY_SLICE_BYTES / 8 || shape[0] < 2 || a.dtype().kind() == b'c' {
+        if !exact || a.dtype().kind() == b'c' {
             return Ok(None);
         }
         let row: usize = shape[1..].iter().product();
