@@ -85,7 +85,8 @@ impl Input {
             return Ok(None);
         };
         let shape = a.shape().to_vec();
-        let total: usize = shape.iter().product(); // checked by batch::check_size above
+        // Checked by batch::check_size above.
+        let total: usize = shape.iter().product();
         // Small first: the type's look-up imports numpy's module, which costs more than a small
         // array's whole conversion.
         if total < 2 * COPY_SLICE_BYTES / 8 || shape[0] < 2 {
