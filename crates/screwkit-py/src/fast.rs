@@ -140,7 +140,7 @@ pub(crate) struct TryCell<T> {
     value: std::cell::UnsafeCell<T>,
 }
 
-// SAFETY: the value is only reached through `try_with`, which hands out at most one `&mut T` at
+// SAFETY: the value is only reached through `with`, which hands out at most one `&mut T` at
 // a time (the `busy` flag, taken with acquire ordering and given back with release), so sharing
 // the cell between threads shares `T` only as a `Mutex<T>` would, which needs `T: Send`.
 unsafe impl<T: Send> Sync for TryCell<T> {}
@@ -153,16 +153,16 @@ impl<T> TryCell<T> {
         }
     }
 
-    /// `f` on the value, or `None` (without calling `f`) while another caller has it, on this
-    /// thread (a re-entered call) or another. A panic in `f` gives the value back.
+    /// `f` on the value, or on `None` while another caller has it (on this thread, a re-entered
+    /// call, or another). A panic in `f` gives the value back.
     #[inline(always)]
-    pub(crate) fn try_with<R>(&self, f: impl FnOnce(&mut T) -> R) -> Option<R> {
+    pub(crate) fn with<R>(&self, f: impl FnOnce(Option<&mut T>) -> R) -> R {
         if self
             .busy
             .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
             .is_err()
         {
-            return None;
+            return f(None);
         }
         struct Release<'a>(&'a std::sync::atomic::AtomicBool);
         impl Drop for Release<'_> {
@@ -174,6 +174,6 @@ impl<T> TryCell<T> {
         // SAFETY: `busy` was false and is now true for this caller alone (the exchange above), and
         // it stays true until `_release` drops after `f` returns or unwinds, so this is the only
         // reference to the value meanwhile.
-        Some(f(unsafe { &mut *self.value.get() }))
+        f(Some(unsafe { &mut *self.value.get() }))
     }
 }

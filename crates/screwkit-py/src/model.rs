@@ -55,11 +55,10 @@ impl PyRobot {
     /// fresh ones while another thread, or a call re-entered from Python, holds them.
     #[inline]
     pub(crate) fn with_kept<T>(&self, f: impl FnOnce(&mut Kept) -> T) -> T {
-        let mut f = Some(f);
-        let kept = self
-            .scratch
-            .try_with(|kept| (f.take().expect("not called yet"))(kept.get_or_insert_with(|| Kept::new(&self.inner))));
-        kept.unwrap_or_else(|| (f.take().expect("not called yet"))(&mut Kept::new(&self.inner)))
+        self.scratch.with(|kept| match kept {
+            Some(kept) => f(kept.get_or_insert_with(|| Kept::new(&self.inner))),
+            None => f(&mut Kept::new(&self.inner)),
+        })
     }
 }
 
