@@ -540,8 +540,10 @@ impl PyRobot {
             out.copy_from_slice(&row);
             Ok(())
         })?;
-        py.import("screwkit._ellipsoid")?
-            .getattr("Ellipsoid")?
+        // The Python class, looked up once (an import costs about a microsecond).
+        static ELLIPSOID: pyo3::sync::PyOnceLock<Py<PyAny>> = pyo3::sync::PyOnceLock::new();
+        ELLIPSOID
+            .import(py, "screwkit._ellipsoid", "Ellipsoid")?
             .call_method1("_from_flat", (flat, k))
     }
 }
