@@ -152,9 +152,9 @@ def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray,
 
 def paired_rounds(case: Case, harness: Callable[[], None], budget: float, quick: bool) -> list[dict[str, float]]:
     """ROUNDS rounds of every form of `case`, Pinocchio's call and an empty function, each timed by timeit
-    over as many calls as fill `budget`, and each form's native time right after its own timing (the least
-    of three). Times are per call, the empty function's (the harness: timeit's loop and the call of a
-    function) taken off every other."""
+    over as many calls as fill `budget` (the least of three runs of a third of them each, as the native time
+    is the least of three), and each form's native time right after. Times are per call, the empty
+    function's (the harness: timeit's loop and the call of a function) taken off every other."""
     fs = dict(case.forms) | {"pin": case.pinocchio, "harness": harness}
     numbers = {}
     for name, f in fs.items():
@@ -163,7 +163,10 @@ def paired_rounds(case: Case, harness: Callable[[], None], budget: float, quick:
         numbers[name] = max(1, round(budget / max(time.perf_counter() - start, 1e-9)))
     rounds = []
     for _ in range(ROUNDS):
-        r = {name: timeit.timeit(f, number=numbers[name]) / numbers[name] for name, f in fs.items()}
+        # The least of three: a timing only ever grows with the machine's noise (an interrupt, another
+        # process), on either side of a difference or a ratio.
+        r = {name: min(timeit.repeat(f, number=max(1, numbers[name] // 3), repeat=3)) / max(1, numbers[name] // 3)
+             for name, f in fs.items()}
         for name in case.forms:
             r[name] -= r["harness"]
             r[f"native {name}"] = native_time(case.forms[name], quick)
@@ -186,7 +189,8 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
         "(the `_into` call on the kept workspace, repeated inside the same Python call right after the form's "
         "timing; the least of three such timings); *overhead* the Python call minus the native time. 15 rounds, "
-        "every call of a method timed in each round: each time is the median over the rounds, and the ratio and "
+        "every call of a method timed in each round (each the least of three timings of a third of the round's calls, "
+        "like the native time): each time is the median over the rounds, and the ratio and "
         "the overhead are the medians of those taken within each round (the machine's speed moves by up to 2x "
         "within seconds, which these cancel). Each form is timed as a Python function around the call, and so is "
         "Pinocchio's; the time of timing an empty function in the same rounds (HARNESS) is taken off both "

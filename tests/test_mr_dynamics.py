@@ -586,3 +586,78 @@ def test_lists_that_are_not_real_numbers_skip_the_cache():
     with pytest.raises(screwkit.ScrewkitError):
         smr.MassMatrix(THETA, MLIST, [GLIST[0], GLIST[1][:3]], SLIST)
     assert np.allclose(smr.MassMatrix(THETA, MLIST, GLIST, SLIST), mr.MassMatrix(THETA, MLIST, GLIST, SLIST))
+
+
+def _forms(a):
+    """The same values as users pass them: arrays in C and Fortran order and as a strided view,
+    lists of arrays, nested lists and tuples."""
+    a = np.asarray(a, dtype=float)
+    wide = np.zeros(a.shape[:-1] + (2 * a.shape[-1],))
+    wide[..., ::2] = a
+    return [a, np.asfortranarray(a), wide[..., ::2], list(a), a.tolist(), tuple(map(tuple, a.reshape(len(a), -1))) if
+            a.ndim == 2 else [tuple(x) for x in a.tolist()]]
+
+
+def test_the_lists_key_matches_every_form_of_the_same_values_and_nothing_else():
+    # `_core.ListsKey` is what `mr._robot` compares to reuse its last robot: a match must mean the
+    # same shapes and the same values bit for bit, whatever containers carry them.
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+    ur5 = screwkit.robots.load("ur5")
+    lists = [ur5.link_frames, ur5.inertias, ur5.screws_space]
+    key = screwkit._core.lists_key(*lists)
+    for m in _forms(lists[0]):
+        for g in _forms(lists[1])[::2]:
+            for s in _forms(lists[2]):
+                assert key.same(m, g, s)
+
+    @settings(max_examples=60, deadline=None)
+    @given(which=st.integers(0, 2), at=st.integers(0, 10_000), form=st.integers(0, 5),
+           change=st.sampled_from(["next float", "sign", "plus 2", "nan"]))
+    def one_value_changed(which, at, form, change):
+        changed = [x.copy() for x in lists]
+        flat = changed[which].reshape(-1)
+        x = flat[at % flat.size]
+        flat[at % flat.size] = {"next float": np.nextafter(x, np.inf), "sign": -x, "plus 2": x + 2.0,
+                                "nan": np.nan}[change]
+        args = list(lists)
+        args[which] = _forms(changed[which])[form]
+        assert not key.same(*args)
+
+    one_value_changed()
+    # Shapes count: the same values in another shape, a list cut short, a ragged list.
+    assert not key.same(lists[0], lists[1], lists[2].reshape(-1))
+    assert not key.same(lists[0], lists[1], lists[2].T)
+    assert not key.same(lists[0][:6], lists[1], lists[2])
+    assert not key.same(lists[0], lists[1], lists[2].tolist() + [[0.0] * 6])
+    zero = np.zeros((2, 2))
+    assert not screwkit._core.lists_key(zero, zero, zero).same(zero, zero, -zero)   # -0.0 is not 0.0
+    for ragged in ([[1.0, 2.0], [3.0]], [[1.0, 2.0], 3.0], [3.0, [1.0, 2.0]], [np.zeros(2), np.zeros(3)]):
+        assert screwkit._core.lists_key(ragged, zero, zero) is None
+    # Other numbers are left to numpy's key (mr._ArrayKey).
+    for other in (zero.astype(np.float32), zero.astype(int), zero.astype(complex), [[True, False]], "ab"):
+        assert screwkit._core.lists_key(other, zero, zero) is None
+
+
+def test_the_cache_serves_every_form_of_the_lists_and_sees_changes_in_place():
+    ur5 = screwkit.robots.load("ur5")
+    q, g, f = np.full(6, 0.3), np.array([0.0, 0.0, -9.81]), np.ones(6)
+    M, G, S = ur5.link_frames.copy(), ur5.inertias.copy(), ur5.screws_space.copy()
+    want = mr.InverseDynamics(q, q, q, g, f, M, G, S)
+    for lists in [(M, G, S), (list(M), list(G), S.tolist()),
+                  (M.tolist(), G.tolist(), np.asfortranarray(S)), (M, G.astype(np.float64), S)]:
+        np.testing.assert_allclose(smr.InverseDynamics(q, q, q, g, f, *lists), want, rtol=1e-12, atol=1e-12)
+    # float32 lists go by numpy's key: cached, and still right when they change.
+    M32, G32, S32 = M.astype(np.float32), G.astype(np.float32), S.astype(np.float32)
+    for _ in range(2):
+        np.testing.assert_allclose(smr.MassMatrix(q, M32, G32, S32), mr.MassMatrix(q, M32, G32, S32), rtol=1e-6,
+                                   atol=1e-12)
+    G32[1] *= 2
+    np.testing.assert_allclose(smr.MassMatrix(q, M32, G32, S32), mr.MassMatrix(q, M32, G32, S32), rtol=1e-6,
+                                   atol=1e-12)
+    # A list of arrays whose arrays change in place.
+    Ml = list(M)
+    smr.InverseDynamics(q, q, q, g, f, Ml, G, S)
+    Ml[2][:3, 3] += 0.05
+    np.testing.assert_allclose(smr.InverseDynamics(q, q, q, g, f, Ml, G, S),
+                               mr.InverseDynamics(q, q, q, g, f, Ml, G, S), rtol=1e-9)

@@ -76,6 +76,8 @@ __all__ = [
     "fk_screws",
     "jacobian_screws",
     "robot_from_lists",
+    "lists_key",
+    "ListsKey",
     "euler_step",
     "INERTIA_TOLERANCE",
     "inertia_box",
@@ -361,6 +363,12 @@ def euler_step(
     thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike, dt: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 def robot_from_lists(Mlist: ArrayLike, Glist: ArrayLike, Slist: ArrayLike) -> Robot: ...
+
+@final
+class ListsKey:
+    def same(self, Mlist: object, Glist: object, Slist: object) -> bool: ...
+
+def lists_key(Mlist: object, Glist: object, Slist: object) -> ListsKey | None: ...
 def jacobian_screws(screws: ArrayLike, thetalist: ArrayLike, frame: str = "space") -> NDArray[np.float64]: ...
 
 # Chapter 8 (§8.2): inertia (screwkit.inertia). Every `tol` of inertia_check* defaults to

@@ -626,37 +626,57 @@ def ad(V: Any) -> np.ndarray:
 # The book's dynamics functions take the robot as three lists and are called with the same lists
 # over and over (a simulation loop, an exercise). Validating the lists and building a Robot costs
 # more than the dynamics themselves (4.7 µs against 2 µs for the inverse dynamics of the book's
-# 3-link robot), so the last robot built is kept with the exact lists it was built from (dtype,
-# shape and bytes of each; about 1.8 µs to compare) and reused when the same lists come again.
-# Lists that numpy does not turn into an array of numbers skip the cache: the core then says
-# what is wrong.
+# 3-link robot), so the last robot built is kept with the exact lists it was built from and reused
+# when the same lists come again. Nested lists, tuples and float64 arrays are compared by the core
+# in one pass over their shapes and values (`_core.ListsKey`, about 0.1 µs for the UR5's); other
+# arrays of numbers by their dtype, shape and bytes through numpy (`_ArrayKey`, about 1.8 µs).
+# Lists that numpy does not turn into an array of numbers skip the cache: the core then says what
+# is wrong.
 # Link frames M_{i-1,i} that are not transformations to rounding (printed with a few decimals) get
 # the book's own Newton-Euler arithmetic (`_mr_book_dynamics.BookChain`), which the core's Robot
 # cannot represent; beyond 1e-6 with a NotARotationWarning. The cache keeps that distance too.
 # Likewise a Glist entry that is not a symmetric positive semi-definite matrix (which the core
 # refuses as a spatial inertia), with a ScrewkitWarning.
-_last_robot: tuple[tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...], Any, float, bool] | None = None
+class _ArrayKey:
+    """The lists as numpy arrays' dtypes, shapes and bytes."""
+
+    def __init__(self, arrays: tuple[tuple[np.dtype[Any], tuple[int, ...], bytes], ...]) -> None:
+        self.arrays = arrays
+
+    @staticmethod
+    def of(Mlist: Any, Glist: Any, Slist: Any) -> _ArrayKey | None:
+        key = []
+        for x in (Mlist, Glist, Slist):
+            try:
+                a = np.asarray(x)
+            except (ValueError, TypeError):
+                return None
+            if a.dtype.kind not in "biuf":
+                return None
+            key.append((a.dtype, a.shape, a.tobytes()))
+        return _ArrayKey(tuple(key))
+
+    def same(self, Mlist: Any, Glist: Any, Slist: Any) -> bool:
+        other = _ArrayKey.of(Mlist, Glist, Slist)
+        return other is not None and other.arrays == self.arrays
+
+
+_last_robot: tuple[_core.ListsKey | _ArrayKey, Any, float, bool] | None = None
 
 
 def _robot(Mlist: Any, Glist: Any, Slist: Any, name: str) -> Any:
     global _last_robot
-    key = []
-    for x in (Mlist, Glist, Slist):
-        try:
-            a = np.asarray(x)
-        except (ValueError, TypeError):
-            return _core.robot_from_lists(Mlist, Glist, Slist)
-        if a.dtype.kind not in "biuf":
-            return _core.robot_from_lists(Mlist, Glist, Slist)
-        key.append((a.dtype, a.shape, a.tobytes()))
-    last, lists = _last_robot, tuple(key)
-    if last is not None and last[0] == lists:
+    last = _last_robot
+    if last is not None and last[0].same(Mlist, Glist, Slist):
         robot, off, not_inertias = last[1], last[2], last[3]
     else:
+        key = _core.lists_key(Mlist, Glist, Slist) or _ArrayKey.of(Mlist, Glist, Slist)
+        if key is None:
+            return _core.robot_from_lists(Mlist, Glist, Slist)
         off, not_inertias = _frames_off_group(Mlist), _not_inertias(Glist)
         book = off > _book.EXACT_TOLERANCE or not_inertias
         robot = BookChain(Mlist, Glist, Slist) if book else _core.robot_from_lists(Mlist, Glist, Slist)
-        _last_robot = (lists, robot, off, not_inertias)
+        _last_robot = (key, robot, off, not_inertias)
     if off > OFF_GROUP_TOLERANCE:
         _book.warn(name, "an Mlist entry is not a rigid transformation", stacklevel=4)
     if not_inertias:

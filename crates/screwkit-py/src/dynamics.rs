@@ -524,6 +524,63 @@ pub(crate) fn robot_from_lists(
     Ok(PyRobot::of(std::sync::Arc::new(build_from_lists(&s, &m, &g)?)))
 }
 
+/// The shapes and values of the book's three lists (Mlist, Glist, Slist) as one call passed them,
+/// for `screwkit.mr` to tell, in one pass over them, that a later call passes the same robot and
+/// its robot need not be built again (`mr._robot`).
+#[pyclass(frozen, module = "screwkit._core")]
+pub(crate) struct ListsKey {
+    shapes: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl ListsKey {
+    /// Each list's number of levels, then its lengths, into `shapes`; every number into `sink`.
+    /// `None` when a list is not nested lists, tuples and float64 arrays of numbers, is ragged, or
+    /// `sink` stops.
+    fn read(lists: [&Bound<'_, PyAny>; 3], shapes: &mut Vec<usize>, sink: &mut impl crate::fast::Sink) -> Option<()> {
+        let mut shape = Vec::new();
+        for x in lists {
+            shape.clear();
+            crate::fast::flatten(x, &mut shape, sink)?;
+            shapes.push(shape.len());
+            shapes.extend_from_slice(&shape);
+        }
+        Some(())
+    }
+}
+
+#[pymethods]
+impl ListsKey {
+    /// Whether these lists have the same shapes and the same values, bit for bit (so the robot
+    /// they describe is the same).
+    #[allow(non_snake_case)]
+    fn same(&self, Mlist: &Bound<'_, PyAny>, Glist: &Bound<'_, PyAny>, Slist: &Bound<'_, PyAny>) -> bool {
+        let mut shapes = Vec::with_capacity(self.shapes.len());
+        let mut compare = crate::fast::Compare {
+            kept: &self.values,
+            at: 0,
+        };
+        ListsKey::read([Mlist, Glist, Slist], &mut shapes, &mut compare).is_some()
+            && compare.at == self.values.len()
+            && shapes == self.shapes
+    }
+}
+
+/// lists_key(Mlist, Glist, Slist) -> ListsKey | None: the lists' shapes and values, kept to be
+/// compared with a later call's (`ListsKey.same`); None when they are not nested lists, tuples
+/// and float64 arrays of numbers.
+#[pyfunction]
+#[allow(non_snake_case)]
+pub(crate) fn lists_key(
+    Mlist: &Bound<'_, PyAny>,
+    Glist: &Bound<'_, PyAny>,
+    Slist: &Bound<'_, PyAny>,
+) -> Option<ListsKey> {
+    let (mut shapes, mut values) = (Vec::new(), Vec::new());
+    ListsKey::read([Mlist, Glist, Slist], &mut shapes, &mut values)?;
+    Some(ListsKey { shapes, values })
+}
+
 fn build_from_lists(s: &Input, m: &Input, g: &Input) -> PyResult<Robot> {
     let screws = screw_columns(s)?;
     let n = screws.len();
@@ -562,6 +619,8 @@ pub(crate) fn euler_step<'py>(
 /// Adds this module's functions (the methods are on Robot).
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot_from_lists, m)?)?;
+    m.add_function(wrap_pyfunction!(lists_key, m)?)?;
+    m.add_class::<ListsKey>()?;
     m.add_function(wrap_pyfunction!(euler_step, m)?)?;
     Ok(())
 }

@@ -37,6 +37,16 @@ fn is_array(obj: &Bound<'_, PyAny>) -> bool {
     unsafe { ffi::Py_TYPE(ptr) == ty || PyArray_Check(obj.py(), ptr) != 0 }
 }
 
+/// Whether an array's values are float64 in native byte order.
+///
+/// # Safety
+/// `a` is a live ndarray's fields (its descriptor's `byteorder` and `type_num` are at the same
+/// offsets in numpy 1.x and 2.x).
+unsafe fn native_f64(a: &numpy::npyffi::PyArrayObject_fields) -> bool {
+    let d = &(*a.descr).fields;
+    d.type_num == NPY_TYPES::NPY_DOUBLE as std::ffi::c_int && d.byteorder != b'>' as std::ffi::c_char
+}
+
 /// Copies a 1-D float64 array of `out.len()` values, in native byte order and any strides, into
 /// `out`; `None` (nothing written) for anything else.
 #[inline(always)]
@@ -57,8 +67,7 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
         if a.nd != 1 || usize::try_from(*a.dimensions).ok()? != out.len() {
             return None;
         }
-        let d = &(*a.descr).fields;
-        if d.type_num != NPY_TYPES::NPY_DOUBLE as std::ffi::c_int || d.byteorder == b'>' as std::ffi::c_char {
+        if !native_f64(a) {
             return None;
         }
         let stride = *a.strides;
@@ -75,8 +84,8 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     Some(())
 }
 
-/// Reads a list's or tuple's `out.len()` items into `out` when each is a Python float (not a
-/// subclass) or an int; `None` (with `out` partly written) for another length, another kind of
+/// Reads a list's or tuple's `out.len()` items into `out` when each is a Python float (or numpy's
+/// float64, a subclass) or an int; `None` (with `out` partly written) for another length, another kind of
 /// sequence or any other item, for the safe converters to take over or to report.
 #[inline(always)]
 pub(crate) fn row_sequence(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
@@ -85,51 +94,51 @@ pub(crate) fn row_sequence(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()
     // type may be compared. An exact list or tuple is then read through the stable ABI's own
     // functions: its size, and each item by index below that size as a borrowed reference, which
     // stays alive while it is read because nothing runs in between that could change the list
-    // (no Python code: the GIL is held and `PyFloat_AsDouble` on an exact float, or
+    // (no Python code: the GIL is held and `PyFloat_AsDouble` on a float or its subclass, or
     // `PyLong_AsDouble` on an exact int, calls none).
     unsafe {
-        let ty = ffi::Py_TYPE(ptr);
-        let list = std::ptr::addr_of_mut!(ffi::PyList_Type);
-        let tuple = std::ptr::addr_of_mut!(ffi::PyTuple_Type);
-        let len = if ty == list {
-            ffi::PyList_Size(ptr)
-        } else if ty == tuple {
-            ffi::PyTuple_Size(ptr)
-        } else {
-            return None;
-        };
-        if usize::try_from(len).ok()? != out.len() {
+        let (len, get) = sequence(ptr)?;
+        if len != out.len() {
             return None;
         }
-        let float = std::ptr::addr_of_mut!(ffi::PyFloat_Type);
-        let int = std::ptr::addr_of_mut!(ffi::PyLong_Type);
         for (k, o) in out.iter_mut().enumerate() {
-            let item = if ty == list {
-                ffi::PyList_GetItem(ptr, k as ffi::Py_ssize_t)
-            } else {
-                ffi::PyTuple_GetItem(ptr, k as ffi::Py_ssize_t)
-            };
-            if item.is_null() {
-                ffi::PyErr_Clear();
-                return None;
-            }
-            let t = ffi::Py_TYPE(item);
-            *o = if t == float {
-                ffi::PyFloat_AsDouble(item)
-            } else if t == int {
-                let v = ffi::PyLong_AsDouble(item);
-                if v == -1.0 && !ffi::PyErr_Occurred().is_null() {
-                    // Too large for a float: the safe converters report it.
-                    ffi::PyErr_Clear();
-                    return None;
-                }
-                v
-            } else {
-                return None;
-            };
+            *o = number_of(item(ptr, get, k)?)??;
         }
     }
     Some(())
+}
+
+/// The getter of an item by index.
+type GetItem = unsafe extern "C" fn(*mut ffi::PyObject, ffi::Py_ssize_t) -> *mut ffi::PyObject;
+
+/// An exact list's or tuple's length and item getter (`PyList_GetItem`, `PyTuple_GetItem`: a
+/// borrowed reference); `None` for any other object.
+///
+/// # Safety
+/// `ptr` is a live object and the GIL is held.
+unsafe fn sequence(ptr: *mut ffi::PyObject) -> Option<(usize, GetItem)> {
+    let ty = ffi::Py_TYPE(ptr);
+    let (len, get): (_, GetItem) = if ty == std::ptr::addr_of_mut!(ffi::PyList_Type) {
+        (ffi::PyList_Size(ptr), ffi::PyList_GetItem)
+    } else if ty == std::ptr::addr_of_mut!(ffi::PyTuple_Type) {
+        (ffi::PyTuple_Size(ptr), ffi::PyTuple_GetItem)
+    } else {
+        return None;
+    };
+    Some((usize::try_from(len).ok()?, get))
+}
+
+/// Item `k` of the sequence `ptr` read by `get`, borrowed; `None` (the error cleared) past its end.
+///
+/// # Safety
+/// As for [`sequence`], with `get` the getter it gave for `ptr`.
+unsafe fn item(ptr: *mut ffi::PyObject, get: GetItem, k: usize) -> Option<*mut ffi::PyObject> {
+    let item = get(ptr, k as ffi::Py_ssize_t);
+    if item.is_null() {
+        ffi::PyErr_Clear();
+        return None;
+    }
+    Some(item)
 }
 
 /// A value that one caller at a time borrows, with a fallback for the others: `std::sync::Mutex`'s
@@ -175,5 +184,201 @@ impl<T> TryCell<T> {
         // it stays true until `_release` drops after `f` returns or unwinds, so this is the only
         // reference to the value meanwhile.
         f(Some(unsafe { &mut *self.value.get() }))
+    }
+}
+
+/// Where [`flatten`] puts the numbers it reads, in order: a vector collects them, [`Compare`]
+/// checks them against numbers kept from before. `None` stops the reading.
+pub(crate) trait Sink {
+    fn value(&mut self, x: f64) -> Option<()>;
+    fn values(&mut self, x: &[f64]) -> Option<()> {
+        x.iter().try_for_each(|&v| self.value(v))
+    }
+}
+
+impl Sink for Vec<f64> {
+    fn value(&mut self, x: f64) -> Option<()> {
+        self.push(x);
+        Some(())
+    }
+    fn values(&mut self, x: &[f64]) -> Option<()> {
+        self.extend_from_slice(x);
+        Some(())
+    }
+}
+
+/// Numbers checked, bit for bit, against `kept` from its start on; `at` is how many matched.
+pub(crate) struct Compare<'a> {
+    pub(crate) kept: &'a [f64],
+    pub(crate) at: usize,
+}
+
+impl Sink for Compare<'_> {
+    fn value(&mut self, x: f64) -> Option<()> {
+        let k = self.kept.get(self.at)?;
+        self.at += 1;
+        (k.to_bits() == x.to_bits()).then_some(())
+    }
+    fn values(&mut self, x: &[f64]) -> Option<()> {
+        let k = self.kept.get(self.at..self.at + x.len())?;
+        self.at += x.len();
+        // One pass without an early exit, which vectorises: the bits that differ, or'ed together.
+        let differ = k.iter().zip(x).fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits()));
+        (differ == 0).then_some(())
+    }
+}
+
+/// Nested lists, tuples and float64 arrays read as one row-major block: `shape` gets each level's
+/// length (checked the same across siblings) and `sink` the numbers in order. `None` for anything
+/// else (a ragged nesting, another kind of sequence or item, another dtype) or when `sink` stops.
+pub(crate) fn flatten(obj: &Bound<'_, PyAny>, shape: &mut Vec<usize>, sink: &mut impl Sink) -> Option<()> {
+    let mut leaf = None;
+    flatten_at(obj, 0, shape, &mut leaf, sink)
+}
+
+/// One level of [`flatten`]: the length of a container at `depth` must be the one recorded
+/// there (or is recorded).
+fn level(depth: usize, len: usize, shape: &mut Vec<usize>) -> Option<()> {
+    match shape.get(depth) {
+        Some(&l) if l == len => Some(()),
+        None if shape.len() == depth => {
+            shape.push(len);
+            Some(())
+        }
+        _ => None,
+    }
+}
+
+/// A number at `depth`: every number sits at the same depth, `leaf`.
+fn leaf_at(depth: usize, leaf: &mut Option<usize>) -> Option<()> {
+    match *leaf {
+        None => {
+            *leaf = Some(depth);
+            Some(())
+        }
+        Some(d) => (d == depth).then_some(()),
+    }
+}
+
+fn flatten_at(
+    obj: &Bound<'_, PyAny>,
+    depth: usize,
+    shape: &mut Vec<usize>,
+    leaf: &mut Option<usize>,
+    sink: &mut impl Sink,
+) -> Option<()> {
+    if is_array(obj) {
+        // SAFETY: as in `row_f64`: `obj` is an ndarray, read as numpy's `PyArrayObject` (the
+        // same field layout in numpy 1.x and 2.x), its `nd` dimensions and strides as the slices
+        // numpy keeps; every value read is at an index inside those dimensions times the strides
+        // from its data pointer (unaligned reads, which numpy allows; a slice only when the data
+        // is aligned), under the GIL, so nothing writes the buffer meanwhile.
+        unsafe {
+            let a = &(*obj.as_ptr().cast::<PyArrayObject>()).fields;
+            if !native_f64(a) {
+                return None;
+            }
+            let nd = usize::try_from(a.nd).ok()?;
+            let (dims, strides) = if nd == 0 {
+                (&[][..], &[][..])
+            } else {
+                (
+                    std::slice::from_raw_parts(a.dimensions, nd),
+                    std::slice::from_raw_parts(a.strides, nd),
+                )
+            };
+            for (k, &len) in dims.iter().enumerate() {
+                level(depth + k, usize::try_from(len).ok()?, shape)?;
+            }
+            let count: isize = dims.iter().product();
+            if count == 0 {
+                return Some(());
+            }
+            leaf_at(depth + nd, leaf)?;
+            // Row-major and contiguous (the stride of a dimension of one counts for nothing).
+            let mut step = 8isize;
+            let contiguous = dims.iter().zip(strides).rev().all(|(&len, &stride)| {
+                let ok = len <= 1 || stride == step;
+                step *= len;
+                ok
+            });
+            if contiguous && a.data.cast::<f64>().is_aligned() {
+                sink.values(std::slice::from_raw_parts(a.data.cast::<f64>(), count as usize))?;
+            } else {
+                strided(a.data, dims, strides, sink)?;
+            }
+        }
+        return Some(());
+    }
+    let ptr = obj.as_ptr();
+    // SAFETY: as in `row_sequence`: the type is compared under the GIL; an exact list's or
+    // tuple's items are borrowed by index below its size, and stay alive while they are read (the
+    // recursion runs no Python code: only the type checks and the number reads of exact floats
+    // and ints); the borrowed item is bound to a `Bound` only for the recursive call.
+    unsafe {
+        if let Some(v) = number_of(ptr) {
+            leaf_at(depth, leaf)?;
+            return sink.value(v?);
+        }
+        let (len, get) = sequence(ptr)?;
+        level(depth, len, shape)?;
+        for k in 0..len {
+            let x = item(ptr, get, k)?;
+            if let Some(v) = number_of(x) {
+                leaf_at(depth + 1, leaf)?;
+                sink.value(v?)?;
+            } else {
+                flatten_at(&Bound::from_borrowed_ptr(obj.py(), x), depth + 1, shape, leaf, sink)?;
+            }
+        }
+    }
+    Some(())
+}
+
+/// The values of an array of dimensions `dims` and byte strides `strides` at `data`, row-major.
+///
+/// # Safety
+/// Every index inside `dims` times `strides` from `data` is a readable f64 (unaligned allowed).
+unsafe fn strided(
+    data: *const std::ffi::c_char,
+    dims: &[isize],
+    strides: &[isize],
+    sink: &mut impl Sink,
+) -> Option<()> {
+    match (dims, strides) {
+        ([], _) => sink.value(data.cast::<f64>().read_unaligned()),
+        ([len, rest @ ..], [stride, inner @ ..]) => (0..*len).try_for_each(|k| {
+            let at = data.offset(k * stride);
+            if rest.is_empty() {
+                sink.value(at.cast::<f64>().read_unaligned())
+            } else {
+                strided(at, rest, inner, sink)
+            }
+        }),
+        _ => None,
+    }
+}
+
+/// A Python float's (or its subclass's, like numpy's float64) or an exact int's value (`Some(None)`
+/// for an int too large for a float);
+/// `None` for any other object.
+///
+/// # Safety
+/// `ptr` is a live object and the GIL is held.
+unsafe fn number_of(ptr: *mut ffi::PyObject) -> Option<Option<f64>> {
+    let (t, float) = (ffi::Py_TYPE(ptr), std::ptr::addr_of_mut!(ffi::PyFloat_Type));
+    // A float's subclass (numpy's float64) holds its value as a float does, which
+    // `PyFloat_AsDouble` reads without calling any Python code.
+    if t == float || ffi::PyType_IsSubtype(t, float) != 0 {
+        Some(Some(ffi::PyFloat_AsDouble(ptr)))
+    } else if t == std::ptr::addr_of_mut!(ffi::PyLong_Type) {
+        let v = ffi::PyLong_AsDouble(ptr);
+        if v == -1.0 && !ffi::PyErr_Occurred().is_null() {
+            ffi::PyErr_Clear();
+            return Some(None);
+        }
+        Some(Some(v))
+    } else {
+        None
     }
 }
