@@ -137,3 +137,20 @@ def test_exp_of_a_rotation_about_a_line_through_q(rng):
     assert np.allclose(T[:3, :3], R, atol=1e-15)
     assert np.allclose(T[:3, 3], (np.eye(3) - R) @ q, atol=1e-14)
     assert np.allclose(so3.log(T[:3, :3]), axis * theta)
+
+
+def test_a_large_batch_reports_its_first_bad_item_and_equals_the_single_calls():
+    # Batches of at least 2048 items run on several threads, written straight into the result in
+    # chunks: every item equals its single call, and of several bad items the first in row order
+    # is the one reported, whichever thread met which first.
+    rng = np.random.default_rng(3)
+    twists = rng.normal(size=(50_000, 6))
+    out = se3.exp(twists)
+    for k in rng.integers(0, len(twists), 20):
+        np.testing.assert_array_equal(out[k], se3.exp(twists[k]))
+    np.testing.assert_array_equal(se3.log(out)[:5], np.stack([se3.log(T) for T in out[:5]]))
+    for first in (0, 4_097, 37_001, 49_999):
+        bad = twists.copy()
+        bad[[first, min(first + 9_000, 49_999), 49_999], 2] = np.nan
+        with pytest.raises(screwkit.NonFiniteError, match=f"item {first} of the batch"):
+            se3.exp(bad)

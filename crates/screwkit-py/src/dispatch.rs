@@ -70,8 +70,15 @@ pub(crate) fn unary<'py, const I: usize, const O: usize>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let lead = x.leading(item_in)?;
     batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
-    let out = run::<I, [f64; O]>(py, x, !lead.is_empty(), f)?;
-    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
+    let (values, what, batched) = (x.slice(), x.what, !lead.is_empty());
+    let out = if I > 0 && values.len() / I >= PARALLEL_MIN_ITEMS && values.len().is_multiple_of(I) {
+        crate::interrupt::map_chunked_rows::<I, O>(py, what, values, batched, f)?
+    } else {
+        let mut out = vec![0.0; values.len() / I.max(1) * O];
+        crate::interrupt::rows_into::<I, O>(what, values, batched, &f, &mut out).or_raise()?;
+        out
+    };
+    to_array(py, out, &shape_of(&lead, item_out))
 }
 
 /// Shape (..., *item_in) → a float, or an array of shape (...) for a batch.

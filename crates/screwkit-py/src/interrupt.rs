@@ -99,6 +99,68 @@ pub(crate) fn map_chunked<const I: usize, O: Send + 'static>(
     Ok(out)
 }
 
+/// [`map_chunked`] for a per-item function of `O` values, written straight into the result's
+/// buffer: no chunk of its own per thread to copy from, and each page of the result first
+/// touched by the thread that fills it.
+///
+/// # Errors
+/// As [`batch::map_rows_into`], or the signal handler's exception.
+pub(crate) fn map_chunked_rows<const I: usize, const O: usize>(
+    py: Python<'_>,
+    what: &'static str,
+    values: &[f64],
+    batched: bool,
+    f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
+) -> PyResult<Vec<f64>> {
+    let items = values.len() / I.max(1);
+    // Zeroed by the allocator (fresh pages of a large block are zero without being written).
+    let mut out = vec![0.0; items * O];
+    let done = chunked(
+        py,
+        items,
+        (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS),
+        |a, b| rows_into(what, &values[a * I..b * I], batched, &f, &mut out[a * O..b * O]),
+        |_, _| Ok(()),
+    );
+    if let Err(e) = done {
+        let bytes = out.len() * std::mem::size_of::<f64>();
+        free_later(out, bytes);
+        return Err(e);
+    }
+    Ok(out)
+}
+
+/// `f` on each `I`-item of `values` into the `O`-items of `out` ([`batch::map_rows_into`]).
+///
+/// # Errors
+/// As [`batch::map_rows_into`].
+pub(crate) fn rows_into<const I: usize, const O: usize>(
+    what: &'static str,
+    values: &[f64],
+    batched: bool,
+    f: &(impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send),
+    out: &mut [f64],
+) -> screwkit::Result<()> {
+    batch::map_rows_into(
+        what,
+        values,
+        I,
+        out,
+        O,
+        batched,
+        || (),
+        |(), row, o| {
+            let item = row.first_chunk::<I>().ok_or_else(|| Error::Shape {
+                what,
+                expected: format!("{I} values"),
+                got: format!("{} values", row.len()),
+            })?;
+            o.copy_from_slice(&f(item)?);
+            Ok(())
+        },
+    )
+}
+
 /// [`batch::map2`] of a per-item function over pairs of items of `a` (`I`-long) and `b`
 /// (`J`-long), one side possibly a single item, at least [`PARALLEL_MIN_ITEMS`] pairs, in
 /// [`chunked`] pieces as [`map_chunked`]'s. Both arrays are checked finite first (a chunk at a

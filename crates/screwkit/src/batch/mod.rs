@@ -352,10 +352,20 @@ pub fn map_rows_into<W>(
             .enumerate()
             .try_for_each(|x| one(&mut w, x))
     } else {
+        // As in `map`: the threads stop at an error, not necessarily the first in row order,
+        // so a sequential pass then finds the first for a deterministic message.
         input
             .par_chunks_exact(len)
             .zip(out.par_chunks_exact_mut(out_len))
             .enumerate()
             .try_for_each_init(&init, one)
+            .or_else(|_| {
+                let mut w = init();
+                input
+                    .chunks_exact(len)
+                    .zip(out.chunks_exact_mut(out_len))
+                    .enumerate()
+                    .try_for_each(|x| one(&mut w, x))
+            })
     }
 }
