@@ -154,3 +154,19 @@ def test_a_large_batch_reports_its_first_bad_item_and_equals_the_single_calls():
         bad[[first, min(first + 9_000, 49_999), 49_999], 2] = np.nan
         with pytest.raises(screwkit.NonFiniteError, match=f"item {first} of the batch"):
             se3.exp(bad)
+
+
+def test_large_paired_batches_equal_the_single_calls_and_report_the_first_bad_pair():
+    rng = np.random.default_rng(4)
+    T = se3.exp(rng.normal(size=(20_000, 6)))
+    V = rng.normal(size=(20_000, 6))
+    both, one_T, one_V = se3.transform_twist(T, V), se3.transform_twist(T[7], V), se3.transform_twist(T, V[7])
+    for k in rng.integers(0, len(T), 20):
+        np.testing.assert_array_equal(both[k], se3.transform_twist(T[k], V[k]))
+        np.testing.assert_array_equal(one_T[k], se3.transform_twist(T[7], V[k]))
+        np.testing.assert_array_equal(one_V[k], se3.transform_twist(T[k], V[7]))
+    assert se3.transform_twist(T[0], np.zeros((0, 6))).shape == (0, 6)
+    bad = V.copy()
+    bad[[5_003, 19_000], 1] = np.inf
+    with pytest.raises(screwkit.NonFiniteError, match="flat index 30019 "):
+        se3.transform_twist(T, bad)

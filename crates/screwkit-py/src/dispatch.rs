@@ -147,17 +147,23 @@ pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
     let batched = !lead.is_empty();
     batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
     let (vx, vy, what) = (x.slice(), y.slice(), (x.what, y.what));
-    let pairs = (vx.len() / I.max(1)).max(vy.len() / J.max(1));
+    let (nx, ny) = (vx.len() / I.max(1), vy.len() / J.max(1));
+    // numpy's rule: a single item pairs with each of the other side's, even with none of them.
+    let pairs = if nx == 0 || ny == 0 { 0 } else { nx.max(ny) };
     let out = if pairs >= PARALLEL_MIN_ITEMS {
         // Without the GIL, in chunks of about 20 ms with Ctrl-C checked between them.
-        crate::interrupt::map2_chunked::<I, J, [f64; O]>(py, what, vx, vy, batched, f)?
-    } else if vx.len() / I + vy.len() / J >= PARALLEL_MIN_ITEMS {
-        py.detach(|| batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f))
-            .or_raise()?
+        crate::interrupt::map2_chunked_rows::<I, J, O>(py, what, vx, vy, batched, f)?
     } else {
-        batch::map2::<I, J, [f64; O]>(what, vx, vy, batched, f).or_raise()?
+        let mut out = vec![0.0; pairs * O];
+        if nx + ny >= PARALLEL_MIN_ITEMS {
+            py.detach(|| batch::map2_into::<I, J, O>(what, vx, vy, batched, f, &mut out))
+        } else {
+            batch::map2_into::<I, J, O>(what, vx, vy, batched, f, &mut out)
+        }
+        .or_raise()?;
+        out
     };
-    to_array(py, out.into_flattened(), &shape_of(&lead, item_out))
+    to_array(py, out, &shape_of(&lead, item_out))
 }
 
 // ---------------------------------------------------------------- robot methods

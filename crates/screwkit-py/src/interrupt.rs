@@ -161,27 +161,30 @@ pub(crate) fn rows_into<const I: usize, const O: usize>(
     )
 }
 
-/// [`batch::map2`] of a per-item function over pairs of items of `a` (`I`-long) and `b`
-/// (`J`-long), one side possibly a single item, at least [`PARALLEL_MIN_ITEMS`] pairs, in
-/// [`chunked`] pieces as [`map_chunked`]'s. Both arrays are checked finite first (a chunk at a
+/// [`batch::map2_into`] of a per-item function of `O` values over pairs of items of `a`
+/// (`I`-long) and `b` (`J`-long), one side possibly a single item, at least
+/// [`PARALLEL_MIN_ITEMS`] pairs, in [`chunked`] pieces as [`map_chunked_rows`]'s, into one result
+/// buffer. Both arrays are checked finite first (a chunk at a
 /// time, with the flat index of the whole array); a partial result left by Ctrl-C is freed on a
 /// thread of its own.
 ///
 /// # Errors
-/// As [`batch::map2`], or the signal handler's exception.
-pub(crate) fn map2_chunked<const I: usize, const J: usize, O: Send + 'static>(
+/// As [`batch::map2_into`], or the signal handler's exception.
+pub(crate) fn map2_chunked_rows<const I: usize, const J: usize, const O: usize>(
     py: Python<'_>,
     what: (&'static str, &'static str),
     a: &[f64],
     b: &[f64],
     batched: bool,
-    f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<O> + Sync + Send,
-) -> PyResult<Vec<O>> {
+    f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<[f64; O]> + Sync + Send,
+) -> PyResult<Vec<f64>> {
     let (na, nb) = (a.len() / I.max(1), b.len() / J.max(1));
     if I == 0 || J == 0 || !a.len().is_multiple_of(I) || !b.len().is_multiple_of(J) || (na != nb && na != 1 && nb != 1)
     {
         // The shape error, as the whole batch reports it.
-        return batch::map2::<I, J, O>(what, a, b, batched, f).or_raise();
+        return batch::map2::<I, J, [f64; O]>(what, a, b, batched, f)
+            .map(Vec::into_flattened)
+            .or_raise();
     }
     let items = na.max(nb);
     // The values of a side for the items start..end: all of a single item, else its slice.
@@ -211,7 +214,7 @@ pub(crate) fn map2_chunked<const I: usize, const J: usize, O: Send + 'static>(
             |_, _| Ok(()),
         )?;
     }
-    let mut out = Vec::with_capacity(items);
+    let mut out = vec![0.0; items * O];
     let done = chunked(
         py,
         items,
@@ -219,13 +222,12 @@ pub(crate) fn map2_chunked<const I: usize, const J: usize, O: Send + 'static>(
         |s, e| {
             let (a0, a1) = rows(a, I, na, s, e);
             let (b0, b1) = rows(b, J, nb, s, e);
-            out.extend(batch::map2::<I, J, O>(what, &a[a0..a1], &b[b0..b1], batched, &f)?);
-            Ok(())
+            batch::map2_into::<I, J, O>(what, &a[a0..a1], &b[b0..b1], batched, &f, &mut out[s * O..e * O])
         },
         |_, _| Ok(()),
     );
     if let Err(e) = done {
-        let bytes = out.len() * std::mem::size_of::<O>();
+        let bytes = out.len() * std::mem::size_of::<f64>();
         free_later(out, bytes);
         return Err(e);
     }

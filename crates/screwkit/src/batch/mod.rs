@@ -232,6 +232,26 @@ pub fn map2<const I: usize, const J: usize, O: Send>(
     batched: bool,
     f: impl Fn(&[f64; I], &[f64; J]) -> Result<O> + Sync,
 ) -> Result<Vec<O>> {
+    let (na, nb, n) = pairs::<I, J>(what, a, b)?;
+    let one = |i: usize| {
+        let x = item_of::<I>(&a[(i % na) * I..(i % na + 1) * I]);
+        let y = item_of::<J>(&b[(i % nb) * J..(i % nb + 1) * J]);
+        f(x, y).map_err(|e| wrap(i, batched, e))
+    };
+    if n < PARALLEL_MIN_ITEMS {
+        (0..n).map(one).collect()
+    } else {
+        (0..n).into_par_iter().map(one).collect()
+    }
+}
+
+/// Both sides checked finite, and their item counts (`I`- and `J`-long items) and the number of
+/// pairs they make: equal counts, or a single item on one side.
+fn pairs<const I: usize, const J: usize>(
+    what: (&'static str, &'static str),
+    a: &[f64],
+    b: &[f64],
+) -> Result<(usize, usize, usize)> {
     crate::error::ensure_finite(what.0, a)?;
     crate::error::ensure_finite(what.1, b)?;
     let (na, nb) = (a.len() / I, b.len() / J);
@@ -243,16 +263,56 @@ pub fn map2<const I: usize, const J: usize, O: Send>(
         });
     }
     // numpy's rule: a single item pairs with each of the other side's, even with none of them.
-    let n = if na == 0 || nb == 0 { 0 } else { na.max(nb) };
-    let one = |i: usize| {
+    Ok((na, nb, if na == 0 || nb == 0 { 0 } else { na.max(nb) }))
+}
+
+/// Like [`map2`] for a function of `O` values, each pair's written into its own `O`-long slice
+/// of `out` (which holds one per pair), so nothing is allocated per pair or per thread.
+///
+/// # Errors
+/// As [`map2`]; [`Error::Shape`] when `out` does not hold one result per pair.
+///
+/// # Example
+/// ```
+/// use screwkit::batch::map2_into;
+/// let mut out = vec![0.0; 4];
+/// map2_into::<1, 1, 2>(("a", "b"), &[1.0, 2.0], &[10.0], true, |a, b| Ok([a[0] + b[0], a[0] * b[0]]), &mut out)
+///     .unwrap();
+/// assert_eq!(out, vec![11.0, 10.0, 12.0, 20.0]);
+/// ```
+pub fn map2_into<const I: usize, const J: usize, const O: usize>(
+    what: (&'static str, &'static str),
+    a: &[f64],
+    b: &[f64],
+    batched: bool,
+    f: impl Fn(&[f64; I], &[f64; J]) -> Result<[f64; O]> + Sync,
+    out: &mut [f64],
+) -> Result<()> {
+    let (na, nb, n) = pairs::<I, J>(what, a, b)?;
+    if out.len() != n * O {
+        return Err(Error::Shape {
+            what: "out",
+            expected: format!("{} values ({n} results of {O})", n * O),
+            got: format!("{} values", out.len()),
+        });
+    }
+    let one = |(i, o): (usize, &mut [f64])| {
         let x = item_of::<I>(&a[(i % na) * I..(i % na + 1) * I]);
         let y = item_of::<J>(&b[(i % nb) * J..(i % nb + 1) * J]);
-        f(x, y).map_err(|e| wrap(i, batched, e))
+        o.copy_from_slice(&f(x, y).map_err(|e| wrap(i, batched, e))?);
+        Ok(())
     };
+    if O == 0 {
+        return (0..n).try_for_each(|i| one((i, &mut [])));
+    }
     if n < PARALLEL_MIN_ITEMS {
-        (0..n).map(one).collect()
+        out.chunks_exact_mut(O).enumerate().try_for_each(one)
     } else {
-        (0..n).into_par_iter().map(one).collect()
+        // As in `map`: the first error in order, whichever thread met one first.
+        out.par_chunks_exact_mut(O)
+            .enumerate()
+            .try_for_each(one)
+            .or_else(|_| out.chunks_exact_mut(O).enumerate().try_for_each(one))
     }
 }
 
