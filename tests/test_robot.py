@@ -89,6 +89,21 @@ def test_joint_torques_are_the_transposed_jacobian_and_do_the_same_work(rng):
     assert np.allclose(r.joint_torques(q, F_s, frame="space"), tau, atol=1e-12)
 
 
+def test_joint_torques_take_one_wrench_for_all_states_or_one_per_state(rng):
+    r = robots.load("ur5")
+    qs, wrenches = rng.uniform(-np.pi, np.pi, (5, 6)), rng.normal(size=(5, 6))
+    per_state = r.joint_torques(qs, wrenches, frame="body")
+    one_for_all = r.joint_torques(qs, wrenches[2], frame="body")
+    for k in range(5):
+        np.testing.assert_array_equal(per_state[k], r.joint_torques(qs[k], wrenches[k], frame="body"))
+        np.testing.assert_array_equal(one_for_all[k], r.joint_torques(qs[k], wrenches[2], frame="body"))
+    np.testing.assert_allclose(per_state, np.einsum("kri,kr->ki", r.jacobian(qs, "body"), wrenches), atol=1e-13)
+    with pytest.raises(screwkit.ShapeError):
+        r.joint_torques(qs, wrenches[:3])
+    with pytest.raises(screwkit.NonFiniteError, match="wrench"):
+        r.joint_torques(qs[0], [0, 0, np.nan, 0, 0, 0])
+
+
 def test_link_poses_end_with_the_end_effector(rng):
     r = robots.load("ur5")
     q = rng.uniform(-np.pi, np.pi, 6)

@@ -83,8 +83,7 @@ pub(crate) fn step_derivatives<'py>(
         let (oa, ob) = out.split_at_mut(4 * n * n);
         ctl::step_derivatives_into(r, ws, x[0], x[1], x[2], &g, &f, dt, integ, oa, ob)
     });
-    let flat = robot.call(py, args, method)?;
-    crate::dynamics::split(py, &flat, &[2 * n, 2 * n], &[2 * n, n])
+    robot.call_pair(py, args, method, (&[2 * n, 2 * n], &[2 * n, n]))
 }
 
 /// ilqr(robot, q0, dq0, goal, tau_init, dt, integrator="rk4", gravity=(0, 0, -9.81),

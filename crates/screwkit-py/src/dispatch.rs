@@ -331,6 +331,24 @@ impl PyRobot {
         self.call_into(py, args, method, None)
     }
 
+    /// [`PyRobot::call`] for a method whose result is two arrays side by side in each item: of
+    /// shapes (..., *a) and (..., *b). A single call's two are made straight from the kept
+    /// result's values.
+    pub(crate) fn call_pair<'py, const K: usize, R: RowFn, B: BatchFn>(
+        &self,
+        py: Python<'py>,
+        args: [Arg<'_, 'py>; K],
+        method: Method<R, B>,
+        (a, b): (&[usize], &[usize]),
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let la: usize = a.iter().product();
+        let pair = |out: &[f64]| Ok((slice_to_array(py, &out[..la], a)?, slice_to_array(py, &out[la..], b)?));
+        if let Some(done) = self.one_row_fast_with(&args, &method, pair) {
+            return done;
+        }
+        crate::dynamics::split(py, &self.call(py, args, method)?, a, b)
+    }
+
     /// [`PyRobot::call`] writing into `out` when given: a float64 array, C-contiguous and
     /// writeable, of exactly the result's shape (else a ShapeError saying what was expected),
     /// which is then returned. A loop of batches into one `out` so reuses its memory instead of
@@ -434,6 +452,17 @@ impl PyRobot {
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,
     ) -> Option<PyResult<Bound<'py, PyAny>>> {
+        self.one_row_fast_with(args, method, |out| slice_to_array(py, out, method.item()))
+    }
+
+    /// [`PyRobot::one_row_fast`] with the result's values handed to `finish`.
+    #[inline(always)]
+    fn one_row_fast_with<'py, const K: usize, R: RowFn, B, T>(
+        &self,
+        args: &[Arg<'_, 'py>; K],
+        method: &Method<R, B>,
+        finish: impl FnOnce(&[f64]) -> PyResult<T>,
+    ) -> Option<PyResult<T>> {
         self.with_kept(|kept| {
             let Kept {
                 ws,
@@ -473,10 +502,7 @@ impl PyRobot {
                 result.resize(method.len, 0.0);
             }
             let out = &mut result[..method.len];
-            Some(
-                self.row_with(ws, &values, args, method, out)
-                    .and_then(|()| slice_to_array(py, out, method.item())),
-            )
+            Some(self.row_with(ws, &values, args, method, out).and_then(|()| finish(out)))
         })
     }
 

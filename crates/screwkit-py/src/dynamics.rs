@@ -39,7 +39,8 @@ pub(crate) fn split<'py>(
     let (la, lb): (usize, usize) = (a.iter().product(), b.iter().product());
     let lead = &arr.shape()[..arr.shape().len() - 1];
     let v = arr.values();
-    let (mut va, mut vb) = (Vec::new(), Vec::new());
+    let rows = v.len() / (la + lb).max(1);
+    let (mut va, mut vb) = (Vec::with_capacity(rows * la), Vec::with_capacity(rows * lb));
     for row in v.chunks_exact(la + lb) {
         va.extend_from_slice(&row[..la]);
         vb.extend_from_slice(&row[la..]);
@@ -347,8 +348,7 @@ impl PyRobot {
             out[36..].copy_from_slice(t.eta.as_slice());
             Ok(())
         });
-        let flat = self.call(py, args, method)?;
-        split(py, &flat, &[6, 6], &[6])
+        self.call_pair(py, args, method, (&[6, 6], &[6]))
     }
 
     /// constrained_dynamics(q, dq, tau, A, gravity=(0, 0, -9.81), a_dot_dq=None) ->
@@ -392,8 +392,7 @@ impl PyRobot {
             out[n..].copy_from_slice(c.multipliers.as_slice());
             Ok(())
         });
-        let flat = self.call(py, args, method)?;
-        split(py, &flat, &[n], &[k])
+        self.call_pair(py, args, method, (&[n], &[k]))
     }
 
     /// constraint_projections(q, A) -> (P (..., n, n), P_ddq (..., n, n)): the projections of

@@ -392,8 +392,7 @@ impl PyRobot {
             let (j, h) = out.split_at_mut(6 * n);
             r.fk_derivatives_into(ws, x[0], frame, j, h)
         });
-        let flat = self.call(py, [Arg::rows(q, "q", n)], method)?;
-        crate::dynamics::split(py, &flat, &[6, n], &[6, n, n])
+        self.call_pair(py, [Arg::rows(q, "q", n)], method, (&[6, n], &[6, n, n]))
     }
 
     /// jacobian(q, frame="space") -> (..., 6, n): the space Jacobian J_s (MR eq. 5.11) or the
@@ -416,7 +415,8 @@ impl PyRobot {
     }
 
     /// joint_torques(q, wrench, frame="space") -> (..., n): τ = Jᵀ F (MR eq. 5.26), the torques
-    /// that balance a wrench F = (m, f) applied by the end-effector, in the same frame as J.
+    /// that balance a wrench F = (m, f) applied by the end-effector, in the same frame as J: one
+    /// wrench for every state, or one per state of a batch.
     #[pyo3(signature = (q, wrench, frame = "space"))]
     fn joint_torques<'py>(
         &self,
@@ -425,12 +425,15 @@ impl PyRobot {
         wrench: &Bound<'py, PyAny>,
         frame: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let frame = convert::frame(frame)?;
-        let f = nalgebra::Vector6::from_column_slice(&finite_vector(wrench, "wrench", 6)?);
-        let n = self.inner.dof();
-        self.per_q(py, q, &[n], move |r, ws, q, out| {
-            r.joint_torques_into(ws, q, &f, frame, out)
-        })
+        let (frame, n) = (convert::frame(frame)?, self.inner.dof());
+        let method = Method::new(&[n], move |r, ws, x, out| {
+            r.joint_torques_into(ws, x[0], &nalgebra::Vector6::from_column_slice(x[1]), frame, out)
+        });
+        self.call(
+            py,
+            [Arg::rows(q, "q", n), Arg::shared(Some(wrench), "wrench", &[0.0; 6])],
+            method,
+        )
     }
 
     /// is_singular(q, tol=1e-6) -> bool (or bool array): the Jacobian's smallest singular value

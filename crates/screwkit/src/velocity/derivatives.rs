@@ -20,13 +20,15 @@ fn ad(x: &Vector6<f64>, y: &Vector6<f64>) -> Vector6<f64> {
     Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
 }
 
-fn check_len(what: &'static str, expected: &str, len: usize, x: &[f64]) -> Result<()> {
+/// `x` holds `len` values, else a shape error saying `expected` (written only then: this is on
+/// every call's path).
+fn check_len(what: &'static str, expected: impl FnOnce() -> String, len: usize, x: &[f64]) -> Result<()> {
     if x.len() == len {
         Ok(())
     } else {
         Err(Error::Shape {
             what,
-            expected: expected.to_string(),
+            expected: expected(),
             got: format!("{} values", x.len()),
         })
     }
@@ -64,7 +66,7 @@ impl Robot {
     ) -> Result<()> {
         let n = self.dof();
         self.check_joints("dq", dq)?;
-        check_len("J_dot", &format!("(6, {n})"), 6 * n, out)?;
+        check_len("J_dot", || format!("(6, {n})"), 6 * n, out)?;
         let j = self.jacobian_into(ws, q, frame)?;
         let mut sum = Vector6::zeros();
         let mut column = |i: usize, sum: &mut Vector6<f64>| {
@@ -113,8 +115,8 @@ impl Robot {
         h: &mut [f64],
     ) -> Result<()> {
         let n = self.dof();
-        check_len("J", &format!("(6, {n})"), 6 * n, j)?;
-        check_len("H", &format!("(6, {n}, {n})"), 6 * n * n, h)?;
+        check_len("J", || format!("(6, {n})"), 6 * n, j)?;
+        check_len("H", || format!("(6, {n}, {n})"), 6 * n * n, h)?;
         let jac = self.jacobian_into(ws, q, frame)?;
         for r in 0..6 {
             for i in 0..n {
