@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::model::robot::DynamicsModel;
 use crate::model::{Robot, Workspace};
 use crate::rigid::{Se3, Twist};
-use nalgebra::{DMatrix, Matrix6, Matrix6xX};
+use nalgebra::{DMatrix, Matrix6, Matrix6xX, Vector6};
 
 /// # The mass matrix and the Coriolis terms (Chapter 8)
 impl Robot {
@@ -100,15 +100,23 @@ impl Robot {
         let jac = self.link_jacobians(d, q);
         let mut dm = vec![DMatrix::zeros(n, n); n];
         for (i, ji) in jac.iter().enumerate() {
+            // J_i's columns past i are zero. With X = J_iᵀ G_i ∂J_i/∂θ_k, X[a, c] is
+            // (G_iᵀ J_i[:, a]) · ∂J_i[:, c]/∂θ_k, nonzero only for a ≤ i and c < k.
+            let cols: Vec<Twist> = (0..=i)
+                .map(|c| Twist::from_vector(&ji.column(c).into_owned()))
+                .collect();
+            let gt = d.g[i].transpose();
+            let g_cols: Vec<Vector6<f64>> = (0..=i).map(|a| gt * ji.column(a)).collect();
             for (k, dmk) in dm.iter_mut().enumerate().take(i + 1) {
-                let jk = Twist::from_vector(&ji.column(k).into_owned());
-                let mut dj = Matrix6xX::zeros(n);
                 for c in 0..k {
-                    let col = Twist::from_vector(&ji.column(c).into_owned()).bracket(&jk);
-                    dj.set_column(c, &col.to_vector());
+                    let dj = cols[c].bracket(&cols[k]).to_vector();
+                    for (a, ga) in g_cols.iter().enumerate() {
+                        // ∂M/∂θ_k += X + Xᵀ
+                        let x = ga.dot(&dj);
+                        dmk[(a, c)] += x;
+                        dmk[(c, a)] += x;
+                    }
                 }
-                let x = ji.transpose() * (d.g[i] * &dj);
-                *dmk += &x + x.transpose();
             }
         }
         Ok(dm)
