@@ -457,7 +457,7 @@ impl PyRobot {
 
     /// [`PyRobot::one_row_fast`] with the result's values handed to `finish`.
     #[inline(always)]
-    fn one_row_fast_with<'py, const K: usize, R: RowFn, B, T>(
+    pub(crate) fn one_row_fast_with<'py, const K: usize, R: RowFn, B, T>(
         &self,
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,

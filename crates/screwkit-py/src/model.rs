@@ -531,23 +531,40 @@ impl PyRobot {
         let (part, frame) = (ellipsoid_part(part)?, convert::frame(frame)?);
         let k = if part == EllipsoidPart::Full { 6 } else { 3 };
         // One flat row per configuration: axes (k·k), lengths (k), μ1, μ2, μ3.
-        let flat = self.per_q(py, q, &[k * k + k + 3], move |r, _, q, out| {
+        let method = Method::new(&[k * k + k + 3], move |r, _, x, out| {
             let e = if force {
-                r.force_ellipsoid(q, part, frame)?
+                r.force_ellipsoid(x[0], part, frame)?
             } else {
-                r.manipulability(q, part, frame)?
+                r.manipulability(x[0], part, frame)?
             };
             let mut row = rows_of(&e.axes);
             row.extend(e.lengths.iter());
             row.extend([e.isotropy, e.condition, e.volume]);
             out.copy_from_slice(&row);
             Ok(())
-        })?;
+        });
         // The Python class, looked up once (an import costs about a microsecond).
         static ELLIPSOID: pyo3::sync::PyOnceLock<Py<PyAny>> = pyo3::sync::PyOnceLock::new();
-        ELLIPSOID
-            .import(py, "screwkit._ellipsoid", "Ellipsoid")?
-            .call_method1("_from_flat", (flat, k))
+        let ellipsoid = ELLIPSOID.import(py, "screwkit._ellipsoid", "Ellipsoid")?;
+        let args = [Arg::rows(q, "q", self.inner.dof())];
+        // One configuration: the fields made here (numpy's slicing in `_from_flat` costs more
+        // than the ellipsoid itself).
+        let single = self.one_row_fast_with(&args, &method, |out| {
+            let (axes, rest) = out.split_at(k * k);
+            let (lengths, mu) = rest.split_at(k);
+            let fields = (
+                convert::slice_to_array(py, axes, &[k, k])?,
+                convert::slice_to_array(py, lengths, &[k])?,
+                mu[0],
+                mu[1],
+                mu[2],
+            );
+            ellipsoid.call1(fields)
+        });
+        if let Some(done) = single {
+            return done;
+        }
+        ellipsoid.call_method1("_from_flat", (self.call(py, args, method)?, k))
     }
 }
 
