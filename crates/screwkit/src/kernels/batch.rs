@@ -12,36 +12,52 @@ use crate::error::{ensure_finite, massless_joint, Error, Result};
 use crate::rigid::Frame;
 use rayon::prelude::*;
 
-/// States per SIMD group.
+/// States per group of the portable lanes and of the AVX2 ones.
 pub(crate) const LANES: usize = 4;
+/// The most states a group holds.
+pub(crate) const MAX_LANES: usize = 4;
 type L = Lanes<LANES>;
 
-/// The lanes of a SIMD group, four states side by side: [`Lanes`] (the portable form, which the
-/// compiler vectorises as it sees fit) or, where the CPU has AVX2, one 256-bit register
-/// (`simd::lanes`).
+/// The lanes of a SIMD group, [`Group::LANES`] states side by side: [`Lanes`] (the portable
+/// form, which the compiler vectorises as it sees fit), or where the CPU has AVX2 one 256-bit
+/// register of four (`simd::lanes`).
 pub(crate) trait Group: Real {
-    /// Lane l is `x[l]`.
-    fn from_array(x: [f64; LANES]) -> Self;
-    /// `x[l]` is lane l.
-    fn to_array(self) -> [f64; LANES];
-    /// The 4×4 transpose: lane l of `out[i]` is lane i of `v[l]`, so four rows of four values
-    /// become four groups and back by shuffles in registers (element by element, the loads and
-    /// stores were a quarter of the kinematics batches' instructions).
-    fn transpose(v: [Self; LANES]) -> [Self; LANES];
+    /// States per group.
+    const LANES: usize;
+    /// Lane l is `x[l]`, for l < [`Group::LANES`].
+    fn from_lanes(x: &[f64; MAX_LANES]) -> Self;
+    /// `x[l]` is lane l, for l < [`Group::LANES`] (zero past them).
+    fn to_lanes(self) -> [f64; MAX_LANES];
+    /// Four values of each of [`Group::LANES`] rows `stride` apart into four groups: lane l of
+    /// `out[i]` is `src[l * stride + i]`. A row's four values are one load, and the transpose
+    /// shuffles in registers (element by element, the loads and stores were a quarter of the
+    /// kinematics batches' instructions).
+    fn load4(src: &[f64], stride: usize) -> [Self; 4];
+    /// The inverse of [`Group::load4`]: `dst[l * stride + i]` is lane l of `v[i]`.
+    fn store4(v: [Self; 4], dst: &mut [f64], stride: usize);
 }
 
 impl Group for L {
+    const LANES: usize = LANES;
     #[inline(always)]
-    fn from_array(x: [f64; LANES]) -> Self {
-        Lanes(x)
+    fn from_lanes(x: &[f64; MAX_LANES]) -> Self {
+        Lanes(build(|l| x[l]))
     }
     #[inline(always)]
-    fn to_array(self) -> [f64; LANES] {
-        self.0
+    fn to_lanes(self) -> [f64; MAX_LANES] {
+        build(|l| if l < LANES { self.0[l] } else { 0.0 })
     }
     #[inline(always)]
-    fn transpose(v: [Self; LANES]) -> [Self; LANES] {
-        build(|i| Lanes(build(|l| v[l].0[i])))
+    fn load4(src: &[f64], stride: usize) -> [Self; 4] {
+        build(|i| Lanes(build(|l| src[l * stride + i])))
+    }
+    #[inline(always)]
+    fn store4(v: [Self; 4], dst: &mut [f64], stride: usize) {
+        for (i, x) in v.iter().enumerate() {
+            for (l, y) in x.0.iter().enumerate() {
+                dst[l * stride + i] = *y;
+            }
+        }
     }
 }
 
@@ -74,7 +90,7 @@ impl Default for BatchPlan {
 /// Lane l of the group: component `k` of row `first + l` (the last row again past `count`).
 #[inline(always)]
 fn gather<G: Group>(src: &[f64], width: usize, first: usize, count: usize, k: usize) -> G {
-    G::from_array(build(|l| src[(first + l.min(count - 1)) * width + k]))
+    G::from_lanes(&build(|l| src[(first + l.min(count - 1)) * width + k]))
 }
 
 /// The per-row inputs of one batch call: flat row-major arrays of `width` values per row.
@@ -85,28 +101,34 @@ pub(crate) struct Rows<'a> {
 }
 
 impl Rows<'_> {
-    /// Input `input` of rows `first..first + count` into lanes: four values of the four rows at
-    /// a time by [`Group::transpose`] in whole groups.
+    /// Input `input` of rows `first..first + count` into lanes: four values of every row at a
+    /// time by [`Group::load4`], the last four of a row whose width is not a multiple of four
+    /// overlapping the ones before.
     #[inline(always)]
     fn lanes<G: Group>(&self, input: usize, first: usize, count: usize, out: &mut [G]) {
         let (src, width) = (self.inputs[input], self.width);
-        if count < LANES {
+        if count < G::LANES || width < 4 {
             for (k, x) in out.iter_mut().enumerate() {
                 *x = gather(src, width, first, count, k);
             }
             return;
         }
-        let rows = &src[first * width..(first + LANES) * width];
-        let whole = width / LANES * LANES;
-        for at in (0..whole).step_by(LANES) {
-            let v: [G; LANES] = build(|l| {
-                let r = &rows[l * width + at..l * width + at + LANES];
-                G::from_array([r[0], r[1], r[2], r[3]])
-            });
-            out[at..at + LANES].copy_from_slice(&G::transpose(v));
+        let rows = &src[first * width..(first + G::LANES) * width];
+        // Group by group, never as a copy of several: with AVX-512 a copy moves 512 bits at a
+        // time, and a 512-bit load of two groups just stored as two waits for both stores to
+        // retire (the store-to-load forwarding fails), a stall on every group of rows. So does a
+        // load of a group gathered value by value (stored in parts): hence the overlap.
+        let whole = width / 4 * 4;
+        for at in (0..whole).step_by(4) {
+            for (o, x) in out[at..at + 4].iter_mut().zip(G::load4(&rows[at..], width)) {
+                *o = x;
+            }
         }
-        for k in whole..width {
-            out[k] = G::from_array(build(|l| rows[l * width + k]));
+        if whole < width {
+            let t = G::load4(&rows[width - 4..], width);
+            for k in whole..width {
+                out[k] = t[k + 4 - width];
+            }
         }
     }
     #[inline(always)]
@@ -122,36 +144,25 @@ fn scatter<G: Group>(values: &[G], out: &mut [f64], item: usize) {
 }
 
 /// Writes lane l of `value(i)`, i < `len`, at `at + i` in row l of `out` (rows `stride` values
-/// apart): four values at a time by [`Group::transpose`] in whole groups.
+/// apart): four values of every row at a time by [`Group::store4`], the last four (when `len` is
+/// not a multiple of four) overlapping the ones before, whose values they write again.
 #[inline(always)]
 fn scatter_with<G: Group>(len: usize, value: impl Fn(usize) -> G, out: &mut [f64], stride: usize, at: usize) {
     let count = out.len() / stride;
-    let whole = if count == LANES { len / LANES * LANES } else { 0 };
-    for b in (0..whole).step_by(LANES) {
-        let t = G::transpose([value(b), value(b + 1), value(b + 2), value(b + 3)]);
-        for (l, row) in t.iter().enumerate() {
-            let start = l * stride + at + b;
-            out[start..start + LANES].copy_from_slice(&row.to_array());
-        }
-    }
-    let rest = len - whole;
-    if count == LANES && rest > 0 {
-        // The last one to three values, transposed with zeros after them, and only they stored
-        // (copies of fixed length: a variable one is a call to memcpy).
-        let pad = |i: usize| if i < len { value(i) } else { G::splat(0.0) };
-        let t = G::transpose([pad(whole), pad(whole + 1), pad(whole + 2), pad(whole + 3)]);
-        for (l, row) in t.iter().enumerate() {
-            let (a, start) = (row.to_array(), l * stride + at + whole);
-            match rest {
-                1 => out[start] = a[0],
-                2 => out[start..start + 2].copy_from_slice(&a[..2]),
-                _ => out[start..start + 3].copy_from_slice(&a[..3]),
-            }
+    if count == G::LANES && len >= 4 {
+        let whole = len / 4 * 4;
+        let last = (whole < len).then_some(len - 4);
+        for b in (0..whole).step_by(4).chain(last) {
+            G::store4(
+                [value(b), value(b + 1), value(b + 2), value(b + 3)],
+                &mut out[at + b..],
+                stride,
+            );
         }
         return;
     }
-    for i in whole..len {
-        let v = value(i).to_array();
+    for i in 0..len {
+        let v = value(i).to_lanes();
         for (l, x) in v.iter().enumerate().take(count) {
             out[l * stride + at + i] = *x;
         }
@@ -243,14 +254,14 @@ impl Chunk for Fk<'_> {
     #[inline(always)]
     fn lanes<G: Group>(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
         let mut q = vec![G::splat(0.0); rows.width];
-        for (g, o) in out.chunks_mut(LANES * 16).enumerate() {
+        for (g, o) in out.chunks_mut(G::LANES * 16).enumerate() {
             let count = o.len() / 16;
-            rows.lanes(0, first + g * LANES, count, &mut q);
+            rows.lanes(0, first + g * G::LANES, count, &mut q);
             let t: Pose<G> = self.0.fk(&q);
             // Row i of lane l's 4×4 is lane l of (r_i0, r_i1, r_i2, p_i), the last row (0 0 0 1).
             for i in 0..3 {
                 let v = [t.r[3 * i], t.r[3 * i + 1], t.r[3 * i + 2], t.p[i]];
-                scatter_with(LANES, |k| v[k], o, 16, 4 * i);
+                scatter_with(4, |k| v[k], o, 16, 4 * i);
             }
             for row in o.chunks_exact_mut(16) {
                 row[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
@@ -278,17 +289,23 @@ impl Chunk for Jacobian<'_> {
         let n = self.2;
         let (mut j, mut motions) = (vec![G::splat(0.0); 6 * n], vec![[G::splat(0.0); 3]; n]);
         let mut q = vec![G::splat(0.0); n];
-        for (g, o) in out.chunks_mut(LANES * 6 * n).enumerate() {
+        let mut rows_j = vec![G::splat(0.0); 6 * n];
+        for (g, o) in out.chunks_mut(G::LANES * 6 * n).enumerate() {
             let count = o.len() / (6 * n);
-            rows.lanes(0, first + g * LANES, count, &mut q);
+            rows.lanes(0, first + g * G::LANES, count, &mut q);
             match self.1 {
                 Frame::Space => self.0.jacobian_space(&q, &mut j),
                 Frame::Body => self.0.jacobian_body(&q, &mut motions, &mut j),
             };
-            // Row-major 6×n out of column-major j: row k of J is every sixth entry from k.
+            // Row-major 6×n out of column-major j (row k of J is every sixth entry from k), in
+            // the lanes, then out as one run of 6n values: four of them at a time throughout
+            // (row by row, every row's last ones were a partial group, a third of the time).
             for k in 0..6 {
-                scatter_with(n, |i| j[6 * i + k], o, 6 * n, k * n);
+                for i in 0..n {
+                    rows_j[k * n + i] = j[6 * i + k];
+                }
             }
+            scatter(&rows_j, o, 6 * n);
         }
         Ok(())
     }
@@ -335,8 +352,8 @@ impl Chunk for Rnea<'_> {
             vec![G::splat(0.0); n],
         );
         let (mut q, mut dq, mut ddq) = (vec![G::splat(0.0); n], vec![G::splat(0.0); n], vec![G::splat(0.0); n]);
-        for (k, o) in out.chunks_mut(LANES * n).enumerate() {
-            let (r, count) = (first + k * LANES, o.len() / n);
+        for (k, o) in out.chunks_mut(G::LANES * n).enumerate() {
+            let (r, count) = (first + k * G::LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);
             rows.lanes(2, r, count, &mut ddq);
             if moving {
@@ -384,8 +401,8 @@ impl Chunk for Gravity<'_> {
             vec![G::splat(0.0); n],
         );
         let mut q = vec![G::splat(0.0); n];
-        for (k, o) in out.chunks_mut(LANES * n).enumerate() {
-            let (r, count) = (first + k * LANES, o.len() / n);
+        for (k, o) in out.chunks_mut(G::LANES * n).enumerate() {
+            let (r, count) = (first + k * G::LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);
             self.0.gravity_torques(&q, g, &mut motions, &mut scratch, &mut tau);
             scatter(&tau, o, n);
@@ -418,9 +435,9 @@ impl Chunk for Crba<'_> {
             vec![G::splat(0.0); n * n],
         );
         let mut q = vec![G::splat(0.0); n];
-        for (k, o) in out.chunks_mut(LANES * n * n).enumerate() {
+        for (k, o) in out.chunks_mut(G::LANES * n * n).enumerate() {
             let count = o.len() / (n * n);
-            rows.lanes(0, first + k * LANES, count, &mut q);
+            rows.lanes(0, first + k * G::LANES, count, &mut q);
             self.0.crba(&q, &mut motions, &mut base, &mut m);
             scatter(&m, o, n * n);
         }
@@ -460,8 +477,8 @@ impl Chunk for Aba<'_> {
             vec![G::splat(0.0); n],
         );
         let (mut q, mut dq, mut tau) = (vec![G::splat(0.0); n], vec![G::splat(0.0); n], vec![G::splat(0.0); n]);
-        for (k, o) in out.chunks_mut(LANES * n).enumerate() {
-            let (r, count) = (first + k * LANES, o.len() / n);
+        for (k, o) in out.chunks_mut(G::LANES * n).enumerate() {
+            let (r, count) = (first + k * G::LANES, o.len() / n);
             rows.lanes(0, r, count, &mut q);
             rows.lanes(1, r, count, &mut dq);
             rows.lanes(2, r, count, &mut tau);

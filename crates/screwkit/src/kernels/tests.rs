@@ -419,7 +419,14 @@ fn lanes_give_each_state_its_own_result() {
 
 #[test]
 fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
-    let robots = [load("ur5").unwrap(), mixed_robot(), random_chain(11)];
+    // Widths under, over and a multiple of four; the lanes take rows four values at a time.
+    let robots = [
+        load("ur5").unwrap(),
+        mixed_robot(),
+        random_chain(11),
+        random_chain(3),
+        random_chain(8),
+    ];
     let g = Vector3::new(0.2, -0.1, -9.81);
     let f = Wrench::new(Vector3::new(0.3, 0.1, -0.2), Vector3::new(1.0, -2.0, 0.5));
     for r in &robots {
@@ -445,6 +452,8 @@ fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
             r.fk_batch_with_plan(&q, &mut out, plan).unwrap();
             let mut jac = vec![0.0; count * 6 * n];
             r.jacobian_batch_with_plan(&q, Frame::Body, &mut jac, plan).unwrap();
+            let mut jac_s = vec![0.0; count * 6 * n];
+            r.jacobian_batch_with_plan(&q, Frame::Space, &mut jac_s, plan).unwrap();
             let mut tau = vec![0.0; count * n];
             r.inverse_dynamics_batch_with_plan(&q, &dq, &x, &g, &f, &mut tau, plan)
                 .unwrap();
@@ -462,8 +471,10 @@ fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
                     assert_eq!(out[k * 16 + e], t[(e / 4, e % 4)], "{} {plan:?} row {k}", r.name);
                 }
                 let j = r.jacobian(&row(&q), Frame::Body).unwrap();
+                let j_s = r.jacobian(&row(&q), Frame::Space).unwrap();
                 for e in 0..6 * n {
                     assert_eq!(jac[k * 6 * n + e], j[(e / n, e % n)], "{} {plan:?} row {k}", r.name);
+                    assert_eq!(jac_s[k * 6 * n + e], j_s[(e / n, e % n)], "{} {plan:?} row {k}", r.name);
                 }
                 let mut one = vec![0.0; n];
                 r.inverse_dynamics_into(&mut ws, &row(&q), &row(&dq), &row(&x), &g, &f, &mut one)

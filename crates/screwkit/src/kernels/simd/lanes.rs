@@ -10,7 +10,8 @@
 
 use super::avx2::{sin_cos_reduced, V4};
 use crate::error::Result;
-use crate::kernels::batch::{Chunk, Group, Rows, LANES};
+use crate::kernels::batch::{Chunk, Group, Rows, MAX_LANES};
+use crate::kernels::build;
 use crate::kernels::sincos::sin_cos;
 use crate::kernels::Real;
 use std::arch::x86_64::{
@@ -125,12 +126,12 @@ impl Real for V4 {
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        let x = Group::to_array(self);
-        let (mut s, mut c) = ([0.0; LANES], [0.0; LANES]);
-        for k in 0..LANES {
+        let x = self.to_lanes();
+        let (mut s, mut c) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+        for k in 0..4 {
             (s[k], c[k]) = sin_cos(x[k]);
         }
-        (V4::from_array(s), V4::from_array(c))
+        (V4::from_lanes(&s), V4::from_lanes(&c))
     }
     #[inline(always)]
     fn sin_cos_in_range(self) -> (Self, Self) {
@@ -139,7 +140,7 @@ impl Real for V4 {
     #[inline(always)]
     fn abs_max(self) -> f64 {
         let mut m = 0.0_f64;
-        for x in Group::to_array(self) {
+        for x in &self.to_lanes()[..4] {
             m = if x.abs() > m { x.abs() } else { m };
         }
         m
@@ -147,7 +148,7 @@ impl Real for V4 {
     #[inline(always)]
     fn abs_min(self) -> f64 {
         let mut m = f64::INFINITY;
-        for x in Group::to_array(self) {
+        for x in &self.to_lanes()[..4] {
             m = if x.abs() < m { x.abs() } else { m };
         }
         m
@@ -155,30 +156,61 @@ impl Real for V4 {
 }
 
 impl Group for V4 {
+    const LANES: usize = 4;
     #[inline(always)]
-    fn from_array(x: [f64; LANES]) -> Self {
-        avx!(V4(_mm256_loadu_pd(x.as_ptr())))
+    fn from_lanes(x: &[f64; MAX_LANES]) -> Self {
+        // Built in registers: a 256-bit load of values just stored one by one waits for the
+        // stores to retire (the store-to-load forwarding fails).
+        avx!(V4::new([x[0], x[1], x[2], x[3]]))
     }
     #[inline(always)]
-    fn to_array(self) -> [f64; LANES] {
-        let mut out = [0.0; LANES];
+    fn to_lanes(self) -> [f64; MAX_LANES] {
+        let mut out = [0.0; MAX_LANES];
         avx!(_mm256_storeu_pd(out.as_mut_ptr(), self.0));
         out
     }
     #[inline(always)]
-    fn transpose(v: [Self; LANES]) -> [Self; LANES] {
-        // (a0 b0 a2 b2), (a1 b1 a3 b3), … then the 128-bit halves crossed.
-        avx!({
-            let ab0 = _mm256_unpacklo_pd(v[0].0, v[1].0);
-            let ab1 = _mm256_unpackhi_pd(v[0].0, v[1].0);
-            let cd0 = _mm256_unpacklo_pd(v[2].0, v[3].0);
-            let cd1 = _mm256_unpackhi_pd(v[2].0, v[3].0);
-            [
-                V4(_mm256_permute2f128_pd::<0x20>(ab0, cd0)),
-                V4(_mm256_permute2f128_pd::<0x20>(ab1, cd1)),
-                V4(_mm256_permute2f128_pd::<0x31>(ab0, cd0)),
-                V4(_mm256_permute2f128_pd::<0x31>(ab1, cd1)),
-            ]
-        })
+    fn load4(src: &[f64], stride: usize) -> [Self; 4] {
+        transpose4(build(|l| load(&src[l * stride..l * stride + 4])))
     }
+    #[inline(always)]
+    fn store4(v: [Self; 4], dst: &mut [f64], stride: usize) {
+        for (l, x) in transpose4(v).into_iter().enumerate() {
+            store(x, &mut dst[l * stride..l * stride + 4]);
+        }
+    }
+}
+
+/// Four numbers from `a[..4]`.
+#[inline(always)]
+fn load(a: &[f64]) -> V4 {
+    let a = &a[..4];
+    // SAFETY: as every `avx!` block; `a` holds four numbers.
+    avx!(V4(_mm256_loadu_pd(a.as_ptr())))
+}
+
+/// Into `out[..4]`.
+#[inline(always)]
+fn store(x: V4, out: &mut [f64]) {
+    let out = &mut out[..4];
+    // SAFETY: as every `avx!` block; `out` holds four numbers.
+    avx!(_mm256_storeu_pd(out.as_mut_ptr(), x.0));
+}
+
+/// The 4×4 transpose: lane l of `out[i]` is lane i of `v[l]`.
+#[inline(always)]
+fn transpose4(v: [V4; 4]) -> [V4; 4] {
+    // (a0 b0 a2 b2), (a1 b1 a3 b3), … then the 128-bit halves crossed.
+    avx!({
+        let ab0 = _mm256_unpacklo_pd(v[0].0, v[1].0);
+        let ab1 = _mm256_unpackhi_pd(v[0].0, v[1].0);
+        let cd0 = _mm256_unpacklo_pd(v[2].0, v[3].0);
+        let cd1 = _mm256_unpackhi_pd(v[2].0, v[3].0);
+        [
+            V4(_mm256_permute2f128_pd::<0x20>(ab0, cd0)),
+            V4(_mm256_permute2f128_pd::<0x20>(ab1, cd1)),
+            V4(_mm256_permute2f128_pd::<0x31>(ab0, cd0)),
+            V4(_mm256_permute2f128_pd::<0x31>(ab1, cd1)),
+        ]
+    })
 }
