@@ -12,7 +12,8 @@
 //! - [`PARALLEL_MIN_ITEMS`] (2048) items for the per-item maps here ([`map`], [`map2`]), whose
 //!   items are cheap (an `se3::exp` is about 60 ns);
 //! - [`PARALLEL_MIN_ROWS`] (512) robot states for the `Robot::*_batch` methods, whose rows cost
-//!   100 ns to a few µs each and run four at a time in SIMD lanes, in tasks of 128 rows;
+//!   100 ns to a few µs each and run four (with AVX-512 eight) at a time in SIMD lanes, in tasks
+//!   of 128 rows;
 //! - the Python bindings release the GIL for batches of 64 items or more (their own constant),
 //!   which is about when the conversion in and out, not the math, stops dominating.
 

@@ -1,5 +1,5 @@
 //! Batches of robot states: [`Robot`]'s `*_batch` methods, N states through the compiled kernels
-//! at once (four in SIMD lanes, chunks across threads), or row by row through the book-form
+//! at once (four or eight in SIMD lanes, chunks across threads), or row by row through the book-form
 //! recursions for a robot the kernels do not cover.
 
 use crate::error::{ensure_finite, Error, Result};
@@ -47,8 +47,8 @@ fn per_row(
 
 /// # Batches through the compiled kernels
 ///
-/// N states side by side (row-major, N rows of n), results row-major per item, computed four at
-/// a time in SIMD lanes and across threads (see the [module doc](crate::batch) for when). Item k
+/// N states side by side (row-major, N rows of n), results row-major per item, computed four (or,
+/// where the CPU has AVX-512, eight) at a time in SIMD lanes and across threads (see the [module doc](crate::batch) for when). Item k
 /// equals the single call on row k bit for bit. Each method has a `_with_plan` twin, hidden from
 /// the docs, that the native benchmark uses to time the lanes and the threads apart.
 impl Robot {

@@ -1,9 +1,11 @@
-//! Batches of robot states through the kernels: four states at a time in SIMD lanes (structure of
-//! arrays: lane k of every quantity belongs to state k), and chunks of states across threads.
+//! Batches of robot states through the kernels: four or eight states at a time in SIMD lanes
+//! (structure of arrays: lane k of every quantity belongs to state k), and chunks of states across
+//! threads.
 //!
 //! The lanes run the same operations as one state does, so a batch item equals the single call
-//! bit for bit. On x86-64 CPUs with AVX2 the lanes run in 256-bit registers (chosen at run time);
-//! elsewhere the compiler splits them into the instructions the target has.
+//! bit for bit. On x86-64 CPUs with AVX-512 the lanes are eight states in 512-bit registers, with
+//! AVX2 four in 256-bit ones (chosen at run time); elsewhere four, which the compiler splits into
+//! the instructions the target has.
 
 use super::dynamics::{AbaJoint, DynamicsChain, CRBA_SCRATCH};
 use super::kinematics::{KinematicChain, Pose};
@@ -14,13 +16,13 @@ use rayon::prelude::*;
 
 /// States per group of the portable lanes and of the AVX2 ones.
 pub(crate) const LANES: usize = 4;
-/// The most states a group holds.
-pub(crate) const MAX_LANES: usize = 4;
+/// The most states a group holds (the AVX-512 lanes).
+pub(crate) const MAX_LANES: usize = 8;
 type L = Lanes<LANES>;
 
 /// The lanes of a SIMD group, [`Group::LANES`] states side by side: [`Lanes`] (the portable
 /// form, which the compiler vectorises as it sees fit), or where the CPU has AVX2 one 256-bit
-/// register of four (`simd::lanes`).
+/// register of four, or where it has AVX-512 one 512-bit register of eight (`simd::lanes`).
 pub(crate) trait Group: Real {
     /// States per group.
     const LANES: usize;
@@ -72,7 +74,7 @@ pub const PARALLEL_MIN_ROWS: usize = 512;
 /// default; the switches exist to measure what each contributes (`benches/native.py`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BatchPlan {
-    /// Four items at a time in SIMD lanes.
+    /// Four items at a time in SIMD lanes (eight where the CPU has AVX-512).
     pub simd: bool,
     /// Chunks of items across rayon's threads (for batches of 512 items or more).
     pub threads: bool,
@@ -179,10 +181,17 @@ pub(crate) trait Chunk: Sync {
     fn scalar(&self, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()>;
 }
 
-/// Runs `op.lanes` in 256-bit registers where the CPU has AVX2, on [`Lanes`] elsewhere.
+/// Runs `op.lanes` eight states at a time in 512-bit registers where the CPU has AVX-512, four in
+/// 256-bit ones where it has AVX2, on [`Lanes`] elsewhere.
 fn lanes_dispatch(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
     {
+        if super::cpu::wide_path() {
+            // SAFETY: `wide_path` is true only where the CPU has AVX-512F, AVX2 and FMA, which is
+            // all `avx512::chunk` requires of its caller.
+            #[allow(unsafe_code)]
+            return unsafe { super::simd::avx512::chunk(op, rows, first, out) };
+        }
         if super::cpu::vector_path() {
             // SAFETY: `vector_path` is true only where the CPU has AVX2 and FMA, which is all
             // `lanes::chunk` requires of its caller.

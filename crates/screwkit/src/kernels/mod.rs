@@ -7,7 +7,8 @@
 //! once over a number type [`Real`]: `f64` for one robot state, [`Lanes`] for several states at
 //! once (structure of arrays: lane k of every quantity belongs to state k), which the compiler
 //! turns into SIMD instructions; [`simd`] holds explicit 256-bit forms of the single-state FK,
-//! Jacobians, mass matrix and sines, and [`cpu`] decides at run time which form runs.
+//! Jacobians, mass matrix and sines, the batches' lanes as 256-bit and 512-bit registers, and
+//! [`cpu`] decides at run time which form runs.
 //!
 //! # The contract
 //! The book forms (`crate::fk`, `crate::velocity`, the recursions of `crate::dynamics`) are the
@@ -17,9 +18,9 @@
 //! 2. vector form (`simd`) = generic kernel, bit for bit;
 //! 3. a batch's lanes = the single call, bit for bit.
 //!
-//! Everything on the hot path is `#[inline(always)]`: the batch entry point compiled with AVX2
-//! (`batch`) only gets 256-bit code for what is inlined into it, and the lane types must not be
-//! passed through calls.
+//! Everything on the hot path is `#[inline(always)]`: the batch entry points compiled with AVX2
+//! or AVX-512 (`batch`) only get 256-bit (512-bit) code for what is inlined into them, and the
+//! lane types must not be passed through calls.
 #![allow(clippy::inline_always)]
 
 pub(crate) mod aligned;

@@ -431,7 +431,8 @@ fn every_plan_gives_each_item_its_single_call_bit_for_bit() {
     let f = Wrench::new(Vector3::new(0.3, 0.1, -0.2), Vector3::new(1.0, -2.0, 0.5));
     for r in &robots {
         let n = r.dof();
-        // Not a multiple of the lanes, more than one task, and over the threshold for threads.
+        // Not a multiple of the lanes (four or eight), more than one task, and over the threshold
+        // for threads.
         let count = 4 * super::batch::TASK_ROWS + 7;
         let (mut q, dq, x) = (rows(n, count, 0.1), rows(n, count, 0.7), rows(n, count, 1.3));
         // One group of lanes beyond the polynomial sines' range (row 9, lane 1 of its group).
