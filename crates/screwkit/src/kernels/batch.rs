@@ -298,23 +298,16 @@ impl Chunk for Jacobian<'_> {
         let n = self.2;
         let (mut j, mut motions) = (vec![G::splat(0.0); 6 * n], vec![[G::splat(0.0); 3]; n]);
         let mut q = vec![G::splat(0.0); n];
-        let mut rows_j = vec![G::splat(0.0); 6 * n];
         for (g, o) in out.chunks_mut(G::LANES * 6 * n).enumerate() {
             let count = o.len() / (6 * n);
             rows.lanes(0, first + g * G::LANES, count, &mut q);
+            // Row-major in the lanes, then out as one run of 6n values: four of them at a time
+            // throughout (row by row, every row's last ones were a partial group).
             match self.1 {
-                Frame::Space => self.0.jacobian_space(&q, &mut j),
-                Frame::Body => self.0.jacobian_body(&q, &mut motions, &mut j),
+                Frame::Space => self.0.jacobian_space_rows(&q, &mut j),
+                Frame::Body => self.0.jacobian_body_rows(&q, &mut motions, &mut j),
             };
-            // Row-major 6×n out of column-major j (row k of J is every sixth entry from k), in
-            // the lanes, then out as one run of 6n values: four of them at a time throughout
-            // (row by row, every row's last ones were a partial group, a third of the time).
-            for k in 0..6 {
-                for i in 0..n {
-                    rows_j[k * n + i] = j[6 * i + k];
-                }
-            }
-            scatter(&rows_j, o, 6 * n);
+            scatter(&j, o, 6 * n);
         }
         Ok(())
     }

@@ -344,13 +344,13 @@ impl KinematicChain {
     /// T_sb(θ), as columns.
     #[inline(always)]
     pub(crate) fn fk_columns<S: Real>(&self, q: &[S]) -> Columns<S> {
-        self.walk::<false, S>(q, &mut [])
+        self.walk::<false, false, S>(q, &mut [])
     }
 
-    /// T_sb as columns, and with `SPACE` the space Jacobian into `j` (not touched otherwise): one
-    /// walk down the chain for both.
+    /// T_sb as columns, and with `SPACE` the space Jacobian into `j` (not touched otherwise;
+    /// column-major, or with `ROWS` row-major): one walk down the chain for both.
     #[inline(always)]
-    fn walk<const SPACE: bool, S: Real>(&self, q: &[S], j: &mut [S]) -> Columns<S> {
+    fn walk<const SPACE: bool, const ROWS: bool, S: Real>(&self, q: &[S], j: &mut [S]) -> Columns<S> {
         let mut x: Columns<S> = columns_of(&self.base);
         let n = self.axes.len();
         // (The vector form, `kernels::simd`, computes each chunk's sines one chunk ahead; here, on
@@ -360,7 +360,11 @@ impl KinematicChain {
             let start = chunk * CHUNK;
             for (k, m) in ms.iter().enumerate().take(n - start) {
                 let i = start + k;
-                if SPACE {
+                if SPACE && ROWS {
+                    let mut col = [S::splat(0.0); 6];
+                    Self::moved_axis(self.axes[i], &x, &mut col);
+                    put_row_major(j, n, i, col);
+                } else if SPACE {
                     Self::moved_axis(self.axes[i], &x, &mut j[6 * i..6 * i + 6]);
                 }
                 x = columns_times_joint(&x, &self.c[i], m);
@@ -404,35 +408,73 @@ impl KinematicChain {
     /// The space Jacobian (6×n, column-major into `j`), and T_sb.
     #[inline(always)]
     pub(crate) fn jacobian_space<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
-        pose_of_columns(&self.walk::<true, S>(q, j))
+        pose_of_columns(&self.walk::<true, false, S>(q, j))
+    }
+
+    /// The space Jacobian (6×n, row-major into `j`), and T_sb.
+    #[inline(always)]
+    pub(crate) fn jacobian_space_rows<S: Real>(&self, q: &[S], j: &mut [S]) -> Pose<S> {
+        pose_of_columns(&self.walk::<true, true, S>(q, j))
     }
 
     /// The body Jacobian (6×n, column-major into `j`), and T_sb; `motions` holds n entries.
     #[inline(always)]
     pub(crate) fn jacobian_body<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
+        self.body::<false, S>(q, motions, j)
+    }
+
+    /// The body Jacobian (6×n, row-major into `j`), and T_sb; `motions` holds n entries.
+    #[inline(always)]
+    pub(crate) fn jacobian_body_rows<S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
+        self.body::<true, S>(q, motions, j)
+    }
+
+    /// The body Jacobian into `j`, column-major or with `ROWS` row-major, and T_sb.
+    #[inline(always)]
+    fn body<const ROWS: bool, S: Real>(&self, q: &[S], motions: &mut [[S; 3]], j: &mut [S]) -> Pose<S> {
         let n = self.axes.len();
         S::fill_motions(&self.motions, q, motions);
         let mut y: Affine<S> = splat_affine(&self.c[n - 1]);
         for i in (0..n).rev() {
-            // Column i is Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for Q_i = (R, p).
             let axis = self.axes[i];
-            let col = &mut j[6 * i..6 * i + 6];
-            let sc = axis.scale;
-            if axis.turn {
-                // Rᵀ ẑ is R's third row; v − p × ω = s(−p_y, p_x, h).
-                let u = [-y[1][3], y[0][3]];
-                for k in 0..3 {
-                    col[k] = y[2][k] * sc;
-                    col[3 + k] = y[2][k].maddc(axis.pitch, u[1].madd(y[1][k], u[0] * y[0][k])) * sc;
-                }
+            if ROWS {
+                let mut col = [S::splat(0.0); 6];
+                Self::body_column(axis, &y, &mut col);
+                put_row_major(j, n, i, col);
             } else {
-                for k in 0..3 {
-                    col[k] = S::splat(0.0);
-                    col[3 + k] = y[2][k] * sc;
-                }
+                Self::body_column(axis, &y, &mut j[6 * i..6 * i + 6]);
             }
             y = const_times_joint_rows(if i > 0 { &self.c[i - 1] } else { &self.base }, &y, &motions[i]);
         }
         pose_of(&y)
+    }
+
+    /// Column i of the body Jacobian into `col`: Ad_{Q_i⁻¹} Z_i = (Rᵀ ω, Rᵀ(v − p × ω)) for
+    /// Q_i = (R, p), as rows `y`.
+    #[inline(always)]
+    fn body_column<S: Real>(axis: Axis, y: &Affine<S>, col: &mut [S]) {
+        let sc = axis.scale;
+        if axis.turn {
+            // Rᵀ ẑ is R's third row; v − p × ω = s(−p_y, p_x, h).
+            let u = [-y[1][3], y[0][3]];
+            for k in 0..3 {
+                col[k] = y[2][k] * sc;
+                col[3 + k] = y[2][k].maddc(axis.pitch, u[1].madd(y[1][k], u[0] * y[0][k])) * sc;
+            }
+        } else {
+            for k in 0..3 {
+                col[k] = S::splat(0.0);
+                col[3 + k] = y[2][k] * sc;
+            }
+        }
+    }
+}
+
+/// Column i of a 6×n Jacobian into `j` row-major (the batches' layout, so that the lanes go out
+/// as one run of 6n values).
+#[inline(always)]
+fn put_row_major<S: Real>(j: &mut [S], n: usize, i: usize, col: [S; 6]) {
+    for (k, x) in col.into_iter().enumerate() {
+        j[k * n + i] = x;
     }
 }
