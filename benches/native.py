@@ -242,8 +242,8 @@ def run(cmd: list[str]) -> dict[str, float]:
     return res
 
 
-PLANS = [("scalar", "one lane, one thread"), ("simd", "4 SIMD lanes, one thread"),
-         ("simd_threads", "4 SIMD lanes, all threads")]
+PLANS = [("scalar", "one lane, one thread"), ("simd", "SIMD lanes, one thread"),
+         ("simd_threads", "SIMD lanes, all threads")]
 
 
 def main() -> None:
@@ -469,7 +469,8 @@ def publish(tables: dict, results: dict, round_ratios: dict) -> tuple[list[dict]
     batch_title, batch_lines = tables["batches"]
     batch_intro = [
         f"{batch_title}. One lane and one thread is the single-state code in a loop; the SIMD plans run four "
-        "states at a time in vector lanes; every batch item equals its single call bit for bit.",
+        "states at a time in vector lanes (eight where the CPU has AVX-512); every batch item equals its single "
+        "call bit for bit.",
         "",
         *batch_lines,
     ]
