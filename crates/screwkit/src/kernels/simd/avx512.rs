@@ -31,6 +31,8 @@ pub(super) struct V8(__m512d);
 /// `op.lanes` on [`V8`]: the kernels are `#[inline(always)]`, so they compile into this function.
 /// Called only where [`crate::kernels::cpu::wide_path`] is true (the CPU has AVX-512F, AVX2 and
 /// FMA).
+// Never inlined, as `lanes::chunk`: each lane width's kernels in a function of their own.
+#[inline(never)]
 #[target_feature(enable = "avx512f,avx2,fma")]
 pub(crate) fn chunk(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
     op.lanes::<V8>(rows, first, out)

@@ -23,6 +23,9 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// `op.lanes` on [`V4`]: the kernels are `#[inline(always)]`, so they compile into this function.
 /// Called only where [`crate::kernels::cpu::vector_path`] is true (the CPU has AVX2 and FMA).
+// Never inlined: compiled with -C target-cpu=native, both lane widths' kernels fitted into the
+// dispatching function, and the 4-lane RNEA there ran 7-10% slower than on its own.
+#[inline(never)]
 #[target_feature(enable = "avx2,fma")]
 pub(crate) fn chunk(op: &impl Chunk, rows: Rows<'_>, first: usize, out: &mut [f64]) -> Result<()> {
     op.lanes::<V4>(rows, first, out)
