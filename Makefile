@@ -75,11 +75,13 @@ test-rs:  ## Rust unit, property and doc tests, then the core's unit tests on th
 	cargo test --workspace --quiet
 	$(MAKE) --no-print-directory test-rs-portable
 
-# The kernels' parity tests again with the SIMD path switched off at run time, so the portable
-# (non-AVX2) kernels are tested on this machine too.
+# The kernels' parity tests again with the SIMD paths switched off at run time, so the portable
+# (non-AVX2) kernels and, on an AVX-512 machine, the batches' four-wide AVX2 lanes are tested on
+# this machine too.
 .PHONY: test-rs-portable
-test-rs-portable:  ## the core's unit tests with SCREWKIT_PORTABLE=1 (kernels without SIMD)
+test-rs-portable:  ## the core's unit tests with SCREWKIT_PORTABLE=1 (no SIMD), then SCREWKIT_NO_AVX512=1
 	SCREWKIT_PORTABLE=1 cargo test -p screwkit --lib --quiet
+	SCREWKIT_NO_AVX512=1 cargo test -p screwkit --lib --quiet
 
 .PHONY: test-py
 test-py: build $(VENV)/.browser  ## Python tests (and the docstring examples)

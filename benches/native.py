@@ -228,8 +228,9 @@ def export_pinocchio(urdf: str, tip: str, path: Path) -> int:
     return model.nv
 
 
-def run(cmd: list[str]) -> dict[str, float]:
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+def run(cmd: list[str], env: dict[str, str] | None = None) -> dict[str, float]:
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True,
+                         env=None if env is None else {**os.environ, **env}).stdout
     res = {}
     for line in out.splitlines():
         parts = line.split()
@@ -244,6 +245,9 @@ def run(cmd: list[str]) -> dict[str, float]:
 
 PLANS = [("scalar", "one lane, one thread"), ("simd", "SIMD lanes, one thread"),
          ("simd_threads", "SIMD lanes, all threads")]
+# The same batches with the eight-wide AVX-512 lanes switched off (a CPU with AVX2 only runs these).
+AVX2_PLANS = [("simd4", "4 AVX2 lanes (`SCREWKIT_NO_AVX512=1`), one thread")]
+LANES_GOAL, THREADS_GOAL = 3.0, 6.0
 
 
 def main() -> None:
@@ -329,9 +333,14 @@ def main() -> None:
     batch_count = 2000 if args.quick else 10000
     batches = {}
     for label, urdf, tip in robots[:2]:
-        runs = [run([str(ours_bin), urdf, tip, str(batch_count), str(repeats), "batch"]) for _ in range(rounds)]
+        cmd = [str(ours_bin), urdf, tip, str(batch_count), str(repeats), "batch"]
+        runs, runs4 = [], []
+        for _ in range(rounds):
+            runs.append(run(cmd))
+            runs4.append(run(cmd, env={"SCREWKIT_NO_AVX512": "1"}))
         batches[label] = {(plan, op): statistics.median(r[f"batch_{op}_{plan}"] for r in runs)
                           for plan, _ in PLANS for op in OPS}
+        batches[label] |= {("simd4", op): statistics.median(r[f"batch_{op}_simd"] for r in runs4) for op in OPS}
     tables = render(results, round_ratios, fastest, counts, batches, rounds, batch_count)
     cg_table = render_codegen(codegen, rounds)
     for title, lines in [*tables.values(), cg_table[:2]]:
@@ -341,6 +350,7 @@ def main() -> None:
         from report import write_fragment
 
         sections, goals = publish(tables, results, round_ratios)
+        goals += batch_goals(batches, results)
         sections.append(cg_table[2])
         goals.append(cg_table[3])
         write_fragment(args.fragment, "benches/native.py", sections, goals,
@@ -371,7 +381,7 @@ def render(results: dict, round_ratios: dict, fastest: dict, counts: dict, batch
     tables["counts"] = ("screwkit's floating-point operations per call (counted), and per joint", lines)
     lines = ["| robot | plan | " + " | ".join(OPS) + " |", "|---|---|" + "---|" * len(OPS)]
     for label, res in batches.items():
-        for plan, what in PLANS:
+        for plan, what in PLANS + AVX2_PLANS:
             cells = [f"{res[plan, op]:.0f} ({results[label][op][1] / res[plan, op]:.1f}x)" for op in OPS]
             lines.append(f"| {label} | {what} | " + " | ".join(cells) + " |")
     tables["batches"] = (f"Native batches of {batch_count} states, ns per item (median of {rounds} rounds); "
@@ -482,6 +492,27 @@ def publish(tables: dict, results: dict, round_ratios: dict) -> tuple[list[dict]
     sections = [section("native", "Native: the Rust core against Pinocchio's C++", intro),
                 section("native-batches", "Native batches", batch_intro)]
     return sections, goals
+
+
+def batch_goals(batches: dict, results: dict) -> list[dict]:
+    """The batches' goals: on one thread the SIMD lanes at least LANES_GOAL times the one-state code's
+    rate, and on all threads at least THREADS_GOAL times Pinocchio's single-call rate, for every
+    operation on the UR5 and the Panda."""
+    from report import goal
+
+    lanes = min((res["scalar", op] / res["simd", op], op, label) for label, res in batches.items() for op in OPS)
+    threads = min((results[label][op][1] / res["simd_threads", op], op, label)
+                  for label, res in batches.items() for op in OPS)
+    lanes4 = min((res["scalar", op] / res["simd4", op], op, label) for label, res in batches.items() for op in OPS)
+    return [
+        goal("native-batches", f"native batches, one thread: the SIMD lanes at least {LANES_GOAL:.0f}x the "
+             "one-state code's rate per item, every operation, UR5 and Panda",
+             f"at worst {lanes[0]:.1f}x ({lanes[1]}, {lanes[2]}); with the four AVX2 lanes alone at worst "
+             f"{lanes4[0]:.1f}x ({lanes4[1]}, {lanes4[2]})", lanes[0] >= LANES_GOAL),
+        goal("native-batches", f"native batches, all threads: at least {THREADS_GOAL:.0f}x Pinocchio's "
+             "single-call rate per item, every operation, UR5 and Panda",
+             f"at worst {threads[0]:.1f}x ({threads[1]}, {threads[2]})", threads[0] >= THREADS_GOAL),
+    ]
 
 
 def gxx_version() -> str:

@@ -33,7 +33,8 @@ def native_fragment(ratio: float) -> tuple[list[dict], list[dict]]:
     round_ratios = {label: {op: [ratio * 0.9, ratio, ratio * 1.1] for op in native.OPS} for label in ROBOTS}
     fastest = {label: {op: (ratio * t * 0.9, t * 0.95) for op, t in pin_ns.items()} for label in ROBOTS}
     counts = {label: {op: (700.0, 6) for op in native.OPS} for label in ROBOTS}
-    batches = {label: {(plan, op): 100.0 for plan, _ in native.PLANS for op in native.OPS} for label in ROBOTS[:2]}
+    batches = {label: {(plan, op): 100.0 for plan, _ in native.PLANS + native.AVX2_PLANS for op in native.OPS}
+               for label in ROBOTS[:2]}
     tables = native.render(results, round_ratios, fastest, counts, batches, rounds=3, batch_count=10000)
     assert set(tables) == {"medians", "rounds", "fastest", "counts", "batches"}
     return native.publish(tables, results, round_ratios)
@@ -151,6 +152,23 @@ def test_page_has_the_header_goals_and_one_section_per_comparison(fragments, tmp
         assert all(row.count("|") == width for row in table), table
     # Sections measured at the run's commit carry no note.
     assert "measured at commit" not in page.lower()
+
+
+def test_the_batch_goals_take_the_worst_operation():
+    pin_ns = {"fk": 400.0, "jacobian": 500.0, "rnea": 1400.0, "crba": 800.0, "aba": 3000.0}
+    results = {label: {op: (100.0, t, 90.0, 110.0) for op, t in pin_ns.items()} for label in ROBOTS[:2]}
+    # One state 90 ns; the lanes 30 (3.0x) except the Panda's jacobian at 31 (2.9x); all threads 20
+    # (Pinocchio's fk 400 ns: 20x) except the UR5's fk at 70 (5.7x).
+    batches = {label: {(plan, op): {"scalar": 90.0, "simd": 30.0, "simd4": 45.0, "simd_threads": 20.0}[plan]
+                       for plan, _ in native.PLANS + native.AVX2_PLANS for op in native.OPS} for label in ROBOTS[:2]}
+    lanes, threads = native.batch_goals(batches, results)
+    assert lanes["met"] and threads["met"]
+    assert "at worst 3.0x" in lanes["measured"] and "four AVX2 lanes alone at worst 2.0x" in lanes["measured"]
+    batches["Panda"]["simd", "jacobian"] = 31.0
+    batches["UR5"]["simd_threads", "fk"] = 70.0
+    lanes, threads = native.batch_goals(batches, results)
+    assert not lanes["met"] and "2.9x (jacobian, Panda)" in lanes["measured"]
+    assert not threads["met"] and "5.7x (fk, UR5)" in threads["measured"]
 
 
 def test_native_goal_is_missed_above_0_4x(tmp_path):
