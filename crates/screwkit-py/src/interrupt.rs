@@ -91,12 +91,7 @@ pub(crate) fn map_chunked<const I: usize, O: Send + 'static>(
         },
         |_, _| Ok(()),
     );
-    if let Err(e) = done {
-        let bytes = out.len() * std::mem::size_of::<O>();
-        free_later(out, bytes);
-        return Err(e);
-    }
-    Ok(out)
+    kept_or_freed(done, out)
 }
 
 /// [`map_chunked`] for a per-item function of `O` values, written straight into the result's
@@ -122,12 +117,7 @@ pub(crate) fn map_chunked_rows<const I: usize, const O: usize>(
         |a, b| rows_into(what, &values[a * I..b * I], batched, &f, &mut out[a * O..b * O]),
         |_, _| Ok(()),
     );
-    if let Err(e) = done {
-        let bytes = out.len() * std::mem::size_of::<f64>();
-        free_later(out, bytes);
-        return Err(e);
-    }
-    Ok(out)
+    kept_or_freed(done, out)
 }
 
 /// `f` on each `I`-item of `values` into the `O`-items of `out` ([`batch::map_rows_into`]).
@@ -226,8 +216,14 @@ pub(crate) fn map2_chunked_rows<const I: usize, const J: usize, const O: usize>(
         },
         |_, _| Ok(()),
     );
+    kept_or_freed(done, out)
+}
+
+/// A batch's result when its chunks all ran; else `done`'s error, the partial result freed by
+/// [`free_later`].
+fn kept_or_freed<T: Send + 'static>(done: PyResult<()>, out: Vec<T>) -> PyResult<Vec<T>> {
     if let Err(e) = done {
-        let bytes = out.len() * std::mem::size_of::<f64>();
+        let bytes = out.len() * std::mem::size_of::<T>();
         free_later(out, bytes);
         return Err(e);
     }

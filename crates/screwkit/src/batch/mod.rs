@@ -405,13 +405,16 @@ pub fn map_rows_into<W>(
             .enumerate()
             .try_for_each(|(i, row)| one(&mut w, (i, (row, &mut []))));
     }
-    if input.len() / len < PARALLEL_MIN_ITEMS / 8 {
+    let in_order = |out: &mut [f64]| {
         let mut w = init();
         input
             .chunks_exact(len)
             .zip(out.chunks_exact_mut(out_len))
             .enumerate()
             .try_for_each(|x| one(&mut w, x))
+    };
+    if input.len() / len < PARALLEL_MIN_ITEMS / 8 {
+        in_order(out)
     } else {
         // As in `map`: the threads stop at an error, not necessarily the first in row order,
         // so a sequential pass then finds the first for a deterministic message.
@@ -420,13 +423,6 @@ pub fn map_rows_into<W>(
             .zip(out.par_chunks_exact_mut(out_len))
             .enumerate()
             .try_for_each_init(&init, one)
-            .or_else(|_| {
-                let mut w = init();
-                input
-                    .chunks_exact(len)
-                    .zip(out.chunks_exact_mut(out_len))
-                    .enumerate()
-                    .try_for_each(|x| one(&mut w, x))
-            })
+            .or_else(|_| in_order(out))
     }
 }
