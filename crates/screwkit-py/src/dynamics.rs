@@ -341,8 +341,8 @@ impl PyRobot {
             Arg::rows(dq, "dq", n),
             Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
         ];
-        let method = Method::new(&[42], |r, _, x, out| {
-            let t = r.task_space_dynamics_in(x[0], x[1], &g3(x[2]), frame)?;
+        let method = Method::new(&[42], |r, ws, x, out| {
+            let t = r.task_space_dynamics_with(ws, x[0], x[1], &g3(x[2]), frame)?;
             let lambda: Matrix6<f64> = t.lambda.transpose(); // row-major
             out[..36].copy_from_slice(lambda.as_slice());
             out[36..].copy_from_slice(t.eta.as_slice());
@@ -379,8 +379,9 @@ impl PyRobot {
             Arg::shared(gravity, "gravity", &DEFAULT_GRAVITY),
             Arg::shared_input(adq.as_ref(), "a_dot_dq", &no_adq),
         ];
-        let method = Method::new(&[n + k], |r, _, x, out| {
-            let c = r.constrained_dynamics(
+        let method = Method::new(&[n + k], |r, ws, x, out| {
+            let c = r.constrained_dynamics_with(
+                ws,
                 x[0],
                 x[1],
                 x[2],
@@ -406,8 +407,8 @@ impl PyRobot {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.dof();
         let a = dmatrix(A, "A")?;
-        let flat = self.per_q(py, q, &[2 * n * n], |r, _, q, out| {
-            let (p, p_ddq) = r.constraint_projections(q, &a)?;
+        let flat = self.per_q(py, q, &[2 * n * n], |r, ws, q, out| {
+            let (p, p_ddq) = r.constraint_projections_with(ws, q, &a)?;
             write_rows(&p, &mut out[..n * n]);
             write_rows(&p_ddq, &mut out[n * n..]);
             Ok(())

@@ -2,7 +2,7 @@
 //! projections that remove the constraint forces.
 
 use crate::error::{ensure_finite, Error, Result};
-use crate::model::Robot;
+use crate::model::{Robot, Workspace};
 use crate::rigid::Wrench;
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -32,11 +32,30 @@ impl Robot {
         gravity: &Vector3<f64>,
         a_dot_dq: Option<&DVector<f64>>,
     ) -> Result<ConstrainedDynamics> {
+        self.constrained_dynamics_with(&mut self.workspace(), q, dq, tau, a, gravity, a_dot_dq)
+    }
+
+    /// [`Robot::constrained_dynamics`] with M and h computed in `ws` (a workspace of this robot's,
+    /// kept between calls: building one costs more than the two do).
+    ///
+    /// # Errors
+    /// As [`Robot::constrained_dynamics`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn constrained_dynamics_with(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        a: &DMatrix<f64>,
+        gravity: &Vector3<f64>,
+        a_dot_dq: Option<&DVector<f64>>,
+    ) -> Result<ConstrainedDynamics> {
         let n = self.dof();
         self.check_vector("tau", tau)?;
-        let (_, minv, k) = self.constraint_setup(q, a)?;
-        let zeros = vec![0.0; n];
-        let h = self.inverse_dynamics(q, dq, &zeros, gravity, &Wrench::default())?;
+        let (_, minv, k) = self.constraint_setup(ws, q, a)?;
+        let mut h = DVector::zeros(n);
+        self.inverse_dynamics_into(ws, q, dq, &vec![0.0; n], gravity, &Wrench::default(), h.as_mut_slice())?;
         let rhs = DVector::from_column_slice(tau) - h;
         let adq = a_dot_dq.cloned().unwrap_or_else(|| DVector::zeros(k));
         if adq.len() != k {
@@ -64,8 +83,21 @@ impl Robot {
     /// # Errors
     /// As [`Robot::constrained_dynamics`].
     pub fn constraint_projections(&self, q: &[f64], a: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+        self.constraint_projections_with(&mut self.workspace(), q, a)
+    }
+
+    /// [`Robot::constraint_projections`] with M computed in `ws` (a workspace of this robot's).
+    ///
+    /// # Errors
+    /// As [`Robot::constraint_projections`].
+    pub fn constraint_projections_with(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        a: &DMatrix<f64>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
         let n = self.dof();
-        let (m, minv, _) = self.constraint_setup(q, a)?;
+        let (m, minv, _) = self.constraint_setup(ws, q, a)?;
         let amat = a * &minv * a.transpose();
         let inv = dependent_rows_guard(&amat)?.inverse();
         let p = DMatrix::identity(n, n) - a.transpose() * &inv * a * &minv;
@@ -73,7 +105,12 @@ impl Robot {
         Ok((p, p_ddq))
     }
 
-    pub(super) fn constraint_setup(&self, q: &[f64], a: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>, usize)> {
+    pub(super) fn constraint_setup(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        a: &DMatrix<f64>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>, usize)> {
         let n = self.dof();
         if a.ncols() != n || a.nrows() == 0 || a.nrows() >= n {
             return Err(Error::Shape {
@@ -83,7 +120,9 @@ impl Robot {
             });
         }
         ensure_finite("A", a.as_slice())?;
-        let m = self.mass_matrix(q)?;
+        // M is symmetric: its row-major values are its column-major ones.
+        let mut m = DMatrix::zeros(n, n);
+        self.mass_matrix_into(ws, q, m.as_mut_slice())?;
         let minv = m.clone().cholesky().map(|c| c.inverse()).ok_or_else(|| Error::Model {
             what: "mass matrix".into(),
             reason: "not positive definite at this configuration".into(),

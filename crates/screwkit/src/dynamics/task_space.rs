@@ -1,7 +1,7 @@
 //! Dynamics in the task space: F = Λ(θ) V̇ + η(θ, V) (MR §8.6, eq. 8.90).
 
 use crate::error::{Error, Result};
-use crate::model::{Frame, Robot};
+use crate::model::{Frame, Robot, Workspace};
 use crate::rigid::{Twist, Wrench};
 use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
 
@@ -56,14 +56,33 @@ impl Robot {
         gravity: &Vector3<f64>,
         frame: Frame,
     ) -> Result<TaskSpaceDynamics> {
+        self.task_space_dynamics_with(&mut self.workspace(), q, dq, gravity, frame)
+    }
+
+    /// [`Robot::task_space_dynamics_in`] with the Jacobian, the mass matrix and the inverse
+    /// dynamics computed in `ws` (a workspace of this robot's, kept between calls: building one
+    /// costs more than these three do).
+    ///
+    /// # Errors
+    /// As [`Robot::task_space_dynamics_in`].
+    pub fn task_space_dynamics_with(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        dq: &[f64],
+        gravity: &Vector3<f64>,
+        frame: Frame,
+    ) -> Result<TaskSpaceDynamics> {
         if self.dof() != 6 {
             return Err(Error::Model {
                 what: "task-space dynamics".into(),
                 reason: format!("needs a square (6×6) Jacobian; this robot has {} joints", self.dof()),
             });
         }
-        let j = self.jacobian(q, frame)?;
+        self.check_vector("dq", dq)?;
+        let j = self.jacobian_into(ws, q, frame)?;
         let j6 = Matrix6::from_fn(|r, c| j[(r, c)]);
+        let jdot_dq = jacobian_dot_dq(j, dq);
         let smallest = j6.singular_values().min();
         let Some(j_inv) = j6
             .try_inverse()
@@ -80,13 +99,12 @@ impl Robot {
                 ),
             });
         };
-        let m = self.mass_matrix(q)?;
-        let m6 = Matrix6::from_fn(|r, c| m[(r, c)]);
-        let zeros = vec![0.0; 6];
-        let h = self.inverse_dynamics(q, dq, &zeros, gravity, &Wrench::default())?;
-        let h6 = Vector6::from_column_slice(h.as_slice());
+        // M is symmetric: its row-major values are its column-major ones.
+        let mut m6 = Matrix6::zeros();
+        self.mass_matrix_into(ws, q, m6.as_mut_slice())?;
+        let mut h6 = Vector6::zeros();
+        self.inverse_dynamics_into(ws, q, dq, &[0.0; 6], gravity, &Wrench::default(), h6.as_mut_slice())?;
         let lambda = j_inv.transpose() * m6 * j_inv;
-        let jdot_dq = jacobian_dot_dq(&j, dq);
         let eta = j_inv.transpose() * h6 - lambda * jdot_dq;
         Ok(TaskSpaceDynamics { lambda, eta })
     }
