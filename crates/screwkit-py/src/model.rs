@@ -441,8 +441,8 @@ impl PyRobot {
     #[pyo3(signature = (q, tol = SINGULARITY_TOLERANCE))]
     fn is_singular<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, tol: f64) -> PyResult<Bound<'py, PyAny>> {
         let tol = tolerance(tol)?;
-        let out = self.per_q(py, q, &[], move |r, _, q, out| {
-            out[0] = if r.is_singular(q, tol)? { 1.0 } else { 0.0 };
+        let out = self.per_q(py, q, &[], move |r, ws, q, out| {
+            out[0] = if r.is_singular_with(ws, q, tol)? { 1.0 } else { 0.0 };
             Ok(())
         })?;
         out.call_method1("__gt__", (0.5,))
@@ -531,12 +531,8 @@ impl PyRobot {
         let (part, frame) = (ellipsoid_part(part)?, convert::frame(frame)?);
         let k = if part == EllipsoidPart::Full { 6 } else { 3 };
         // One flat row per configuration: axes (k·k), lengths (k), μ1, μ2, μ3.
-        let method = Method::new(&[k * k + k + 3], move |r, _, x, out| {
-            let e = if force {
-                r.force_ellipsoid(x[0], part, frame)?
-            } else {
-                r.manipulability(x[0], part, frame)?
-            };
+        let method = Method::new(&[k * k + k + 3], move |r, ws, x, out| {
+            let e = r.ellipsoid_with(ws, x[0], part, frame, force)?;
             let mut row = rows_of(&e.axes);
             row.extend(e.lengths.iter());
             row.extend([e.isotropy, e.condition, e.volume]);

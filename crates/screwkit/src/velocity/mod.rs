@@ -129,8 +129,16 @@ impl Robot {
     /// # Errors
     /// As [`Robot::fk`].
     pub fn is_singular(&self, q: &[f64], tol: f64) -> Result<bool> {
-        let j = self.jacobian(q, Frame::Space)?;
-        let s = j.singular_values();
+        self.is_singular_with(&mut self.workspace(), q, tol)
+    }
+
+    /// [`Robot::is_singular`] with the Jacobian computed in `ws` (a workspace of this robot's,
+    /// kept between calls).
+    ///
+    /// # Errors
+    /// As [`Robot::fk`].
+    pub fn is_singular_with(&self, ws: &mut Workspace, q: &[f64], tol: f64) -> Result<bool> {
+        let s = self.jacobian_space_into(ws, q)?.singular_values();
         Ok(s.min() < tol)
     }
 }
@@ -187,8 +195,7 @@ impl Robot {
     /// # Errors
     /// As [`Robot::fk`].
     pub fn manipulability(&self, q: &[f64], part: EllipsoidPart, frame: Frame) -> Result<Ellipsoid> {
-        let j = part_rows(&self.jacobian(q, frame)?, part);
-        Ok(ellipsoid(&(&j * j.transpose()), false))
+        self.ellipsoid_with(&mut self.workspace(), q, part, frame, false)
     }
 
     /// The force ellipsoid, of B = (J Jᵀ)⁻¹ (MR §5.4): the same axes as the manipulability
@@ -197,8 +204,24 @@ impl Robot {
     /// # Errors
     /// As [`Robot::fk`].
     pub fn force_ellipsoid(&self, q: &[f64], part: EllipsoidPart, frame: Frame) -> Result<Ellipsoid> {
-        let j = part_rows(&self.jacobian(q, frame)?, part);
-        Ok(ellipsoid(&(&j * j.transpose()), true))
+        self.ellipsoid_with(&mut self.workspace(), q, part, frame, true)
+    }
+
+    /// [`Robot::manipulability`] (`force` false) or [`Robot::force_ellipsoid`] (true) with the
+    /// Jacobian computed in `ws` (a workspace of this robot's, kept between calls).
+    ///
+    /// # Errors
+    /// As [`Robot::fk`].
+    pub fn ellipsoid_with(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        part: EllipsoidPart,
+        frame: Frame,
+        force: bool,
+    ) -> Result<Ellipsoid> {
+        let j = part_rows(self.jacobian_into(ws, q, frame)?, part);
+        Ok(ellipsoid(&(&j * j.transpose()), force))
     }
 }
 
