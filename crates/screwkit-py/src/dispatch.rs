@@ -60,6 +60,32 @@ pub(crate) fn run<const I: usize, O: Send + 'static>(
     }
 }
 
+/// Runs `f` on every `I`-item of `x`, each writing its `o` values into its rows of one result:
+/// large batches without the GIL, in chunks of about 20 ms with Ctrl-C checked between them.
+fn run_rows<const I: usize>(
+    py: Python<'_>,
+    x: &Input,
+    batched: bool,
+    o: usize,
+    f: impl Fn(&[f64; I], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
+) -> PyResult<Vec<f64>> {
+    let (values, what) = (x.slice(), x.what);
+    if let (false, Some(item)) = (batched, values.first_chunk::<I>().filter(|_| values.len() == I)) {
+        // One item: checked and computed here, without the batch's machinery.
+        screwkit::ensure_finite(what, values).or_raise()?;
+        let mut out = vec![0.0; o];
+        f(item, &mut out).or_raise()?;
+        return Ok(out);
+    }
+    if I > 0 && values.len() / I >= PARALLEL_MIN_ITEMS && values.len().is_multiple_of(I) {
+        crate::interrupt::map_chunked_rows::<I>(py, what, values, batched, o, f)
+    } else {
+        let mut out = vec![0.0; values.len() / I.max(1) * o];
+        crate::interrupt::rows_into::<I>(what, values, batched, &f, &mut out).or_raise()?;
+        Ok(out)
+    }
+}
+
 /// Shape (..., *item_in) → (..., *item_out) through a per-item function.
 pub(crate) fn unary<'py, const I: usize, const O: usize>(
     py: Python<'py>,
@@ -70,14 +96,10 @@ pub(crate) fn unary<'py, const I: usize, const O: usize>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let lead = x.leading(item_in)?;
     batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
-    let (values, what, batched) = (x.slice(), x.what, !lead.is_empty());
-    let out = if I > 0 && values.len() / I >= PARALLEL_MIN_ITEMS && values.len().is_multiple_of(I) {
-        crate::interrupt::map_chunked_rows::<I, O>(py, what, values, batched, f)?
-    } else {
-        let mut out = vec![0.0; values.len() / I.max(1) * O];
-        crate::interrupt::rows_into::<I, O>(what, values, batched, &f, &mut out).or_raise()?;
-        out
-    };
+    let out = run_rows::<I>(py, x, !lead.is_empty(), O, |item, o| {
+        o.copy_from_slice(&f(item)?);
+        Ok(())
+    })?;
     to_array(py, out, &shape_of(&lead, item_out))
 }
 
@@ -89,7 +111,10 @@ pub(crate) fn unary_scalar<'py, const I: usize>(
     f: impl Fn(&[f64; I]) -> screwkit::Result<f64> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
     let lead = x.leading(item_in)?;
-    let out = run::<I, f64>(py, x, !lead.is_empty(), f)?;
+    let out = run_rows::<I>(py, x, !lead.is_empty(), 1, |item, o| {
+        o[0] = f(item)?;
+        Ok(())
+    })?;
     to_array(py, out, &lead)
 }
 
@@ -120,10 +145,20 @@ pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let lead = x.leading(item_in)?;
     batch::check_size("the result", &shape_of(&lead, &[A + B])).or_raise()?;
-    let out = run::<I, ([f64; A], [f64; B])>(py, x, !lead.is_empty(), f)?;
-    let (first, second): (Vec<[f64; A]>, Vec<[f64; B]>) = out.into_iter().unzip();
-    let first = to_array(py, first.into_flattened(), &shape_of(&lead, a))?;
-    let second = to_array(py, second.into_flattened(), &shape_of(&lead, b))?;
+    let out = run_rows::<I>(py, x, !lead.is_empty(), A + B, |item, o| {
+        let (first, second) = f(item)?;
+        o[..A].copy_from_slice(&first);
+        o[A..].copy_from_slice(&second);
+        Ok(())
+    })?;
+    let rows = out.len() / (A + B);
+    let (mut first, mut second) = (Vec::with_capacity(rows * A), Vec::with_capacity(rows * B));
+    for row in out.chunks_exact(A + B) {
+        first.extend_from_slice(&row[..A]);
+        second.extend_from_slice(&row[A..]);
+    }
+    let first = to_array(py, first, &shape_of(&lead, a))?;
+    let second = to_array(py, second, &shape_of(&lead, b))?;
     Ok((first, second))
 }
 

@@ -94,59 +94,61 @@ pub(crate) fn map_chunked<const I: usize, O: Send + 'static>(
     kept_or_freed(done, out)
 }
 
-/// [`map_chunked`] for a per-item function of `O` values, written straight into the result's
+/// [`map_chunked`] for a per-item function that writes its `o` values, straight into the result's
 /// buffer: no chunk of its own per thread to copy from, and each page of the result first
 /// touched by the thread that fills it.
 ///
 /// # Errors
 /// As [`batch::map_rows_into`], or the signal handler's exception.
-pub(crate) fn map_chunked_rows<const I: usize, const O: usize>(
+pub(crate) fn map_chunked_rows<const I: usize>(
     py: Python<'_>,
     what: &'static str,
     values: &[f64],
     batched: bool,
-    f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
+    o: usize,
+    f: impl Fn(&[f64; I], &mut [f64]) -> screwkit::Result<()> + Sync + Send,
 ) -> PyResult<Vec<f64>> {
     let items = values.len() / I.max(1);
     // Zeroed by the allocator (fresh pages of a large block are zero without being written).
-    let mut out = vec![0.0; items * O];
+    let mut out = vec![0.0; items * o];
     let done = chunked(
         py,
         items,
         (16 * PARALLEL_MIN_ITEMS, PARALLEL_MIN_ITEMS),
-        |a, b| rows_into(what, &values[a * I..b * I], batched, &f, &mut out[a * O..b * O]),
+        |a, b| rows_into(what, &values[a * I..b * I], batched, &f, &mut out[a * o..b * o]),
         |_, _| Ok(()),
     );
     kept_or_freed(done, out)
 }
 
-/// `f` on each `I`-item of `values` into the `O`-items of `out` ([`batch::map_rows_into`]).
+/// `f` on each `I`-item of `values`, writing its values into that item's rows of `out`
+/// ([`batch::map_rows_into`]).
 ///
 /// # Errors
 /// As [`batch::map_rows_into`].
-pub(crate) fn rows_into<const I: usize, const O: usize>(
+pub(crate) fn rows_into<const I: usize>(
     what: &'static str,
     values: &[f64],
     batched: bool,
-    f: &(impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send),
+    f: &(impl Fn(&[f64; I], &mut [f64]) -> screwkit::Result<()> + Sync + Send),
     out: &mut [f64],
 ) -> screwkit::Result<()> {
+    let o = out.len() / (values.len() / I.max(1)).max(1);
     batch::map_rows_into(
         what,
         values,
         I,
         out,
-        O,
+        o,
         batched,
         || (),
-        |(), row, o| {
+        |(), row, out| {
             let item = row.first_chunk::<I>().ok_or_else(|| Error::Shape {
                 what,
                 expected: format!("{I} values"),
                 got: format!("{} values", row.len()),
             })?;
-            o.copy_from_slice(&f(item)?);
-            Ok(())
+            f(item, out)
         },
     )
 }
