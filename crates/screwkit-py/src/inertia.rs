@@ -7,8 +7,8 @@
 use crate::convert::{
     arr6, m3, rotation_item, rows3, rows6, single_matrix6, to_array, tolerance, transform_item, v3, v6, Input,
 };
-use crate::dispatch::{binary, run, unary};
 use crate::errors::OrRaise;
+use crate::items::{binary, run, unary};
 use nalgebra::Matrix6;
 use pyo3::prelude::*;
 use screwkit::dynamics::inertia::{self, INERTIA_TOLERANCE};

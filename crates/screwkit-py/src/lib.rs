@@ -17,6 +17,7 @@ mod ik;
 mod inertia;
 mod input;
 mod interrupt;
+mod items;
 mod mechanisms;
 mod mobile;
 mod model;

@@ -6,8 +6,8 @@
 use crate::convert::{
     arr3, arr4, arr6, m3, m4, rotation_item, rows3, rows4, rows6, tolerance, transform_item, v3, v4, v6, Input,
 };
-use crate::dispatch::{binary, unary, unary_bool, unary_pair, unary_scalar};
 use crate::errors::OrRaise;
+use crate::items::{binary, unary, unary_bool, unary_pair, unary_scalar};
 use pyo3::prelude::*;
 use screwkit::rigid::{self, Se3, So3, Twist, Wrench, DEFAULT_TOLERANCE, QUATERNION_TOLERANCE};
 
