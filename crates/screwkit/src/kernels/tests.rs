@@ -41,6 +41,26 @@ fn the_vector_path_runs_wherever_the_cpu_has_it() {
     println!("vector path: {}", cpu::vector_path());
 }
 
+/// Likewise the batches' eight-wide lanes: they run wherever the vector path does and the CPU has
+/// AVX-512F, unless `SCREWKIT_NO_AVX512` is set; so on such a CPU the batch tests compare the
+/// eight-wide lanes with the single calls, and with the variable set the four-wide ones.
+#[test]
+fn the_wide_lanes_run_wherever_the_cpu_has_them() {
+    #[cfg(target_arch = "x86_64")]
+    let avx512 = std::arch::is_x86_feature_detected!("avx512f");
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx512 = false;
+    let off = std::env::var_os(cpu::NO_AVX512_VAR).is_some_and(|v| !v.is_empty() && v != "0");
+    assert_eq!(
+        cpu::wide_path(),
+        cpu::vector_path() && avx512 && !off,
+        "vector path: {}, CPU has AVX-512F: {avx512}, {} set: {off}",
+        cpu::vector_path(),
+        cpu::NO_AVX512_VAR
+    );
+    println!("eight-wide lanes: {}", cpu::wide_path());
+}
+
 /// A pose of the kernels as an [`Se3`].
 pub(super) fn pose_to_se3(x: Pose<f64>) -> Se3 {
     let r = x.r;
