@@ -84,9 +84,9 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     Some(())
 }
 
-/// Reads a list's or tuple's `out.len()` items into `out` when each is a Python float (or numpy's
-/// float64, a subclass) or an int; `None` (with `out` partly written) for another length, another kind of
-/// sequence or any other item, for the safe converters to take over or to report.
+/// Reads a list's or tuple's `out.len()` items into `out` when each is a Python float (or
+/// numpy's float64, a subclass) or an int; `None` (with `out` partly written) for another length,
+/// another kind of sequence or any other item, for the safe converters to take over or to report.
 #[inline(always)]
 pub(crate) fn row_sequence(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     let ptr = obj.as_ptr();
@@ -367,18 +367,16 @@ unsafe fn strided(
 /// `ptr` is a live object and the GIL is held.
 unsafe fn number_of(ptr: *mut ffi::PyObject) -> Option<Option<f64>> {
     let (t, float) = (ffi::Py_TYPE(ptr), std::ptr::addr_of_mut!(ffi::PyFloat_Type));
-    // A float's subclass (numpy's float64) holds its value as a float does, which
-    // `PyFloat_AsDouble` reads without calling any Python code.
-    if t == float || ffi::PyType_IsSubtype(t, float) != 0 {
-        Some(Some(ffi::PyFloat_AsDouble(ptr)))
-    } else if t == std::ptr::addr_of_mut!(ffi::PyLong_Type) {
+    if t == std::ptr::addr_of_mut!(ffi::PyLong_Type) {
         let v = ffi::PyLong_AsDouble(ptr);
         if v == -1.0 && !ffi::PyErr_Occurred().is_null() {
             ffi::PyErr_Clear();
             return Some(None);
         }
-        Some(Some(v))
-    } else {
-        None
+        return Some(Some(v));
     }
+    // A float's subclass (numpy's float64) holds its value as a float does, which
+    // `PyFloat_AsDouble` reads without calling any Python code; the exact type is compared
+    // first, as the subtype check is a call that walks the type's bases.
+    (t == float || ffi::PyType_IsSubtype(t, float) != 0).then(|| Some(ffi::PyFloat_AsDouble(ptr)))
 }
