@@ -215,7 +215,9 @@ impl PyRobot {
         (a, b): (&[usize], &[usize]),
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let la: usize = a.iter().product();
-        let pair = |out: &[f64]| Ok((slice_to_array(py, &out[..la], a)?, slice_to_array(py, &out[la..], b)?));
+        let pair = |out: &[f64], spares: &mut crate::fast::Spares| {
+            Ok((spares.array(py, &out[..la], a)?, spares.array(py, &out[la..], b)?))
+        };
         if let Some(done) = self.one_row_fast_with(&args, &method, pair) {
             return done;
         }
@@ -325,7 +327,7 @@ impl PyRobot {
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,
     ) -> Option<PyResult<Bound<'py, PyAny>>> {
-        self.one_row_fast_with(args, method, |out| slice_to_array(py, out, method.item()))
+        self.one_row_fast_with(args, method, |out, spares| spares.array(py, out, method.item()))
     }
 
     /// [`PyRobot::one_row_fast`] with the result's values handed to `finish`.
@@ -334,13 +336,14 @@ impl PyRobot {
         &self,
         args: &[Arg<'_, 'py>; K],
         method: &Method<R, B>,
-        finish: impl FnOnce(&[f64]) -> PyResult<T>,
+        finish: impl FnOnce(&[f64], &mut crate::fast::Spares) -> PyResult<T>,
     ) -> Option<PyResult<T>> {
         self.with_kept(|kept| {
             let Kept {
                 ws,
                 values: buffer,
                 result,
+                spares,
             } = kept;
             let total: usize = args
                 .iter()
@@ -375,7 +378,10 @@ impl PyRobot {
                 result.resize(method.len, 0.0);
             }
             let out = &mut result[..method.len];
-            Some(self.row_with(ws, &values, args, method, out).and_then(|()| finish(out)))
+            Some(
+                self.row_with(ws, &values, args, method, out)
+                    .and_then(|()| finish(out, spares)),
+            )
         })
     }
 

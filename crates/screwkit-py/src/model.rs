@@ -69,6 +69,8 @@ pub(crate) struct Kept {
     pub(crate) values: Vec<f64>,
     /// The result's values.
     pub(crate) result: Vec<f64>,
+    /// Result arrays returned before, filled again once the caller has let go of them.
+    pub(crate) spares: crate::fast::Spares,
 }
 
 impl Kept {
@@ -77,6 +79,7 @@ impl Kept {
             ws: robot.workspace(),
             values: Vec::new(),
             result: Vec::new(),
+            spares: crate::fast::Spares::new(),
         }
     }
 }
@@ -545,12 +548,12 @@ impl PyRobot {
         let args = [Arg::rows(q, "q", self.inner.dof())];
         // One configuration: the fields made here (numpy's slicing in `_from_flat` costs more
         // than the ellipsoid itself).
-        let single = self.one_row_fast_with(&args, &method, |out| {
+        let single = self.one_row_fast_with(&args, &method, |out, spares| {
             let (axes, rest) = out.split_at(k * k);
             let (lengths, mu) = rest.split_at(k);
             let fields = (
-                convert::slice_to_array(py, axes, &[k, k])?,
-                convert::slice_to_array(py, lengths, &[k])?,
+                spares.array(py, axes, &[k, k])?,
+                spares.array(py, lengths, &[k])?,
                 mu[0],
                 mu[1],
                 mu[2],
