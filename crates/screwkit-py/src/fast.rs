@@ -96,14 +96,87 @@ pub(crate) fn row_sequence(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()
     // stays alive while it is read because nothing runs in between that could change the list
     // (no Python code: the GIL is held and `PyFloat_AsDouble` on a float or its subclass, or
     // `PyLong_AsDouble` on an exact int, calls none).
+    unsafe { numbers_into(ptr, out) }
+}
+
+/// Reads one item of exactly `shape` (one or two dimensions) into `out`, row-major: a float64
+/// array in native byte order and any strides, or a list or tuple of numbers (for two
+/// dimensions, of such rows); `None` (with `out` partly written) for anything else, which the
+/// general conversion then reads or refuses.
+#[inline]
+pub(crate) fn item_f64(obj: &Bound<'_, PyAny>, shape: &[usize], out: &mut [f64]) -> Option<()> {
+    match *shape {
+        [len] if len == out.len() => row_f64(obj, out).or_else(|| row_sequence(obj, out)),
+        [rows, cols] if rows * cols == out.len() => {
+            if is_array(obj) {
+                matrix_f64(obj, rows, cols, out)
+            } else {
+                // SAFETY: as in `row_sequence`, each row borrowed by index below the sequence's
+                // size and read at once, with nothing run in between that could change it.
+                unsafe {
+                    let ptr = obj.as_ptr();
+                    let (len, get) = sequence(ptr)?;
+                    if len != rows {
+                        return None;
+                    }
+                    for (k, row) in out.chunks_exact_mut(cols).enumerate() {
+                        numbers_into(item(ptr, get, k)?, row)?;
+                    }
+                }
+                Some(())
+            }
+        }
+        _ => None,
+    }
+}
+
+/// A 2-D float64 array of exactly `rows` × `cols`, native byte order, any strides, copied into
+/// `out` row-major; `None` for anything else.
+fn matrix_f64(obj: &Bound<'_, PyAny>, rows: usize, cols: usize, out: &mut [f64]) -> Option<()> {
+    // SAFETY: `obj` is an ndarray (the caller checked `is_array`), read as in `row_f64`: two
+    // dimensions of exactly these lengths, each value at its index times the strides from the
+    // data pointer (unaligned reads), under the GIL, so nothing writes the buffer meanwhile.
     unsafe {
-        let (len, get) = sequence(ptr)?;
-        if len != out.len() {
+        let a = &(*obj.as_ptr().cast::<PyArrayObject>()).fields;
+        if a.nd != 2 || !native_f64(a) {
             return None;
         }
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = number_of(item(ptr, get, k)?)??;
+        let (dims, strides) = (
+            std::slice::from_raw_parts(a.dimensions, 2),
+            std::slice::from_raw_parts(a.strides, 2),
+        );
+        if usize::try_from(dims[0]).ok()? != rows || usize::try_from(dims[1]).ok()? != cols {
+            return None;
         }
+        let data = a.data;
+        if strides[1] == 8 && strides[0] == 8 * cols as isize {
+            std::ptr::copy_nonoverlapping(data.cast::<u8>(), out.as_mut_ptr().cast::<u8>(), 8 * out.len());
+        } else {
+            for (i, row) in out.chunks_exact_mut(cols).enumerate() {
+                for (j, o) in row.iter_mut().enumerate() {
+                    *o = data
+                        .offset(i as isize * strides[0] + j as isize * strides[1])
+                        .cast::<f64>()
+                        .read_unaligned();
+                }
+            }
+        }
+    }
+    Some(())
+}
+
+/// The numbers of an exact list or tuple of `out.len()` of them, as [`row_sequence`] reads them.
+///
+/// # Safety
+/// `ptr` is a live object and the GIL is held.
+#[inline(always)]
+unsafe fn numbers_into(ptr: *mut ffi::PyObject, out: &mut [f64]) -> Option<()> {
+    let (len, get) = sequence(ptr)?;
+    if len != out.len() {
+        return None;
+    }
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = number_of(item(ptr, get, k)?)??;
     }
     Some(())
 }

@@ -8,7 +8,7 @@ use crate::convert::{
     arr6, m3, rotation_item, rows3, rows6, single_matrix6, to_array, tolerance, transform_item, v3, v6, Input,
 };
 use crate::errors::OrRaise;
-use crate::items::{binary, run, unary};
+use crate::items::{binary, run, unary, Item};
 use nalgebra::Matrix6;
 use pyo3::prelude::*;
 use screwkit::dynamics::inertia::{self, INERTIA_TOLERANCE};
@@ -81,8 +81,7 @@ pub(crate) fn inertia_steiner<'py>(
     mass: f64,
     q: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (x, y) = (Input::new(I, "I")?, Input::new(q, "q")?);
-    binary::<9, 3, 9>(py, &x, &y, (M3, V3, M3), |i, q| {
+    binary::<9, 3, 9>(py, Item(I, "I"), Item(q, "q"), (M3, V3, M3), |i, q| {
         Ok(rows3(&inertia::steiner(&m3(i), mass, &v3(q))?))
     })
 }
@@ -99,8 +98,8 @@ pub(crate) fn inertia_rotate<'py>(
     R: &Bound<'py, PyAny>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (x, y, tol) = (Input::new(I, "I")?, Input::new(R, "R")?, tolerance(tol)?);
-    binary::<9, 9, 9>(py, &x, &y, (M3, M3, M3), |i, r| {
+    let tol = tolerance(tol)?;
+    binary::<9, 9, 9>(py, Item(I, "I"), Item(R, "R"), (M3, M3, M3), |i, r| {
         let r_bc = rotation_item("R", r, tol)?;
         Ok(rows3(&inertia::rotate_inertia(&m3(i), &r_bc)))
     })
@@ -113,8 +112,9 @@ pub(crate) fn inertia_rotate<'py>(
 #[pyfunction]
 #[allow(non_snake_case)]
 pub(crate) fn inertia_spatial<'py>(py: Python<'py>, mass: f64, I: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    let x = Input::new(I, "I")?;
-    unary::<9, 36>(py, &x, M3, M6, |i| Ok(rows6(&inertia::spatial_inertia(mass, &m3(i))?)))
+    unary::<9, 36>(py, Item(I, "I"), M3, M6, |i| {
+        Ok(rows6(&inertia::spatial_inertia(mass, &m3(i))?))
+    })
 }
 
 /// transform(G_b, T_ba, *, tol=1e-6) -> (..., 6, 6): G_a = [Ad_T_ba]ᵀ G_b [Ad_T_ba]
@@ -128,8 +128,8 @@ pub(crate) fn inertia_transform<'py>(
     T_ba: &Bound<'py, PyAny>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (x, y, tol) = (Input::new(G_b, "G_b")?, Input::new(T_ba, "T_ba")?, tolerance(tol)?);
-    binary::<36, 16, 36>(py, &x, &y, (M6, M4, M6), |g, t| {
+    let tol = tolerance(tol)?;
+    binary::<36, 16, 36>(py, Item(G_b, "G_b"), Item(T_ba, "T_ba"), (M6, M4, M6), |g, t| {
         let t_ba = transform_item("T_ba", t, tol)?;
         Ok(rows6(&inertia::transform_spatial_inertia(&m6(g), &t_ba)))
     })
@@ -181,8 +181,7 @@ pub(crate) fn inertia_body_wrench<'py>(
     Vdot: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let g = single_matrix6(&Input::new(G, "G")?)?;
-    let (x, y) = (Input::new(V, "V")?, Input::new(Vdot, "Vdot")?);
-    binary::<6, 6, 6>(py, &x, &y, (V6, V6, V6), |v, vdot| {
+    binary::<6, 6, 6>(py, Item(V, "V"), Item(Vdot, "Vdot"), (V6, V6, V6), |v, vdot| {
         let (v, vdot) = (Twist::from_vector(&v6(v)), Twist::from_vector(&v6(vdot)));
         Ok(arr6(&inertia::body_wrench(&g, &v, &vdot).to_vector()))
     })
@@ -197,8 +196,7 @@ pub(crate) fn inertia_kinetic_energy<'py>(
     G: &Bound<'py, PyAny>,
     V: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (x, y) = (Input::new(G, "G")?, Input::new(V, "V")?);
-    binary::<36, 6, 1>(py, &x, &y, (M6, V6, SCALAR), |g, v| {
+    binary::<36, 6, 1>(py, Item(G, "G"), Item(V, "V"), (M6, V6, SCALAR), |g, v| {
         Ok([inertia::kinetic_energy(&m6(g), &Twist::from_vector(&v6(v)))])
     })
 }

@@ -12,6 +12,41 @@ use pyo3::prelude::*;
 use screwkit::batch::{self, PARALLEL_MIN_ITEMS};
 use screwkit::Error;
 
+/// An argument of a per-item function: the object given, and its name in messages.
+pub(crate) struct Item<'a, 'py>(pub(crate) &'a Bound<'py, PyAny>, pub(crate) &'static str);
+
+impl Item<'_, '_> {
+    /// The argument as an [`Input`] (any array-like of numbers, as float64).
+    fn input(&self) -> PyResult<Input> {
+        Input::new(self.0, self.1)
+    }
+
+    /// One item of exactly `shape` read straight from a float64 array or nested lists of
+    /// numbers, and checked finite; `None` for anything else (a batch, another dtype or kind of
+    /// object), which [`Input`] then converts or refuses as it always did.
+    #[inline]
+    fn single<const I: usize>(&self, shape: &[usize]) -> Option<PyResult<[f64; I]>> {
+        let mut v = [0.0; I];
+        crate::fast::item_f64(self.0, shape, &mut v)?;
+        Some(screwkit::ensure_finite(self.1, &v).or_raise().map(|()| v))
+    }
+}
+
+/// Results of single items go out in arrays that are filled again once no one refers to them
+/// (`fast::Spares`), kept for all per-item functions together.
+static SPARES: crate::fast::TryCell<crate::fast::Spares> = crate::fast::TryCell::new(crate::fast::Spares::new());
+
+/// A single item's result of `shape` (a float for no dimensions).
+fn one_result<'py>(py: Python<'py>, values: &[f64], shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    if shape.is_empty() {
+        return Ok(pyo3::types::PyFloat::new(py, values[0]).into_any());
+    }
+    SPARES.with(|spares| match spares {
+        Some(spares) => spares.array(py, values, shape),
+        None => crate::convert::slice_to_array(py, values, shape),
+    })
+}
+
 /// The leading (batch) dimensions followed by an item's.
 pub(crate) fn shape_of(lead: &[usize], item: &[usize]) -> Vec<usize> {
     lead.iter().chain(item).copied().collect()
@@ -63,11 +98,15 @@ fn run_rows<const I: usize>(
 /// Shape (..., *item_in) → (..., *item_out) through a per-item function.
 pub(crate) fn unary<'py, const I: usize, const O: usize>(
     py: Python<'py>,
-    x: &Input,
+    x: Item<'_, 'py>,
     item_in: &[usize],
     item_out: &[usize],
     f: impl Fn(&[f64; I]) -> screwkit::Result<[f64; O]> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(item) = x.single::<I>(item_in) {
+        return one_result(py, &f(&item?).or_raise()?, item_out);
+    }
+    let x = &x.input()?;
     let lead = x.leading(item_in)?;
     batch::check_size("the result", &shape_of(&lead, item_out)).or_raise()?;
     let out = run_rows::<I>(py, x, !lead.is_empty(), O, |item, o| {
@@ -80,10 +119,14 @@ pub(crate) fn unary<'py, const I: usize, const O: usize>(
 /// Shape (..., *item_in) → a float, or an array of shape (...) for a batch.
 pub(crate) fn unary_scalar<'py, const I: usize>(
     py: Python<'py>,
-    x: &Input,
+    x: Item<'_, 'py>,
     item_in: &[usize],
     f: impl Fn(&[f64; I]) -> screwkit::Result<f64> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(item) = x.single::<I>(item_in) {
+        return Ok(pyo3::types::PyFloat::new(py, f(&item?).or_raise()?).into_any());
+    }
+    let x = &x.input()?;
     let lead = x.leading(item_in)?;
     let out = run_rows::<I>(py, x, !lead.is_empty(), 1, |item, o| {
         o[0] = f(item)?;
@@ -95,10 +138,16 @@ pub(crate) fn unary_scalar<'py, const I: usize>(
 /// Shape (..., *item_in) → a bool, or a bool array of shape (...) for a batch.
 pub(crate) fn unary_bool<'py, const I: usize>(
     py: Python<'py>,
-    x: &Input,
+    x: Item<'_, 'py>,
     item_in: &[usize],
     f: impl Fn(&[f64; I]) -> screwkit::Result<bool> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if let Some(item) = x.single::<I>(item_in) {
+        return Ok(pyo3::types::PyBool::new(py, f(&item?).or_raise()?)
+            .to_owned()
+            .into_any());
+    }
+    let x = &x.input()?;
     let lead = x.leading(item_in)?;
     let out = run::<I, bool>(py, x, !lead.is_empty(), f)?;
     if lead.is_empty() {
@@ -112,11 +161,16 @@ pub(crate) fn unary_bool<'py, const I: usize>(
 /// returning the `A` values of the first followed by the `B` values of the second.
 pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
     py: Python<'py>,
-    x: &Input,
+    x: Item<'_, 'py>,
     item_in: &[usize],
     (a, b): (&[usize], &[usize]),
     f: impl Fn(&[f64; I]) -> screwkit::Result<([f64; A], [f64; B])> + Sync + Send,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    if let Some(item) = x.single::<I>(item_in) {
+        let (first, second) = f(&item?).or_raise()?;
+        return Ok((one_result(py, &first, a)?, one_result(py, &second, b)?));
+    }
+    let x = &x.input()?;
     let lead = x.leading(item_in)?;
     batch::check_size("the result", &shape_of(&lead, &[A + B])).or_raise()?;
     let out = run_rows::<I>(py, x, !lead.is_empty(), A + B, |item, o| {
@@ -139,11 +193,20 @@ pub(crate) fn unary_pair<'py, const I: usize, const A: usize, const B: usize>(
 /// Two inputs paired item by item (one of them may be a single item) → (..., *item_out).
 pub(crate) fn binary<'py, const I: usize, const J: usize, const O: usize>(
     py: Python<'py>,
-    x: &Input,
-    y: &Input,
+    x: Item<'_, 'py>,
+    y: Item<'_, 'py>,
     (item_x, item_y, item_out): (&[usize], &[usize], &[usize]),
     f: impl Fn(&[f64; I], &[f64; J]) -> screwkit::Result<[f64; O]> + Sync + Send,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let mut single = [0.0; I];
+    if crate::fast::item_f64(x.0, item_x, &mut single).is_some() {
+        if let Some(other) = y.single::<J>(item_y) {
+            // Checked in order, as the general path does: x, then y.
+            screwkit::ensure_finite(x.1, &single).or_raise()?;
+            return one_result(py, &f(&single, &other?).or_raise()?, item_out);
+        }
+    }
+    let (x, y) = (&x.input()?, &y.input()?);
     let (lx, ly) = (x.leading(item_x)?, y.leading(item_y)?);
     if !lx.is_empty() && !ly.is_empty() && lx != ly {
         return Err(to_py(&Error::Shape {
