@@ -20,22 +20,25 @@ R = screwkit.robots.load("ur5")
 N = R.dof
 RNG = np.random.default_rng(7)
 STATES = [RNG.normal(size=(3, N)) for _ in range(40)]
+G = [0.0, 0.0, -9.0]
 
-# Methods of every result shape a single call makes: (4, 4), (6, n), (n, n), (n,), and a pair.
+# Methods of every result shape a single call makes: (4, 4), (6, n), (n, n), (n,), a pair, three.
 CALLS = {
-    "fk": lambda q, dq, ddq: R.fk(q),
-    "jacobian": lambda q, dq, ddq: R.jacobian(q, frame="body"),
-    "mass_matrix": lambda q, dq, ddq: R.mass_matrix(q),
-    "inverse_dynamics": lambda q, dq, ddq: R.inverse_dynamics(q, dq, ddq, gravity=[0, 0, -9.7]),
-    "forward_dynamics": lambda q, dq, ddq: R.forward_dynamics(q, dq, ddq),
-    "fk_derivatives": lambda q, dq, ddq: R.fk_derivatives(q),
+    "fk": lambda r, q, dq, ddq: r.fk(q),
+    "jacobian": lambda r, q, dq, ddq: r.jacobian(q, frame="body"),
+    "mass_matrix": lambda r, q, dq, ddq: r.mass_matrix(q),
+    "inverse_dynamics": lambda r, q, dq, ddq: r.inverse_dynamics(q, dq, ddq, gravity=[0, 0, -9.7]),
+    "forward_dynamics": lambda r, q, dq, ddq: r.forward_dynamics(q, dq, ddq),
+    "fk_derivatives": lambda r, q, dq, ddq: r.fk_derivatives(q),
+    "inverse_dynamics_derivatives": lambda r, q, dq, ddq: r.inverse_dynamics_derivatives(q, dq, ddq),
+    "forward_dynamics_derivatives": lambda r, q, dq, ddq: r.forward_dynamics_derivatives(q, dq, ddq, gravity=G),
 }
 
 
 def reference(name: str, state: np.ndarray) -> object:
     """The same call on a batch of one row (a path that never reuses a result), its row taken."""
     q, dq, ddq = (x[None] for x in state)
-    got = CALLS[name](q, dq, ddq)
+    got = CALLS[name](R, q, dq, ddq)
     return tuple(x[0] for x in got) if isinstance(got, tuple) else got[0]
 
 
@@ -47,7 +50,7 @@ def test_kept_results_are_never_written_again_and_every_result_is_right() -> Non
     kept = []
     for k, state in enumerate(STATES):
         for name in CALLS:
-            got = CALLS[name](*state)
+            got = CALLS[name](R, *state)
             kept.append((name, k, got, [a.copy() for a in arrays(got)]))
             if k % 3 == 0:
                 del got  # some results dropped straight away, free for reuse
@@ -59,13 +62,13 @@ def test_kept_results_are_never_written_again_and_every_result_is_right() -> Non
 
 
 def test_a_dropped_result_is_refilled_rather_than_made_again() -> None:
-    q, dq, ddq = STATES[0]
     for name in CALLS:
-        first = CALLS[name](q, dq, ddq)
-        ids = [id(a) for a in arrays(first)]
+        robot = screwkit.robots.load("ur5")  # a list of kept results of this method's alone
+        first = CALLS[name](robot, *STATES[0])
+        ids = {id(a) for a in arrays(first)}
         del first
-        again = CALLS[name](*STATES[1])
-        assert [id(a) for a in arrays(again)] == ids, name
+        again = CALLS[name](robot, *STATES[1])
+        assert {id(a) for a in arrays(again)} == ids, name
         for a, ref in zip(arrays(again), arrays(reference(name, STATES[1])), strict=True):
             assert np.array_equal(a, ref)
             assert a.flags.writeable and a.flags.c_contiguous and a.flags.owndata
@@ -82,7 +85,7 @@ def as_made(a: np.ndarray, shape: tuple[int, ...]) -> None:
 )
 def test_a_dropped_result_that_was_changed_is_not_reused(change: str) -> None:
     idyn = CALLS["inverse_dynamics"]
-    a = idyn(*STATES[2])
+    a = idyn(R, *STATES[2])
     old = id(a)
     if change == "reshaped in place":
         a.shape = (2, 3)
@@ -95,7 +98,7 @@ def test_a_dropped_result_that_was_changed_is_not_reused(change: str) -> None:
     else:
         a.resize(12, refcheck=False)
     del a
-    b = idyn(*STATES[3])
+    b = idyn(R, *STATES[3])
     assert id(b) != old
     as_made(b, (N,))
     assert np.array_equal(b, reference("inverse_dynamics", STATES[3]))

@@ -3,7 +3,7 @@
 //! a tip wrench, (3,) for gravity) pair with every row of a batch.
 
 use crate::convert::{dmatrix, link_frame_list, screw_columns, spatial_inertias, to_array, write_rows, Input};
-use crate::dispatch::{Arg, Method};
+use crate::dispatch::{Arg, BatchFn, Method, RowFn};
 use crate::errors::OrRaise;
 use crate::model::PyRobot;
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -64,6 +64,33 @@ fn three<'py>(flat: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyAny>, Bound<'p
 }
 
 type Three<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>);
+
+impl PyRobot {
+    /// [`PyRobot::call`] for a result of three (…, n, n) matrices side by side: one state's three
+    /// made straight from the kept result's values (in kept arrays, `fast::Spares`), a batch's
+    /// as views of its result.
+    fn call_three<'py, const K: usize, R: RowFn, B: BatchFn>(
+        &self,
+        py: Python<'py>,
+        args: [Arg<'_, 'py>; K],
+        method: Method<R, B>,
+    ) -> PyResult<Three<'py>> {
+        let n = self.inner.dof();
+        let parts = |out: &[f64], spares: &mut crate::fast::Spares| {
+            let (a, rest) = out.split_at(n * n);
+            let (b, c) = rest.split_at(n * n);
+            Ok((
+                spares.array(py, a, &[n, n])?,
+                spares.array(py, b, &[n, n])?,
+                spares.array(py, c, &[n, n])?,
+            ))
+        };
+        if let Some(done) = self.one_row_fast_with(&args, &method, parts) {
+            return done;
+        }
+        three(&self.call(py, args, method)?)
+    }
+}
 
 #[pymethods]
 impl PyRobot {
@@ -190,7 +217,7 @@ impl PyRobot {
             let (b, m) = rest.split_at_mut(n * n);
             r.inverse_dynamics_derivatives_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), a, b, m)
         });
-        three(&self.call(py, args, method)?)
+        self.call_three(py, args, method)
     }
 
     /// forward_dynamics_derivatives(q, dq, tau, *, gravity=(0, 0, -9.81), f_tip=None) ->
@@ -220,7 +247,7 @@ impl PyRobot {
             let mut ddq = vec![0.0; n];
             r.forward_dynamics_derivatives_into(ws, x[0], x[1], x[2], &g3(x[3]), &wrench(x[4]), &mut ddq, a, b, minv)
         });
-        three(&self.call(py, args, method)?)
+        self.call_three(py, args, method)
     }
 
     /// coriolis_matrix(q, dq) -> (..., n, n): C(θ, θ̇) from the Christoffel symbols (MR eq. 8.14),
