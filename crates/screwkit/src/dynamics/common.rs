@@ -111,12 +111,27 @@ impl Robot {
         f_tip: &Wrench,
         output: (&'static str, &[f64]),
     ) -> Result<&DynamicsModel> {
+        // The common case in one pass: every length right and every value finite (a value is not
+        // finite exactly when its exponent bits are all ones). Otherwise the checks one by one,
+        // in order, find the first fault and say what it is.
+        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
         let d = self.dynamics_model()?;
-        for &(what, x) in inputs {
-            self.check_vector(what, x)?;
+        let n = self.dof();
+        let bad = |x: &[f64]| x.iter().fold(false, |b, v| b | (v.to_bits() & EXPONENT == EXPONENT));
+        let tip = f_tip.to_vector();
+        if inputs.iter().all(|(_, x)| x.len() == n)
+            && !(inputs.iter().fold(false, |b, (_, x)| b | bad(x)) | bad(gravity.as_slice()) | bad(tip.as_slice()))
+        {
+            if output.1.len() == n {
+                return Ok(d);
+            }
+        } else {
+            for &(what, x) in inputs {
+                self.check_vector(what, x)?;
+            }
+            ensure_finite("gravity", gravity.as_slice())?;
+            ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
         }
-        ensure_finite("gravity", gravity.as_slice())?;
-        ensure_finite("f_tip", f_tip.to_vector().as_slice())?;
         if output.1.len() != self.dof() {
             return Err(Error::Shape {
                 what: output.0,
@@ -159,6 +174,46 @@ mod tests {
         x = x + x.transpose();
         let ad = t.adjoint();
         assert_relative_eq!(congruence(&t, &x), ad.transpose() * x * ad, epsilon = 1e-13);
+    }
+
+    #[test]
+    fn the_first_fault_of_a_state_is_the_one_reported() {
+        const GOOD: [f64; 6] = [0.1; 6];
+        const NAN: [f64; 6] = [0.1, f64::NAN, 0.1, 0.1, 0.1, 0.1];
+        const SHORT: [f64; 5] = [0.1; 5];
+        const DDQ: [f64; 6] = [0.2; 6];
+        let r = load("ur5").unwrap();
+        let (good, nan, short): (&'static [f64], &'static [f64], &'static [f64]) = (&GOOD, &NAN, &SHORT);
+        let (g, tip) = (
+            Vector3::new(0.0, 0.0, -9.81),
+            Wrench::new(Vector3::zeros(), Vector3::zeros()),
+        );
+        let out = [0.0; 6];
+        let fault = |inputs: &[(&'static str, &[f64])], g: &Vector3<f64>, tip: &Wrench, out: &[f64]| match r
+            .check_state(inputs, g, tip, ("tau", out))
+        {
+            Ok(_) => "ok".to_string(),
+            Err(Error::NonFinite { what, index, .. }) => format!("{what} not finite at {index}"),
+            Err(Error::Shape { what, .. }) => format!("{what} shape"),
+            Err(e) => format!("{e}"),
+        };
+        let state = |a: &'static [f64], b: &'static [f64]| [("q", a), ("dq", b), ("ddq", &DDQ[..])];
+        assert_eq!(fault(&state(good, good), &g, &tip, &out), "ok");
+        // A NaN in q comes before a wrong length of dq, and a wrong length before a later NaN.
+        assert_eq!(fault(&state(nan, short), &g, &tip, &out), "q not finite at 1");
+        assert_eq!(fault(&state(short, nan), &g, &tip, &out), "q shape");
+        assert_eq!(fault(&state(good, nan), &g, &tip, &out), "dq not finite at 1");
+        let bad_g = Vector3::new(0.0, f64::INFINITY, -9.81);
+        assert_eq!(fault(&state(good, good), &bad_g, &tip, &out), "gravity not finite at 1");
+        assert_eq!(fault(&state(nan, good), &bad_g, &tip, &out), "q not finite at 1");
+        let bad_tip = Wrench::new(Vector3::zeros(), Vector3::new(0.0, 0.0, f64::NAN));
+        assert_eq!(fault(&state(good, good), &g, &bad_tip, &out), "f_tip not finite at 5");
+        assert_eq!(
+            fault(&state(good, good), &bad_g, &bad_tip, &out),
+            "gravity not finite at 1"
+        );
+        assert_eq!(fault(&state(good, good), &g, &tip, &out[..5]), "tau shape");
+        assert_eq!(fault(&state(good, nan), &g, &tip, &out[..5]), "dq not finite at 1");
     }
 
     #[test]
