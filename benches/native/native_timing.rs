@@ -68,6 +68,11 @@ fn main() {
     for (op, c) in screwkit::profiling::operation_counts(&robot).unwrap_or_default() {
         println!("count_{op} {} {}", c.flops(), c.sin_cos);
     }
+    // The single call's compiled RNEA (crates/screwkit/src/kernels/compiled), a fused
+    // multiply-add as one operation: without a tip wrench, with one.
+    if let Some((without, with)) = screwkit::profiling::compiled_rnea_operations(&robot) {
+        println!("compiled_rnea {without} {with}");
+    }
     if args.get(5).is_some_and(|op| op == "batch") {
         batches(&robot, calls, repeats, &mut uniform);
         return;

@@ -25,3 +25,23 @@ pub fn operation_counts(robot: &Robot) -> Option<Vec<(&'static str, OperationCou
     let kernel = robot.dynamics.as_ref()?.kernel.as_ref()?;
     Some(crate::kernels::count::operation_counts(chain, kernel))
 }
+
+/// The arithmetic operations of `robot`'s compiled RNEA (the single call's, without a tip wrench
+/// and with one; a fused multiply-add is one operation), compiling it if it was not yet; `None`
+/// where it is not compiled (no kernel, `SCREWKIT_NO_JIT` set, or a CPU Cranelift does not take).
+///
+/// # Example
+/// ```
+/// let r = screwkit::model::load("ur5").unwrap();
+/// if let Some((without_tip, with_tip)) = screwkit::profiling::compiled_rnea_operations(&r) {
+///     assert!(without_tip < with_tip);
+/// }
+/// ```
+#[must_use]
+pub fn compiled_rnea_operations(robot: &Robot) -> Option<(usize, usize)> {
+    let kernel = robot.dynamics.as_ref()?.kernel.as_ref()?;
+    Some((
+        kernel.compiled.rnea(kernel, false)?.arithmetic,
+        kernel.compiled.rnea(kernel, true)?.arithmetic,
+    ))
+}

@@ -74,7 +74,7 @@ impl Robot {
         // depend on the link frames, and there the joint transforms are cheap.
         if let Some(kernel) = &d.kernel {
             let f = crate::kernels::dynamics::six_of(f_tip);
-            kernel.rnea(
+            kernel.rnea_one(
                 q,
                 dq,
                 ddq,

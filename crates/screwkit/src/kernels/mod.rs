@@ -25,6 +25,7 @@
 
 pub(crate) mod aligned;
 pub(crate) mod batch;
+pub(crate) mod compiled;
 pub(crate) mod count;
 pub(crate) mod cpu;
 pub(crate) mod dynamics;

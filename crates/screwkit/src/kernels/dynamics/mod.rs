@@ -59,6 +59,8 @@ pub(crate) struct DynamicsChain {
     tip: Pose<f64>,
     /// T_z(θ) = (R_z(−a_iθ), d_iθ ẑ).
     pub(super) motions: MotionScales,
+    /// RNEA and ABA compiled for this chain, when first called ([`super::compiled`]).
+    pub(crate) compiled: super::compiled::Slots,
 }
 
 impl DynamicsChain {
@@ -143,6 +145,7 @@ impl DynamicsChain {
             joints,
             tip: Pose::of(&aligned.tip),
             motions,
+            compiled: super::compiled::Slots::default(),
         })
     }
 }
