@@ -122,8 +122,13 @@ fn inputs(n: usize, tip: bool) -> (Vec<Traced>, Vec<Traced>, [Traced; 3], [[Trac
 /// RNEA recorded on `chain`, with a tip wrench or without one; `None` if the recording holds
 /// something it cannot compile.
 fn trace(chain: &DynamicsChain, tip: bool) -> Option<Program> {
+    trace_as(chain, tip, false)
+}
+
+/// [`trace`], or with `literal` every operation of the generic kernel as it does them.
+fn trace_as(chain: &DynamicsChain, tip: bool, literal: bool) -> Option<Program> {
     let n = chain.joints.len();
-    let (tau, tape) = record(|| {
+    let (tau, tape) = record(literal, || {
         let zero = Traced::constant(0.0);
         let (dq, ddq, g, f) = inputs(n, tip);
         let mut tau = vec![zero; n];
@@ -154,14 +159,48 @@ pub(crate) struct Compiled {
     pub(crate) arithmetic: usize,
 }
 
+/// Compiled only where the folding leaves at most this share of the generic kernel's operations:
+/// an operation of Cranelift's code costs more than one of LLVM's generic kernel (more spills,
+/// no scheduling), so a program that folds little runs slower. Measured (native harness, this
+/// machine): the UR5 (0.45 of the operations left) and the Panda (0.57) ran faster compiled, the
+/// random chains of 6 to 96 joints with general rotations (0.79-0.89) 1.2-1.5x slower.
+const WORTH: f64 = 0.7;
+
 impl Compiled {
+    /// The compiled RNEA of `chain`, if it folds enough to be worth it ([`WORTH`]).
     fn of(chain: &DynamicsChain, tip: bool) -> Option<Self> {
         let program = trace(chain, tip)?;
-        let code = emit::Code::compile(&program)?;
+        let generic = trace_as(chain, tip, true)?.arithmetic();
+        #[allow(clippy::cast_precision_loss)] // counts far below 2⁵²
+        if program.arithmetic() as f64 > WORTH * generic as f64 {
+            return None;
+        }
+        Self::build(&program)
+    }
+
+    fn build(program: &Program) -> Option<Self> {
         Some(Compiled {
-            code,
+            code: emit::Code::compile(program)?,
             arithmetic: program.arithmetic(),
         })
+    }
+
+    /// τ for one state; `motions` is scratch of n entries.
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &self,
+        chain: &DynamicsChain,
+        q: &[f64],
+        dq: &[f64],
+        ddq: &[f64],
+        gravity: [f64; 3],
+        f_tip: &[[f64; 3]; 2],
+        motions: &mut [[f64; 3]],
+        tau: &mut [f64],
+    ) {
+        <f64 as super::Real>::fill_motions(&chain.motions, q, motions);
+        self.code
+            .call([motions.as_flattened(), dq, ddq, &gravity, f_tip.as_flattened()], tau);
     }
 }
 
@@ -215,9 +254,7 @@ impl DynamicsChain {
         // A zero tip wrench of either sign: the sign of a zero reaches no result that is not zero.
         let tip = *f_tip != [[0.0; 3]; 2];
         if let Some(c) = self.compiled.rnea(self, tip) {
-            <f64 as super::Real>::fill_motions(&self.motions, q, motions);
-            c.code
-                .call([motions.as_flattened(), dq, ddq, &gravity, f_tip.as_flattened()], tau);
+            c.run(self, q, dq, ddq, gravity, f_tip, motions, tau);
         } else {
             self.rnea(q, dq, ddq, gravity, f_tip, motions, scratch, tau);
         }
@@ -281,7 +318,8 @@ mod tests {
             let k = chain(&robot);
             let n = robot.dof();
             for tip in [false, true] {
-                let compiled = k.compiled.rnea(k, tip).expect("the RNEA compiles");
+                // Built whether or not it is worth it, to test every kind of joint.
+                let compiled = Compiled::build(&trace(k, tip).unwrap()).expect("the RNEA compiles");
                 assert!(compiled.arithmetic > 0);
                 for trial in 0..12 {
                     let (q, dq, ddq) = (values(n, trial, 0), values(n, trial, 1), values(n, trial, 2));
@@ -295,7 +333,7 @@ mod tests {
                     let mut scratch = vec![[0.0; 6]; n];
                     let (mut expected, mut got) = (vec![0.0; n], vec![0.0; n]);
                     k.rnea(&q, &dq, &ddq, g, &f, &mut motions, &mut scratch, &mut expected);
-                    k.rnea_one(&q, &dq, &ddq, g, &f, &mut motions, &mut scratch, &mut got);
+                    compiled.run(k, &q, &dq, &ddq, g, &f, &mut motions, &mut got);
                     assert!(
                         same(&got, &expected),
                         "{} tip {tip} trial {trial}: {got:?} {expected:?}",
@@ -331,6 +369,22 @@ mod tests {
         );
         // Outputs: τ, one per joint.
         assert_eq!(with_tip.outputs.len(), robot.dof());
+    }
+
+    /// Compiled where the folding pays: the UR5 and the Panda, not a chain of general rotations
+    /// and dense inertias (which then runs the generic kernel).
+    #[test]
+    fn only_chains_that_fold_enough_are_compiled() {
+        for (robot, compiled) in [
+            (load("ur5").unwrap(), true),
+            (load("panda").unwrap(), true),
+            (random_chain(24), false),
+        ] {
+            let k = chain(&robot);
+            for tip in [false, true] {
+                assert_eq!(k.compiled.rnea(k, tip).is_some(), compiled, "{}", robot.name());
+            }
+        }
     }
 
     /// A robot's copies share its compiled code, threads may call it at once, and robots that

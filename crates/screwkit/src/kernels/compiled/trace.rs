@@ -49,6 +49,9 @@ pub(super) struct Tape {
     /// Set when the kernel did something a recording cannot hold (a sine of a traced number, a
     /// comparison of values): the recording is then not used.
     pub(super) unsupported: bool,
+    /// Whether operations are folded and shared; without, the tape holds every operation the
+    /// generic kernel does (the yardstick of [`super::worth_compiling`]).
+    literal: bool,
 }
 
 thread_local! {
@@ -56,8 +59,12 @@ thread_local! {
 }
 
 /// Runs `f` with a fresh tape, then returns what `f` returned and the tape.
-pub(super) fn record<T>(f: impl FnOnce() -> T) -> (T, Tape) {
-    let previous = TAPE.with(|t| t.replace(Some(Tape::default())));
+pub(super) fn record<T>(literal: bool, f: impl FnOnce() -> T) -> (T, Tape) {
+    let tape = Tape {
+        literal,
+        ..Tape::default()
+    };
+    let previous = TAPE.with(|t| t.replace(Some(tape)));
     // A panic inside `f` leaves the thread's tape set; the next recording replaces it.
     let out = f();
     let tape = TAPE.with(|t| t.replace(previous)).expect("the tape set above");
@@ -114,6 +121,11 @@ impl Tape {
     /// `op`, folded where its operands allow, else recorded once.
     #[allow(clippy::float_cmp)] // 0 and ±1 are matched exactly
     fn push(&mut self, op: Op) -> Traced {
+        if self.literal {
+            let i = u32::try_from(self.ops.len()).expect("fewer than 2³² operations");
+            self.ops.push(op);
+            return Traced(i);
+        }
         let c = |i: u32| self.constant_of(i);
         // Constants alone: computed now.
         let folded = match op {
