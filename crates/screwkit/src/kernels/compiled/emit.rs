@@ -233,8 +233,11 @@ impl Code {
         // No mid-end: its elaboration reorders the straight-line program by demand, and the
         // Panda's RNEA then spilled half again as much as in the recorded order.
         flags.set("opt_level", "none").ok()?;
-        // The verifier checks what we build; the program is small, it costs little.
-        flags.set("enable_verifier", "true").ok()?;
+        // Cranelift's verifier checks the function we build: in the tests' (debug) builds; in a
+        // release build it would add about a third to the first call's compile.
+        flags
+            .set("enable_verifier", if cfg!(debug_assertions) { "true" } else { "false" })
+            .ok()?;
         let isa = cranelift_native::builder()
             .ok()?
             .finish(settings::Flags::new(flags))

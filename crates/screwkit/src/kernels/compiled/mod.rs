@@ -1,6 +1,7 @@
 //! The inverse dynamics specialised to one robot: the RNEA kernel recorded once on the robot's
 //! chain ([`trace`]), every zero and one of its model folded in, and compiled to machine code for
-//! this CPU with Cranelift ([`emit`]), the first time a single call needs it.
+//! this CPU with Cranelift ([`emit`]), once the robot's single calls are many enough to repay
+//! it (`SCREWKIT_JIT_AFTER`, 1000 by default).
 //!
 //! A generic kernel multiplies by every entry of every joint's fixed transform and inertia; a
 //! real robot's are mostly 0 and ±1 (the UR5's inertias are diagonal, its shifts have one entry
@@ -23,6 +24,7 @@ mod trace;
 pub(crate) use trace::Traced;
 
 use super::dynamics::DynamicsChain;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, OnceLock};
 use trace::{record, Op, Tape};
 
@@ -204,11 +206,13 @@ impl Compiled {
     }
 }
 
-/// A chain's compiled RNEA, without a tip wrench and with one, each made the first time it is
-/// asked for; shared by the chain's clones.
+/// A chain's compiled RNEA, without a tip wrench and with one, shared by the chain's clones;
+/// each made once the chain's single calls reach [`compile_after`].
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Slots {
     rnea: [Arc<OnceLock<Option<Compiled>>>; 2],
+    /// The chain's single RNEA calls so far, until both are compiled.
+    calls: Arc<AtomicU32>,
 }
 
 impl PartialEq for Slots {
@@ -224,9 +228,23 @@ fn enabled() -> bool {
     *ON.get_or_init(|| std::env::var_os("SCREWKIT_NO_JIT").is_none_or(|v| v == "0"))
 }
 
+/// How many single calls a chain runs on the generic kernel before its RNEA is compiled:
+/// `SCREWKIT_JIT_AFTER`, else 1000. Recording and compiling take 2-5 ms (the UR5 and the Panda,
+/// from Python) and save 50-100 ns a call, so a robot called a few times should not pay for it;
+/// at 1000 calls the compile costs at most about what the calls did.
+fn compile_after() -> u32 {
+    static AFTER: OnceLock<u32> = OnceLock::new();
+    *AFTER.get_or_init(|| {
+        std::env::var("SCREWKIT_JIT_AFTER")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(1000)
+    })
+}
+
 impl Slots {
-    /// The RNEA compiled for `chain` (with a tip wrench or not), compiling it now if this is the
-    /// first time; `None` where it cannot be.
+    /// The RNEA compiled for `chain` (with a tip wrench or not), compiling it now if it is not
+    /// yet; `None` where it cannot be.
     pub(crate) fn rnea(&self, chain: &DynamicsChain, tip: bool) -> Option<&Compiled> {
         if !enabled() {
             return None;
@@ -234,6 +252,18 @@ impl Slots {
         self.rnea[usize::from(tip)]
             .get_or_init(|| Compiled::of(chain, tip))
             .as_ref()
+    }
+
+    /// [`Slots::rnea`] for a single call: `None` (the generic kernel) until the chain's calls
+    /// reach [`compile_after`].
+    fn rnea_for_call(&self, chain: &DynamicsChain, tip: bool) -> Option<&Compiled> {
+        if let Some(compiled) = self.rnea[usize::from(tip)].get() {
+            return compiled.as_ref();
+        }
+        if !enabled() || self.calls.fetch_add(1, Ordering::Relaxed) < compile_after() {
+            return None;
+        }
+        self.rnea(chain, tip)
     }
 }
 
@@ -253,7 +283,7 @@ impl DynamicsChain {
     ) {
         // A zero tip wrench of either sign: the sign of a zero reaches no result that is not zero.
         let tip = *f_tip != [[0.0; 3]; 2];
-        if let Some(c) = self.compiled.rnea(self, tip) {
+        if let Some(c) = self.compiled.rnea_for_call(self, tip) {
             c.run(self, q, dq, ddq, gravity, f_tip, motions, tau);
         } else {
             self.rnea(q, dq, ddq, gravity, f_tip, motions, scratch, tau);
@@ -369,6 +399,21 @@ mod tests {
         );
         // Outputs: τ, one per joint.
         assert_eq!(with_tip.outputs.len(), robot.dof());
+    }
+
+    /// A chain's first single calls run the generic kernel; the call that reaches the count
+    /// compiles it, and the calls after it run the compiled code.
+    #[test]
+    fn single_calls_compile_once_they_are_many() {
+        let robot = load("ur5").unwrap();
+        let k = chain(&robot);
+        for _ in 0..super::compile_after() {
+            assert!(k.compiled.rnea_for_call(k, false).is_none());
+        }
+        assert!(k.compiled.rnea_for_call(k, false).is_some());
+        // The count is the chain's, not the variant's: the other one compiles on its first call.
+        assert!(k.compiled.rnea_for_call(k, true).is_some());
+        assert!(k.compiled.rnea_for_call(k, false).is_some());
     }
 
     /// Compiled where the folding pays: the UR5 and the Panda, not a chain of general rotations
