@@ -168,13 +168,21 @@ pub(crate) struct Compiled {
 /// random chains of 6 to 96 joints with general rotations (0.79-0.89) 1.2-1.5x slower.
 const WORTH: f64 = 0.7;
 
+/// Compiled only up to this many operations: the code is straight-line, about 9 bytes an
+/// operation, and a call from Python finds it out of the instruction cache. From Python (median
+/// of 8 alternated processes) the UR5's compiled RNEA (598 operations, about 5 KB) ran 16 %
+/// faster than the generic kernel, the Panda's (998, about 9 KB) 13 % slower, though natively
+/// both ran faster.
+const MAX_OPERATIONS: usize = 800;
+
 impl Compiled {
-    /// The compiled RNEA of `chain`, if it folds enough to be worth it ([`WORTH`]).
+    /// The compiled RNEA of `chain`, if it folds enough to be worth it ([`WORTH`]) and is short
+    /// enough ([`MAX_OPERATIONS`]).
     fn of(chain: &DynamicsChain, tip: bool) -> Option<Self> {
         let program = trace(chain, tip)?;
         let generic = trace_as(chain, tip, true)?.arithmetic();
         #[allow(clippy::cast_precision_loss)] // counts far below 2⁵²
-        if program.arithmetic() as f64 > WORTH * generic as f64 {
+        if program.arithmetic() as f64 > WORTH * generic as f64 || program.arithmetic() > MAX_OPERATIONS {
             return None;
         }
         Self::build(&program)
@@ -416,13 +424,14 @@ mod tests {
         assert!(k.compiled.rnea_for_call(k, false).is_some());
     }
 
-    /// Compiled where the folding pays: the UR5 and the Panda, not a chain of general rotations
-    /// and dense inertias (which then runs the generic kernel).
+    /// Compiled where the folding pays and the code is short: the UR5, not the Panda (998
+    /// operations) nor a chain of general rotations and dense inertias (which then run the
+    /// generic kernel).
     #[test]
     fn only_chains_that_fold_enough_are_compiled() {
         for (robot, compiled) in [
             (load("ur5").unwrap(), true),
-            (load("panda").unwrap(), true),
+            (load("panda").unwrap(), false),
             (random_chain(24), false),
         ] {
             let k = chain(&robot);
@@ -436,7 +445,7 @@ mod tests {
     /// are dropped free theirs.
     #[test]
     fn compiled_code_is_shared_and_safe_to_call_from_threads() {
-        let robot = load("panda").unwrap();
+        let robot = load("ur5").unwrap();
         let n = robot.dof();
         let q = values(n, 3, 0);
         let g = Vector3::new(0.0, 0.0, -9.81);
