@@ -73,6 +73,9 @@ fn main() {
     if let Some((without, with)) = screwkit::profiling::compiled_rnea_operations(&robot) {
         println!("compiled_rnea {without} {with}");
     }
+    if let Some((without, with)) = screwkit::profiling::compiled_aba_operations(&robot) {
+        println!("compiled_aba {without} {with}");
+    }
     if args.get(5).is_some_and(|op| op == "batch") {
         batches(&robot, calls, repeats, &mut uniform);
         return;

@@ -28,7 +28,8 @@ pub fn operation_counts(robot: &Robot) -> Option<Vec<(&'static str, OperationCou
 
 /// The arithmetic operations of `robot`'s compiled RNEA (the single call's, without a tip wrench
 /// and with one; a fused multiply-add is one operation), compiling it if it was not yet; `None`
-/// where it is not compiled (no kernel, `SCREWKIT_NO_JIT` set, or a CPU Cranelift does not take).
+/// where it is not compiled (no kernel, `SCREWKIT_NO_JIT` set, a CPU without AVX or another than
+/// x86-64, or a chain that folds too little or runs too long to pay).
 ///
 /// # Example
 /// ```
@@ -39,9 +40,27 @@ pub fn operation_counts(robot: &Robot) -> Option<Vec<(&'static str, OperationCou
 /// ```
 #[must_use]
 pub fn compiled_rnea_operations(robot: &Robot) -> Option<(usize, usize)> {
+    compiled_operations(robot, crate::kernels::compiled::Kernel::Rnea)
+}
+
+/// [`compiled_rnea_operations`] for the forward dynamics' articulated-body algorithm.
+///
+/// # Example
+/// ```
+/// let r = screwkit::model::load("ur5").unwrap();
+/// if let Some((without_tip, with_tip)) = screwkit::profiling::compiled_aba_operations(&r) {
+///     assert!(without_tip < with_tip);
+/// }
+/// ```
+#[must_use]
+pub fn compiled_aba_operations(robot: &Robot) -> Option<(usize, usize)> {
+    compiled_operations(robot, crate::kernels::compiled::Kernel::Aba)
+}
+
+fn compiled_operations(robot: &Robot, which: crate::kernels::compiled::Kernel) -> Option<(usize, usize)> {
     let kernel = robot.dynamics.as_ref()?.kernel.as_ref()?;
     Some((
-        kernel.compiled.rnea(kernel, false)?.arithmetic,
-        kernel.compiled.rnea(kernel, true)?.arithmetic,
+        kernel.compiled.get(kernel, which, false)?.arithmetic,
+        kernel.compiled.get(kernel, which, true)?.arithmetic,
     ))
 }

@@ -8,6 +8,14 @@ use crate::model::{Robot, Workspace};
 use crate::rigid::{Twist, Wrench};
 use nalgebra::{DVector, Vector3, Vector6};
 
+/// The articulated-body kernel's scratch: the motions, the per-joint quantities and the compiled
+/// kernel's outputs.
+type AbaScratch<'a> = (
+    &'a mut [[f64; 3]],
+    &'a mut [crate::kernels::dynamics::AbaJoint<f64>],
+    &'a mut [f64],
+);
+
 /// # Forward dynamics (Chapter 8)
 impl Robot {
     /// Forward dynamics by the articulated-body algorithm, O(n): θ̈ with
@@ -38,6 +46,7 @@ impl Robot {
             Some(kernel) => {
                 let mut scratch = vec![crate::kernels::dynamics::AbaJoint::zero(); n];
                 let mut motions = vec![[0.0; 3]; n];
+                let mut out = vec![0.0; crate::kernels::compiled::aba_outputs(n)];
                 Self::aba_kernel(
                     kernel,
                     q,
@@ -45,8 +54,7 @@ impl Robot {
                     tau,
                     gravity,
                     f_tip,
-                    &mut motions,
-                    &mut scratch,
+                    (&mut motions, &mut scratch, &mut out),
                     ddq.as_mut_slice(),
                 )?;
                 Ok(ddq)
@@ -88,14 +96,16 @@ impl Robot {
     ) -> Result<()> {
         let d = self.check_state(&[("q", q), ("dq", dq), ("tau", tau)], gravity, f_tip, ("ddq", ddq))?;
         if let Some(kernel) = &d.kernel {
-            Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, &mut ws.motions, &mut ws.aba, ddq)
+            let scratch = (&mut ws.motions[..], &mut ws.aba[..], &mut ws.compiled[..]);
+            Self::aba_kernel(kernel, q, dq, tau, gravity, f_tip, scratch, ddq)
         } else {
             ddq.copy_from_slice(Self::articulated_body(d, q, dq, tau, gravity, f_tip)?.as_slice());
             Ok(())
         }
     }
 
-    /// The articulated-body algorithm in joint-aligned frames (crate::kernels::dynamics): θ̈ does
+    /// The articulated-body algorithm in joint-aligned frames (crate::kernels::dynamics), compiled
+    /// for the robot where it is (`crate::kernels::compiled`): θ̈ does
     /// not depend on the link frames, and there the joint transforms are cheap.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn aba_kernel(
@@ -105,12 +115,12 @@ impl Robot {
         tau: &[f64],
         gravity: &Vector3<f64>,
         f_tip: &Wrench,
-        motions: &mut [[f64; 3]],
-        scratch: &mut [crate::kernels::dynamics::AbaJoint<f64>],
+        (motions, scratch, out): AbaScratch<'_>,
         ddq: &mut [f64],
     ) -> Result<()> {
         let f = crate::kernels::dynamics::six_of(f_tip);
-        let (worst, joint) = kernel.aba(q, dq, tau, [gravity.x, gravity.y, gravity.z], &f, motions, scratch, ddq);
+        let g = [gravity.x, gravity.y, gravity.z];
+        let (worst, joint) = kernel.aba_one(q, dq, tau, g, &f, motions, scratch, out, ddq);
         if worst <= f64::EPSILON {
             return Err(massless_joint(joint));
         }

@@ -33,6 +33,11 @@ fn set(var: &str) -> bool {
     std::env::var_os(var).is_some_and(|v| !v.is_empty() && v != "0")
 }
 
+/// Whether `SCREWKIT_NO_AVX512` asks to leave AVX-512 unused (also by the compiled kernels).
+pub(crate) fn avx512_declined() -> bool {
+    set(NO_AVX512_VAR)
+}
+
 /// Whether this CPU has what the vector kernels are compiled for: AVX2 and FMA.
 pub(crate) fn cpu_has_vector_features() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -81,7 +86,7 @@ pub(crate) fn wide_path() -> bool {
 #[cold]
 fn detect_wide() -> bool {
     #[cfg(target_arch = "x86_64")]
-    let wide = vector_path() && std::arch::is_x86_feature_detected!("avx512f") && !set(NO_AVX512_VAR);
+    let wide = vector_path() && std::arch::is_x86_feature_detected!("avx512f") && !avx512_declined();
     #[cfg(not(target_arch = "x86_64"))]
     let wide = false;
     WIDE.store(if wide { 1 } else { 2 }, Ordering::Relaxed);

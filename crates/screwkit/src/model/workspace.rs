@@ -20,6 +20,7 @@ impl Robot {
             crba: vec![[0.0; crate::kernels::dynamics::CRBA_SCRATCH]; n],
             crba_vector: vec![0.0; crate::kernels::simd::crba_vector_len(n)],
             aba: vec![crate::kernels::dynamics::AbaJoint::zero(); n],
+            compiled: vec![0.0; crate::kernels::compiled::aba_outputs(n)],
             zeros: vec![0.0; n],
             joint_vector: vec![0.0; n],
             coriolis: vec![CoriolisLink::default(); n],
@@ -50,6 +51,8 @@ pub struct Workspace {
     /// The vector mass matrix's poses and axes (see `crate::kernels::simd`).
     pub(crate) crba_vector: Vec<f64>,
     pub(crate) aba: Vec<crate::kernels::dynamics::AbaJoint<f64>>,
+    /// The compiled ABA's outputs (`crate::kernels::compiled`).
+    pub(crate) compiled: Vec<f64>,
     /// n zeros (θ̇ = 0 or θ̈ = 0 for the parts of the inverse dynamics); always zero between calls.
     pub(crate) zeros: Vec<f64>,
     /// A joint vector of scratch (M θ̇ for the kinetic energy).

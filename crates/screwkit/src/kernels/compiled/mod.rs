@@ -1,29 +1,51 @@
-//! The inverse dynamics specialised to one robot: the RNEA kernel recorded once on the robot's
-//! chain ([`trace`]), every zero and one of its model folded in, and compiled to machine code for
-//! this CPU with Cranelift ([`emit`]), once the robot's single calls are many enough to repay
-//! it (`SCREWKIT_JIT_AFTER`, 1000 by default).
+//! The inverse and forward dynamics specialised to one robot: the RNEA and ABA kernels recorded
+//! once on the robot's chain ([`trace`]), every zero and one of its model folded in, and written
+//! as x86-64 machine code by an emitter of our own ([`x86`]), once the robot's single calls are
+//! many enough to repay it (`SCREWKIT_JIT_AFTER`, 1000 by default).
 //!
 //! A generic kernel multiplies by every entry of every joint's fixed transform and inertia; a
 //! real robot's are mostly 0 and ±1 (the UR5's inertias are diagonal, its shifts have one entry
-//! or two), so more than half of the generic RNEA's operations are products with constants that a
-//! per-robot program leaves out (the UR5's: 598 operations left, about Pinocchio's generated
-//! code's 592). Pinocchio's generated code (CppADCodeGen) does the same from C compiled ahead of
-//! time; here the program is the kernel's own, recorded, so it computes what the kernel computes,
-//! in its order, and gives its results bit for bit (see [`trace`] for the one exception: the
-//! sign of a result that is exactly zero).
+//! or two), so about half of the generic kernels' operations are products with constants that a
+//! per-robot program leaves out (the UR5's RNEA keeps 672 of 1303, its ABA 1602 of 2911, a
+//! fused multiply-add counted as one). Pinocchio's generated code (CppADCodeGen) does the same
+//! from C compiled ahead of time; here the program is the kernel's own, recorded, so it computes
+//! what the kernel computes, in its order, and gives its results bit for bit (see [`trace`] for
+//! the one exception: the sign of a result that is exactly zero). ABA's check of its pivots (a
+//! joint that moves no mass) compares values, which a recording cannot hold: the program outputs
+//! each pivot and the diagonal it is scaled by, and the check runs on them after the call, with
+//! the generic kernel's own operations ([`Worst`]).
 //!
-//! Only single calls use it: a batch's lanes already share each constant between states. ABA was
-//! tried too and left out: its compiled form ran slower than the generic kernel on the Panda (the
-//! articulated inertias' 21 entries a joint spill from Cranelift's registers).
-//! `SCREWKIT_NO_JIT=1` in the environment switches compiling off; so does a CPU or a chain that
-//! Cranelift or the recording cannot take (the generic kernel then runs, as before).
+//! Only single calls use it: a batch's lanes already share each constant between states.
+//! `SCREWKIT_NO_JIT=1` in the environment switches compiling off; so does a CPU without AVX, a
+//! system that refuses executable memory, another architecture than x86-64 or another system than
+//! a Unix, or a chain that the recording cannot take (the generic kernel then runs, as before).
 
-mod emit;
 mod trace;
+#[cfg(all(target_arch = "x86_64", unix))]
+mod x86;
+
+#[cfg(all(target_arch = "x86_64", unix))]
+use x86::Code;
+
+/// Elsewhere nothing is compiled: a kernel that cannot be made.
+#[cfg(not(all(target_arch = "x86_64", unix)))]
+#[derive(Debug)]
+enum Code {}
+
+#[cfg(not(all(target_arch = "x86_64", unix)))]
+impl Code {
+    fn compile(_: &Program) -> Option<Self> {
+        None
+    }
+
+    fn call(&self, _: [&[f64]; ARGS], _: &mut [f64]) {
+        match *self {}
+    }
+}
 
 pub(crate) use trace::Traced;
 
-use super::dynamics::DynamicsChain;
+use super::dynamics::{AbaJoint, DynamicsChain, Pivots, Worst};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, OnceLock};
 use trace::{record, Op, Tape};
@@ -37,6 +59,7 @@ const ARGS: usize = 5;
 struct Program {
     ops: Vec<Op>,
     /// (operation, index into the output) for each output.
+    #[cfg_attr(not(all(target_arch = "x86_64", unix)), allow(dead_code))] // read by the emitter
     outputs: Vec<(u32, u32)>,
 }
 
@@ -121,105 +144,197 @@ fn inputs(n: usize, tip: bool) -> (Vec<Traced>, Vec<Traced>, [Traced; 3], [[Trac
     (dq, x, g, f)
 }
 
-/// RNEA recorded on `chain`, with a tip wrench or without one; `None` if the recording holds
+/// Which kernel a program is recorded from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kernel {
+    /// The inverse dynamics: τ (n outputs).
+    Rnea,
+    /// The articulated-body forward dynamics: θ̈, then each joint's pivot D_i and the diagonal of
+    /// I^A_i (7 outputs a joint, from the last joint to the first).
+    Aba,
+}
+
+/// A recording, and for ABA the joint of each recorded pivot.
+struct Recording {
+    program: Program,
+    pivots: Vec<usize>,
+}
+
+/// The pivots of a recorded ABA, in the order the kernel takes them.
+struct RecordedPivots(Vec<(usize, Traced, [Traced; 6])>);
+
+impl Pivots<Traced> for RecordedPivots {
+    fn take(&mut self, joint: usize, d: Traced, diagonal: &[Traced; 6]) {
+        self.0.push((joint, d, *diagonal));
+    }
+}
+
+/// `kernel` recorded on `chain`, with a tip wrench or without one; `None` if the recording holds
 /// something it cannot compile.
-fn trace(chain: &DynamicsChain, tip: bool) -> Option<Program> {
-    trace_as(chain, tip, false)
+fn trace(chain: &DynamicsChain, kernel: Kernel, tip: bool) -> Option<Recording> {
+    trace_as(chain, kernel, tip, false)
 }
 
 /// [`trace`], or with `literal` every operation of the generic kernel as it does them.
-fn trace_as(chain: &DynamicsChain, tip: bool, literal: bool) -> Option<Program> {
+fn trace_as(chain: &DynamicsChain, kernel: Kernel, tip: bool, literal: bool) -> Option<Recording> {
     let n = chain.joints.len();
-    let (tau, tape) = record(literal, || {
+    let ((outputs, pivots), tape) = record(literal, || {
         let zero = Traced::constant(0.0);
-        let (dq, ddq, g, f) = inputs(n, tip);
-        let mut tau = vec![zero; n];
-        chain.rnea(
-            &vec![zero; n],
-            &dq,
-            &ddq,
-            g,
-            &f,
-            &mut vec![[zero; 3]; n],
-            &mut vec![[zero; 6]; n],
-            &mut tau,
-        );
-        tau
+        let (dq, x, g, f) = inputs(n, tip);
+        let mut out = vec![zero; n];
+        let mut motions = vec![[zero; 3]; n];
+        let mut pivots = RecordedPivots(Vec::new());
+        match kernel {
+            Kernel::Rnea => chain.rnea(
+                &vec![zero; n],
+                &dq,
+                &x,
+                g,
+                &f,
+                &mut motions,
+                &mut vec![[zero; 6]; n],
+                &mut out,
+            ),
+            Kernel::Aba => chain.aba_with(
+                &vec![zero; n],
+                &dq,
+                &x,
+                g,
+                &f,
+                &mut motions,
+                &mut vec![AbaJoint::zero(); n],
+                &mut out,
+                &mut pivots,
+            ),
+        }
+        (out, pivots.0)
     });
     if tape.unsupported {
         return None;
     }
-    let outputs: Vec<u32> = tau.iter().map(|x| x.0).collect();
-    Some(Program::of(&tape, &outputs))
+    let mut outputs: Vec<u32> = outputs.iter().map(|x| x.0).collect();
+    let mut joints = Vec::with_capacity(pivots.len());
+    for (joint, d, diagonal) in pivots {
+        joints.push(joint);
+        outputs.push(d.0);
+        outputs.extend(diagonal.map(|x| x.0));
+    }
+    Some(Recording {
+        program: Program::of(&tape, &outputs),
+        pivots: joints,
+    })
 }
 
 /// One compiled kernel and its operations' count.
 #[derive(Debug)]
 pub(crate) struct Compiled {
-    code: emit::Code,
+    code: Code,
     /// The program's arithmetic operations (a fused multiply-add is one).
     pub(crate) arithmetic: usize,
+    /// ABA's: the joint of each pivot among the outputs.
+    pivots: Vec<usize>,
 }
 
 /// Compiled only where the folding leaves at most this share of the generic kernel's operations:
-/// an operation of Cranelift's code costs more than one of LLVM's generic kernel (more spills,
-/// no scheduling), so a program that folds little runs slower. Measured (native harness, this
-/// machine): the UR5 (0.45 of the operations left) and the Panda (0.57) ran faster compiled, the
-/// random chains of 6 to 96 joints with general rotations (0.79-0.89) 1.2-1.5x slower.
+/// a program that folds little gains little over LLVM's generic kernel (which schedules its
+/// loops better than a straight line in recorded order). Measured (native harness, this
+/// machine, code of [`x86`]): the UR5 (0.45 of the operations left) and the Panda (0.57) ran
+/// 1.4-2x faster compiled; random chains with general rotations and dense inertias (0.79-0.89)
+/// 0.9x the generic time at 6 joints, even at 12, and 1.1-2x slower from 24 on.
 const WORTH: f64 = 0.7;
 
-/// Compiled only up to this many operations: the code is straight-line, about 9 bytes an
-/// operation, and a call from Python finds it out of the instruction cache. From Python (median
-/// of 8 alternated processes) the UR5's compiled RNEA (598 operations, about 5 KB) ran 16 %
-/// faster than the generic kernel, the Panda's (998, about 9 KB) 13 % slower, though natively
-/// both ran faster.
-const MAX_OPERATIONS: usize = 800;
+/// Compiled only up to this many operations: the code is straight-line, about 6 bytes an
+/// operation, and a call from Python must find it in the instruction cache (32 KB here). From
+/// Python (least of 5 repeats in 4 alternated processes, ns):
+///
+/// | robot, kernel | operations | compiled | generic |
+/// |---|---|---|---|
+/// | UR5 RNEA | 672 | 239-259 | 301-318 |
+/// | Panda RNEA | 897 | 262-277 | 315-326 |
+/// | UR5 ABA | 1602 | 406-415 | 483-505 |
+/// | Panda ABA | 2344 | 540-593 | 540-574 |
+///
+/// Natively all four ran faster compiled. (Cranelift's code, about 9 bytes an operation, made
+/// even the Panda's RNEA 13 % slower than the generic kernel from Python.)
+const MAX_OPERATIONS: usize = 2000;
 
 impl Compiled {
-    /// The compiled RNEA of `chain`, if it folds enough to be worth it ([`WORTH`]) and is short
+    /// `kernel` compiled for `chain`, if it folds enough to be worth it ([`WORTH`]) and is short
     /// enough ([`MAX_OPERATIONS`]).
-    fn of(chain: &DynamicsChain, tip: bool) -> Option<Self> {
-        let program = trace(chain, tip)?;
-        let generic = trace_as(chain, tip, true)?.arithmetic();
+    fn of(chain: &DynamicsChain, kernel: Kernel, tip: bool) -> Option<Self> {
+        let recording = trace(chain, kernel, tip)?;
+        let generic = trace_as(chain, kernel, tip, true)?.program.arithmetic();
+        let arithmetic = recording.program.arithmetic();
         #[allow(clippy::cast_precision_loss)] // counts far below 2⁵²
-        if program.arithmetic() as f64 > WORTH * generic as f64 || program.arithmetic() > MAX_OPERATIONS {
+        if arithmetic as f64 > WORTH * generic as f64 || arithmetic > MAX_OPERATIONS {
             return None;
         }
-        Self::build(&program)
+        Self::build(&recording)
     }
 
-    fn build(program: &Program) -> Option<Self> {
+    fn build(recording: &Recording) -> Option<Self> {
         Some(Compiled {
-            code: emit::Code::compile(program)?,
-            arithmetic: program.arithmetic(),
+            code: Code::compile(&recording.program)?,
+            arithmetic: recording.program.arithmetic(),
+            pivots: recording.pivots.clone(),
         })
     }
 
-    /// τ for one state; `motions` is scratch of n entries.
+    /// [`Compiled::build`] with code that uses only `registers` vector registers.
+    #[cfg(all(test, target_arch = "x86_64", unix))]
+    fn build_with(recording: &Recording, registers: u8) -> Option<Self> {
+        Some(Compiled {
+            code: Code::compile_with(&recording.program, registers)?,
+            arithmetic: recording.program.arithmetic(),
+            pivots: recording.pivots.clone(),
+        })
+    }
+
+    /// The outputs for one state, the motions filled from θ first (`motions`: n entries).
     #[allow(clippy::too_many_arguments)]
     fn run(
         &self,
         chain: &DynamicsChain,
         q: &[f64],
         dq: &[f64],
-        ddq: &[f64],
+        x: &[f64],
         gravity: [f64; 3],
         f_tip: &[[f64; 3]; 2],
         motions: &mut [[f64; 3]],
-        tau: &mut [f64],
+        out: &mut [f64],
     ) {
         <f64 as super::Real>::fill_motions(&chain.motions, q, motions);
         self.code
-            .call([motions.as_flattened(), dq, ddq, &gravity, f_tip.as_flattened()], tau);
+            .call([motions.as_flattened(), dq, x, &gravity, f_tip.as_flattened()], out);
+    }
+
+    /// ABA's outputs `out` (θ̈, then the pivots) into θ̈, and the pivots' check as
+    /// [`DynamicsChain::aba`] makes it (with the same operations, so the same result).
+    fn aba_result(&self, out: &[f64], ddq: &mut [f64]) -> (f64, usize) {
+        let n = ddq.len();
+        ddq.copy_from_slice(&out[..n]);
+        let mut worst = Worst::new();
+        for (&joint, p) in self.pivots.iter().zip(out[n..].chunks_exact(7)) {
+            worst.take(joint, p[0], &[p[1], p[2], p[3], p[4], p[5], p[6]]);
+        }
+        worst.result()
     }
 }
 
-/// A chain's compiled RNEA, without a tip wrench and with one, shared by the chain's clones;
-/// each made once the chain's single calls reach [`compile_after`].
+/// The outputs of a chain's compiled ABA: θ̈ (n) and 7 a joint for the pivots.
+pub(crate) fn aba_outputs(n: usize) -> usize {
+    8 * n
+}
+
+type Slot = Arc<OnceLock<Option<Compiled>>>;
+
+/// A chain's compiled RNEA and ABA, each without a tip wrench and with one, shared by the
+/// chain's clones; each made once the chain's single calls reach [`compile_after`].
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Slots {
-    rnea: [Arc<OnceLock<Option<Compiled>>>; 2],
-    /// The chain's single RNEA calls so far, until both are compiled.
+    /// By [`Kernel`], then without and with a tip wrench.
+    kernels: [[Slot; 2]; 2],
+    /// The chain's single RNEA and ABA calls so far, until all are compiled.
     calls: Arc<AtomicU32>,
 }
 
@@ -236,10 +351,10 @@ fn enabled() -> bool {
     *ON.get_or_init(|| std::env::var_os("SCREWKIT_NO_JIT").is_none_or(|v| v == "0"))
 }
 
-/// How many single calls a chain runs on the generic kernel before its RNEA is compiled:
-/// `SCREWKIT_JIT_AFTER`, else 1000. Recording and compiling take 2-5 ms (the UR5 and the Panda,
-/// from Python) and save 50-100 ns a call, so a robot called a few times should not pay for it;
-/// at 1000 calls the compile costs at most about what the calls did.
+/// How many single calls a chain runs on the generic kernels before its RNEA and ABA are
+/// compiled: `SCREWKIT_JIT_AFTER`, else 1000. Recording and compiling take 2-5 ms (the UR5 and
+/// the Panda, from Python) and save 50-100 ns a call, so a robot called a few times should not
+/// pay for it; at 1000 calls the compile costs at most about what the calls did.
 fn compile_after() -> u32 {
     static AFTER: OnceLock<u32> = OnceLock::new();
     *AFTER.get_or_init(|| {
@@ -251,27 +366,27 @@ fn compile_after() -> u32 {
 }
 
 impl Slots {
-    /// The RNEA compiled for `chain` (with a tip wrench or not), compiling it now if it is not
+    /// `kernel` compiled for `chain` (with a tip wrench or not), compiling it now if it is not
     /// yet; `None` where it cannot be.
-    pub(crate) fn rnea(&self, chain: &DynamicsChain, tip: bool) -> Option<&Compiled> {
+    pub(crate) fn get(&self, chain: &DynamicsChain, kernel: Kernel, tip: bool) -> Option<&Compiled> {
         if !enabled() {
             return None;
         }
-        self.rnea[usize::from(tip)]
-            .get_or_init(|| Compiled::of(chain, tip))
+        self.kernels[kernel as usize][usize::from(tip)]
+            .get_or_init(|| Compiled::of(chain, kernel, tip))
             .as_ref()
     }
 
-    /// [`Slots::rnea`] for a single call: `None` (the generic kernel) until the chain's calls
+    /// [`Slots::get`] for a single call: `None` (the generic kernel) until the chain's calls
     /// reach [`compile_after`].
-    fn rnea_for_call(&self, chain: &DynamicsChain, tip: bool) -> Option<&Compiled> {
-        if let Some(compiled) = self.rnea[usize::from(tip)].get() {
+    fn for_call(&self, chain: &DynamicsChain, kernel: Kernel, tip: bool) -> Option<&Compiled> {
+        if let Some(compiled) = self.kernels[kernel as usize][usize::from(tip)].get() {
             return compiled.as_ref();
         }
         if !enabled() || self.calls.fetch_add(1, Ordering::Relaxed) < compile_after() {
             return None;
         }
-        self.rnea(chain, tip)
+        self.get(chain, kernel, tip)
     }
 }
 
@@ -291,18 +406,42 @@ impl DynamicsChain {
     ) {
         // A zero tip wrench of either sign: the sign of a zero reaches no result that is not zero.
         let tip = *f_tip != [[0.0; 3]; 2];
-        if let Some(c) = self.compiled.rnea_for_call(self, tip) {
+        if let Some(c) = self.compiled.for_call(self, Kernel::Rnea, tip) {
             c.run(self, q, dq, ddq, gravity, f_tip, motions, tau);
         } else {
             self.rnea(q, dq, ddq, gravity, f_tip, motions, scratch, tau);
+        }
+    }
+
+    /// [`DynamicsChain::aba`] for one state, compiled where it can be; `scratch` holds n entries
+    /// and `out` [`aba_outputs`].
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn aba_one(
+        &self,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        gravity: [f64; 3],
+        f_tip: &[[f64; 3]; 2],
+        motions: &mut [[f64; 3]],
+        scratch: &mut [AbaJoint<f64>],
+        out: &mut [f64],
+        ddq: &mut [f64],
+    ) -> (f64, usize) {
+        let tip = *f_tip != [[0.0; 3]; 2];
+        if let Some(c) = self.compiled.for_call(self, Kernel::Aba, tip) {
+            c.run(self, q, dq, tau, gravity, f_tip, motions, out);
+            c.aba_result(out, ddq)
+        } else {
+            self.aba(q, dq, tau, gravity, f_tip, motions, scratch, ddq)
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{trace, Compiled};
-    use crate::kernels::dynamics::DynamicsChain;
+    use super::{trace, Compiled, Kernel};
+    use crate::kernels::dynamics::{AbaJoint, DynamicsChain};
     use crate::model::samples::{mixed_robot, random_chain, sliding_first_robot};
     use crate::model::{load, Robot};
     use crate::rigid::Wrench;
@@ -347,39 +486,105 @@ mod tests {
                 .all(|(x, y)| x.to_bits() == y.to_bits() || (*x == 0.0 && *y == 0.0))
     }
 
-    /// The compiled RNEA, with and without a tip wrench, against the generic kernel it is
-    /// recorded from: bit for bit on every robot, for states with zeros and ones in them, gravity
-    /// in any direction or none.
+    /// The compiled RNEA and ABA, with and without a tip wrench, against the generic kernels
+    /// they are recorded from: bit for bit on every robot (ABA's pivot check too), for states
+    /// with zeros and ones in them, gravity in any direction or none; with the CPU's registers,
+    /// and with 16 and 4 of them (every value put out to the stack and read back many times over).
     #[test]
-    fn the_compiled_rnea_equals_the_generic_kernel_bit_for_bit() {
+    fn the_compiled_kernels_equal_the_generic_ones_bit_for_bit() {
         for robot in robots() {
             let k = chain(&robot);
             let n = robot.dof();
-            for tip in [false, true] {
-                // Built whether or not it is worth it, to test every kind of joint.
-                let compiled = Compiled::build(&trace(k, tip).unwrap()).expect("the RNEA compiles");
-                assert!(compiled.arithmetic > 0);
-                for trial in 0..12 {
-                    let (q, dq, ddq) = (values(n, trial, 0), values(n, trial, 1), values(n, trial, 2));
-                    let g = [[0.0, 0.0, -9.81], [0.3, -1.2, 9.0], [0.0, 0.0, 0.0]][trial % 3];
-                    let f = if tip {
-                        [[0.2, -0.4, 1.0], [3.0, 0.0, -7.5]]
-                    } else {
-                        [[0.0; 3]; 2]
-                    };
-                    let mut motions = vec![[0.0; 3]; n];
-                    let mut scratch = vec![[0.0; 6]; n];
-                    let (mut expected, mut got) = (vec![0.0; n], vec![0.0; n]);
-                    k.rnea(&q, &dq, &ddq, g, &f, &mut motions, &mut scratch, &mut expected);
-                    compiled.run(k, &q, &dq, &ddq, g, &f, &mut motions, &mut got);
-                    assert!(
-                        same(&got, &expected),
-                        "{} tip {tip} trial {trial}: {got:?} {expected:?}",
-                        robot.name()
-                    );
+            for kernel in [Kernel::Rnea, Kernel::Aba] {
+                for (tip, registers) in [(false, None), (true, None), (false, Some(16)), (true, Some(4))] {
+                    // Built whether or not it is worth it, to test every kind of joint.
+                    let recording = trace(k, kernel, tip).unwrap();
+                    let compiled = match registers {
+                        None => Compiled::build(&recording),
+                        Some(r) => Compiled::build_with(&recording, r),
+                    }
+                    .expect("the kernel compiles");
+                    assert!(compiled.arithmetic > 0);
+                    for trial in 0..12 {
+                        let (q, dq, x) = (values(n, trial, 0), values(n, trial, 1), values(n, trial, 2));
+                        let g = [[0.0, 0.0, -9.81], [0.3, -1.2, 9.0], [0.0, 0.0, 0.0]][trial % 3];
+                        let f = if tip {
+                            [[0.2, -0.4, 1.0], [3.0, 0.0, -7.5]]
+                        } else {
+                            [[0.0; 3]; 2]
+                        };
+                        let mut motions = vec![[0.0; 3]; n];
+                        let (mut expected, mut got) = (vec![0.0; n], vec![0.0; n]);
+                        let what = format!(
+                            "{} {kernel:?} tip {tip} registers {registers:?} trial {trial}",
+                            robot.name()
+                        );
+                        match kernel {
+                            Kernel::Rnea => {
+                                let mut scratch = vec![[0.0; 6]; n];
+                                k.rnea(&q, &dq, &x, g, &f, &mut motions, &mut scratch, &mut expected);
+                                compiled.run(k, &q, &dq, &x, g, &f, &mut motions, &mut got);
+                            }
+                            Kernel::Aba => {
+                                let mut scratch = vec![AbaJoint::zero(); n];
+                                let pivots = k.aba(&q, &dq, &x, g, &f, &mut motions, &mut scratch, &mut expected);
+                                let mut out = vec![0.0; super::aba_outputs(n)];
+                                compiled.run(k, &q, &dq, &x, g, &f, &mut motions, &mut out);
+                                assert_eq!(compiled.aba_result(&out, &mut got), pivots, "{what}");
+                            }
+                        }
+                        assert!(same(&got, &expected), "{what}: {got:?} {expected:?}");
+                    }
                 }
             }
         }
+    }
+
+    /// A joint that moves no mass is found by the compiled ABA's pivot check as by the generic
+    /// kernel's: the same joint, the same (zero) pivot.
+    #[test]
+    fn the_compiled_aba_finds_a_joint_that_moves_no_mass() {
+        let link = |name: &str, mass: f64| {
+            format!(
+                r#"<link name="{name}"><inertial><mass value="{mass}"/><inertia ixx="{mass}" ixy="0" ixz="0" iyy="{mass}" iyz="0" izz="{mass}"/></inertial></link>"#
+            )
+        };
+        let joint = |name: &str, parent: &str, child: &str| {
+            format!(
+                r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="0.3 0 0.1" rpy="0 1.5707963267948966 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"#
+            )
+        };
+        let xml = format!(
+            r#"<robot name="massless_tip"><link name="base"/>{}{}{}{}</robot>"#,
+            link("a", 2.0),
+            link("b", 0.0),
+            joint("j1", "base", "a"),
+            joint("j2", "a", "b")
+        );
+        let robot = Robot::from_urdf(&xml, None, Some("b")).unwrap();
+        let k = chain(&robot);
+        let n = robot.dof();
+        let compiled = Compiled::build(&trace(k, Kernel::Aba, false).unwrap()).unwrap();
+        let (q, dq, tau) = (values(n, 1, 0), values(n, 1, 1), values(n, 1, 2));
+        let g = [0.0, 0.0, -9.81];
+        let f = [[0.0; 3]; 2];
+        let mut motions = vec![[0.0; 3]; n];
+        let (mut expected, mut got) = (vec![0.0; n], vec![0.0; n]);
+        let pivots = k.aba(
+            &q,
+            &dq,
+            &tau,
+            g,
+            &f,
+            &mut motions,
+            &mut vec![AbaJoint::zero(); n],
+            &mut expected,
+        );
+        let mut out = vec![0.0; super::aba_outputs(n)];
+        compiled.run(k, &q, &dq, &tau, g, &f, &mut motions, &mut out);
+        let found = compiled.aba_result(&out, &mut got);
+        assert_eq!(found, pivots);
+        assert!(found.0 <= f64::EPSILON && found.1 == n - 1, "{found:?}");
     }
 
     /// The folding leaves out what a robot's zeros and ones make idle: on the UR5 (diagonal
@@ -395,8 +600,8 @@ mod tests {
             .find(|(op, _)| *op == "rnea")
             .unwrap()
             .1;
-        let with_tip = trace(k, true).unwrap();
-        let without = trace(k, false).unwrap();
+        let with_tip = trace(k, Kernel::Rnea, true).unwrap().program;
+        let without = trace(k, Kernel::Rnea, false).unwrap().program;
         assert!(without.arithmetic() < with_tip.arithmetic());
         // The generic count has a fused multiply-add as two operations, the program as one: the
         // generic kernel's multiplications are at least its fused operations.
@@ -416,27 +621,43 @@ mod tests {
         let robot = load("ur5").unwrap();
         let k = chain(&robot);
         for _ in 0..super::compile_after() {
-            assert!(k.compiled.rnea_for_call(k, false).is_none());
+            assert!(k.compiled.for_call(k, Kernel::Rnea, false).is_none());
         }
-        assert!(k.compiled.rnea_for_call(k, false).is_some());
-        // The count is the chain's, not the variant's: the other one compiles on its first call.
-        assert!(k.compiled.rnea_for_call(k, true).is_some());
-        assert!(k.compiled.rnea_for_call(k, false).is_some());
+        assert!(k.compiled.for_call(k, Kernel::Rnea, false).is_some());
+        // The count is the chain's, not the variant's: the others compile on their first call.
+        assert!(k.compiled.for_call(k, Kernel::Rnea, true).is_some());
+        assert!(k.compiled.for_call(k, Kernel::Aba, false).is_some());
+        assert!(k.compiled.for_call(k, Kernel::Rnea, false).is_some());
     }
 
-    /// Compiled where the folding pays and the code is short: the UR5, not the Panda (998
-    /// operations) nor a chain of general rotations and dense inertias (which then run the
-    /// generic kernel).
+    /// Compiled where the folding pays and the code is short: the UR5's RNEA and ABA and the
+    /// Panda's RNEA, not the Panda's ABA (too long) nor chains of general rotations and dense
+    /// inertias (which then run the generic kernels): at 6 joints their RNEA is short enough but
+    /// folds too little, at 24 it is also too long.
     #[test]
     fn only_chains_that_fold_enough_are_compiled() {
-        for (robot, compiled) in [
-            (load("ur5").unwrap(), true),
-            (load("panda").unwrap(), false),
-            (random_chain(24), false),
+        for (robot, kernel, compiled) in [
+            (load("ur5").unwrap(), Kernel::Rnea, true),
+            (load("ur5").unwrap(), Kernel::Aba, true),
+            (load("panda").unwrap(), Kernel::Rnea, true),
+            (load("panda").unwrap(), Kernel::Aba, false),
+            (random_chain(6), Kernel::Rnea, false),
+            (random_chain(24), Kernel::Rnea, false),
         ] {
             let k = chain(&robot);
+            let program = trace(k, kernel, false).unwrap().program.arithmetic();
+            match (robot.name(), compiled) {
+                ("chain6", _) => assert!(program < super::MAX_OPERATIONS, "{program}"),
+                ("panda", false) => assert!(program > super::MAX_OPERATIONS, "{program}"),
+                _ => {}
+            }
             for tip in [false, true] {
-                assert_eq!(k.compiled.rnea(k, tip).is_some(), compiled, "{}", robot.name());
+                assert_eq!(
+                    k.compiled.get(k, kernel, tip).is_some(),
+                    compiled,
+                    "{} {kernel:?}",
+                    robot.name()
+                );
             }
         }
     }
@@ -450,11 +671,12 @@ mod tests {
         let q = values(n, 3, 0);
         let g = Vector3::new(0.0, 0.0, -9.81);
         let expected = robot.inverse_dynamics(&q, &q, &q, &g, &Wrench::default()).unwrap();
-        let first = std::ptr::from_ref::<Compiled>(chain(&robot).compiled.rnea(chain(&robot), false).unwrap());
+        let first =
+            std::ptr::from_ref::<Compiled>(chain(&robot).compiled.get(chain(&robot), Kernel::Rnea, false).unwrap());
         let copy = robot.clone();
         assert!(std::ptr::eq(
             first,
-            chain(&copy).compiled.rnea(chain(&copy), false).unwrap()
+            chain(&copy).compiled.get(chain(&copy), Kernel::Rnea, false).unwrap()
         ));
         std::thread::scope(|s| {
             for _ in 0..4 {
@@ -469,7 +691,7 @@ mod tests {
         });
         for _ in 0..50 {
             let r = load("ur5").unwrap();
-            assert!(chain(&r).compiled.rnea(chain(&r), true).is_some());
+            assert!(chain(&r).compiled.get(chain(&r), Kernel::Rnea, true).is_some());
         }
     }
 }

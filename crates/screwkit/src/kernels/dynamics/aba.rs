@@ -37,6 +37,51 @@ impl<S: Real> AbaJoint<S> {
     }
 }
 
+/// Where the articulated-body algorithm reports each joint's pivot D_i = Z_iᵀ I^A_i Z_i with the
+/// diagonal of I^A_i, from the last joint to the first.
+pub(crate) trait Pivots<S> {
+    fn take(&mut self, joint: usize, d: S, diagonal: &[S; 6]);
+}
+
+/// The smallest |D_i| / scale_i over the pivots taken (scale_i: the largest |entry| of I^A_i's
+/// diagonal, at least 1), and its joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Worst {
+    value: f64,
+    scale: f64,
+    joint: usize,
+}
+
+impl Worst {
+    pub(crate) fn new() -> Self {
+        Worst {
+            value: f64::INFINITY,
+            scale: 1.0,
+            joint: 0,
+        }
+    }
+
+    /// (the smallest |D_i| / scale_i, its joint).
+    pub(crate) fn result(self) -> (f64, usize) {
+        (self.value / self.scale, self.joint)
+    }
+}
+
+impl<S: Real> Pivots<S> for Worst {
+    #[inline(always)]
+    fn take(&mut self, joint: usize, d: S, diagonal: &[S; 6]) {
+        // The diagonal of a positive semi-definite matrix bounds all its entries. Folded lane by
+        // lane, then one reduction over the lanes (not one per entry).
+        let largest = diagonal.iter().fold(S::splat(0.0), |m, x| x.abs_max_lanes(m));
+        let scale = 1.0_f64.max(largest.abs_max());
+        // |D_i| / scale_i < |D_w| / scale_w, without a division on each joint.
+        let d_min = d.abs_min();
+        if d_min * self.scale < self.value * scale {
+            (self.value, self.scale, self.joint) = (d_min, scale, joint);
+        }
+    }
+}
+
 impl DynamicsChain {
     /// The articulated-body algorithm: θ̈ into `ddq` for (θ, θ̇, τ), gravity and the tip wrench.
     /// Returns the smallest |D_i| / scale over the joints (D_i = Z_iᵀ I^A_i Z_i, which must not
@@ -54,6 +99,26 @@ impl DynamicsChain {
         scratch: &mut [AbaJoint<S>],
         ddq: &mut [S],
     ) -> (f64, usize) {
+        let mut worst = Worst::new();
+        self.aba_with(q, dq, tau, gravity, f_tip, motions, scratch, ddq, &mut worst);
+        worst.result()
+    }
+
+    /// [`DynamicsChain::aba`], each joint's pivot given to `pivots`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn aba_with<S: Real>(
+        &self,
+        q: &[S],
+        dq: &[S],
+        tau: &[S],
+        gravity: V3<S>,
+        f_tip: &Six<S>,
+        motions: &mut [[S; 3]],
+        scratch: &mut [AbaJoint<S>],
+        ddq: &mut [S],
+        pivots: &mut impl Pivots<S>,
+    ) {
         let n = self.joints.len();
         S::fill_motions(&self.motions, q, motions);
         let zero = S::splat(0.0);
@@ -71,24 +136,14 @@ impl DynamicsChain {
         let tip = ad_k_t(&self.tip, f_tip);
         let last = &mut scratch[n - 1].p;
         *last = [add3(last[0], tip[0]), add3(last[1], tip[1])];
-        let (mut worst, mut worst_joint) = ((f64::INFINITY, 1.0), 0);
         for i in (0..n).rev() {
             let j = &self.joints[i];
             let (head, tail) = scratch.split_at_mut(i);
             let s = &mut tail[0];
             let u = s.ia.times_axis(j.axis);
             let d = dot_axis(j.axis, &u);
-            // The diagonal of a positive semi-definite matrix bounds all its entries.
             let ia = &s.ia;
-            let diagonal = [ia.a[0], ia.a[3], ia.a[5], ia.c[0], ia.c[3], ia.c[5]];
-            // Folded lane by lane, then one reduction over the lanes (not one per entry).
-            let largest = diagonal.iter().fold(S::splat(0.0), |m, x| x.abs_max_lanes(m));
-            let scale = 1.0_f64.max(largest.abs_max());
-            // |D_i| / scale_i < |D_w| / scale_w, without a division on each joint.
-            let d_min = d.abs_min();
-            if d_min * worst.1 < worst.0 * scale {
-                (worst, worst_joint) = ((d_min, scale), i);
-            }
+            pivots.take(i, d, &[ia.a[0], ia.a[3], ia.a[5], ia.c[0], ia.c[3], ia.c[5]]);
             let inv_d = S::splat(1.0) / d;
             // U moved to the parent, for both passes: U's rank-one terms are taken off after the
             // move (the move is linear), so that it need not wait for the division.
@@ -120,6 +175,5 @@ impl DynamicsChain {
             ddq[i] = x;
             add_axis(j.axis, &mut a, x);
         }
-        (worst.0 / worst.1, worst_joint)
     }
 }

@@ -17,7 +17,7 @@ mod derivatives;
 mod rnea;
 mod spatial6;
 
-pub(crate) use aba::AbaJoint;
+pub(crate) use aba::{AbaJoint, Pivots, Worst};
 pub(crate) use coriolis::{CoriolisScratch, CORIOLIS_SCRATCH};
 pub(crate) use crba::{CrbaScratch, CRBA_SCRATCH};
 #[cfg(target_arch = "x86_64")]
