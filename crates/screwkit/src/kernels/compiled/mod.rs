@@ -6,7 +6,7 @@
 //! A generic kernel multiplies by every entry of every joint's fixed transform and inertia; a
 //! real robot's are mostly 0 and ±1 (the UR5's inertias are diagonal, its shifts have one entry
 //! or two), so about half of the generic kernels' operations are products with constants that a
-//! per-robot program leaves out (the UR5's RNEA keeps 672 of 1303, its ABA 1602 of 2911, a
+//! per-robot program leaves out (the UR5's RNEA keeps 598 of 1303, its ABA 1478 of 2911, a
 //! fused multiply-add counted as one). Pinocchio's generated code (CppADCodeGen) does the same
 //! from C compiled ahead of time; here the program is the kernel's own, recorded, so it computes
 //! what the kernel computes, in its order, and gives its results bit for bit (see [`trace`] for
@@ -80,7 +80,7 @@ impl Program {
                     live[b as usize] = true;
                 }
                 Op::Neg(a) => live[a as usize] = true,
-                Op::Fma(a, b, c) => {
+                Op::Fma(a, b, c) | Op::Fms(a, b, c) | Op::Fnma(a, b, c) | Op::Fnms(a, b, c) => {
                     for x in [a, b, c] {
                         live[x as usize] = true;
                     }
@@ -101,7 +101,10 @@ impl Program {
                 Op::Mul(a, b) => Op::Mul(r(a), r(b)),
                 Op::Div(a, b) => Op::Div(r(a), r(b)),
                 Op::Neg(a) => Op::Neg(r(a)),
-                Op::Fma(a, b, c) => Op::Fma(r(a), r(b), r(c)),
+                Op::Fma(..) | Op::Fms(..) | Op::Fnma(..) | Op::Fnms(..) => {
+                    let (kind, a, b, c) = op.fused().unwrap_or_default();
+                    Op::of_fused(kind, r(a), r(b), r(c))
+                }
                 other => other,
             };
             index[i] = u32::try_from(ops.len()).expect("fewer than 2³² operations");
@@ -255,7 +258,9 @@ const WORTH: f64 = 0.7;
 /// | Panda ABA | 2344 | 540-593 | 540-574 |
 ///
 /// Natively all four ran faster compiled. (Cranelift's code, about 9 bytes an operation, made
-/// even the Panda's RNEA 13 % slower than the generic kernel from Python.)
+/// even the Panda's RNEA 13 % slower than the generic kernel from Python.) The counts are from
+/// before the negations were moved into the fused operations ([`trace`]); since: 598, 811,
+/// 1478 and 2184.
 const MAX_OPERATIONS: usize = 2000;
 
 impl Compiled {
@@ -631,24 +636,23 @@ mod tests {
     }
 
     /// Compiled where the folding pays and the code is short: the UR5's RNEA and ABA and the
-    /// Panda's RNEA, not the Panda's ABA (too long) nor chains of general rotations and dense
-    /// inertias (which then run the generic kernels): at 6 joints their RNEA is short enough but
-    /// folds too little, at 24 it is also too long.
+    /// Panda's RNEA, not chains of general rotations and dense inertias (which then run the
+    /// generic kernels): at 6 joints their RNEA is short enough but folds too little, at 24 it
+    /// is also too long.
     #[test]
     fn only_chains_that_fold_enough_are_compiled() {
         for (robot, kernel, compiled) in [
             (load("ur5").unwrap(), Kernel::Rnea, true),
             (load("ur5").unwrap(), Kernel::Aba, true),
             (load("panda").unwrap(), Kernel::Rnea, true),
-            (load("panda").unwrap(), Kernel::Aba, false),
             (random_chain(6), Kernel::Rnea, false),
             (random_chain(24), Kernel::Rnea, false),
         ] {
             let k = chain(&robot);
             let program = trace(k, kernel, false).unwrap().program.arithmetic();
-            match (robot.name(), compiled) {
-                ("chain6", _) => assert!(program < super::MAX_OPERATIONS, "{program}"),
-                ("panda", false) => assert!(program > super::MAX_OPERATIONS, "{program}"),
+            match robot.name() {
+                "chain6" => assert!(program < super::MAX_OPERATIONS, "{program}"),
+                "chain24" => assert!(program > super::MAX_OPERATIONS, "{program}"),
                 _ => {}
             }
             for tip in [false, true] {

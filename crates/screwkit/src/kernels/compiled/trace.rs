@@ -6,7 +6,11 @@
 //! in the order it does them. What is recorded is what `f64` would compute, less:
 //! - operations on constants alone (computed now, with the same IEEE operations);
 //! - products with 0 and ±1 and sums with 0 (x·0 = 0, x·1 = x, x + 0 = x, a·b + 0 = a·b, ...);
-//! - an operation already recorded on the same operands (`a + b` and `b + a` are one).
+//! - an operation already recorded on the same operands (`a + b` and `b + a` are one);
+//! - negations, moved into the operation that uses them: a + (−b) as a − b, (−a)·c as a·(−c)
+//!   for a constant c, and with FMA (−a)·b + c, a·b + (−c) and −(a·b + c) as the fused forms
+//!   −(a·b) + c, a·b − c and −(a·b) − c (`vfnmadd`, `vfmsub`, `vfnmsub`: one rounding each, of
+//!   the same exact value).
 //!
 //! Each of these gives the same number as the operation it replaces for finite operands, up to
 //! the sign of a zero: so the recording, replayed, equals the `f64` kernel bit for bit wherever
@@ -39,6 +43,36 @@ pub(super) enum Op {
     Neg(u32),
     /// a · b + c, rounded once.
     Fma(u32, u32, u32),
+    /// a · b − c, rounded once.
+    Fms(u32, u32, u32),
+    /// −(a · b) + c, rounded once.
+    Fnma(u32, u32, u32),
+    /// −(a · b) − c, rounded once.
+    Fnms(u32, u32, u32),
+}
+
+impl Op {
+    /// A fused operation as (kind, a, b, c): kind's bit 0 negates c, bit 1 the product (so 0 is
+    /// `Fma`, 1 `Fms`, 2 `Fnma`, 3 `Fnms`).
+    pub(super) fn fused(&self) -> Option<(u8, u32, u32, u32)> {
+        match *self {
+            Op::Fma(a, b, c) => Some((0, a, b, c)),
+            Op::Fms(a, b, c) => Some((1, a, b, c)),
+            Op::Fnma(a, b, c) => Some((2, a, b, c)),
+            Op::Fnms(a, b, c) => Some((3, a, b, c)),
+            _ => None,
+        }
+    }
+
+    /// The fused operation of `kind` (as [`Op::fused`] gives it).
+    pub(super) fn of_fused(kind: u8, a: u32, b: u32, c: u32) -> Op {
+        match kind & 3 {
+            0 => Op::Fma(a, b, c),
+            1 => Op::Fms(a, b, c),
+            2 => Op::Fnma(a, b, c),
+            _ => Op::Fnms(a, b, c),
+        }
+    }
 }
 
 /// The recording of one kernel call, in the order of its operations.
@@ -118,6 +152,27 @@ impl Tape {
         self.push(Op::Const(x.to_bits()))
     }
 
+    /// `op`'s value where its operands are all constants (by the same IEEE operations).
+    fn on_constants(&self, op: Op) -> Option<f64> {
+        let c = |i: u32| self.constant_of(i);
+        match op {
+            Op::Add(a, b) => c(a).zip(c(b)).map(|(x, y)| x + y),
+            Op::Sub(a, b) => c(a).zip(c(b)).map(|(x, y)| x - y),
+            Op::Mul(a, b) => c(a).zip(c(b)).map(|(x, y)| x * y),
+            Op::Div(a, b) => c(a).zip(c(b)).map(|(x, y)| x / y),
+            Op::Neg(a) => c(a).map(|x| -x),
+            Op::Fma(a, b, d) | Op::Fms(a, b, d) | Op::Fnma(a, b, d) | Op::Fnms(a, b, d) => {
+                let kind = op.fused().map_or(0, |f| f.0);
+                let sign = |negate: bool, x: f64| if negate { -x } else { x };
+                match (c(a), c(b), c(d)) {
+                    (Some(x), Some(y), Some(z)) => Some(fused(sign(kind & 2 != 0, x), y, sign(kind & 1 != 0, z))),
+                    _ => None,
+                }
+            }
+            Op::Input(_) | Op::Const(_) => None,
+        }
+    }
+
     /// `op`, folded where its operands allow, else recorded once.
     #[allow(clippy::float_cmp)] // 0 and ±1 are matched exactly
     fn push(&mut self, op: Op) -> Traced {
@@ -126,23 +181,12 @@ impl Tape {
             self.ops.push(op);
             return Traced(i);
         }
-        let c = |i: u32| self.constant_of(i);
         // Constants alone: computed now.
-        let folded = match op {
-            Op::Add(a, b) => c(a).zip(c(b)).map(|(x, y)| x + y),
-            Op::Sub(a, b) => c(a).zip(c(b)).map(|(x, y)| x - y),
-            Op::Mul(a, b) => c(a).zip(c(b)).map(|(x, y)| x * y),
-            Op::Div(a, b) => c(a).zip(c(b)).map(|(x, y)| x / y),
-            Op::Neg(a) => c(a).map(|x| -x),
-            Op::Fma(a, b, d) => match (c(a), c(b), c(d)) {
-                (Some(x), Some(y), Some(z)) => Some(fused(x, y, z)),
-                _ => None,
-            },
-            Op::Input(_) | Op::Const(_) => None,
-        };
+        let folded = self.on_constants(op);
         if let Some(x) = folded {
             return self.record(Op::Const(x.to_bits()));
         }
+        let c = |i: u32| self.constant_of(i);
         let zero = |i: u32| c(i) == Some(0.0); // either sign
         match op {
             Op::Add(a, b) if zero(b) => Traced(a),
@@ -157,8 +201,16 @@ impl Tape {
             Op::Mul(a, b) if self.is(b, -1.0) => self.push(Op::Neg(a)),
             Op::Div(a, b) if self.is(b, 1.0) => Traced(a),
             Op::Div(a, _) if zero(a) => self.konst(0.0),
+            // −(±a·b ± c) = ∓a·b ∓ c: one rounding either way, and rounding to nearest is
+            // symmetric.
+            Op::Neg(a) if self.ops[a as usize].fused().is_some() => {
+                let (kind, x, y, z) = self.ops[a as usize].fused().unwrap_or_default();
+                self.push(Op::of_fused(kind ^ 3, x, y, z))
+            }
             Op::Neg(a) => match self.ops[a as usize] {
                 Op::Neg(x) => Traced(x),
+                // −(x − y) = y − x, as above.
+                Op::Sub(x, y) => self.push(Op::Sub(y, x)),
                 // −(x·c) = x·(−c): the sign goes into the constant
                 Op::Mul(x, y) if c(y).is_some() => {
                     let k = self.konst(-c(y).unwrap_or_default());
@@ -200,10 +252,29 @@ impl Tape {
             Op::Fma(a, b, d) if self.is(b, 1.0) => self.push(Op::Add(a, d)),
             Op::Fma(a, b, d) if self.is(a, -1.0) => self.push(Op::Sub(d, b)),
             Op::Fma(a, b, d) if self.is(b, -1.0) => self.push(Op::Sub(d, a)),
+            // Signs of the operands moved into the fused operation (vfmsub, vfnmadd, vfnmsub):
+            // (−a)·b = −(a·b) exactly, and a·b + (−c) = a·b − c.
+            Op::Fma(a, b, d) | Op::Fms(a, b, d) | Op::Fnma(a, b, d) | Op::Fnms(a, b, d)
+                if [a, b, d].iter().any(|&x| self.negated(x).is_some()) =>
+            {
+                let mut kind = op.fused().map_or(0, |f| f.0);
+                let mut unsign = |x: u32, bit: u8| match self.negated(x) {
+                    Some(y) => {
+                        kind ^= bit;
+                        y
+                    }
+                    None => x,
+                };
+                let (a, b, d) = (unsign(a, 2), unsign(b, 2), unsign(d, 1));
+                self.push(Op::of_fused(kind, a, b, d))
+            }
             // Commutative: one order recorded.
             Op::Add(a, b) if a > b => self.record(Op::Add(b, a)),
             Op::Mul(a, b) if a > b => self.record(Op::Mul(b, a)),
-            Op::Fma(a, b, d) if a > b => self.record(Op::Fma(b, a, d)),
+            Op::Fma(a, b, d) | Op::Fms(a, b, d) | Op::Fnma(a, b, d) | Op::Fnms(a, b, d) if a > b => {
+                let kind = op.fused().map_or(0, |f| f.0);
+                self.record(Op::of_fused(kind, b, a, d))
+            }
             _ => self.record(op),
         }
     }

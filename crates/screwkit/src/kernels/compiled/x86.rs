@@ -423,7 +423,10 @@ impl<'a> Lower<'a> {
                     self.asm.inst(inst, d, ra, Rm::Mem(RAX, self.mask_at));
                     d
                 }
-                Op::Fma(a, b, c) => self.fma(a, b, c, p, &dying, &mut locked)?,
+                Op::Fma(..) | Op::Fms(..) | Op::Fnma(..) | Op::Fnms(..) => {
+                    let (kind, a, b, c) = op.fused().unwrap_or_default();
+                    self.fma(kind, a, b, c, p, &dying, &mut locked)?
+                }
             };
             self.own(dst, p);
             for k in self.stores[at].clone() {
@@ -436,9 +439,16 @@ impl<'a> Lower<'a> {
         Some((self.asm, self.slots, self.reads, self.writes))
     }
 
-    /// a·b + c into a register: in the register of an operand used for the last time (the
-    /// instruction overwrites one of its operands), else a fresh one.
-    fn fma(&mut self, a: u32, b: u32, c: u32, p: u32, dying: &[u32], locked: &mut Vec<u8>) -> Option<u8> {
+    /// ±a·b ± c ([`Op::fused`]'s `kind`) into a register: in the register of an operand used for
+    /// the last time (the instruction overwrites one of its operands), else a fresh one.
+    #[allow(clippy::too_many_arguments)]
+    fn fma(&mut self, kind: u8, a: u32, b: u32, c: u32, p: u32, dying: &[u32], locked: &mut Vec<u8>) -> Option<u8> {
+        // vfmadd, vfmsub, vfnmadd, vfnmsub: opcodes two apart in each form.
+        let form = |base: Inst| Inst {
+            opcode: base.opcode + 2 * kind,
+            ..base
+        };
+        let (f132, f213, f231) = (form(VFMADD132SD), form(VFMADD213SD), form(VFMADD231SD));
         let dies = |v: u32| dying.contains(&v);
         let in_reg = |s: &Self, v: u32| s.reg_of[v as usize];
         // The overwritten register must hold no value needed later: its value dies here, and is
@@ -462,7 +472,7 @@ impl<'a> Lower<'a> {
             let ra = self.ensure(a, locked)?;
             let rb = self.operand(b, p, locked)?;
             let d = take_over(self, c)?;
-            self.asm.inst(VFMADD231SD, d, ra, rb);
+            self.asm.inst(f231, d, ra, rb);
             return Some(d);
         }
         let (a, b) = if !(in_reg(self, a).is_some() && dies(a)) && in_reg(self, b).is_some() && dies(b) {
@@ -476,14 +486,14 @@ impl<'a> Lower<'a> {
                 let rc = self.ensure(c, locked)?;
                 let rb = self.operand(b, p, locked)?;
                 let d = take_over(self, a)?;
-                self.asm.inst(VFMADD132SD, d, rc, rb);
+                self.asm.inst(f132, d, rc, rb);
                 return Some(d);
             }
             // a = b·a + c, c from memory or a register.
             let rb = self.ensure(b, locked)?;
             let rc = self.operand(c, p, locked)?;
             let d = take_over(self, a)?;
-            self.asm.inst(VFMADD213SD, d, rb, rc);
+            self.asm.inst(f213, d, rb, rc);
             return Some(d);
         }
         // A fresh register takes c, then c = a·b + c there.
@@ -508,7 +518,7 @@ impl<'a> Lower<'a> {
             Rm::Reg(r) => self.asm.inst(VMOVAPD, d, 0, Rm::Reg(r)),
             mem @ Rm::Mem(..) => self.asm.inst(VMOVSD_LOAD, d, 0, mem),
         }
-        self.asm.inst(VFMADD231SD, d, ra, rb);
+        self.asm.inst(f231, d, ra, rb);
         Some(d)
     }
 }
@@ -518,7 +528,7 @@ fn operands(op: &Op) -> Vec<u32> {
     match *op {
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
         Op::Neg(a) => vec![a],
-        Op::Fma(a, b, c) => vec![a, b, c],
+        Op::Fma(a, b, c) | Op::Fms(a, b, c) | Op::Fnma(a, b, c) | Op::Fnms(a, b, c) => vec![a, b, c],
         Op::Input(_) | Op::Const(_) => Vec::new(),
     }
 }
@@ -565,7 +575,7 @@ impl Drop for Code {
 /// The vector registers this CPU gives the code: 32 with AVX-512F (unless `SCREWKIT_NO_AVX512`
 /// is set), 16 with AVX (and FMA where the program fuses); `None` without.
 fn registers(program: &Program) -> Option<u8> {
-    let fuses = program.ops.iter().any(|op| matches!(op, Op::Fma(..)));
+    let fuses = program.ops.iter().any(|op| op.fused().is_some());
     if !std::arch::is_x86_feature_detected!("avx") || fuses && !std::arch::is_x86_feature_detected!("fma") {
         return None;
     }
@@ -761,5 +771,22 @@ mod tests {
         for (k, (inst, reg, v, rm, expected)) in cases.into_iter().enumerate() {
             assert_eq!(bytes(|a| a.inst(inst, reg, v, rm)), expected, "case {k}");
         }
+        // The signed forms, two opcodes apart: vfnmadd231sd, vfmsub213sd, vfnmsub132sd.
+        let signed = |base: super::Inst, kind: u8| super::Inst {
+            opcode: base.opcode + 2 * kind,
+            ..base
+        };
+        assert_eq!(
+            bytes(|a| a.inst(signed(VFMADD231SD, 2), 1, 2, Rm::Reg(3))),
+            [0xc4, 0xe2, 0xe9, 0xbd, 0xcb]
+        );
+        assert_eq!(
+            bytes(|a| a.inst(signed(VFMADD213SD, 1), 17, 2, Rm::Mem(0, 8))),
+            [0x62, 0xe2, 0xed, 0x08, 0xab, 0x48, 0x01]
+        );
+        assert_eq!(
+            bytes(|a| a.inst(signed(VFMADD132SD, 3), 4, 5, Rm::Reg(20))),
+            [0x62, 0xb2, 0xd5, 0x08, 0x9f, 0xe4]
+        );
     }
 }
