@@ -268,10 +268,14 @@ impl Compiled {
     /// enough ([`MAX_OPERATIONS`]).
     fn of(chain: &DynamicsChain, kernel: Kernel, tip: bool) -> Option<Self> {
         let recording = trace(chain, kernel, tip)?;
-        let generic = trace_as(chain, kernel, tip, true)?.program.arithmetic();
         let arithmetic = recording.program.arithmetic();
+        // Too long, before the literal recording (a long chain's takes milliseconds).
+        if arithmetic > MAX_OPERATIONS {
+            return None;
+        }
+        let generic = trace_as(chain, kernel, tip, true)?.program.arithmetic();
         #[allow(clippy::cast_precision_loss)] // counts far below 2⁵²
-        if arithmetic as f64 > WORTH * generic as f64 || arithmetic > MAX_OPERATIONS {
+        if arithmetic as f64 > WORTH * generic as f64 {
             return None;
         }
         Self::build(&recording)
