@@ -2,16 +2,17 @@
 //! pointers (five inputs, one output) with no branch, loop or call, in scalar AVX (VEX) and,
 //! where the CPU has AVX-512, EVEX instructions on all 32 vector registers.
 //!
-//! A program is a few hundred to a few thousand operations of seven kinds, every operand an
+//! A program is a few hundred to a few thousand operations of ten kinds, every operand an
 //! earlier operation, so what a compiler backend would do for it is small: give each value a
 //! register while it is used, put out the one used furthest ahead when none is free (Belady's
-//! rule, which is optimal for a straight line), and encode each operation as one instruction. A
-//! general backend with 16 registers (Cranelift's for x86-64) spilled a quarter of the Panda's
-//! values; with 32 and the whole line in view, few are left to spill.
+//! rule, the classic one for a straight line, here preferring a value that has a copy in
+//! memory), and encode each operation as one instruction. A general backend with 16 registers
+//! (Cranelift's for x86-64) spilled a quarter of the Panda's values; with 32 and the whole line
+//! in view, few are left to spill.
 //!
 //! Encodings are from Intel's manual (vol. 2, §2.3 VEX and §2.7 EVEX): `vaddsd`, `vsubsd`,
-//! `vmulsd`, `vdivsd`, `vfmadd{132,213,231}sd`, `vmovsd` (load and store), `vmovapd` between
-//! registers, and `vxorpd` (VEX) or `vpxorq` (EVEX) with a sign mask for a negation.
+//! `vmulsd`, `vdivsd`, `vf{,n}m{add,sub}{132,213,231}sd`, `vmovsd` (load and store), `vmovapd`
+//! between registers, and `vxorpd` (VEX) or `vpxorq` (EVEX) with a sign mask for a negation.
 
 use super::trace::Op;
 use super::{Program, ARGS};
