@@ -345,6 +345,16 @@ impl<'a> Lower<'a> {
         self.home(v)
     }
 
+    /// The two operands of a commutative product or sum, the one already in a register first
+    /// (the first must be in one, the second may be read from memory).
+    fn register_first(&self, a: u32, b: u32) -> (u32, u32) {
+        if self.reg_of[a as usize].is_none() && self.reg_of[b as usize].is_some() {
+            (b, a)
+        } else {
+            (a, b)
+        }
+    }
+
     /// Frees the registers (and slots) of values with no use left.
     fn release(&mut self, values: &[u32]) {
         for &v in values {
@@ -397,11 +407,7 @@ impl<'a> Lower<'a> {
                 }
                 Op::Add(a, b) | Op::Mul(a, b) => {
                     // Commutative: the operand already in a register goes first.
-                    let (a, b) = if self.reg_of[a as usize].is_none() && self.reg_of[b as usize].is_some() {
-                        (b, a)
-                    } else {
-                        (a, b)
-                    };
+                    let (a, b) = self.register_first(a, b);
                     let ra = self.ensure(a, &mut locked)?;
                     let rb = self.operand(b, p, &mut locked)?;
                     let d = self.result(&dying, &locked)?;
@@ -465,11 +471,7 @@ impl<'a> Lower<'a> {
         };
         if in_reg(self, c).is_some() && dies(c) {
             // c = a·b + c.
-            let (a, b) = if in_reg(self, a).is_none() && in_reg(self, b).is_some() {
-                (b, a)
-            } else {
-                (a, b)
-            };
+            let (a, b) = self.register_first(a, b);
             let ra = self.ensure(a, locked)?;
             let rb = self.operand(b, p, locked)?;
             let d = take_over(self, c)?;
@@ -498,11 +500,7 @@ impl<'a> Lower<'a> {
             return Some(d);
         }
         // A fresh register takes c, then c = a·b + c there.
-        let (a, b) = if in_reg(self, a).is_none() && in_reg(self, b).is_some() {
-            (b, a)
-        } else {
-            (a, b)
-        };
+        let (a, b) = self.register_first(a, b);
         let ra = self.ensure(a, locked)?;
         let rb = self.operand(b, p, locked)?;
         let rc = match in_reg(self, c) {
