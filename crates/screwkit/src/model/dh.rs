@@ -2,7 +2,7 @@
 
 use super::{Frame, JointKind, Robot, RobotDescription};
 use crate::error::{ensure_finite, Error, Result};
-use crate::rigid::{Se3, So3, Twist};
+use crate::rigid::{rot_x, rot_z, Se3, So3, Twist};
 use nalgebra::Vector3;
 
 /// The two DH conventions.
@@ -31,11 +31,11 @@ pub struct DhRow {
 }
 
 fn rot_x_trans_x(alpha: f64, a: f64) -> Se3 {
-    Se3::from_parts(So3::exp(&(Vector3::x() * alpha)), Vector3::new(a, 0.0, 0.0))
+    Se3::from_parts(So3::from_matrix_unchecked(rot_x(alpha)), Vector3::new(a, 0.0, 0.0))
 }
 
 fn trans_z_rot_z(d: f64, theta: f64) -> Se3 {
-    Se3::from_parts(So3::exp(&(Vector3::z() * theta)), Vector3::new(0.0, 0.0, d))
+    Se3::from_parts(So3::from_matrix_unchecked(rot_z(theta)), Vector3::new(0.0, 0.0, d))
 }
 
 /// The screw axis of a joint about or along the z-axis of a frame at pose `f`.

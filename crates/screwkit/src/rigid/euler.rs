@@ -15,18 +15,37 @@ pub const GIMBAL_LOCK_THRESHOLD: f64 = 1e-15;
 /// Default tolerance on |‖q‖ − 1| for a unit quaternion.
 pub const QUATERNION_TOLERANCE: f64 = 1e-6;
 
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+/// sin and cos of `a`, exactly 0 and ±1 where `a` is a quarter turn k·π/2 (0 < |k| ≤ 8) to within
+/// a few units in the last place: a URDF's `rpy="1.5707963267948966 0 0"` or a DH α of π/2 is
+/// a quarter turn, and `cos` of the double nearest π/2 is 6.1e-17, not 0. The exact entries
+/// keep such a frame's rotation a signed permutation, whose zeros the dynamics kernels skip;
+/// results move by rounding only (the 6.1e-17 is itself the rounding of π/2).
+fn sin_cos_exact(a: f64) -> (f64, f64) {
+    let k = (a / std::f64::consts::FRAC_PI_2).round();
+    if k != 0.0
+        && k.abs() <= 8.0
+        && (a - k * std::f64::consts::FRAC_PI_2).abs() <= 4.0 * f64::EPSILON * a.abs().max(1.0)
+    {
+        // k is an integer in [−8, 8]: exact in both casts.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let quarter = (k as i64).rem_euclid(4) as usize;
+        return [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0)][quarter];
+    }
+    a.sin_cos()
+}
+
+pub(crate) fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos_exact(a);
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
 }
 
 fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = sin_cos_exact(a);
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
-fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+pub(crate) fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos_exact(a);
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
@@ -201,6 +220,36 @@ mod tests {
         let r = So3::from_rpy(&Vector3::new(FRAC_PI_2, 0.0, FRAC_PI_2));
         assert_relative_eq!(*r.matrix() * Vector3::x(), Vector3::y(), epsilon = 1e-15);
         assert_relative_eq!(*r.matrix() * Vector3::y(), Vector3::z(), epsilon = 1e-15);
+    }
+
+    /// Quarter turns give exact zeros and ones (the doubles nearest kπ/2, and within a few units
+    /// in the last place of them); other angles, even 1e-12 off a quarter turn, are `sin_cos`'s.
+    #[test]
+    #[allow(clippy::approx_constant)] // the UR5 URDF's 11-digit quarter turn, on purpose
+    fn quarter_turns_are_exact() {
+        let ur5_quarter = 1.570_796_326_79;
+        let r = So3::from_rpy(&Vector3::new(FRAC_PI_2, 0.0, 0.0));
+        assert_eq!(*r.matrix(), Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0));
+        let r = So3::from_rpy(&Vector3::new(-FRAC_PI_2, PI, 3.0 * FRAC_PI_2 + 4.0 * f64::EPSILON));
+        assert!(
+            r.matrix().iter().all(|x| [0.0, 1.0, -1.0].contains(x)),
+            "{}",
+            r.matrix()
+        );
+        assert_eq!(sin_cos_exact(-2.0 * PI), (0.0, 1.0));
+        assert_eq!(sin_cos_exact(4.0 * PI), (0.0, 1.0));
+        for a in [
+            FRAC_PI_2 - 1e-12,
+            ur5_quarter,
+            0.3,
+            -2.0,
+            100.0 * FRAC_PI_2,
+            1e-300,
+            0.0,
+        ] {
+            assert_eq!(sin_cos_exact(a), a.sin_cos(), "{a}");
+        }
+        assert_ne!(sin_cos_exact(ur5_quarter).1, 0.0);
     }
 
     #[test]

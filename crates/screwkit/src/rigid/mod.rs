@@ -12,6 +12,7 @@ mod se3;
 mod so3;
 mod twist;
 
+pub(crate) use euler::{rot_x, rot_z};
 pub use euler::{GIMBAL_LOCK_THRESHOLD, QUATERNION_TOLERANCE};
 pub use inertia::{InertiaDefect, SpatialInertia, INERTIA_ROUNDING_TOLERANCE, INERTIA_TOLERANCE};
 pub use se3::{distance_to_se3, se3_orthogonality_error, Se3};
