@@ -6,7 +6,7 @@
 //! A generic kernel multiplies by every entry of every joint's fixed transform and inertia; a
 //! real robot's are mostly 0 and ±1 (the UR5's inertias are diagonal, its shifts have one entry
 //! or two), so about half of the generic kernels' operations are products with constants that a
-//! per-robot program leaves out (the UR5's RNEA keeps 598 of 1303, its ABA 1478 of 2911, a
+//! per-robot program leaves out (the UR5's RNEA keeps 550 of 1303, its ABA 1264 of 2808, a
 //! fused multiply-add counted as one). Pinocchio's generated code (CppADCodeGen) does the same
 //! from C compiled ahead of time; here the program is the kernel's own, recorded, so it computes
 //! what the kernel computes, in its order, and gives its results bit for bit (see [`trace`] for
@@ -243,7 +243,10 @@ pub(crate) struct Compiled {
 /// loops better than a straight line in recorded order). Measured (native harness, this
 /// machine, code of [`x86`]): the UR5 (0.45 of the operations left) and the Panda (0.57) ran
 /// 1.4-2x faster compiled; random chains with general rotations and dense inertias (0.79-0.89)
-/// 0.9x the generic time at 6 joints, even at 12, and 1.1-2x slower from 24 on.
+/// 0.9x the generic time at 6 joints, even at 12, and 1.1-2x slower from 24 on. Since the
+/// aligned frames slide along their axes to zero entries of the shifts ([`super::aligned`]),
+/// the UR5 keeps 0.42 and 0.45 (RNEA, ABA, example-robot-data's URDF), the Panda 0.47 and
+/// 0.48, and the random chains 0.70-0.73 (their RNEA at 6 joints, 0.70, is now compiled).
 const WORTH: f64 = 0.7;
 
 /// Compiled only up to this many operations: the code is straight-line, about 6 bytes an
@@ -260,7 +263,10 @@ const WORTH: f64 = 0.7;
 /// Natively all four ran faster compiled. (Cranelift's code, about 9 bytes an operation, made
 /// even the Panda's RNEA 13 % slower than the generic kernel from Python.) The counts are from
 /// before the negations were moved into the fused operations ([`trace`]); since: 598, 811,
-/// 1478 and 2184.
+/// 1478 and 2184. Since the frames slide and quarter turns are exact (example-robot-data's
+/// URDFs): 550, 677, 1264 and 1655, so the Panda's ABA is compiled too, and from Python its
+/// `forward_dynamics` took 578-626 ns compiled against 724-774 generic (three alternated
+/// processes, a slow stretch of this machine: the UR5's 500-514 against 627-706).
 const MAX_OPERATIONS: usize = 2000;
 
 impl Compiled {
@@ -639,23 +645,26 @@ mod tests {
         assert!(k.compiled.for_call(k, Kernel::Rnea, false).is_some());
     }
 
-    /// Compiled where the folding pays and the code is short: the UR5's RNEA and ABA and the
-    /// Panda's RNEA, not chains of general rotations and dense inertias (which then run the
-    /// generic kernels): at 6 joints their RNEA is short enough but folds too little, at 24 it
-    /// is also too long.
+    /// Compiled where the folding pays and the code is short: the UR5's and the Panda's RNEA and
+    /// ABA (the Panda's ABA where the build fuses multiply-adds), not chains of general rotations and dense inertias (which then run the generic
+    /// kernels): at 7 joints their RNEA is short enough but folds too little (0.71 of the
+    /// generic operations, its frames slid to zero one entry of each shift), at 24 it is also
+    /// too long.
     #[test]
     fn only_chains_that_fold_enough_are_compiled() {
         for (robot, kernel, compiled) in [
             (load("ur5").unwrap(), Kernel::Rnea, true),
             (load("ur5").unwrap(), Kernel::Aba, true),
             (load("panda").unwrap(), Kernel::Rnea, true),
-            (random_chain(6), Kernel::Rnea, false),
+            // Without FMA each multiply-add is two operations: 2105 of them, too long.
+            (load("panda").unwrap(), Kernel::Aba, cfg!(target_feature = "fma")),
+            (random_chain(7), Kernel::Rnea, false),
             (random_chain(24), Kernel::Rnea, false),
         ] {
             let k = chain(&robot);
             let program = trace(k, kernel, false).unwrap().program.arithmetic();
             match robot.name() {
-                "chain6" => assert!(program < super::MAX_OPERATIONS, "{program}"),
+                "chain7" => assert!(program < super::MAX_OPERATIONS, "{program}"),
                 "chain24" => assert!(program > super::MAX_OPERATIONS, "{program}"),
                 _ => {}
             }
