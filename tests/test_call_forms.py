@@ -124,6 +124,28 @@ def test_a_batch_in_any_order_is_its_rows_single_calls_bit_for_bit(key: str) -> 
                     assert same(result, batch)
 
 
+@pytest.mark.parametrize("key", METHODS)
+def test_a_batch_in_any_layout_or_float32_equals_its_c_order_float64_copy(key: str) -> None:
+    for robot in robots():
+        rows = state(robot, 700, seed=7)
+        stacked = np.stack(rows, axis=2)
+        for form, given in {
+            "Fortran": [np.asfortranarray(r) for r in rows],
+            "every other row": [np.repeat(r, 2, axis=0)[::2] for r in rows],
+            "reversed rows": [r[::-1] for r in rows],
+            "reversed columns": [r[:, ::-1] for r in rows],
+            "a slice of a stacked array": [stacked[..., k] for k in range(3)],
+            "one row broadcast": [np.broadcast_to(r[0], r.shape) for r in rows],
+            "3-D": [r.reshape(7, 100, -1) for r in rows],
+            "3-D Fortran": [np.asfortranarray(r.reshape(7, 100, -1)) for r in rows],
+            "float32": [r.astype(np.float32) for r in rows],
+            "float32 Fortran": [np.asfortranarray(r.astype(np.float32)) for r in rows],
+            "float32 every other row": [np.repeat(r.astype(np.float32), 2, axis=0)[::2] for r in rows],
+        }.items():
+            expected = call(robot, key, [np.array(g, dtype=np.float64, order="C") for g in given])
+            assert same(call(robot, key, given), expected), (robot.name, key, form)
+
+
 @pytest.mark.parametrize(
     "key", [k for k in METHODS if not k.startswith(("kinetic_energy", "potential_energy"))]
 )

@@ -1,6 +1,7 @@
 //! The one place of unsafe code in the bindings: a single call's joint vector read straight from
-//! a float64 array's buffer or a list's or tuple's items, and the cell that keeps a robot's
-//! workspace between single calls ([`TryCell`]).
+//! a float64 or float32 array's buffer or a list's or tuple's items, a batch's arrays copied out
+//! in row-major order whatever their strides ([`array_values`]), and the cell that keeps a
+//! robot's workspace between single calls ([`TryCell`]).
 //!
 //! The safe ways cost more than a small robot's whole core call. `cast::<PyArray1<f64>>()` then
 //! `to_vec()` asks numpy for a dtype, compares two dtypes through its C API and allocates a
@@ -43,12 +44,42 @@ fn is_array(obj: &Bound<'_, PyAny>) -> bool {
 /// `a` is a live ndarray's fields (its descriptor's `byteorder` and `type_num` are at the same
 /// offsets in numpy 1.x and 2.x).
 unsafe fn native_f64(a: &numpy::npyffi::PyArrayObject_fields) -> bool {
-    let d = &(*a.descr).fields;
-    d.type_num == NPY_TYPES::NPY_DOUBLE as std::ffi::c_int && d.byteorder != b'>' as std::ffi::c_char
+    native(a, NPY_TYPES::NPY_DOUBLE)
 }
 
-/// Copies a 1-D float64 array of `out.len()` values, in native byte order and any strides, into
-/// `out`; `None` (nothing written) for anything else.
+/// Whether an array's values are of `ty` in native byte order (safety as [`native_f64`]).
+unsafe fn native(a: &numpy::npyffi::PyArrayObject_fields, ty: NPY_TYPES) -> bool {
+    let d = &(*a.descr).fields;
+    d.type_num == ty as std::ffi::c_int && d.byteorder != b'>' as std::ffi::c_char
+}
+
+/// The size of an array's values when they are float64 (8) or float32 (4) in native byte order
+/// (safety as [`native_f64`]).
+unsafe fn real_size(a: &numpy::npyffi::PyArrayObject_fields) -> Option<isize> {
+    if native(a, NPY_TYPES::NPY_DOUBLE) {
+        Some(8)
+    } else if native(a, NPY_TYPES::NPY_FLOAT) {
+        Some(4)
+    } else {
+        None
+    }
+}
+
+/// The value at `at` of an array of float64 (`size` 8) or float32 (4) values, unaligned.
+///
+/// # Safety
+/// `at` points to `size` readable bytes of the array's buffer.
+#[inline(always)]
+unsafe fn read_real(at: *const u8, size: isize) -> f64 {
+    if size == 8 {
+        at.cast::<f64>().read_unaligned()
+    } else {
+        f64::from(at.cast::<f32>().read_unaligned())
+    }
+}
+
+/// Copies a 1-D float64 or float32 array of `out.len()` values, in native byte order and any
+/// strides, into `out`; `None` (nothing written) for anything else.
 #[inline(always)]
 pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     if !is_array(obj) {
@@ -67,21 +98,109 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
         if a.nd != 1 || usize::try_from(*a.dimensions).ok()? != out.len() {
             return None;
         }
-        if !native_f64(a) {
-            return None;
-        }
+        let size = real_size(a)?;
         let stride = *a.strides;
-        let data = a.data;
-        if stride == 8 {
-            // Contiguous: one copy (the values may be unaligned, so bytes).
-            std::ptr::copy_nonoverlapping(data.cast::<u8>(), out.as_mut_ptr().cast::<u8>(), 8 * out.len());
+        let data = a.data.cast::<u8>();
+        if size == 8 && stride == 8 {
+            // Contiguous float64: one copy (the values may be unaligned, so bytes).
+            std::ptr::copy_nonoverlapping(data, out.as_mut_ptr().cast::<u8>(), 8 * out.len());
         } else {
             for (k, o) in out.iter_mut().enumerate() {
-                *o = data.offset(k as isize * stride).cast::<f64>().read_unaligned();
+                *o = read_real(data.offset(k as isize * stride), size);
             }
         }
     }
     Some(())
+}
+
+/// A float64 or float32 array's shape and values (as float64, in row-major order), whatever its
+/// strides (C or Fortran order, a transposed, sliced or broadcast view), in native byte order;
+/// `None` for anything else, or a size that does not fit in memory's addresses.
+///
+/// One pass over the values: a memory copy where the array is C-contiguous float64, else read in
+/// the order they lie in memory (the axis of the smallest stride innermost), each written to its
+/// row-major place. (ndarray's iterator over a Fortran-ordered view took about 15 ns a value.)
+pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f64>)> {
+    if !is_array(obj) {
+        return None;
+    }
+    let ptr = obj.as_ptr();
+    // SAFETY: as in `row_f64`: `obj` is an ndarray, read as numpy's `PyArrayObject`, with `nd`
+    // dimensions and strides. Every offset read is Σ index_k · stride_k with each index below
+    // its dimension, which numpy guarantees inside the array's buffer (a zero stride repeats a
+    // value); `total` values are read, the product of the dimensions, checked not to overflow.
+    // Holding the GIL, nothing else writes the buffer while it is copied.
+    unsafe {
+        let a = &(*ptr.cast::<PyArrayObject>()).fields;
+        let nd = usize::try_from(a.nd).ok()?;
+        let size = real_size(a)?;
+        let mut shape = Vec::with_capacity(nd);
+        let mut strides = Vec::with_capacity(nd);
+        for k in 0..nd {
+            shape.push(usize::try_from(*a.dimensions.add(k)).ok()?);
+            strides.push(*a.strides.add(k));
+        }
+        let total = shape.iter().try_fold(1_usize, |t, &d| t.checked_mul(d))?;
+        let mut values: Vec<f64> = Vec::with_capacity(total);
+        let data = a.data.cast::<u8>().cast_const();
+        if total == 0 {
+            return Some((shape, values));
+        }
+        let Some(last) = nd.checked_sub(1) else {
+            values.push(read_real(data, size));
+            return Some((shape, values));
+        };
+        // C-contiguous: each stride the product of the later dimensions times the size.
+        let mut c_order = true;
+        let mut expected = size;
+        for k in (0..nd).rev() {
+            if shape[k] > 1 && strides[k] != expected {
+                c_order = false;
+            }
+            expected = expected.checked_mul(isize::try_from(shape[k]).ok()?)?;
+        }
+        if c_order && size == 8 {
+            std::ptr::copy_nonoverlapping(data, values.as_mut_ptr().cast::<u8>(), 8 * total);
+            values.set_len(total);
+            return Some((shape, values));
+        }
+        // The axes from the outer loop to the inner by decreasing stride, so that the values are
+        // read in the order they lie in memory, each written to its row-major place.
+        let mut order: Vec<usize> = (0..nd).collect();
+        order.sort_by_key(|&k| std::cmp::Reverse(strides[k].unsigned_abs()));
+        let mut place = vec![1_usize; nd];
+        for k in (0..last).rev() {
+            place[k] = place[k + 1] * shape[k + 1];
+        }
+        values.resize(total, 0.0);
+        let inner = order[last];
+        let (n, step, put) = (shape[inner], strides[inner], place[inner]);
+        let mut index = vec![0_usize; last];
+        loop {
+            let (mut from, mut to) = (0_isize, 0_usize);
+            for (i, &k) in index.iter().zip(&order) {
+                from += *i as isize * strides[k];
+                to += i * place[k];
+            }
+            let row = data.offset(from);
+            for j in 0..n {
+                values[to + j * put] = read_real(row.offset(j as isize * step), size);
+            }
+            // The next index of the outer axes, the inner ones fastest.
+            let mut m = last;
+            loop {
+                if m == 0 {
+                    return Some((shape, values));
+                }
+                m -= 1;
+                index[m] += 1;
+                if index[m] < shape[order[m]] {
+                    break;
+                }
+                index[m] = 0;
+            }
+        }
+    }
 }
 
 /// Reads a list's or tuple's `out.len()` items into `out` when each is a Python float (or

@@ -39,7 +39,11 @@ impl Input {
         if let Some(input) = Input::in_slices(obj, what)? {
             return Ok(input);
         }
-        // The common case: already a float64 array.
+        // The common cases: a float64 or float32 array, in any order or strides.
+        if let Some((shape, values)) = crate::fast::array_values(obj) {
+            return Ok(Input { shape, values, what });
+        }
+        // Another float64 array (byte-swapped).
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             let shape = a.shape().to_vec();
             let values = match a.to_vec() {
