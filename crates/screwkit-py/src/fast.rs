@@ -164,6 +164,11 @@ pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f6
             values.set_len(total);
             return Some((shape, values));
         }
+        if c_order {
+            let floats = data.cast::<f32>();
+            values.extend((0..total).map(|k| f64::from(floats.add(k).read_unaligned())));
+            return Some((shape, values));
+        }
         // The axes from the outer loop to the inner by decreasing stride, so that the values are
         // read in the order they lie in memory, each written to its row-major place.
         let mut order: Vec<usize> = (0..nd).collect();
