@@ -103,6 +103,12 @@ def test_every_argument_form_gives_the_float64_answer_bit_for_bit(key: str) -> N
         # ints, and a list holding a mix of ints and floats
         ints = [np.array([1, -1, 0, 2, 0, 1, -2][: robot.dof]) for _ in range(3)]
         assert same(call(robot, key, [x.tolist() for x in ints]), call(robot, key, [x.astype(float) for x in ints]))
+        # integer arrays, contiguous or strided, widened exactly
+        for kind in (np.int64, np.int32):
+            given = [x.astype(kind) for x in ints]
+            assert same(call(robot, key, given), call(robot, key, [x.astype(float) for x in ints])), (key, kind)
+            given = [np.repeat(x.astype(kind), 2)[::2] for x in ints]
+            assert same(call(robot, key, given), call(robot, key, [x.astype(float) for x in ints])), (key, kind)
 
 
 @pytest.mark.parametrize("key", METHODS)
@@ -141,6 +147,15 @@ def test_a_batch_in_any_layout_or_float32_equals_its_c_order_float64_copy(key: s
             "float32": [r.astype(np.float32) for r in rows],
             "float32 Fortran": [np.asfortranarray(r.astype(np.float32)) for r in rows],
             "float32 every other row": [np.repeat(r.astype(np.float32), 2, axis=0)[::2] for r in rows],
+            "int64": [np.round(4 * r).astype(np.int64) for r in rows],
+            "int32 Fortran": [np.asfortranarray(np.round(4 * r).astype(np.int32)) for r in rows],
+            "int64 every other row": [np.repeat(np.round(4 * r).astype(np.int64), 2, axis=0)[::2] for r in rows],
+            "list of lists": [r.tolist() for r in rows],
+            "tuple of tuples": [tuple(map(tuple, r.tolist())) for r in rows],
+            "list of arrays": [list(r) for r in rows],
+            "list of float32 arrays": [list(r.astype(np.float32)) for r in rows],
+            "list of lists of ints": [np.round(4 * r).astype(int).tolist() for r in rows],
+            "list of lists and arrays": [[x.tolist() if k % 2 else x for k, x in enumerate(r)] for r in rows],
         }.items():
             expected = call(robot, key, [np.array(g, dtype=np.float64, order="C") for g in given])
             assert same(call(robot, key, given), expected), (robot.name, key, form)

@@ -43,6 +43,10 @@ impl Input {
         if let Some((shape, values)) = crate::fast::array_values(obj) {
             return Ok(Input { shape, values, what });
         }
+        // A list or tuple of rows of numbers.
+        if let Some((shape, values)) = crate::fast::nested_values(obj) {
+            return Ok(Input { shape, values, what });
+        }
         // Another float64 array (byte-swapped).
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             let shape = a.shape().to_vec();

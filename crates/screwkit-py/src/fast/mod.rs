@@ -18,6 +18,9 @@ use pyo3::ffi;
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicPtr, Ordering};
 
+mod keep;
+pub(crate) use keep::{Spares, TryCell};
+
 /// numpy's ndarray type, looked up once (`get_type_object` reads numpy's API table through a
 /// once-cell on every call).
 static ARRAY_TYPE: AtomicPtr<ffi::PyTypeObject> = AtomicPtr::new(std::ptr::null_mut());
@@ -44,42 +47,71 @@ fn is_array(obj: &Bound<'_, PyAny>) -> bool {
 /// `a` is a live ndarray's fields (its descriptor's `byteorder` and `type_num` are at the same
 /// offsets in numpy 1.x and 2.x).
 unsafe fn native_f64(a: &numpy::npyffi::PyArrayObject_fields) -> bool {
-    native(a, NPY_TYPES::NPY_DOUBLE)
-}
-
-/// Whether an array's values are of `ty` in native byte order (safety as [`native_f64`]).
-unsafe fn native(a: &numpy::npyffi::PyArrayObject_fields, ty: NPY_TYPES) -> bool {
     let d = &(*a.descr).fields;
-    d.type_num == ty as std::ffi::c_int && d.byteorder != b'>' as std::ffi::c_char
+    d.type_num == NPY_TYPES::NPY_DOUBLE as std::ffi::c_int && d.byteorder != b'>' as std::ffi::c_char
 }
 
-/// The size of an array's values when they are float64 (8) or float32 (4) in native byte order
-/// (safety as [`native_f64`]).
-unsafe fn real_size(a: &numpy::npyffi::PyArrayObject_fields) -> Option<isize> {
-    if native(a, NPY_TYPES::NPY_DOUBLE) {
-        Some(8)
-    } else if native(a, NPY_TYPES::NPY_FLOAT) {
-        Some(4)
-    } else {
-        None
+/// The kinds of array read here: float64, float32, and C's int and long long (numpy's int32 and
+/// int64; its "long" is one of the two), all in native byte order. Integers are widened to
+/// float64 as numpy's `astype(float)` does (to nearest).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Number {
+    F64,
+    F32,
+    I32,
+    I64,
+}
+
+impl Number {
+    /// The kind of an array's values, `None` for any other (safety as [`native_f64`]).
+    unsafe fn of(a: &numpy::npyffi::PyArrayObject_fields) -> Option<Self> {
+        let d = &(*a.descr).fields;
+        if d.byteorder == b'>' as std::ffi::c_char {
+            return None;
+        }
+        let long = if std::mem::size_of::<std::ffi::c_long>() == 8 {
+            Number::I64
+        } else {
+            Number::I32
+        };
+        [
+            (NPY_TYPES::NPY_DOUBLE, Number::F64),
+            (NPY_TYPES::NPY_FLOAT, Number::F32),
+            (NPY_TYPES::NPY_INT, Number::I32),
+            (NPY_TYPES::NPY_LONG, long),
+            (NPY_TYPES::NPY_LONGLONG, Number::I64),
+        ]
+        .into_iter()
+        .find(|&(ty, _)| d.type_num == ty as std::ffi::c_int)
+        .map(|(_, n)| n)
+    }
+
+    /// Bytes a value.
+    fn size(self) -> isize {
+        match self {
+            Number::F64 | Number::I64 => 8,
+            Number::F32 | Number::I32 => 4,
+        }
+    }
+
+    /// The value at `at`, unaligned, as float64.
+    ///
+    /// # Safety
+    /// `at` points to [`Number::size`] readable bytes of the array's buffer.
+    #[inline(always)]
+    #[allow(clippy::cast_precision_loss)] // as numpy's cast: to nearest
+    unsafe fn read(self, at: *const u8) -> f64 {
+        match self {
+            Number::F64 => at.cast::<f64>().read_unaligned(),
+            Number::F32 => f64::from(at.cast::<f32>().read_unaligned()),
+            Number::I32 => f64::from(at.cast::<i32>().read_unaligned()),
+            Number::I64 => at.cast::<i64>().read_unaligned() as f64,
+        }
     }
 }
 
-/// The value at `at` of an array of float64 (`size` 8) or float32 (4) values, unaligned.
-///
-/// # Safety
-/// `at` points to `size` readable bytes of the array's buffer.
-#[inline(always)]
-unsafe fn read_real(at: *const u8, size: isize) -> f64 {
-    if size == 8 {
-        at.cast::<f64>().read_unaligned()
-    } else {
-        f64::from(at.cast::<f32>().read_unaligned())
-    }
-}
-
-/// Copies a 1-D float64 or float32 array of `out.len()` values, in native byte order and any
-/// strides, into `out`; `None` (nothing written) for anything else.
+/// Copies a 1-D float64, float32, int32 or int64 array of `out.len()` values, in native byte
+/// order and any strides, into `out` (as float64); `None` (nothing written) for anything else.
 #[inline(always)]
 pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
     if !is_array(obj) {
@@ -98,22 +130,22 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
         if a.nd != 1 || usize::try_from(*a.dimensions).ok()? != out.len() {
             return None;
         }
-        let size = real_size(a)?;
+        let number = Number::of(a)?;
         let stride = *a.strides;
         let data = a.data.cast::<u8>();
-        if size == 8 && stride == 8 {
+        if number == Number::F64 && stride == 8 {
             // Contiguous float64: one copy (the values may be unaligned, so bytes).
             std::ptr::copy_nonoverlapping(data, out.as_mut_ptr().cast::<u8>(), 8 * out.len());
         } else {
             for (k, o) in out.iter_mut().enumerate() {
-                *o = read_real(data.offset(k as isize * stride), size);
+                *o = number.read(data.offset(k as isize * stride));
             }
         }
     }
     Some(())
 }
 
-/// A float64 or float32 array's shape and values (as float64, in row-major order), whatever its
+/// A float64, float32, int32 or int64 array's shape and values (as float64, in row-major order), whatever its
 /// strides (C or Fortran order, a transposed, sliced or broadcast view), in native byte order;
 /// `None` for anything else, or a size that does not fit in memory's addresses.
 ///
@@ -133,7 +165,8 @@ pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f6
     unsafe {
         let a = &(*ptr.cast::<PyArrayObject>()).fields;
         let nd = usize::try_from(a.nd).ok()?;
-        let size = real_size(a)?;
+        let number = Number::of(a)?;
+        let size = number.size();
         let mut shape = Vec::with_capacity(nd);
         let mut strides = Vec::with_capacity(nd);
         for k in 0..nd {
@@ -147,7 +180,7 @@ pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f6
             return Some((shape, values));
         }
         let Some(last) = nd.checked_sub(1) else {
-            values.push(read_real(data, size));
+            values.push(number.read(data));
             return Some((shape, values));
         };
         // C-contiguous: each stride the product of the later dimensions times the size.
@@ -159,14 +192,13 @@ pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f6
             }
             expected = expected.checked_mul(isize::try_from(shape[k]).ok()?)?;
         }
-        if c_order && size == 8 {
+        if c_order && number == Number::F64 {
             std::ptr::copy_nonoverlapping(data, values.as_mut_ptr().cast::<u8>(), 8 * total);
             values.set_len(total);
             return Some((shape, values));
         }
         if c_order {
-            let floats = data.cast::<f32>();
-            values.extend((0..total).map(|k| f64::from(floats.add(k).read_unaligned())));
+            values.extend((0..total).map(|k| number.read(data.offset(k as isize * size))));
             return Some((shape, values));
         }
         // The axes from the outer loop to the inner by decreasing stride, so that the values are
@@ -189,7 +221,7 @@ pub(crate) fn array_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f6
             }
             let row = data.offset(from);
             for j in 0..n {
-                values[to + j * put] = read_real(row.offset(j as isize * step), size);
+                values[to + j * put] = number.read(row.offset(j as isize * step));
             }
             // The next index of the outer axes, the inner ones fastest.
             let mut m = last;
@@ -251,6 +283,46 @@ pub(crate) fn item_f64(obj: &Bound<'_, PyAny>, shape: &[usize], out: &mut [f64])
             }
         }
         _ => None,
+    }
+}
+
+/// A list or tuple of rows, each a list or tuple of as many numbers (floats or ints) as the first
+/// or a 1-D array of them ([`row_f64`]'s kinds): its shape (rows, columns) and values, row-major;
+/// `None` for anything else (an empty or ragged sequence, another kind of item), which numpy's
+/// conversion then reads or refuses. numpy's own conversion of nested lists took about 50 ns a
+/// value.
+pub(crate) fn nested_values(obj: &Bound<'_, PyAny>) -> Option<(Vec<usize>, Vec<f64>)> {
+    let py = obj.py();
+    // SAFETY: as in `row_sequence`: exact lists or tuples, each row borrowed by index below the
+    // sequence's size and read at once, with nothing run in between that could change it; a row
+    // that is an array is read as in `row_f64`, through a borrowed `Bound` that does not outlive
+    // the outer sequence's reference to it.
+    unsafe {
+        let ptr = obj.as_ptr();
+        let (rows, get) = sequence(ptr)?;
+        let first = Bound::from_borrowed_ptr(py, item(ptr, get, 0)?);
+        let cols = match sequence(first.as_ptr()) {
+            Some((cols, _)) => cols,
+            None if is_array(&first) => {
+                let a = &(*first.as_ptr().cast::<PyArrayObject>()).fields;
+                if a.nd != 1 {
+                    return None;
+                }
+                usize::try_from(*a.dimensions).ok()?
+            }
+            None => return None,
+        };
+        if cols == 0 {
+            return None;
+        }
+        let mut values = vec![0.0; rows.checked_mul(cols)?];
+        for (k, row) in values.chunks_exact_mut(cols).enumerate() {
+            let r = item(ptr, get, k)?;
+            if numbers_into(r, row).is_none() {
+                row_f64(&Bound::from_borrowed_ptr(py, r), row)?;
+            }
+        }
+        Some((vec![rows, cols], values))
     }
 }
 
@@ -336,156 +408,6 @@ unsafe fn item(ptr: *mut ffi::PyObject, get: GetItem, k: usize) -> Option<*mut f
         return None;
     }
     Some(item)
-}
-
-/// How many result arrays a robot keeps for reuse ([`Spares`]).
-const SPARES: usize = 8;
-/// The largest result (in values) kept for reuse: past it, numpy's allocation is a small part of
-/// the call, and the robot would hold on to sizeable memory.
-const SPARE_VALUES: usize = 4096;
-
-/// Arrays a robot's single calls returned, kept so that a later call can fill one again once
-/// nothing but this list refers to it: numpy makes and frees an array in about 50 ns (its
-/// memory handler is looked up through a context variable and a capsule on each), a fifth of
-/// an inverse dynamics call. The caller cannot tell the difference: an array is reused only when
-/// its reference count is one (this list's), so no variable, container, view, buffer or weak
-/// reference can still see it, and only while it is exactly as it was made (an exact ndarray,
-/// float64, C-contiguous, aligned, writeable, owning its data, of the shape asked for).
-pub(crate) struct Spares {
-    arrays: Vec<Py<PyAny>>,
-    next: usize,
-}
-
-impl Spares {
-    pub(crate) const fn new() -> Self {
-        Spares {
-            arrays: Vec::new(),
-            next: 0,
-        }
-    }
-
-    /// An array of `shape` holding `values` (row-major): a kept one refilled, else a new one
-    /// (then kept, in place of the oldest when the list is full).
-    #[inline]
-    pub(crate) fn array<'py>(
-        &mut self,
-        py: Python<'py>,
-        values: &[f64],
-        shape: &[usize],
-    ) -> PyResult<Bound<'py, PyAny>> {
-        for a in &self.arrays {
-            // SAFETY: `a` is a live object this list owns a reference to, and the GIL is held.
-            if unsafe { refill(a.as_ptr(), values, shape) } {
-                return Ok(a.bind(py).clone());
-            }
-        }
-        let fresh = crate::convert::slice_to_array(py, values, shape)?;
-        if values.len() <= SPARE_VALUES {
-            let kept = fresh.clone().unbind();
-            if self.arrays.len() < SPARES {
-                self.arrays.push(kept);
-            } else {
-                self.arrays[self.next] = kept;
-                self.next = (self.next + 1) % SPARES;
-            }
-        }
-        Ok(fresh)
-    }
-}
-
-/// Writes `values` into the array `ptr` and says `true` when no one else refers to it and it is
-/// still a float64 array of exactly `shape`, C-contiguous, aligned, writeable, owning its data,
-/// with no base and no weak reference; else `false`, nothing written.
-///
-/// # Safety
-/// `ptr` is a live object and the GIL is held.
-unsafe fn refill(ptr: *mut ffi::PyObject, values: &[f64], shape: &[usize]) -> bool {
-    use numpy::npyffi::flags::{
-        NPY_ARRAY_ALIGNED, NPY_ARRAY_C_CONTIGUOUS, NPY_ARRAY_OWNDATA, NPY_ARRAY_WRITEABLE, NPY_ARRAY_WRITEBACKIFCOPY,
-    };
-    const NEED: std::ffi::c_int = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_OWNDATA | NPY_ARRAY_ALIGNED | NPY_ARRAY_WRITEABLE;
-    // One reference (this list's) and the exact ndarray type: the type is the one `is_array`
-    // looked up, which ran on every argument read before a result is made.
-    if ffi::Py_REFCNT(ptr) != 1 || ffi::Py_TYPE(ptr) != ARRAY_TYPE.load(Ordering::Relaxed) {
-        return false;
-    }
-    let a = &(*ptr.cast::<PyArrayObject>()).fields;
-    if a.flags & (NEED | NPY_ARRAY_WRITEBACKIFCOPY) != NEED
-        || !a.base.is_null()
-        || !a.weakreflist.is_null()
-        || !native_f64(a)
-        || usize::try_from(a.nd).ok() != Some(shape.len())
-    {
-        return false;
-    }
-    let (dims, strides) = if shape.is_empty() {
-        (&[][..], &[][..])
-    } else {
-        (
-            std::slice::from_raw_parts(a.dimensions, shape.len()),
-            std::slice::from_raw_parts(a.strides, shape.len()),
-        )
-    };
-    let mut step = 8;
-    for ((&d, &stride), &want) in dims.iter().zip(strides).zip(shape).rev() {
-        if usize::try_from(d).ok() != Some(want) || (want > 1 && stride != step) {
-            return false;
-        }
-        step *= d;
-    }
-    if shape.iter().product::<usize>() != values.len() {
-        return false;
-    }
-    // The array owns `values.len()` aligned float64s from `data`, contiguous (checked above), and
-    // nothing else can read or write them: no reference to it but this list's, under the GIL.
-    std::ptr::copy_nonoverlapping(values.as_ptr(), a.data.cast::<f64>(), values.len());
-    true
-}
-
-/// A value that one caller at a time borrows, with a fallback for the others: `std::sync::Mutex`'s
-/// `try_lock` without its second atomic exchange on release and its poisoning checks (one locked
-/// instruction instead of two, on the path of every single call).
-pub(crate) struct TryCell<T> {
-    busy: std::sync::atomic::AtomicBool,
-    value: std::cell::UnsafeCell<T>,
-}
-
-// SAFETY: the value is only reached through `with`, which hands out at most one `&mut T` at
-// a time (the `busy` flag, taken with acquire ordering and given back with release), so sharing
-// the cell between threads shares `T` only as a `Mutex<T>` would, which needs `T: Send`.
-unsafe impl<T: Send> Sync for TryCell<T> {}
-
-impl<T> TryCell<T> {
-    pub(crate) const fn new(value: T) -> Self {
-        TryCell {
-            busy: std::sync::atomic::AtomicBool::new(false),
-            value: std::cell::UnsafeCell::new(value),
-        }
-    }
-
-    /// `f` on the value, or on `None` while another caller has it (on this thread, a re-entered
-    /// call, or another). A panic in `f` gives the value back.
-    #[inline(always)]
-    pub(crate) fn with<R>(&self, f: impl FnOnce(Option<&mut T>) -> R) -> R {
-        if self
-            .busy
-            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
-            .is_err()
-        {
-            return f(None);
-        }
-        struct Release<'a>(&'a std::sync::atomic::AtomicBool);
-        impl Drop for Release<'_> {
-            fn drop(&mut self) {
-                self.0.store(false, Ordering::Release);
-            }
-        }
-        let _release = Release(&self.busy);
-        // SAFETY: `busy` was false and is now true for this caller alone (the exchange above), and
-        // it stays true until `_release` drops after `f` returns or unwinds, so this is the only
-        // reference to the value meanwhile.
-        f(Some(unsafe { &mut *self.value.get() }))
-    }
 }
 
 /// Where [`flatten`] puts the numbers it reads, in order: a vector collects them, [`Compare`]
