@@ -130,16 +130,23 @@ pub(crate) fn row_f64(obj: &Bound<'_, PyAny>, out: &mut [f64]) -> Option<()> {
         if a.nd != 1 || usize::try_from(*a.dimensions).ok()? != out.len() {
             return None;
         }
-        let number = Number::of(a)?;
         let stride = *a.strides;
         let data = a.data.cast::<u8>();
-        if number == Number::F64 && stride == 8 {
-            // Contiguous float64: one copy (the values may be unaligned, so bytes).
-            std::ptr::copy_nonoverlapping(data, out.as_mut_ptr().cast::<u8>(), 8 * out.len());
-        } else {
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = number.read(data.offset(k as isize * stride));
+        // Float64 first, as before the other kinds were read here: the common case pays no more.
+        if native_f64(a) {
+            if stride == 8 {
+                // Contiguous: one copy (the values may be unaligned, so bytes).
+                std::ptr::copy_nonoverlapping(data, out.as_mut_ptr().cast::<u8>(), 8 * out.len());
+            } else {
+                for (k, o) in out.iter_mut().enumerate() {
+                    *o = data.offset(k as isize * stride).cast::<f64>().read_unaligned();
+                }
             }
+            return Some(());
+        }
+        let number = Number::of(a)?;
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = number.read(data.offset(k as isize * stride));
         }
     }
     Some(())
