@@ -144,15 +144,8 @@ fn slides(frames: &[(Se3, Axis)], m_inv: &[Se3]) -> (Vec<f64>, f64) {
     }
     // The best last candidate (the first of the most: 0 where it ties), then back.
     let mut t = vec![0.0; n];
-    let length = |t: &[f64]| {
-        shifts
-            .iter()
-            .map(|(p, _)| p.amax())
-            .chain(t.iter().map(|x| x.abs()))
-            .fold(0.0, f64::max)
-    };
     let Some(last) = best.last() else {
-        return (t, length(&[]));
+        return (t, 2.0 * reach);
     };
     let mut k = last
         .iter()
