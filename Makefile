@@ -52,6 +52,7 @@ browser: $(VENV)/.browser  ## install the headless browser the viewer's tests lo
 
 .PHONY: build
 build: install  ## build the native module (release, tuned for this CPU) and install it into .venv, editable
+	rm -f python/screwkit/_core.*.so  # an earlier build's module for another ABI (abi3) or Python
 	RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR=target/native/cargo $(BIN)/maturin develop --release --quiet
 
 .PHONY: demo
