@@ -49,6 +49,8 @@ struct Inst {
     vex_w: bool,
     evex_w: bool,
     scale: i32,
+    /// Whether the instruction has an EVEX form with these operands' meaning (AVX-512F).
+    evex: bool,
 }
 
 const fn sd(opcode: u8) -> Inst {
@@ -59,6 +61,7 @@ const fn sd(opcode: u8) -> Inst {
         vex_w: false,
         evex_w: true,
         scale: 8,
+        evex: true,
     }
 }
 
@@ -70,6 +73,7 @@ const fn fma(opcode: u8) -> Inst {
         vex_w: true,
         evex_w: true,
         scale: 8,
+        evex: true,
     }
 }
 
@@ -87,47 +91,51 @@ const VFMADD213SD: Inst = fma(0xA9);
 const VFMADD231SD: Inst = fma(0xB9);
 const VMOVAPD: Inst = Inst {
     pp: 1,
-    map: 1,
     opcode: 0x28,
-    vex_w: false,
-    evex_w: true,
     scale: 16,
+    ..sd(0)
 };
 /// VEX only (its EVEX form needs AVX-512DQ).
 const VXORPD: Inst = Inst {
     pp: 1,
-    map: 1,
     opcode: 0x57,
-    vex_w: false,
     evex_w: false,
     scale: 16,
+    evex: false,
+    ..sd(0)
 };
 /// EVEX only (AVX-512F).
 const VPXORQ: Inst = Inst {
     pp: 1,
-    map: 1,
     opcode: 0xEF,
-    vex_w: false,
-    evex_w: true,
     scale: 16,
+    ..sd(0)
 };
 
 /// Machine code being written.
 #[derive(Debug, Default)]
 struct Asm {
     bytes: Vec<u8>,
+    /// Whether EVEX forms may be used (AVX-512F) where VEX would also do but is longer.
+    evex: bool,
 }
 
 impl Asm {
     /// `inst` with `reg` in ModRM.reg, `v` in VEX.vvvv (0 where unused) and `rm` in ModRM.rm:
-    /// VEX where every register is below 16 (shorter), else EVEX.
+    /// VEX where every register is below 16, unless EVEX is allowed and shorter (a displacement
+    /// beyond a signed byte that EVEX's byte, scaled by the operand's size, reaches: one or two
+    /// bytes less than VEX's four-byte displacement), else EVEX.
     fn inst(&mut self, inst: Inst, reg: u8, v: u8, rm: Rm) {
         let rm_reg = match rm {
             Rm::Reg(r) | Rm::Mem(r, _) => r,
         };
         let inv = |bit: bool| u8::from(!bit);
         let rm_high = matches!(rm, Rm::Reg(r) if r >= 16);
-        if reg < 16 && v < 16 && !rm_high {
+        let evex_shorter = self.evex
+            && inst.evex
+            && matches!(rm, Rm::Mem(_, d) if i8::try_from(d).is_err()
+                && d % inst.scale == 0 && i8::try_from(d / inst.scale).is_ok());
+        if reg < 16 && v < 16 && !rm_high && !evex_shorter {
             let (r, b) = (reg & 8 != 0, rm_reg & 8 != 0);
             let w = inst.vex_w;
             let vvvv = (!v & 15) << 3;
@@ -241,7 +249,10 @@ impl<'a> Lower<'a> {
         Lower {
             program,
             registers,
-            asm: Asm::default(),
+            asm: Asm {
+                bytes: Vec::new(),
+                evex: registers > 16,
+            },
             uses,
             next: vec![0; n],
             reg_of: vec![None; n],
@@ -787,5 +798,33 @@ mod tests {
             bytes(|a| a.inst(signed(VFMADD132SD, 3), 4, 5, Rm::Reg(20))),
             [0x62, 0xb2, 0xd5, 0x08, 0x9f, 0xe4]
         );
+    }
+
+    /// With AVX-512, EVEX where its byte displacement, scaled by the operand's size, makes it
+    /// shorter than VEX with four bytes; VEX where it does not (0x400 is 128 times 8, beyond the
+    /// byte). Checked against GNU as's `{evex}` forms.
+    #[test]
+    fn evex_is_chosen_where_it_is_shorter() {
+        let evex = |f: &dyn Fn(&mut Asm)| {
+            let mut asm = Asm {
+                bytes: Vec::new(),
+                evex: true,
+            };
+            f(&mut asm);
+            asm.bytes
+        };
+        assert_eq!(
+            evex(&|a| a.inst(VFMADD231SD, 1, 2, Rm::Mem(7, 0x200))),
+            [0x62, 0xf2, 0xed, 0x08, 0xb9, 0x4f, 0x40]
+        );
+        assert_eq!(
+            evex(&|a| a.inst(VMOVSD_STORE, 3, 0, Rm::Mem(4, 0x3f8))),
+            [0x62, 0xf1, 0xff, 0x08, 0x11, 0x5c, 0x24, 0x7f]
+        );
+        assert_eq!(
+            evex(&|a| a.inst(VMOVSD_STORE, 3, 0, Rm::Mem(4, 0x400))),
+            [0xc5, 0xfb, 0x11, 0x9c, 0x24, 0x00, 0x04, 0x00, 0x00]
+        );
+        assert_eq!(evex(&|a| a.inst(VADDSD, 0, 1, Rm::Reg(2))), [0xc5, 0xf3, 0x58, 0xc2]);
     }
 }
