@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 from peers import peer_urdf
 from screwkit import Robot
-from screwkit._core import _native_ns
+from screwkit._core import _in_call_ns, _native_ns
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
@@ -58,6 +58,12 @@ def native_time(call: Callable[[], object], quick: bool) -> float:
     `screwkit._core._native_ns` repeats the method's core call inside that very Python call."""
     # The least of three: the core's time only ever grows with the machine's noise.
     return min(_native_ns(call, repeat=500 if quick else 5_000) for _ in range(3)) * 1e-9
+
+
+def in_call_time(call: Callable[[], object], quick: bool) -> float:
+    """Seconds of the core computation inside `call` as a loop of calls meets it: the median over many
+    calls, each timed inside the call as it runs (`screwkit._core._in_call_ns`)."""
+    return _in_call_ns(call, calls=200 if quick else 2_000) * 1e-9
 
 
 def cases(robot: Robot, urdf_copy: str, tip: str, q: np.ndarray, dq: np.ndarray, x: np.ndarray) -> list[Case]:
@@ -170,6 +176,7 @@ def paired_rounds(case: Case, harness: Callable[[], None], budget: float, quick:
         for name in case.forms:
             r[name] -= r["harness"]
             r[f"native {name}"] = native_time(case.forms[name], quick)
+            r[f"in call {name}"] = in_call_time(case.forms[name], quick)
         r["pin"] -= r["harness"]
         rounds.append(r)
     return rounds
@@ -188,7 +195,10 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "computes the same (checked equal first: the largest difference is in the last column). *ratio* is "
         "screwkit's time in that form divided by Pinocchio's; *native* the same operation in screwkit's Rust core "
         "(the `_into` call on the kept workspace, repeated inside the same Python call right after the form's "
-        "timing; the least of three such timings); *overhead* the Python call minus the native time. 15 rounds, "
+        "timing; the least of three such timings, the core's code and data hot); *in the call* the same core call "
+        "timed inside each of 2000 calls of the form as it runs, the mean of the fastest 90 % (where it is above *native*, the core "
+        "fetches its code again after Python's own code has taken the caches: the compiled ABA, 10-15 KB); "
+        "*overhead* the Python call minus the native time. 15 rounds, "
         "every call of a method timed in each round (each the least of three timings of a third of the round's calls, "
         "like the native time): each time is the median over the rounds, and the ratio and "
         "the overhead are the medians of those taken within each round (the machine's speed moves by up to 2x "
@@ -196,10 +206,11 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "Pinocchio's; the time of timing an empty function in the same rounds (HARNESS) is taken off both "
         "sides, so the times are the calls' own.",
         "",
-        "| robot | method | form | screwkit | Pinocchio | ratio | native | overhead | max diff |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| robot | method | form | screwkit | Pinocchio | ratio | native | in the call | overhead | max diff |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     worst_dyn, worst_kin, worst_overhead, checks, harness_times = 0.0, 0.0, 0.0, [], []
+    worst_binding = (0.0, "")
 
     def harness() -> None:
         return None
@@ -234,14 +245,17 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
                     t_native = statistics.median(r[f"native {form}"] for r in rounds)
                     ratio = statistics.median(r[form] / r["pin"] for r in rounds)
                     overhead = statistics.median(r[form] - r[f"native {form}"] for r in rounds)
+                    t_in_call = statistics.median(r[f"in call {form}"] for r in rounds)
+                    binding = statistics.median(r[form] - r[f"in call {form}"] for r in rounds)
                     if case.method.startswith(KINEMATICS):
                         worst_kin = max(worst_kin, ratio)
                     else:
                         worst_dyn = max(worst_dyn, ratio)
                     if "lists" not in form:
                         worst_overhead = max(worst_overhead, overhead)
+                        worst_binding = max(worst_binding, (binding, f"{label} `{case.method}` {form}"))
                     lines.append(f"| {label} | `{case.method}` | {form} | {fmt(t_sk)} | {fmt(t_pin)} | {ratio:.2f} | "
-                                 f"{fmt(t_native)} | {fmt(overhead)} | {error:.1e} |")
+                                 f"{fmt(t_native)} | {fmt(t_in_call)} | {fmt(overhead)} | {error:.1e} |")
     lines += [
         "",
         "Pinocchio's equivalents: `forwardKinematics` + `updateFramePlacement` (fk), + `updateFramePlacements` "
@@ -251,6 +265,9 @@ def methods_section(quick: bool) -> tuple[dict, list[dict]]:
         "`computePotentialEnergy`, and `rnea` at rest without gravity with `fext` (end_effector_forces). Its "
         "gravity is set on its model once, as its users do; screwkit's is passed where the form says so. The "
         "overhead goal is checked on array arguments; a list costs its conversion on top.",
+        "",
+        f"The Python call minus the core's time *in the call* (what is left to the binding and the interpreter, "
+        f"array arguments): at worst {fmt(worst_binding[0])} ({worst_binding[1]}).",
     ]
     goals = [
         goal("methods", f"every dynamics method from Python, every form: at most {DYNAMICS_GOAL}x Pinocchio's time",

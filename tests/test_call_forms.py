@@ -269,3 +269,29 @@ def test_the_native_timer_measures_the_core_inside_one_call_and_leaves_calls_alo
     with pytest.raises(screwkit.ShapeError):
         _native_ns(robot.fk, np.zeros(5), repeat=10)
     assert np.isnan(_native_ns(lambda: None))
+
+
+def test_the_in_call_timer_times_each_calls_core_and_leaves_later_calls_alone() -> None:
+    from screwkit._core import _in_call_ns
+
+    robot = screwkit.robots.load("ur5")
+    q, dq, ddq = state(robot)
+    results = []
+    ns = _in_call_ns(lambda: results.append(robot.inverse_dynamics(q, dq, ddq, gravity=G)), calls=300)
+    assert np.isfinite(ns) and 0 < ns < 1e6
+    # every call computed its result as usual
+    assert len(results) == 300 and all(same(r, results[0]) for r in results)
+    assert np.isnan(_in_call_ns(lambda: robot.inverse_dynamics(*state(robot, 10)), calls=5))  # a batch: no row
+    assert np.isnan(_in_call_ns(lambda: None, calls=5))
+    # an error stops the calls and reaches the caller; the timer is off afterwards
+    calls = []
+
+    def bad() -> None:
+        calls.append(1)
+        robot.fk(np.zeros(5))
+
+    with pytest.raises(screwkit.ShapeError):
+        _in_call_ns(bad, calls=10)
+    assert len(calls) == 1
+    assert np.isnan(_in_call_ns(lambda: None, calls=1))
+    assert same(robot.inverse_dynamics(q, dq, ddq, gravity=G), results[0])
