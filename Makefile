@@ -139,9 +139,10 @@ fuzz-py:  ## the Hypothesis fuzzer of the Python API, FUZZ_EXAMPLES examples per
 	SCREWKIT_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -q -p no:randomly tests/test_fuzz_api.py
 
 .PHONY: lint
-lint: build lint-portable  ## rustfmt, clippy (pedantic), ruff, mypy, stubtest of the stubs, a non-x86 build
+lint: build lint-portable  ## rustfmt, clippy (pedantic), rustdoc's links, ruff, mypy, stubtest of the stubs, a non-x86 build
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets --quiet -- -D warnings
+	RUSTDOCFLAGS="-D warnings" cargo doc -p screwkit --no-deps --quiet
 	$(BIN)/ruff check python tests benches
 	$(BIN)/python -m mypy python/screwkit
 	$(BIN)/python -m mypy.stubtest screwkit._core

@@ -5,7 +5,7 @@ use crate::model::Robot;
 use crate::rigid::{Se3, Twist};
 
 /// The space form of the product of exponentials for any screw list (MR eq. 4.14):
-/// T = e^{[S₁]θ₁} ⋯ e^{[Sₙ]θₙ} M. `screws` and `q` have the same length (the caller checks).
+/// T = e^{\[S₁\]θ₁} ⋯ e^{\[Sₙ\]θₙ} M. `screws` and `q` have the same length (the caller checks).
 #[must_use]
 pub fn fk_space(home: &Se3, screws: &[Twist], q: &[f64]) -> Se3 {
     screws
@@ -15,7 +15,7 @@ pub fn fk_space(home: &Se3, screws: &[Twist], q: &[f64]) -> Se3 {
         * *home
 }
 
-/// The body form (MR eq. 4.16): T = M e^{[B₁]θ₁} ⋯ e^{[Bₙ]θₙ}.
+/// The body form (MR eq. 4.16): T = M e^{\[B₁\]θ₁} ⋯ e^{\[Bₙ\]θₙ}.
 #[must_use]
 pub fn fk_body(home: &Se3, screws: &[Twist], q: &[f64]) -> Se3 {
     screws
@@ -27,7 +27,7 @@ pub fn fk_body(home: &Se3, screws: &[Twist], q: &[f64]) -> Se3 {
 /// # Forward kinematics (Chapter 4)
 impl Robot {
     /// The end-effector pose T_sb(θ) by the space form of the product of exponentials
-    /// (MR eq. 4.14): T = e^{[S₁]θ₁} ⋯ e^{[Sₙ]θₙ} M.
+    /// (MR eq. 4.14): T = e^{\[S₁\]θ₁} ⋯ e^{\[Sₙ\]θₙ} M.
     ///
     /// # Errors
     /// [`Error::Shape`] unless `q` has n entries; [`Error::NonFinite`] for NaN or infinities.
@@ -58,7 +58,7 @@ impl Robot {
         })
     }
 
-    /// The end-effector pose by the body form (MR eq. 4.16): T = M e^{[B₁]θ₁} ⋯ e^{[Bₙ]θₙ}.
+    /// The end-effector pose by the body form (MR eq. 4.16): T = M e^{\[B₁\]θ₁} ⋯ e^{\[Bₙ\]θₙ}.
     /// Equal to [`Robot::fk`] up to rounding.
     ///
     /// # Errors
@@ -69,7 +69,7 @@ impl Robot {
     }
 
     /// The poses T_{s,i} of every link frame {1}, …, {n+1} (the last is the end-effector):
-    /// T_{s,i} = e^{[S₁]θ₁} ⋯ e^{[S_i]θ_i} M_i with M_i = M_{0,1} ⋯ M_{i-1,i} (MR §8.3.1).
+    /// T_{s,i} = e^{\[S₁\]θ₁} ⋯ e^{\[S_i\]θ_i} M_i with M_i = M_{0,1} ⋯ M_{i-1,i} (MR §8.3.1).
     ///
     /// # Errors
     /// As [`Robot::fk`], and [`Error::Model`] if the robot has no link frames.

@@ -23,7 +23,7 @@ impl Robot {
     /// ABA, in the book's frames and conventions).
     ///
     /// # Errors
-    /// As [`Robot::inverse_dynamics_into`], and [`Error::Model`] if an articulated inertia is
+    /// As [`Robot::inverse_dynamics_into`], and [`Error::Model`](crate::Error::Model) if an articulated inertia is
     /// singular (a joint moving no mass).
     pub fn forward_dynamics(
         &self,
@@ -67,7 +67,7 @@ impl Robot {
     /// allocated.
     ///
     /// # Errors
-    /// As [`Robot::forward_dynamics`]; [`Error::Shape`] unless `ddq` has n entries.
+    /// As [`Robot::forward_dynamics`]; [`Error::Shape`](crate::Error::Shape) unless `ddq` has n entries.
     ///
     /// # Example
     /// ```

@@ -9,18 +9,18 @@
 //! # Spatial inertia in a frame away from the centre of mass
 //! Let {a} be any frame, r the centre of mass in {a} coordinates and I_c the rotational inertia
 //! about the centre of mass in the axes of {a}. A body twist V_a = (ω, v) moves the centre of mass
-//! at v_c = v + ω × r = v − [r]ω, so the momentum about the origin of {a} is
+//! at v_c = v + ω × r = v − \[r\]ω, so the momentum about the origin of {a} is
 //!
-//! - angular: I_c ω + r × m v_c = (I_c + m[r]ᵀ[r]) ω + m[r] v (as [r]ᵀ = −[r]),
-//! - linear: m v_c = m[r]ᵀ ω + m v,
+//! - angular: I_c ω + r × m v_c = (I_c + m\[r\]ᵀ\[r\]) ω + m\[r\] v (as \[r\]ᵀ = −\[r\]),
+//! - linear: m v_c = m\[r\]ᵀ ω + m v,
 //!
 //! and therefore
 //!
-//! G_a = [[I_c + m[r]ᵀ[r], m[r]], [m[r]ᵀ, m·1]],
+//! G_a = [[I_c + m\[r\]ᵀ\[r\], m\[r\]], [m\[r\]ᵀ, m·1]],
 //!
-//! which is also what [Ad_T_ca]ᵀ G_c [Ad_T_ca] (MR eq. 8.42) gives for the frame {c} at the
+//! which is also what \[Ad_T_ca\]ᵀ G_c \[Ad_T_ca\] (MR eq. 8.42) gives for the frame {c} at the
 //! centre of mass with the axes of {a}. The upper-left block is Steiner's theorem (MR eq. 8.49,
-//! m[r]ᵀ[r] = m(rᵀr·1 − rrᵀ)). [`SpatialInertia`] holds (m, r, I_c) and builds this matrix
+//! m\[r\]ᵀ\[r\] = m(rᵀr·1 − rrᵀ)). [`SpatialInertia`] holds (m, r, I_c) and builds this matrix
 //! ([`spatial_inertia`] is its r = 0 case); [`check_spatial_inertia`] reads m from the lower-right
 //! block, r from the upper-right one and checks I_c, with the one validator of [`crate::rigid`].
 
@@ -246,10 +246,10 @@ pub fn spatial_inertia(mass: f64, i_b: &Matrix3<f64>) -> Result<Matrix6<f64>> {
 }
 
 /// A spatial inertia changed of frame (MR eq. 8.42): with T_ba the configuration of {a} relative
-/// to {b}, G_a = [Ad_T_ba]ᵀ G_b [Ad_T_ba].
+/// to {b}, G_a = \[Ad_T_ba\]ᵀ G_b \[Ad_T_ba\].
 ///
 /// `g_b` is the 6×6 spatial inertia in {b}, which need not be at the centre of mass; the result
-/// satisfies V_aᵀ G_a V_a = V_bᵀ G_b V_b for V_b = [Ad_T_ba] V_a (the kinetic energy does not
+/// satisfies V_aᵀ G_a V_a = V_bᵀ G_b V_b for V_b = \[Ad_T_ba\] V_a (the kinetic energy does not
 /// depend on the frame). With {b} at the centre of mass and T_ba = (R, p), the result is the
 /// block form of the [module documentation](self) with I_c = Rᵀ I_b R and r = −Rᵀp.
 ///
@@ -310,7 +310,7 @@ pub fn check_rotational_inertia(i: &Matrix3<f64>, tol: f64) -> Result<()> {
 }
 
 /// Checks that a 6×6 matrix is the spatial inertia of a physical body with positive mass in some
-/// frame {a}, that is of the form G = [[I_c + m[r]ᵀ[r], m[r]], [m[r]ᵀ, m·1]] (derived in the
+/// frame {a}, that is of the form G = [[I_c + m\[r\]ᵀ\[r\], m\[r\]], [m\[r\]ᵀ, m·1]] (derived in the
 /// [module documentation](self); MR eqs. 8.32, 8.42, 8.49), with I_c valid as in
 /// [`check_rotational_inertia`].
 ///
@@ -319,7 +319,7 @@ pub fn check_rotational_inertia(i: &Matrix3<f64>, tol: f64) -> Result<()> {
 /// 2. the lower-right block is m·1 with m = (its trace)/3 > 0, each entry to tol·m;
 /// 3. the upper-right block B is skew-symmetric, |B_ij + B_ji| ≤ tol·s, and gives the centre of
 ///    mass r = unskew(½(B − Bᵀ))/m in {a};
-/// 4. I_c = A − m[r]ᵀ[r], with A the symmetric part of the upper-left block, passes
+/// 4. I_c = A − m\[r\]ᵀ\[r\], with A the symmetric part of the upper-left block, passes
 ///    [`check_rotational_inertia`]'s conditions to tol·max |A_ij|.
 ///
 /// A massless body (G = 0, e.g. a URDF link that only carries a frame) is refused by 2: a caller
@@ -364,7 +364,7 @@ pub fn check_spatial_inertia(g: &Matrix6<f64>, tol: f64) -> Result<()> {
 // ---------------------------------------------------------------- single-body dynamics
 
 /// The wrench on a rigid body for a given twist and acceleration (MR eq. 8.41):
-/// F_b = G_b V̇_b − [ad_V_b]ᵀ G_b V_b.
+/// F_b = G_b V̇_b − \[ad_V_b\]ᵀ G_b V_b.
 ///
 /// `g_b` is the 6×6 spatial inertia in {b}, `v_b` and `vdot_b` the body twist and its time
 /// derivative in {b}, the result the wrench (m, f) applied to the body, in {b}. The equation holds

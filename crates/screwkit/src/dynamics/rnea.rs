@@ -56,8 +56,8 @@ impl Robot {
     /// tip wrench F_tip in the end-effector frame {n+1}, written into `tau` (n).
     ///
     /// # Errors
-    /// [`Error::Model`] for a robot without link frames and inertias; [`Error::Shape`] or
-    /// [`Error::NonFinite`] for bad joint vectors, gravity or tip wrench.
+    /// [`Error::Model`](crate::Error::Model) for a robot without link frames and inertias; [`Error::Shape`](crate::Error::Shape) or
+    /// [`Error::NonFinite`](crate::Error::NonFinite) for bad joint vectors, gravity or tip wrench.
     #[allow(clippy::too_many_arguments)] // the state (θ, θ̇, θ̈), gravity, the tip wrench and the output
     pub fn inverse_dynamics_into(
         &self,

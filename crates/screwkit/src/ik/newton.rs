@@ -80,7 +80,7 @@ fn iterate(
 }
 
 /// Newton-Raphson in the body frame (MR §6.2.2, the book's `IKinBody`): from θ⁰, repeat
-/// θ ← θ + J_b⁺(θ) V_b with [V_b] = log(T_sb(θ)⁻¹ T_sd), until ‖ω_b‖ ≤ `eomg` and ‖v_b‖ ≤ `ev`
+/// θ ← θ + J_b⁺(θ) V_b with \[V_b\] = log(T_sb(θ)⁻¹ T_sd), until ‖ω_b‖ ≤ `eomg` and ‖v_b‖ ≤ `ev`
 /// or `max_iterations` steps (the book: [`BOOK_MAX_ITERATIONS`]).
 ///
 /// `blist` are the body screw axes, `q0` has one entry per axis (the caller checks lengths and

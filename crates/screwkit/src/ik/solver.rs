@@ -3,7 +3,7 @@
 //! robots, can pull toward a rest posture in the null space (MR §6.2, §6.3).
 //!
 //! # The method, and why
-//! The error is the book's: the body twist [V_b] = log(T_sb(θ)⁻¹ T_sd), whose (ω, v) parts are
+//! The error is the book's: the body twist \[V_b\] = log(T_sb(θ)⁻¹ T_sd), whose (ω, v) parts are
 //! what the tolerances bound (MR §6.2.2). Each iteration takes the damped step
 //! Δθ = J_bᵀ (J_b J_bᵀ + λ I)⁻¹ V_b (a 6×6 Cholesky solve for any n), with the damping
 //! λ = μ (E + λ₀), E = ½‖V_b‖² (Sugihara's choice, IEEE T-RO 2011): large far from the target, where

@@ -114,7 +114,7 @@ fn bracket_with(
     Ok(directional("vector field", b, q, &va, h)? - directional("vector field", a, q, &vb, h)?)
 }
 
-/// The Lie bracket [g₁, g₂](q) = (∂g₂/∂q) g₁ − (∂g₁/∂q) g₂ (MR §13.3.2) of two vector
+/// The Lie bracket \[g₁, g₂\](q) = (∂g₂/∂q) g₁ − (∂g₁/∂q) g₂ (MR §13.3.2) of two vector
 /// fields on ℝⁿ at q, with derivatives by central finite differences of step `step`
 /// (relative to max(1, ‖q‖∞); pass [`bracket_step`]`(1, 0.0)` ≈ 6.1e-6 for a relative error of
 /// about 1e-10).

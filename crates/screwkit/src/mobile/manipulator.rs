@@ -92,7 +92,7 @@ impl MobileManipulator {
         Ok(Se3::from_parts(rotation, Vector3::new(q[1], q[2], self.chassis_height)))
     }
 
-    /// T_0e(θ) = M_0e e^{[B₁]θ₁} ⋯ e^{[Bₙ]θₙ} (MR eq. 4.16).
+    /// T_0e(θ) = M_0e e^{\[B₁\]θ₁} ⋯ e^{\[Bₙ\]θₙ} (MR eq. 4.16).
     ///
     /// # Errors
     /// [`Error::Shape`] unless θ has n values; [`Error::NonFinite`] for NaN.

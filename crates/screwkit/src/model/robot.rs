@@ -17,7 +17,7 @@ pub const MODEL_TOLERANCE: f64 = 1e-6;
 /// the home pose M of the end-effector, the joint screw axes S_i (space) and B_i (body), and, for
 /// link poses and dynamics, the link frames M_{i-1,i} and the spatial inertias G_i.
 ///
-/// Immutable once built; algorithms take `&Robot` and a per-thread [`Workspace`], so one robot
+/// Immutable once built; algorithms take `&Robot` and a per-thread [`Workspace`](crate::model::Workspace), so one robot
 /// serves many threads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {

@@ -96,7 +96,7 @@ impl Se3 {
 /// # Exponential and logarithm
 impl Se3 {
     /// The matrix exponential of exponential coordinates Sθ = (ω, v) (MR Prop. 3.25, eq. 3.88):
-    /// R = exp([ω]), p = (I + (1 − cos θ)/θ²·[ω] + (θ − sin θ)/θ³·[ω]²) v with θ = ‖ω‖, by
+    /// R = exp(\[ω\]), p = (I + (1 − cos θ)/θ²·\[ω\] + (θ − sin θ)/θ³·\[ω\]²) v with θ = ‖ω‖, by
     /// series below the thresholds of the coefficients (so no 1e-6 cut-off as in the book's
     /// library).
     ///
@@ -123,10 +123,10 @@ impl Se3 {
         Se3 { rotation, translation }
     }
 
-    /// exp([S]θ) for a joint: a screw axis S scaled by a joint value θ (MR eq. 3.88), the form
+    /// exp(\[S\]θ) for a joint: a screw axis S scaled by a joint value θ (MR eq. 3.88), the form
     /// forward kinematics and Jacobians use. When ‖ω‖ = 1 (to 1e-12; every revolute joint of a
-    /// normalised robot) it takes one `sin_cos`: R = I + sin θ [ω] + (1 − cos θ)[ω]²,
-    /// p = (Iθ + (1 − cos θ)[ω] + (θ − sin θ)[ω]²) v, whose entries are exact to rounding in
+    /// normalised robot) it takes one `sin_cos`: R = I + sin θ \[ω\] + (1 − cos θ)\[ω\]²,
+    /// p = (Iθ + (1 − cos θ)\[ω\] + (θ − sin θ)\[ω\]²) v, whose entries are exact to rounding in
     /// absolute terms at every θ. A pure translation (ω = 0) is (I, vθ). Anything else goes
     /// through [`Se3::exp`] of Sθ.
     ///
@@ -173,7 +173,7 @@ impl Se3 {
     }
 
     /// The matrix logarithm as exponential coordinates Sθ = (ω, v) with ‖ω‖ = θ ∈ [0, π]
-    /// (MR §3.3.3.2): ω from [`So3::log`], v = (I − ½[ω] + (1 − (θ/2)cot(θ/2))/θ²·[ω]²) p.
+    /// (MR §3.3.3.2): ω from [`So3::log`], v = (I − ½\[ω\] + (1 − (θ/2)cot(θ/2))/θ²·\[ω\]²) p.
     ///
     /// # Example
     /// ```
@@ -225,7 +225,7 @@ impl Se3 {
         }
     }
 
-    /// The 6×6 adjoint [Ad_T] = [[R, 0], [[p]R, R]] (MR Def. 3.20).
+    /// The 6×6 adjoint \[Ad_T\] = [[R, 0], [\[p\]R, R]] (MR Def. 3.20).
     ///
     /// # Example
     /// ```
@@ -246,7 +246,7 @@ impl Se3 {
         m
     }
 
-    /// A twist changed of frame: with `self` = T_ab, V_a = [Ad_T_ab] V_b (MR eq. 3.83), computed
+    /// A twist changed of frame: with `self` = T_ab, V_a = \[Ad_T_ab\] V_b (MR eq. 3.83), computed
     /// as ω_a = Rω_b, v_a = p × Rω_b + Rv_b without building the 6×6 matrix.
     #[must_use]
     pub fn transform_twist(&self, v_b: &Twist) -> Twist {
@@ -257,7 +257,7 @@ impl Se3 {
         }
     }
 
-    /// A wrench changed of frame: with `self` = T_ab, F_a = [Ad_T_ba]ᵀ F_b (MR eq. 3.95), computed
+    /// A wrench changed of frame: with `self` = T_ab, F_a = \[Ad_T_ba\]ᵀ F_b (MR eq. 3.95), computed
     /// as f_a = Rf_b, m_a = Rm_b + p × Rf_b. This keeps the power invariant: F_aᵀV_a = F_bᵀV_b.
     #[must_use]
     pub fn transform_wrench(&self, f_b: &Wrench) -> Wrench {

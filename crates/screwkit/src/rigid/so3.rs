@@ -16,7 +16,7 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// does not degrade as sin θ → 0 at θ = π.
 const LOG_SYMMETRIC_BRANCH_COS: f64 = -0.5;
 
-/// The 3×3 skew-symmetric matrix [ω] of a 3-vector, so that [ω]·x = ω × x (MR eq. 3.30).
+/// The 3×3 skew-symmetric matrix \[ω\] of a 3-vector, so that \[ω\]·x = ω × x (MR eq. 3.30).
 ///
 /// # Example
 /// ```
@@ -31,7 +31,7 @@ pub fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
 
-/// The 3-vector ω of a skew-symmetric matrix [ω], read from its lower triangle as the book's
+/// The 3-vector ω of a skew-symmetric matrix \[ω\], read from its lower triangle as the book's
 /// `so3ToVec` does (MR eq. 3.30). [`unskew_checked`] also checks skew-symmetry.
 ///
 /// # Example

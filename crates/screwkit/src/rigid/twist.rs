@@ -47,7 +47,7 @@ impl Twist {
         Vector6::new(self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z)
     }
 
-    /// The 4×4 matrix [V] ∈ se(3) = [[ [ω], v ], [0, 0]] (MR eq. 3.71; the book's `VecTose3`).
+    /// The 4×4 matrix \[V\] ∈ se(3) = [[ \[ω\], v ], [0, 0]] (MR eq. 3.71; the book's `VecTose3`).
     #[must_use]
     pub fn hat(&self) -> Matrix4<f64> {
         let mut m = Matrix4::zeros();
@@ -79,8 +79,8 @@ impl Twist {
 
 /// # Lie bracket and screw form
 impl Twist {
-    /// The 6×6 matrix [ad_V] = [[ [ω], 0 ], [ [v], [ω] ]] (MR eq. 8.38), so that
-    /// [ad_V₁] V₂ is the Lie bracket of V₁ and V₂.
+    /// The 6×6 matrix \[ad_V\] = [[ \[ω\], 0 ], [ \[v\], \[ω\] ]] (MR eq. 8.38), so that
+    /// \[ad_V₁\] V₂ is the Lie bracket of V₁ and V₂.
     ///
     /// # Example
     /// ```
@@ -101,7 +101,7 @@ impl Twist {
         m
     }
 
-    /// The Lie bracket [ad_self] other, without building the 6×6 matrix.
+    /// The Lie bracket \[ad_self\] other, without building the 6×6 matrix.
     #[must_use]
     pub fn bracket(&self, other: &Twist) -> Twist {
         Twist {

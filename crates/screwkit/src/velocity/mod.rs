@@ -20,7 +20,7 @@ fn set_column(j: &mut Matrix6xX<f64>, i: usize, t: &Twist) {
 }
 
 /// The space Jacobian of any screw list (MR eq. 5.11) into `j` (6×n, n = `screws.len()`):
-/// J_s1 = S₁, J_si = [Ad_{e^{[S₁]θ₁}⋯e^{[S_{i−1}]θ_{i−1}}}] S_i.
+/// J_s1 = S₁, J_si = [Ad_{e^{\[S₁\]θ₁}⋯e^{[S_{i−1}]θ_{i−1}}}] S_i.
 pub fn jacobian_space_into(screws: &[Twist], q: &[f64], j: &mut Matrix6xX<f64>) {
     let mut t = Se3::identity();
     for (i, (s, &qi)) in screws.iter().zip(q).enumerate() {
@@ -30,7 +30,7 @@ pub fn jacobian_space_into(screws: &[Twist], q: &[f64], j: &mut Matrix6xX<f64>) 
 }
 
 /// The body Jacobian of any screw list (MR eq. 5.18) into `j`:
-/// J_bn = Bₙ, J_bi = [Ad_{e^{−[Bₙ]θₙ}⋯e^{−[B_{i+1}]θ_{i+1}}}] B_i.
+/// J_bn = Bₙ, J_bi = [Ad_{e^{−\[Bₙ\]θₙ}⋯e^{−[B_{i+1}]θ_{i+1}}}] B_i.
 pub fn jacobian_body_into(screws: &[Twist], q: &[f64], j: &mut Matrix6xX<f64>) {
     let mut t = Se3::identity();
     for i in (0..screws.len()).rev() {
@@ -42,7 +42,7 @@ pub fn jacobian_body_into(screws: &[Twist], q: &[f64], j: &mut Matrix6xX<f64>) {
 /// # Jacobians and statics (Chapter 5)
 impl Robot {
     /// The space Jacobian J_s(θ) (MR eq. 5.11), 6×n, written into the workspace:
-    /// J_s1 = S₁, J_si = [Ad_{e^{[S₁]θ₁}⋯e^{[S_{i−1}]θ_{i−1}}}] S_i.
+    /// J_s1 = S₁, J_si = [Ad_{e^{\[S₁\]θ₁}⋯e^{[S_{i−1}]θ_{i−1}}}] S_i.
     ///
     /// # Errors
     /// As [`Robot::fk`].
@@ -58,7 +58,7 @@ impl Robot {
     }
 
     /// The body Jacobian J_b(θ) (MR eq. 5.18), 6×n, written into the workspace:
-    /// J_bn = Bₙ, J_bi = [Ad_{e^{−[Bₙ]θₙ}⋯e^{−[B_{i+1}]θ_{i+1}}}] B_i.
+    /// J_bn = Bₙ, J_bi = [Ad_{e^{−\[Bₙ\]θₙ}⋯e^{−[B_{i+1}]θ_{i+1}}}] B_i.
     ///
     /// # Errors
     /// As [`Robot::fk`].
@@ -117,7 +117,7 @@ impl Robot {
     /// with F = (m, f) and J in the same frame.
     ///
     /// # Errors
-    /// As [`Robot::fk`], and [`Error::NonFinite`] for a NaN wrench.
+    /// As [`Robot::fk`], and [`Error::NonFinite`](crate::Error::NonFinite) for a NaN wrench.
     pub fn joint_torques(&self, q: &[f64], wrench: &Vector6<f64>, frame: Frame) -> Result<DVector<f64>> {
         crate::error::ensure_finite("wrench", wrench.as_slice())?;
         Ok(self.jacobian(q, frame)?.transpose() * wrench)
