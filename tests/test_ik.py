@@ -349,6 +349,21 @@ def test_ik_of_fk_reaches_the_pose_inside_the_limits(u, seed):
     assert ew <= 1e-6 and ev <= 1e-6
 
 
+def test_a_target_near_four_limits_is_solved_with_the_default_restarts():
+    """Found by hypothesis: a Panda pose with four joints within 2 % of a limit, which about 5 % of
+    random starts reach (the rest stall with joints 2 and 7 on their limits). With 50 restarts the
+    seeds 31, 37 and 76 (and 113 more of 0-1999) failed; the default now leaves none of 0-1999."""
+    panda = robots.load("panda")
+    u = np.array([0.5, 0.015625, 0.984375, 0.5, 0.875, 0.0078125, 0.0078125])
+    T = panda.fk(panda.lower + u * (panda.upper - panda.lower))
+    for seed in (31, 37, 76, 567):
+        r = panda.ik(T, seed=seed)
+        assert r.converged, seed
+        assert np.all((r.q >= panda.lower) & (r.q <= panda.upper))
+        assert r.attempts > 51, seed  # what 50 restarts could not reach
+    assert not panda.ik(T, seed=31, restarts=50).converged  # and with 50 it fails, honestly reported
+
+
 def test_a_target_on_a_corner_of_the_limits_is_solved_or_honestly_reported():
     """Four Panda joints exactly at their limits (found by hypothesis): with some seeds the solver
     falls into a local minimum on the limit boundary; it then says so, with true errors."""

@@ -391,7 +391,7 @@ def inertia_body_wrench(G: ArrayLike, V: ArrayLike, Vdot: ArrayLike) -> NDArray[
 def inertia_kinetic_energy(G: ArrayLike, V: ArrayLike) -> float | NDArray[np.float64]: ...
 
 # Chapter 6: inverse kinematics (ik.rs). Robot.ik's defaults: tol_omega = tol_v = 1e-6,
-# max_iterations = 100, restarts = 50, rest_gain = 0.5; ik_all's tol 1e-9; ik_newton's
+# max_iterations = 100, restarts = 200, rest_gain = 0.5; ik_all's tol 1e-9; ik_newton's
 # max_iterations 20 (the book library's).
 @final
 class IkResult:

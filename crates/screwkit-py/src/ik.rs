@@ -139,7 +139,7 @@ impl PyIkResult {
 #[pymethods]
 impl PyRobot {
     /// ik(T_sd, q0=None, *, tol_omega=1e-6, tol_v=1e-6, respect_limits=True, max_iterations=100,
-    /// restarts=50, seed=0, rest=None, rest_gain=0.5, progress=None) -> IkResult
+    /// restarts=200, seed=0, rest=None, rest_gain=0.5, progress=None) -> IkResult
     ///
     /// Inverse kinematics (MR §6.2): joint values q with T_sb(q) = T_sd, by damped least squares
     /// (Levenberg-Marquardt with damping that vanishes at the target), revolute angles wrapped,

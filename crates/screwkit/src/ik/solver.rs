@@ -26,8 +26,11 @@ use std::f64::consts::PI;
 pub const DEFAULT_IK_TOLERANCE: f64 = 1e-6;
 /// Default number of iterations per attempt.
 pub const DEFAULT_MAX_ITERATIONS: usize = 100;
-/// Default number of random restarts after the first attempt.
-pub const DEFAULT_RESTARTS: usize = 50;
+/// Default number of random restarts after the first attempt. A target with several joints near
+/// their limits can take many: on a Panda pose with four joints within 2 % of a limit, 5 % of
+/// random starts reach it (the rest stall on the limits), so 50 restarts missed it for 6 % of
+/// seeds, 200 for none of 2000 (at most 199 were used). A target out of reach costs 2-3 ms.
+pub const DEFAULT_RESTARTS: usize = 200;
 /// Default gain of the pull toward the rest posture, per iteration, in the null space.
 pub const DEFAULT_REST_GAIN: f64 = 0.5;
 /// The damping floor λ₀ (in the units of E: rad² and m²), which keeps the step bounded at a
