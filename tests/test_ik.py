@@ -360,6 +360,8 @@ def test_a_target_near_four_limits_is_solved_with_the_default_restarts():
         r = panda.ik(T, seed=seed)
         assert r.converged, seed
         assert np.all((r.q >= panda.lower) & (r.q <= panda.upper))
+        ew, ev = pose_errors(panda.fk(r.q), T)  # the pose reached, by forward kinematics
+        assert ew <= 1e-6 and ev <= 1e-6, seed
         assert r.attempts > 51, seed  # what 50 restarts could not reach
     assert not panda.ik(T, seed=31, restarts=50).converged  # and with 50 it fails, honestly reported
 
