@@ -6,7 +6,7 @@
 //! A generic kernel multiplies by every entry of every joint's fixed transform and inertia; a
 //! real robot's are mostly 0 and ±1 (the UR5's inertias are diagonal, its shifts have one entry
 //! or two), so about half of the generic kernels' operations are products with constants that a
-//! per-robot program leaves out (the UR5's RNEA keeps 550 of 1303, its ABA 1264 of 2808, a
+//! per-robot program leaves out (the UR5's RNEA keeps 550 of 1303, its ABA 1091 of 2808, a
 //! fused multiply-add counted as one). Pinocchio's generated code (CppADCodeGen) does the same
 //! from C compiled ahead of time; here the program is the kernel's own, recorded, so it computes
 //! what the kernel computes, in its order, and gives its results bit for bit (see [`trace`] for
@@ -266,7 +266,8 @@ const WORTH: f64 = 0.7;
 /// 1478 and 2184. Since the frames slide and quarter turns are exact (example-robot-data's
 /// URDFs): 550, 677, 1264 and 1655, so the Panda's ABA is compiled too, and from Python its
 /// `forward_dynamics` took 578-626 ns compiled against 724-774 generic (three alternated
-/// processes, a slow stretch of this machine: the UR5's 500-514 against 627-706).
+/// processes, a slow stretch of this machine: the UR5's 500-514 against 627-706). Since ABA
+/// forms I^a before its move: ABA 1091 and 1509 (1965 for the Panda without FMA).
 const MAX_OPERATIONS: usize = 2000;
 
 impl Compiled {
@@ -646,7 +647,7 @@ mod tests {
     }
 
     /// Compiled where the folding pays and the code is short: the UR5's and the Panda's RNEA and
-    /// ABA (the Panda's ABA where the build fuses multiply-adds), not chains of general rotations and dense inertias (which then run the generic
+    /// ABA, not chains of general rotations and dense inertias (which then run the generic
     /// kernels): at 7 joints their RNEA is short enough but folds too little (0.71 of the
     /// generic operations, its frames slid to zero one entry of each shift), at 24 it is also
     /// too long.
@@ -656,8 +657,8 @@ mod tests {
             (load("ur5").unwrap(), Kernel::Rnea, true),
             (load("ur5").unwrap(), Kernel::Aba, true),
             (load("panda").unwrap(), Kernel::Rnea, true),
-            // Without FMA each multiply-add is two operations: 2105 of them, too long.
-            (load("panda").unwrap(), Kernel::Aba, cfg!(target_feature = "fma")),
+            // Without FMA each multiply-add is two operations: 1965 of them, still short enough.
+            (load("panda").unwrap(), Kernel::Aba, true),
             (random_chain(7), Kernel::Rnea, false),
             (random_chain(24), Kernel::Rnea, false),
         ] {

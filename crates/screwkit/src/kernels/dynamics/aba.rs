@@ -145,8 +145,7 @@ impl DynamicsChain {
             let ia = &s.ia;
             pivots.take(i, d, &[ia.a[0], ia.a[3], ia.a[5], ia.c[0], ia.c[3], ia.c[5]]);
             let inv_d = S::splat(1.0) / d;
-            // U moved to the parent, for both passes: U's rank-one terms are taken off after the
-            // move (the move is linear), so that it need not wait for the division.
+            // U moved to the parent, for both passes.
             let ut = ad_joint_t(j, &motions[i], &u);
             let uu = tau[i] - dot_axis(j.axis, &s.p);
             // u − Uᵀc, so that the last pass has θ̈ = (u − Uᵀc − (Ad_Tᵀ U)ᵀ a_parent) / D.
@@ -155,9 +154,14 @@ impl DynamicsChain {
             s.inv_d = inv_d;
             if i > 0 {
                 // I^a = I^A − U Uᵀ/D and p^a = p + I^a c + U u/D = p + I^A c + U (u − Uᵀc)/D,
-                // moved to the parent.
-                let mut moved = s.ia.congruence_joint(j, &motions[i]);
-                moved.minus_outer(&ut, inv_d);
+                // moved to the parent. I^a before the move, not the move's rank-one terms taken
+                // off after it: I^a's row and column on the axis are zeros, exact once set, so
+                // that a compiled kernel drops their products from the move (the UR5's ABA keeps
+                // 1091 operations, not 1264; the Panda's 1509, not 1655).
+                let mut ia = s.ia;
+                ia.minus_outer(&u, inv_d);
+                ia.zero_axis(j.axis);
+                let moved = ia.congruence_joint(j, &motions[i]);
                 let iac = s.ia.times_planar(&s.c);
                 let pm = ad_joint_t(j, &motions[i], &[add3(s.p[0], iac[0]), add3(s.p[1], iac[1])]);
                 let k = s.uu * inv_d;

@@ -367,6 +367,29 @@ impl<S: Real> Sym6<S> {
         }
     }
 
+    /// Exact zeros in the row and column of a revolute or prismatic joint's axis (ω_z or v_z),
+    /// where X Z = 0 (X = I^A − U Uᵀ/D: X Z = U − U (Zᵀ U)/D = 0), which rounding leaves a few
+    /// ulps off; a helical axis is no coordinate, and X is left as it is.
+    #[inline(always)]
+    pub(super) fn zero_axis(&mut self, axis: Axis) {
+        let zero = S::splat(0.0);
+        if !axis.turn {
+            for k in [2, 5, 8] {
+                self.b[k] = zero;
+            }
+            for k in [2, 4, 5] {
+                self.c[k] = zero;
+            }
+        } else if axis.pitch == 0.0 {
+            for k in [2, 4, 5] {
+                self.a[k] = zero;
+            }
+            for k in [6, 7, 8] {
+                self.b[k] = zero;
+            }
+        }
+    }
+
     #[inline(always)]
     pub(super) fn add(&mut self, o: &Self) {
         for k in 0..6 {
